@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.10)
+project(cubesat_adcs)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Werror)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES adcs_core adcs_config
+  DEPENDS EIGEN3
+)
+
+set(ADCS_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
+
+include_directories(include)
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+
+# ---- adcs_core: the ROS-free physics, sensors, estimation, control and allocation ----
+file(GLOB_RECURSE ADCS_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(adcs_core ${ADCS_CORE_SOURCES})
+target_link_libraries(adcs_core PUBLIC PkgConfig::ERFA)
+
+# ---- adcs_config: YAML configuration files -> ParamSource ----
+add_library(adcs_config src/config/yaml_config.cpp)
+target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
+
+# ---- command-line tools ----
+foreach(tool adcs_env adcs_propagate)
+  add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
+  target_link_libraries(${tool} adcs_core adcs_config)
+  target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
+endforeach()
+
+install(TARGETS adcs_core adcs_config adcs_env adcs_propagate
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests ----
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB ADCS_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
+  foreach(test_src ${ADCS_UNIT_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_src})
+    target_link_libraries(${test_name} adcs_core adcs_config GTest::gtest_main)
+    target_compile_definitions(${test_name} PRIVATE
+      ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}"
+      ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ADCS_TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+  endforeach()
+  add_dependencies(test_tools adcs_env adcs_propagate)
+endif()
+
+# ---- benchmarks (make bench; not part of the default build) ----
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB ADCS_BENCH_SOURCES CONFIGURE_DEPENDS test/bench/bench_*.cpp)
+  add_executable(adcs_bench EXCLUDE_FROM_ALL ${ADCS_BENCH_SOURCES})
+  target_link_libraries(adcs_bench adcs_core adcs_config benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(adcs_bench PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
+endif()

@@ -1,0 +1,46 @@
+# cubesat_adcs: `make run` (set up, build, run the default mission) and `make test`.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+WS := $(ROOT)/catkin_ws
+# Debian's ROS tools need Debian's python3 (a pyenv python3 on PATH lacks catkin_pkg).
+export PATH := /usr/bin:$(PATH)
+PY := /usr/bin/python3
+JOBS ?= 2
+CATKIN_MAKE := cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
+DEVEL := $(WS)/devel/lib/cubesat_adcs
+
+.PHONY: all setup build run test lint bench format clean
+
+all: build
+
+setup:
+	@$(ROOT)/scripts/setup
+
+build: setup
+	@echo "build: catkin_make in $(WS)"
+	@$(CATKIN_MAKE) > $(WS)/build.log 2>&1 || { tail -n 60 $(WS)/build.log; echo "build failed (full log: $(WS)/build.log)"; exit 1; }
+	@echo "build: ok"
+
+run: build
+	@$(ROOT)/scripts/run_default
+
+lint: setup
+	@cd $(ROOT) && catkin_lint --strict -W2 --ignore missing_directory .
+
+test: build lint
+	@rm -rf $(WS)/build/test_results
+	@$(CATKIN_MAKE) run_tests > $(WS)/test.log 2>&1 || { tail -n 80 $(WS)/test.log; echo "run_tests failed (full log: $(WS)/test.log)"; exit 1; }
+	@grep -E '^\[ *(RUN|  FAILED|  PASSED) *\]|^\[ *FAILED|tests? from .* ran' $(WS)/test.log | grep -v '^\[ RUN' | tail -n 40 || true
+	@catkin_test_results --verbose $(WS)/build/test_results | tail -n 40; \
+	 catkin_test_results $(WS)/build/test_results > /dev/null
+
+bench: build
+	@$(CATKIN_MAKE) adcs_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
+	@$(WS)/devel/lib/cubesat_adcs/adcs_bench --benchmark_counters_tabular=true
+
+format:
+	@cd $(ROOT) && clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	rm -rf $(WS)/build $(WS)/devel

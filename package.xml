@@ -1,0 +1,22 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>cubesat_adcs</name>
+  <version>0.1.0</version>
+  <description>
+    Attitude determination and control of a 6U CubeSat as a ROS 1 node graph,
+    hardware-in-the-loop style: truth dynamics and sensor models on one side, estimator,
+    mode manager and allocator on the other, only ROS topics between them. The physics
+    lives in the ROS-free library adcs_core.
+  </description>
+  <maintainer email="team@cubesat-adcs.invalid">cubesat_adcs team</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <build_depend>liberfa-dev</build_depend>
+  <exec_depend>liberfa1</exec_depend>
+
+  <test_depend>gtest</test_depend>
+</package>

@@ -1,0 +1,54 @@
+// Small command-line helpers shared by the tools: flags of the form "--name value" or
+// "--name=value", errors that name the flag, exit status 2 on usage errors.
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/types.h"
+
+namespace adcs::cli {
+
+/// A usage error: the message names the flag; tools print it and exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct FlagSpec {
+  std::string name;  ///< without the leading "--"
+  bool takes_value;
+  std::string help;
+};
+
+class Args {
+ public:
+  /// Parse argv[first..]; unknown flags and missing values throw UsageError. Non-flag words
+  /// are collected as positionals.
+  Args(int argc, char** argv, int first, const std::vector<FlagSpec>& specs);
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  std::string text(const std::string& name, const std::string& fallback) const;
+  double number(const std::string& name, double fallback) const;
+  double positiveNumber(const std::string& name, double fallback) const;
+  int integer(const std::string& name, int fallback, int lo, int hi) const;
+  /// Comma-separated numbers, exactly `count` of them.
+  std::vector<double> numbers(const std::string& name, std::size_t count) const;
+  const std::vector<std::string>& positionals() const { return positionals_; }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positionals_;
+};
+
+/// Parse a whole string as a finite double; throws UsageError naming `what`.
+double parseNumber(const std::string& text, const std::string& what);
+
+/// "--name VALUE  help" lines for a usage message.
+std::string describeFlags(const std::vector<FlagSpec>& specs);
+
+/// The configuration directory: --config, else $ADCS_CONFIG_DIR, else the build's.
+std::string configDirectory(const Args& args, const char* compiled_default);
+
+}  // namespace adcs::cli
