@@ -41,12 +41,13 @@ foreach(tool adcs_env adcs_propagate)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
 
-install(TARGETS adcs_core adcs_config adcs_env adcs_propagate
+install(TARGETS adcs_config adcs_core adcs_env adcs_propagate
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----
 if(CATKIN_ENABLE_TESTING)
@@ -67,7 +68,9 @@ endif()
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   file(GLOB ADCS_BENCH_SOURCES CONFIGURE_DEPENDS test/bench/bench_*.cpp)
+  # Built on demand by `make bench`; installed only if it was built.
   add_executable(adcs_bench EXCLUDE_FROM_ALL ${ADCS_BENCH_SOURCES})
   target_link_libraries(adcs_bench adcs_core adcs_config benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(adcs_bench PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
+  install(TARGETS adcs_bench OPTIONAL RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

@@ -26,7 +26,7 @@ run: build
 	@$(ROOT)/scripts/run_default
 
 lint: setup
-	@cd $(ROOT) && catkin_lint --strict -W2 --ignore missing_directory .
+	@cd $(WS)/src/cubesat_adcs && catkin_lint --strict -W2 . 2>&1 | grep -v -e 'rosdep database' -e 'unknown dependencies will be ignored'
 
 test: build lint
 	@rm -rf $(WS)/build/test_results

@@ -46,5 +46,3 @@ BENCHMARK(BM_IgrfCoefficientsAt);
 
 }  // namespace
 }  // namespace adcs
-
-BENCHMARK_MAIN();
