@@ -35,13 +35,13 @@ add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
 # ---- command-line tools ----
-foreach(tool adcs_env adcs_propagate)
+foreach(tool adcs_env adcs_propagate adcs_sim)
   add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
   target_link_libraries(${tool} adcs_core adcs_config)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
 
-install(TARGETS adcs_config adcs_core adcs_env adcs_propagate
+install(TARGETS adcs_config adcs_core adcs_env adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -61,7 +61,7 @@ if(CATKIN_ENABLE_TESTING)
       ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       ADCS_TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
   endforeach()
-  add_dependencies(test_tools adcs_env adcs_propagate)
+  add_dependencies(test_tools adcs_env adcs_propagate adcs_sim)
 endif()
 
 # ---- benchmarks (make bench; not part of the default build) ----

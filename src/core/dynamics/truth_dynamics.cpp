@@ -69,7 +69,8 @@ TruthDynamics::Deriv TruthDynamics::derivative(const EnvironmentSample& e, const
 }
 
 const EnvironmentSample& TruthDynamics::environmentAt(double t_s) {
-  if (!have_cached_ || cached_.t_s != t_s) {
+  // Tolerance: callers may count time as k * dt while steps add dt (1 ulp apart).
+  if (!have_cached_ || std::abs(cached_.t_s - t_s) > 1e-9) {
     cached_ = env_.sample(t_s);
     have_cached_ = true;
   }

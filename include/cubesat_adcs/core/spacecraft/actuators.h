@@ -45,7 +45,9 @@ JetSet makeJetSet(double thrust_N, double isp_s, double min_impulse_bit_Ns,
 WheelSet makeWheelSet(const std::array<Vec3, 4>& axes_B, double max_torque_Nm,
                       double max_momentum_Nms);
 
-/// Load "actuators/jets/..." and "actuators/wheels/..." (see config/actuators.yaml).
+/// Load "actuators/jets/..." and "actuators/wheels/..." (see config/actuators.yaml). Every
+/// child map of jets/wheels other than their scalar keys is one unit; exactly 4 are required,
+/// taken in sorted name order. Throws ConfigError naming the key.
 JetSet loadJetSet(const ParamReader& actuators, const Vec3& com_G);
 WheelSet loadWheelSet(const ParamReader& actuators);
 

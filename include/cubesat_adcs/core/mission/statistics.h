@@ -1,0 +1,78 @@
+// Streaming mission statistics: the numbers of the report (detumble time, rate after the
+// fine phase, error angle per mode, propellant per orbit, peak wheel momentum) and what it
+// lacks (star-tracker availability, estimation error), in memory that does not grow with
+// the run (quantiles from a fine logarithmic histogram).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/mission/mode_machine.h"
+#include "cubesat_adcs/core/mission/simulation.h"
+
+namespace adcs {
+
+/// Mean, max and quantiles of a positive quantity, streaming. Values are binned on a log
+/// grid of `bins` between lo and hi (relative resolution (hi/lo)^(1/bins)); values below
+/// lo count in the first bin, above hi in the last. Exact mean and max.
+class StreamingStats {
+ public:
+  StreamingStats(double lo = 1e-9, double hi = 200.0, int bins = 4000);
+  void add(double x);
+  long count() const { return count_; }
+  double mean() const { return count_ ? sum_ / count_ : 0.0; }
+  double max() const { return max_; }
+  /// q in [0, 1]; the upper edge of the bin holding the q-th value (0 when empty).
+  double quantile(double q) const;
+
+ private:
+  double log_lo_, log_hi_;
+  std::vector<long> counts_;
+  long count_ = 0;
+  double sum_ = 0.0;
+  double max_ = 0.0;
+};
+
+struct MissionSummary {
+  double duration_s = 0.0;
+  double orbit_period_s = 0.0;
+  double control_period_s = 0.0;
+  double detumble_time_to_1deg_s = -1.0;  ///< first t with true |w| < 1 deg/s (-1: never)
+  double rate_after_fine_deg_s = -1.0;    ///< true |w| when DETUMBLE_FINE ends (-1: never)
+  std::array<long, kModeCount> mode_ticks{};
+  std::array<double, kModeCount> error_mean_deg{}, error_p95_deg{}, error_max_deg{};
+  double pointing_error_mean_deg = 0.0, pointing_error_p95_deg = 0.0, pointing_error_max_deg = 0.0;
+  double propellant_total_kg = 0.0;
+  double propellant_detumble_kg = 0.0;
+  double propellant_pointing_kg = 0.0;
+  double pointing_duration_s = 0.0;        ///< time after the first SLEW entry
+  double propellant_per_orbit_kg = 0.0;    ///< pointing propellant per orbit period
+  double peak_wheel_momentum_Nms = 0.0;    ///< max_i |h_i| over the run
+  double star_tracker_availability = 0.0;  ///< valid samples / samples, after detumbling
+  double estimation_error_mean_deg = 0.0, estimation_error_p95_deg = 0.0,
+         estimation_error_max_deg = 0.0;   ///< estimate vs truth, pointing phase
+  long desaturations = 0;
+  long transitions = 0;
+};
+
+class MissionStatistics {
+ public:
+  explicit MissionStatistics(double orbit_period_s, double control_period_s);
+  void add(const TickRecord& r);
+  MissionSummary summary() const;
+
+ private:
+  double orbit_period_s_, dt_;
+  MissionSummary s_;
+  std::array<StreamingStats, kModeCount> error_by_mode_;
+  StreamingStats pointing_error_, estimation_error_;
+  double propellant_at_slew_kg_ = -1.0;
+  double slew_start_s_ = -1.0;
+  long st_samples_ = 0, st_valid_ = 0;
+};
+
+/// Human-readable summary table (the report's numbers next to ours where it has them).
+std::string formatSummary(const MissionSummary& s, const std::string& title);
+
+}  // namespace adcs

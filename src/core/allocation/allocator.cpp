@@ -1,0 +1,198 @@
+#include "cubesat_adcs/core/allocation/allocator.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace adcs {
+
+namespace {
+
+// Relative asymmetry of the inertia matrix accepted as round-off.
+constexpr double kInertiaSymmetryRelativeTolerance = 1e-12;
+
+int popCount(unsigned mask) { return static_cast<int>(std::bitset<4>(mask).count()); }
+
+[[noreturn]] void invalid(const std::string& name, const std::string& what, double value) {
+  std::ostringstream os;
+  os << name << ": " << what << ", got " << value;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+JetSelector::JetSelector(const JetSet& jets, double tie_relative_tolerance)
+    : tie_relative_tolerance_(tie_relative_tolerance) {
+  if (!(std::isfinite(tie_relative_tolerance) && tie_relative_tolerance >= 0.0)) {
+    invalid("tie_relative_tolerance", "must be a non-negative finite number",
+            tie_relative_tolerance);
+  }
+  if (!jets.torque_B.allFinite()) throw std::invalid_argument("jets.torque_B: must be finite");
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    Vec3 t = Vec3::Zero();
+    for (int j = 0; j < 4; ++j) {
+      if ((mask >> j) & 1U) t += jets.torque_B.col(j);
+    }
+    torque_B_[mask] = t;
+    max_torque_norm_Nm_ = std::max(max_torque_norm_Nm_, t.norm());
+    order_[mask] = mask;
+  }
+  std::stable_sort(order_.begin(), order_.end(),
+                   [](unsigned a, unsigned b) { return popCount(a) < popCount(b); });
+}
+
+JetSelection JetSelector::select(const Vec3& T_request_B) const {
+  if (!T_request_B.allFinite()) throw std::invalid_argument("T_request_B: must be finite");
+  std::array<double, 16> residual{};
+  double best = residual[0] = (T_request_B - torque_B_[0]).norm();
+  for (unsigned mask = 1; mask < 16; ++mask) {
+    residual[mask] = (T_request_B - torque_B_[mask]).norm();
+    best = std::min(best, residual[mask]);
+  }
+  const double tie_Nm = tie_relative_tolerance_ * (T_request_B.norm() + max_torque_norm_Nm_);
+  unsigned chosen = order_[0];
+  for (unsigned mask : order_) {
+    if (residual[mask] <= best + tie_Nm) {
+      chosen = mask;
+      break;
+    }
+  }
+  JetSelection s;
+  s.mask = chosen;
+  s.count = popCount(chosen);
+  for (int j = 0; j < 4; ++j) s.on[j] = ((chosen >> j) & 1U) != 0;
+  s.torque_B = torque_B_[chosen];
+  s.residual_Nm = residual[chosen];
+  return s;
+}
+
+JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B) {
+  return JetSelector(jets).select(T_c_B);
+}
+
+ActuatorConfig parseActuatorConfig(const std::string& name) {
+  if (name == "jets") return ActuatorConfig::kJets;
+  if (name == "wheels_and_jets") return ActuatorConfig::kWheelsAndJets;
+  throw std::invalid_argument("actuator config: must be 'jets' or 'wheels_and_jets', got '" + name +
+                              "'");
+}
+
+std::string toString(ActuatorConfig config) {
+  return config == ActuatorConfig::kJets ? "jets" : "wheels_and_jets";
+}
+
+void validate(const AllocationParams& p) {
+  if (!(std::isfinite(p.desaturation_tau_s) && p.desaturation_tau_s > 0.0)) {
+    invalid("desaturation_tau_s", "must be a positive finite number", p.desaturation_tau_s);
+  }
+  if (!(std::isfinite(p.desaturation_duration_s) && p.desaturation_duration_s > 0.0)) {
+    invalid("desaturation_duration_s", "must be a positive finite number",
+            p.desaturation_duration_s);
+  }
+  if (!(p.desaturation_momentum_fraction > 0.0 && p.desaturation_momentum_fraction <= 1.0)) {
+    invalid("desaturation_momentum_fraction", "must be in (0, 1]",
+            p.desaturation_momentum_fraction);
+  }
+}
+
+AllocationParams loadAllocationParams(const ParamReader& r) {
+  AllocationParams p;
+  p.desaturation_tau_s = r.positive("desaturation_tau_s");
+  p.desaturation_duration_s = r.positive("desaturation_duration_s");
+  p.desaturation_momentum_fraction = r.positive("desaturation_momentum_fraction");
+  if (p.desaturation_momentum_fraction > 1.0) {
+    std::ostringstream os;
+    os << "must be in (0, 1], got " << p.desaturation_momentum_fraction;
+    r.fail("desaturation_momentum_fraction", os.str());
+  }
+  p.desaturate_at_pericenter = r.flag("desaturate_at_pericenter");
+  p.desaturate_on_high_momentum = r.flag("desaturate_on_high_momentum");
+  return p;
+}
+
+bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction) {
+  return (h_rw_Nms.array().abs() > fraction * wheels.max_momentum_Nms).any();
+}
+
+Vec4 limitWheelRates(const Vec4& h_dot_cmd_Nm, const Vec4& h_rw_Nms, const WheelSet& wheels,
+                     double dt_s) {
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) invalid("dt_s", "must be positive", dt_s);
+  const double tau_max = wheels.max_torque_Nm;
+  const double h_max = wheels.max_momentum_Nms;
+  Vec4 h_dot;
+  for (int i = 0; i < 4; ++i) {
+    const double h = h_rw_Nms(i);
+    const double rate = std::clamp(h_dot_cmd_Nm(i), -tau_max, tau_max);
+    // Allowed end-of-step momentum: the limit band, widened to the current value when the
+    // wheel is already beyond it, so the clamp never pushes |h_i| further out.
+    const double lo = std::min(-h_max, h);
+    const double hi = std::max(h_max, h);
+    const double h_next = h + rate * dt_s;
+    h_dot(i) = (h_next > hi || h_next < lo) ? (std::clamp(h_next, lo, hi) - h) / dt_s : rate;
+  }
+  return h_dot;
+}
+
+Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, AllocationParams params)
+    : jets_(std::move(jets)),
+      wheels_(std::move(wheels)),
+      inertia_B_(inertia_B),
+      params_(params),
+      selector_(jets_) {
+  validate(params_);
+  if (!inertia_B_.allFinite()) throw std::invalid_argument("inertia_B: must be finite");
+  if ((inertia_B_ - inertia_B_.transpose()).norm() >
+      kInertiaSymmetryRelativeTolerance * inertia_B_.norm()) {
+    throw std::invalid_argument("inertia_B: must be symmetric");
+  }
+  if (Eigen::LLT<Mat3>(inertia_B_).info() != Eigen::Success) {
+    throw std::invalid_argument("inertia_B: must be positive definite");
+  }
+  if (!(wheels_.max_torque_Nm > 0.0 && wheels_.max_momentum_Nms > 0.0)) {
+    throw std::invalid_argument("wheels: limits must be positive (build with makeWheelSet)");
+  }
+  if (!(jets_.thrust_N > 0.0 && jets_.isp_s > 0.0)) {
+    throw std::invalid_argument("jets: thrust and Isp must be positive (build with makeJetSet)");
+  }
+}
+
+AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
+  if (!in.T_c_B.allFinite()) throw std::invalid_argument("T_c_B: must be finite");
+  if (!in.omega_BN_B.allFinite()) throw std::invalid_argument("omega_BN_B: must be finite");
+  if (!in.h_rw_Nms.allFinite()) throw std::invalid_argument("h_rw_Nms: must be finite");
+  if (!(std::isfinite(in.dt_s) && in.dt_s > 0.0)) invalid("dt_s", "must be positive", in.dt_s);
+
+  const Vec3& w = in.omega_BN_B;
+  const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
+  AllocatorOutput out;
+  bool use_jets = false;
+  if (in.config == ActuatorConfig::kJets) {
+    out.h_dot_rw_Nm.setZero();
+    out.T_jets_request_B = in.T_c_B;
+    use_jets = true;
+  } else if (!in.desaturating) {
+    // Eq. (14): h_dot = -A+ (T_c + w x I w + w x A h).
+    const Vec4 cmd = -wheels_.A_rw_pinv * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
+    out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
+  } else {
+    // Desaturation (DECISIONS): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
+    out.h_dot_rw_Nm =
+        limitWheelRates(-in.h_rw_Nms / params_.desaturation_tau_s, in.h_rw_Nms, wheels_, in.dt_s);
+    out.T_jets_request_B = in.T_c_B + wheels_.A_rw * out.h_dot_rw_Nm;
+    use_jets = true;
+  }
+  if (use_jets) {
+    const JetSelection sel = selector_.select(out.T_jets_request_B);
+    out.jet_on = sel.on;
+    out.jets_open = sel.count;
+    out.T_jets_B = sel.torque_B;
+  }
+  out.T_p_B = out.T_jets_B - wheels_.A_rw * out.h_dot_rw_Nm - w.cross(Ah);
+  out.propellant_rate_kg_s = out.jets_open * jets_.massFlowPerJet_kg_s();
+  return out;
+}
+
+}  // namespace adcs

@@ -1,0 +1,139 @@
+#include "cubesat_adcs/core/mission/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace adcs {
+
+StreamingStats::StreamingStats(double lo, double hi, int bins)
+    : log_lo_(std::log(lo)), log_hi_(std::log(hi)), counts_(static_cast<std::size_t>(bins), 0) {}
+
+void StreamingStats::add(double x) {
+  if (!std::isfinite(x)) return;
+  ++count_;
+  sum_ += x;
+  max_ = std::max(max_, x);
+  const double u = (std::log(std::max(x, 1e-300)) - log_lo_) / (log_hi_ - log_lo_);
+  const long n = static_cast<long>(counts_.size());
+  const long i = std::clamp(static_cast<long>(std::floor(u * n)), 0L, n - 1);
+  ++counts_[static_cast<std::size_t>(i)];
+}
+
+double StreamingStats::quantile(double q) const {
+  if (count_ == 0) return 0.0;
+  const long target = std::max(1L, static_cast<long>(std::ceil(q * count_)));
+  long seen = 0;
+  const long n = static_cast<long>(counts_.size());
+  for (long i = 0; i < n; ++i) {
+    seen += counts_[static_cast<std::size_t>(i)];
+    if (seen >= target) {
+      const double edge = std::exp(log_lo_ + (log_hi_ - log_lo_) * (i + 1) / n);
+      return std::min(edge, max_);
+    }
+  }
+  return max_;
+}
+
+MissionStatistics::MissionStatistics(double orbit_period_s, double control_period_s)
+    : orbit_period_s_(orbit_period_s), dt_(control_period_s) {
+  s_.orbit_period_s = orbit_period_s;
+  s_.control_period_s = control_period_s;
+}
+
+void MissionStatistics::add(const TickRecord& r) {
+  const Mode mode = r.command.mode;
+  const int m = static_cast<int>(mode);
+  s_.duration_s = r.t_s + dt_;
+  ++s_.mode_ticks[static_cast<std::size_t>(m)];
+  const double w = r.truth.omega_BN_B.norm() * kRadToDeg;
+  if (s_.detumble_time_to_1deg_s < 0.0 && w < 1.0) s_.detumble_time_to_1deg_s = r.t_s;
+  if (r.command.transition) {
+    ++s_.transitions;
+    if (r.command.transition->from == Mode::DETUMBLE_FINE && s_.rate_after_fine_deg_s < 0.0) {
+      s_.rate_after_fine_deg_s = w;
+    }
+    if (r.command.transition->to == Mode::DESATURATION) ++s_.desaturations;
+  }
+  if (mode == Mode::SLEW && propellant_at_slew_kg_ < 0.0) {
+    propellant_at_slew_kg_ = r.truth.propellant_used_kg;
+    slew_start_s_ = r.t_s;
+    s_.propellant_detumble_kg = r.truth.propellant_used_kg;
+  }
+  if (std::isfinite(r.true_error_angle_rad)) {
+    const double e = r.true_error_angle_rad * kRadToDeg;
+    error_by_mode_[static_cast<std::size_t>(m)].add(e);
+    if (mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING || mode == Mode::DESATURATION) {
+      pointing_error_.add(e);
+    }
+  }
+  if (slew_start_s_ >= 0.0) {
+    ++st_samples_;
+    if (r.star_tracker.valid) ++st_valid_;
+    if (std::isfinite(r.estimation_error_rad)) estimation_error_.add(r.estimation_error_rad * kRadToDeg);
+  }
+  s_.peak_wheel_momentum_Nms = std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
+  s_.propellant_total_kg =
+      r.truth.propellant_used_kg + r.actuators.propellant_rate_kg_s * dt_;  // after this tick
+}
+
+MissionSummary MissionStatistics::summary() const {
+  MissionSummary s = s_;
+  for (int m = 0; m < kModeCount; ++m) {
+    const StreamingStats& e = error_by_mode_[static_cast<std::size_t>(m)];
+    s.error_mean_deg[static_cast<std::size_t>(m)] = e.mean();
+    s.error_p95_deg[static_cast<std::size_t>(m)] = e.quantile(0.95);
+    s.error_max_deg[static_cast<std::size_t>(m)] = e.max();
+  }
+  s.pointing_error_mean_deg = pointing_error_.mean();
+  s.pointing_error_p95_deg = pointing_error_.quantile(0.95);
+  s.pointing_error_max_deg = pointing_error_.max();
+  s.estimation_error_mean_deg = estimation_error_.mean();
+  s.estimation_error_p95_deg = estimation_error_.quantile(0.95);
+  s.estimation_error_max_deg = estimation_error_.max();
+  if (slew_start_s_ >= 0.0) {
+    s.pointing_duration_s = s.duration_s - slew_start_s_;
+    s.propellant_pointing_kg = s.propellant_total_kg - propellant_at_slew_kg_;
+    if (s.pointing_duration_s > 0.0) {
+      s.propellant_per_orbit_kg = s.propellant_pointing_kg * orbit_period_s_ / s.pointing_duration_s;
+    }
+  }
+  s.star_tracker_availability = st_samples_ ? static_cast<double>(st_valid_) / st_samples_ : 0.0;
+  return s;
+}
+
+std::string formatSummary(const MissionSummary& s, const std::string& title) {
+  std::string out;
+  char line[256];
+  auto add = [&](const char* fmt, auto... args) {
+    std::snprintf(line, sizeof(line), fmt, args...);
+    out += line;
+  };
+  add("== %s ==\n", title.c_str());
+  add("  simulated                  %10.1f s (%.2f orbits of %.2f s)\n", s.duration_s,
+      s.duration_s / s.orbit_period_s, s.orbit_period_s);
+  add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n", s.detumble_time_to_1deg_s);
+  add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n", s.rate_after_fine_deg_s);
+  add("  error angle [deg]           mean      p95       max      time [s]\n");
+  for (Mode m : allModes()) {
+    const std::size_t i = static_cast<std::size_t>(m);
+    if (s.mode_ticks[i] == 0) continue;
+    add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.error_mean_deg[i], s.error_p95_deg[i],
+        s.error_max_deg[i], s.mode_ticks[i] * s.control_period_s);
+  }
+  add("    %-16s %9.4f %9.4f %9.4f\n", "pointing (all)", s.pointing_error_mean_deg,
+      s.pointing_error_p95_deg, s.pointing_error_max_deg);
+  add("  propellant total           %10.4f g\n", s.propellant_total_kg * 1e3);
+  add("    detumbling               %10.4f g\n", s.propellant_detumble_kg * 1e3);
+  add("    per orbit of pointing    %10.4f g        (report: 12.9 g jets only, 0.035 g wheels)\n",
+      s.propellant_per_orbit_kg * 1e3);
+  add("  peak wheel momentum        %10.6f N m s  (limit 0.020)\n", s.peak_wheel_momentum_Nms);
+  add("  desaturations              %10ld\n", s.desaturations);
+  add("  star tracker availability  %10.2f %%      (after detumbling)\n",
+      100.0 * s.star_tracker_availability);
+  add("  estimation error [deg]     mean %.5f  p95 %.5f  max %.5f\n", s.estimation_error_mean_deg,
+      s.estimation_error_p95_deg, s.estimation_error_max_deg);
+  return out;
+}
+
+}  // namespace adcs
