@@ -8,15 +8,25 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED)
+set(ADCS_ROS_DEPS
+  diagnostic_msgs diagnostic_updater geometry_msgs message_filters nodelet pluginlib roscpp
+  rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs)
+find_package(catkin REQUIRED COMPONENTS ${ADCS_ROS_DEPS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
+add_message_files(FILES
+  ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg ModeStatus.msg
+  StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg WheelMeasurement.msg)
+add_service_files(FILES GetStatus.srv SetMode.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES adcs_core adcs_config
+  LIBRARIES adcs_core adcs_config adcs_nodes
+  CATKIN_DEPENDS ${ADCS_ROS_DEPS} message_runtime
   DEPENDS EIGEN3
 )
 
@@ -34,6 +44,27 @@ target_link_libraries(adcs_core PUBLIC PkgConfig::ERFA)
 add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
+# ---- ROS nodes: one nodelet library, one standalone executable per node ----
+add_library(adcs_nodes
+  src/nodes/common.cpp src/nodes/ros_param_source.cpp src/nodes/truth_dynamics_node.cpp
+  src/nodes/sensor_nodes.cpp src/nodes/fsw_nodes.cpp src/nodes/nodelets.cpp)
+target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
+add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+set(ADCS_NODE_EXECUTABLES)
+foreach(pair truth_dynamics:TruthDynamicsNode gyro:GyroNode star_tracker:StarTrackerNode
+        estimator:EstimatorNode mode_manager:ModeManagerNode allocator:AllocatorNode)
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 node_name)
+  list(GET parts 1 node_class)
+  add_executable(${node_name}_node src/nodes/standalone_main.cpp)
+  target_compile_definitions(${node_name}_node PRIVATE
+    ADCS_NODE_NAME="${node_name}" ADCS_NODE_CLASS=${node_class})
+  target_include_directories(${node_name}_node PRIVATE src/nodes)
+  target_link_libraries(${node_name}_node adcs_nodes)
+  list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
+endforeach()
+
 # ---- command-line tools ----
 foreach(tool adcs_env adcs_propagate adcs_sim)
   add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
@@ -41,12 +72,13 @@ foreach(tool adcs_env adcs_propagate adcs_sim)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
 
-install(TARGETS adcs_config adcs_core adcs_env adcs_propagate adcs_sim
+install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_sim ${ADCS_NODE_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----

@@ -8,3 +8,5 @@ mission:
   initial_rate_deg_s: [12.0, -9.0, -11.0]           # omega_BN_B(t0) [deg/s]
   initial_attitude_A_BN: [1, 0, 0, 0, 1, 0, 0, 0, 1] # A_BN(t0), row-major
   initial_wheel_momentum_nms: [0.0, 0.0, 0.0, 0.0]   # h_rw(t0) [N m s]
+  realtime_factor: 0.0                 # 0: lockstep as fast as the graph allows; r > 0: paced to r x wall clock
+  command_timeout_s: 5.0               # wall-clock wait for the tick's actuator command before holding the last one [s]

@@ -30,4 +30,3 @@ sensors:
     # boresight to the Earth centre is below asin(R/r) + margin (10 deg = FOV half-angle keeps
     # the limb outside the FOV); project choice
     earth_limb_margin_deg: 10.0
-    earth_radius_km: 6378.137  # [km] Earth radius R for the limb test; DECISIONS "Orbit"

@@ -78,11 +78,9 @@ int run(const cli::Args& args) {
   const std::uint64_t seed = static_cast<std::uint64_t>(
       args.integer("seed", static_cast<int>(plant.mission.seed), 0, 2147483647));
   MissionSimulation sim(plant, flight, actuators, seed);
-  double duration = args.has("duration") ? args.positiveNumber("duration", 1.0) : plant.mission.duration_s;
-  if (!(duration > 0.0)) {
-    duration = flight.modes.detumble_coarse_duration_s + flight.modes.detumble_fine_duration_s +
-               2.0 * sim.orbitPeriod_s();
-  }
+  const double duration = args.has("duration")
+                              ? args.positiveNumber("duration", 1.0)
+                              : missionDuration_s(plant.mission, flight.modes, sim.orbitPeriod_s());
   const double dt = sim.controlPeriod_s();
   const long ticks = std::lround(duration / dt);
   const long every = args.has("out-every") ? std::max(1L, std::lround(args.positiveNumber("out-every", 1.0) / dt)) : 1;

@@ -7,12 +7,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "cubesat_adcs/core/spacecraft/spacecraft.h"
+
 namespace adcs {
 
 namespace {
-
-// Relative asymmetry of the inertia matrix accepted as round-off.
-constexpr double kInertiaSymmetryRelativeTolerance = 1e-12;
 
 int popCount(unsigned mask) { return static_cast<int>(std::bitset<4>(mask).count()); }
 
@@ -73,43 +72,15 @@ JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B) {
   return JetSelector(jets).select(T_c_B);
 }
 
-ActuatorConfig parseActuatorConfig(const std::string& name) {
-  if (name == "jets") return ActuatorConfig::kJets;
-  if (name == "wheels_and_jets") return ActuatorConfig::kWheelsAndJets;
-  throw std::invalid_argument("actuator config: must be 'jets' or 'wheels_and_jets', got '" + name +
-                              "'");
-}
-
-std::string toString(ActuatorConfig config) {
-  return config == ActuatorConfig::kJets ? "jets" : "wheels_and_jets";
-}
-
 void validate(const AllocationParams& p) {
   if (!(std::isfinite(p.desaturation_tau_s) && p.desaturation_tau_s > 0.0)) {
     invalid("desaturation_tau_s", "must be a positive finite number", p.desaturation_tau_s);
-  }
-  if (!(std::isfinite(p.desaturation_duration_s) && p.desaturation_duration_s > 0.0)) {
-    invalid("desaturation_duration_s", "must be a positive finite number",
-            p.desaturation_duration_s);
-  }
-  if (!(p.desaturation_momentum_fraction > 0.0 && p.desaturation_momentum_fraction <= 1.0)) {
-    invalid("desaturation_momentum_fraction", "must be in (0, 1]",
-            p.desaturation_momentum_fraction);
   }
 }
 
 AllocationParams loadAllocationParams(const ParamReader& r) {
   AllocationParams p;
   p.desaturation_tau_s = r.positive("desaturation_tau_s");
-  p.desaturation_duration_s = r.positive("desaturation_duration_s");
-  p.desaturation_momentum_fraction = r.positive("desaturation_momentum_fraction");
-  if (p.desaturation_momentum_fraction > 1.0) {
-    std::ostringstream os;
-    os << "must be in (0, 1], got " << p.desaturation_momentum_fraction;
-    r.fail("desaturation_momentum_fraction", os.str());
-  }
-  p.desaturate_at_pericenter = r.flag("desaturate_at_pericenter");
-  p.desaturate_on_high_momentum = r.flag("desaturate_on_high_momentum");
   return p;
 }
 
@@ -143,14 +114,7 @@ Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, Alloca
       params_(params),
       selector_(jets_) {
   validate(params_);
-  if (!inertia_B_.allFinite()) throw std::invalid_argument("inertia_B: must be finite");
-  if ((inertia_B_ - inertia_B_.transpose()).norm() >
-      kInertiaSymmetryRelativeTolerance * inertia_B_.norm()) {
-    throw std::invalid_argument("inertia_B: must be symmetric");
-  }
-  if (Eigen::LLT<Mat3>(inertia_B_).info() != Eigen::Success) {
-    throw std::invalid_argument("inertia_B: must be positive definite");
-  }
+  principalMoments(inertia_B_, "inertia_B");
   if (!(wheels_.max_torque_Nm > 0.0 && wheels_.max_momentum_Nms > 0.0)) {
     throw std::invalid_argument("wheels: limits must be positive (build with makeWheelSet)");
   }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cubesat_adcs/core/frames/rotations.h"
+
 namespace adcs {
 
 namespace {
@@ -95,11 +97,7 @@ Vec3 attitudeErrorVector(const Mat3& A_e) {
   return 0.5 * Vec3(A_e(1, 2) - A_e(2, 1), A_e(2, 0) - A_e(0, 2), A_e(0, 1) - A_e(1, 0));
 }
 
-double attitudeErrorAngle(const Mat3& A_e) {
-  const double c = 0.5 * (A_e.trace() - 1.0);
-  const double s = attitudeErrorVector(A_e).norm();
-  return std::atan2(s, c);
-}
+double attitudeErrorAngle(const Mat3& A_e) { return rotationAngle(A_e); }
 
 PointingResult pointingTorque(const PointingGains& gains, const Mat3& A_BN_est, const Mat3& A_TN,
                               const Vec3& omega_BN_B_est, const Vec3& omega_TN_T) {

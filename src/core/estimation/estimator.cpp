@@ -8,58 +8,21 @@
 #include <vector>
 
 #include "cubesat_adcs/core/estimation/wahba.h"
+#include "cubesat_adcs/core/frames/rotations.h"
+#include "cubesat_adcs/core/spacecraft/spacecraft.h"
 
 namespace adcs {
 
 namespace {
 
-/// Below this rotation angle per step the Rodrigues coefficients use their Taylor series.
-constexpr double kSmallAngle_rad = 1e-4;
 /// RK4 sub-step bound: h times the fastest ESO rate stays below this (well inside the RK4
 /// stability region, |h lambda| < 2.78).
 constexpr double kMaxStepRateProduct = 0.2;
 /// Upper bound on RK4 sub-steps per tick (reached only for rates far beyond any detumble).
 constexpr int kMaxSubsteps = 1000;
-/// Relative tolerance of the inertia symmetry check.
-constexpr double kSymmetryTolerance = 1e-12;
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("AttitudeEstimator: " + what);
-}
-
-Mat3 skew(const Vec3& a) {
-  Mat3 m;
-  m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return m;
-}
-
-/// Nearest proper rotation (polar factor through the SVD).
-Mat3 orthonormalize(const Mat3& A) {
-  const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Mat3& U = svd.matrixU();
-  const Mat3& V = svd.matrixV();
-  const Vec3 d(1.0, 1.0, U.determinant() * V.determinant() < 0.0 ? -1.0 : 1.0);
-  return U * d.asDiagonal() * V.transpose();
-}
-
-/// Exact solution of dA/dt = -[w x] A over dt for a constant w: exp(-[theta x]) A with
-/// theta = w dt (Rodrigues' formula), re-orthonormalised.
-Mat3 propagateKinematics(const Mat3& A_BN, const Vec3& omega_BN_B, double dt_s) {
-  const Vec3 theta = omega_BN_B * dt_s;
-  const double angle = theta.norm();
-  double c1 = 0.0;  // sin(angle) / angle
-  double c2 = 0.0;  // (1 - cos(angle)) / angle^2
-  if (angle < kSmallAngle_rad) {
-    const double a2 = angle * angle;
-    c1 = 1.0 - a2 / 6.0;
-    c2 = 0.5 - a2 / 24.0;
-  } else {
-    c1 = std::sin(angle) / angle;
-    c2 = (1.0 - std::cos(angle)) / (angle * angle);
-  }
-  const Mat3 K = skew(theta);
-  const Mat3 step = Mat3::Identity() - c1 * K + c2 * K * K;
-  return orthonormalize(step * A_BN);
 }
 
 void requireFinite(double x, const char* name) {
@@ -83,15 +46,7 @@ AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& 
       fail("wahba_weights[" + std::to_string(i) + "] must be positive");
     }
   }
-  if (!inertia_B_kgm2.allFinite()) fail("inertia_B_kgm2 must be finite");
-  const double scale = inertia_B_kgm2.cwiseAbs().maxCoeff();
-  if (!((inertia_B_kgm2 - inertia_B_kgm2.transpose()).cwiseAbs().maxCoeff() <=
-        kSymmetryTolerance * scale)) {
-    fail("inertia_B_kgm2 must be symmetric");
-  }
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_B_kgm2);
-  const Vec3 lambda = eig.eigenvalues();  // ascending
-  if (!(lambda(0) > 0.0)) fail("inertia_B_kgm2 must be positive definite");
+  const Vec3 lambda = principalMoments(inertia_B_kgm2, "AttitudeEstimator: inertia_B_kgm2");
   inertia_inv_B_ = inertia_B_kgm2.inverse();
   // Linearised ESO error per principal axis: s^2 + k_a s + k_b / J = 0.
   rate_scale_1_s_ = params.k_a_1_s + std::sqrt(params.k_b_Nm_rad / lambda(0));
@@ -182,7 +137,7 @@ AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& 
   } else if (estimate_.attitude_valid) {
     // Trapezoidal rate over the tick: mean of the previous and the current sample.
     const Vec3 omega_mean_B = 0.5 * (omega_gyro_prev_B + omega_gyro_B);
-    estimate_.A_BN = propagateKinematics(estimate_.A_BN, omega_mean_B, dt_s);
+    estimate_.A_BN = orthonormalize(propagateDcm(estimate_.A_BN, omega_mean_B, dt_s));
     estimate_.attitude_source = AttitudeSource::GYRO_PROPAGATION;
   }
 

@@ -26,6 +26,8 @@ MissionParams loadMissionParams(const ParamReader& r) {
   }
   const auto h = r.numbers("initial_wheel_momentum_nms", 4);
   p.initial_h_rw_Nms = Vec4(h[0], h[1], h[2], h[3]);
+  p.realtime_factor = r.inRange("realtime_factor", 0.0, 1e6);
+  p.command_timeout_s = r.inRange("command_timeout_s", 1e-3, 3600.0);
   return p;
 }
 

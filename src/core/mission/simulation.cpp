@@ -12,13 +12,20 @@ FlightConfig loadFlightConfig(const ParamSource& source) {
   FlightConfig f;
   const ParamReader sensors(source, "sensors");
   f.gyro = loadGyroParams(sensors);
-  f.star_tracker = loadStarTrackerParams(sensors);
+  f.star_tracker =
+      loadStarTrackerParams(sensors, loadOrbitParams(ParamReader(source, "orbit")).earth_radius_m);
   f.estimator = loadEstimatorParams(ParamReader(source, "estimator"));
   const ParamReader control(source, "control");
   f.control = loadControlParams(control);
   f.modes = loadModeParams(control);
   f.allocation = loadAllocationParams(ParamReader(source, "allocation"));
   return f;
+}
+
+double missionDuration_s(const MissionParams& mission, const ModeParams& modes,
+                         double orbit_period_s) {
+  if (mission.duration_s > 0.0) return mission.duration_s;
+  return modes.detumble_coarse_duration_s + modes.detumble_fine_duration_s + 2.0 * orbit_period_s;
 }
 
 GyroSampler::GyroSampler(const GyroParams& params, std::uint64_t seed, double control_period_s)

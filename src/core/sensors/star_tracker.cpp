@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cubesat_adcs/core/frames/rotations.h"
+
 namespace adcs {
 
 namespace {
@@ -17,11 +19,7 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("StarTrackerModel: " + what);
 }
 
-bool isProperRotation(const Mat3& A) {
-  return A.allFinite() &&
-         (A * A.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() < kRotationTolerance &&
-         std::abs(A.determinant() - 1.0) < kRotationTolerance;
-}
+bool isProperRotation(const Mat3& A) { return A.allFinite() && isRotation(A, kRotationTolerance); }
 
 /// Angle between two non-zero vectors, accurate at small and large angles [rad].
 double angleBetween(const Vec3& a, const Vec3& b) {
@@ -101,7 +99,7 @@ StarTrackerMeasurement StarTrackerModel::measure(const Mat3& A_BN_true, const Ve
   return m;
 }
 
-StarTrackerParams loadStarTrackerParams(const ParamReader& sensors) {
+StarTrackerParams loadStarTrackerParams(const ParamReader& sensors, double earth_radius_m) {
   const ParamReader r = sensors.sub("star_tracker");
   StarTrackerParams p;
   p.rate_hz = r.positive("rate_hz");
@@ -120,7 +118,7 @@ StarTrackerParams loadStarTrackerParams(const ParamReader& sensors) {
       r.inRange("sun_exclusion_half_angle_deg", 0.0, 179.0) * kDegToRad;
   p.earth_limb_exclusion = r.flag("earth_limb_exclusion");
   p.earth_limb_margin_rad = r.inRange("earth_limb_margin_deg", 0.0, 179.0) * kDegToRad;
-  p.earth_radius_m = r.positive("earth_radius_km") * 1000.0;
+  p.earth_radius_m = earth_radius_m;
   return p;
 }
 

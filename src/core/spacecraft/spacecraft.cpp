@@ -5,16 +5,27 @@
 
 namespace adcs {
 
+namespace {
+
+// Largest asymmetry |I_ij - I_ji| accepted as round-off, relative to max |I_ij|.
+constexpr double kInertiaSymmetryRelativeTolerance = 1e-12;
+
+}  // namespace
+
+Vec3 principalMoments(const Mat3& inertia_B, const std::string& name) {
+  if (!inertia_B.allFinite()) throw std::invalid_argument(name + " must be finite");
+  if (!((inertia_B - inertia_B.transpose()).cwiseAbs().maxCoeff() <=
+        kInertiaSymmetryRelativeTolerance * inertia_B.cwiseAbs().maxCoeff())) {
+    throw std::invalid_argument(name + " must be symmetric");
+  }
+  const Vec3 J = Eigen::SelfAdjointEigenSolver<Mat3>(inertia_B).eigenvalues();
+  if (!(J(0) > 0.0)) throw std::invalid_argument(name + " must be positive definite");
+  return J;
+}
+
 Spacecraft finalizeSpacecraft(Spacecraft sc) {
   if (!(sc.mass_kg > 0.0)) throw std::invalid_argument("spacecraft mass must be positive");
-  if (!sc.inertia_B.allFinite()) throw std::invalid_argument("spacecraft inertia must be finite");
-  if ((sc.inertia_B - sc.inertia_B.transpose()).cwiseAbs().maxCoeff() >
-      1e-12 * sc.inertia_B.cwiseAbs().maxCoeff()) {
-    throw std::invalid_argument("spacecraft inertia must be symmetric");
-  }
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(sc.inertia_B);
-  const Vec3 J = eig.eigenvalues();
-  if (!(J.minCoeff() > 0.0)) throw std::invalid_argument("spacecraft inertia must be positive definite");
+  const Vec3 J = principalMoments(sc.inertia_B, "spacecraft inertia");
   // Triangle inequality of principal moments: a physical mass distribution.
   if (J(0) + J(1) < J(2) * (1.0 - 1e-12)) {
     throw std::invalid_argument("spacecraft inertia violates the triangle inequality");

@@ -13,8 +13,8 @@
 #pragma once
 
 #include <array>
-#include <string>
 
+#include "cubesat_adcs/core/allocation/actuator_config.h"
 #include "cubesat_adcs/core/config/param_source.h"
 #include "cubesat_adcs/core/spacecraft/actuators.h"
 #include "cubesat_adcs/core/types.h"
@@ -58,23 +58,10 @@ class JetSelector {
 /// Convenience: JetSelector(jets).select(T_c_B).
 JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B);
 
-/// Which actuators track T_c (the two configurations of the report, section 9).
-enum class ActuatorConfig {
-  kJets,           ///< jets only: T_c goes to jet selection, wheels hold h_dot = 0
-  kWheelsAndJets,  ///< wheels track T_c; jets fire only while desaturating
-};
-
-/// "jets" or "wheels_and_jets"; throws std::invalid_argument otherwise.
-ActuatorConfig parseActuatorConfig(const std::string& name);
-std::string toString(ActuatorConfig config);
-
-/// Desaturation parameters (DECISIONS "Actuators", config/allocation.yaml).
+/// Desaturation law parameters (DECISIONS "Actuators", config/allocation.yaml). When and for
+/// how long to desaturate is the mode machine's decision (ModeParams, config/control.yaml).
 struct AllocationParams {
-  double desaturation_tau_s = 0.0;              ///< tau_d in h_dot = -h / tau_d [s]
-  double desaturation_duration_s = 0.0;         ///< length of one desaturation [s]
-  double desaturation_momentum_fraction = 0.0;  ///< start when any |h_i| > this * h_max
-  bool desaturate_at_pericenter = false;        ///< desaturate at every pericenter passage
-  bool desaturate_on_high_momentum = false;     ///< desaturate when wheelMomentumHigh()
+  double desaturation_tau_s = 0.0;  ///< tau_d in h_dot = -h / tau_d [s]
 };
 
 /// Throws std::invalid_argument naming the field when a value is not physical.

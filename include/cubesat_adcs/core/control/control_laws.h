@@ -1,9 +1,9 @@
 // Attitude control laws of the flight software (report section 9, DECISIONS "Control").
 // Every law returns the commanded control torque T_c_B [N m] in BODY axes; turning it into
-// jet openings or wheel torques is the allocator's job (ActuatorConfig comes from there).
+// jet openings or wheel torques is the allocator's job.
 #pragma once
 
-#include "cubesat_adcs/core/allocation/allocator.h"
+#include "cubesat_adcs/core/allocation/actuator_config.h"
 #include "cubesat_adcs/core/config/param_source.h"
 #include "cubesat_adcs/core/types.h"
 
@@ -71,9 +71,9 @@ Vec3 safeRateHoldTorque(const DetumbleParams& params, const Vec3& omega_est_B, c
 /// A_e = A_BT; for a small rotation phi of BODY relative to TARGET, alpha = phi (BODY axes).
 Vec3 attitudeErrorVector(const Mat3& A_e);
 
-/// Rotation angle of A_e in [0, pi] [rad]: acos((tr A_e - 1) / 2), computed as
-/// atan2(|alpha|, (tr A_e - 1) / 2), the same value for a rotation matrix but accurate near
-/// 0 and pi where acos loses half the digits.
+/// Rotation angle of A_e in [0, pi] [rad]: acos((tr A_e - 1) / 2), computed by rotationAngle
+/// (frames/rotations.h) as atan2(|alpha|, (tr A_e - 1) / 2), the same value for a rotation
+/// matrix but accurate near 0 and pi where acos loses half the digits.
 double attitudeErrorAngle(const Mat3& A_e);
 
 /// Output of the pointing law.

@@ -30,8 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "cubesat_adcs/core/allocation/actuator_config.h"
 #include "cubesat_adcs/core/config/param_source.h"
-#include "cubesat_adcs/core/control/control_laws.h"
 
 namespace adcs {
 

@@ -23,6 +23,8 @@ struct MissionParams {
   Vec3 initial_omega_BN_B = Vec3::Zero();
   Mat3 initial_A_BN = Mat3::Identity();
   Vec4 initial_h_rw_Nms = Vec4::Zero();
+  double realtime_factor = 0.0;    ///< 0: lockstep, as fast as possible; r > 0: r x wall clock
+  double command_timeout_s = 5.0;  ///< wall-clock wait for a tick's command [s]
 };
 
 /// Load "mission/..." (config/mission.yaml).

@@ -28,6 +28,11 @@ struct FlightConfig {
 /// Throws ConfigError naming the key.
 FlightConfig loadFlightConfig(const ParamSource& source);
 
+/// The run length: mission/duration_s, or when it is 0 the two detumbling phases plus two
+/// orbits (the report's scenario).
+double missionDuration_s(const MissionParams& mission, const ModeParams& modes,
+                         double orbit_period_s);
+
 /// The gyro as the sim side runs it once per control tick: `samples_per_tick` samples of
 /// the rate held over the tick, averaged (a decimating IMU output). Throws
 /// std::invalid_argument when the gyro rate is not a whole multiple of the tick rate.

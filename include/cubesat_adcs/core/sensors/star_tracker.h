@@ -66,7 +66,8 @@ class StarTrackerModel {
 };
 
 /// Load "sensors/star_tracker/..." (config/sensors.yaml): the reader is positioned at
-/// "sensors". Units are converted here; errors name the key.
-StarTrackerParams loadStarTrackerParams(const ParamReader& sensors);
+/// "sensors". Units are converted here; errors name the key. earth_radius_m [m] is the
+/// orbit's Earth radius (OrbitParams::earth_radius_m, config/orbit.yaml).
+StarTrackerParams loadStarTrackerParams(const ParamReader& sensors, double earth_radius_m);
 
 }  // namespace adcs

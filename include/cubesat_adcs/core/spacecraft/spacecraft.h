@@ -32,6 +32,11 @@ struct Spacecraft {
   double dipole_noise_tau_s = 0.0;        ///< its correlation time
 };
 
+/// Principal moments of inertia, ascending [kg m^2]. Throws std::invalid_argument
+/// "<name> must be finite|symmetric|positive definite" when inertia_B is not a finite,
+/// symmetric (to 1e-12 relative) positive definite matrix.
+Vec3 principalMoments(const Mat3& inertia_B, const std::string& name);
+
 /// Validate and complete (inverse inertia, lever arms, unit normals). Throws
 /// std::invalid_argument naming the field: non-symmetric or non-positive-definite inertia,
 /// non-positive mass, zero-area or zero-normal surfaces, negative reflectivities.

@@ -1,0 +1,30 @@
+<launch>
+  <!-- The whole mission: simulator and flight software, lockstep on the truth's /clock. -->
+  <arg name="actuators" default="wheels_and_jets" doc="jets | wheels_and_jets"/>
+  <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits"/>
+  <arg name="seed" default="1"/>
+  <arg name="realtime_factor" default="0"/>
+  <arg name="in_process" default="false" doc="all nodes as nodelets in one manager"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="$(env HOME)/mission.bag"/>
+
+  <include file="$(find cubesat_adcs)/launch/config.launch">
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+  </include>
+
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="true" output="screen"/>
+  <include file="$(find cubesat_adcs)/launch/sim.launch">
+    <arg name="in_process" value="$(arg in_process)"/>
+  </include>
+  <include file="$(find cubesat_adcs)/launch/fsw.launch">
+    <arg name="actuators" value="$(arg actuators)"/>
+    <arg name="in_process" value="$(arg in_process)"/>
+  </include>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
+        args="--all --tcpnodelay --buffsize=1024 -O $(arg bag)"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find cubesat_adcs)/rviz/mission.rviz"/>
+</launch>

@@ -1,0 +1,14 @@
+# Output of the estimator (fsw/attitude).
+uint8 SOURCE_NONE = 0              # no attitude yet (only rates)
+uint8 SOURCE_STAR_TRACKER = 1      # Wahba solution of this tick's star-tracker sample
+uint8 SOURCE_GYRO_PROPAGATION = 2  # last star fix propagated with the gyro
+
+Header header               # stamp of the sensor samples used; frame_id "eci"
+bool attitude_valid         # false until the first star fix
+uint8 source                # one of SOURCE_*
+float64[9] A_BN             # estimated DCM, ECI -> BODY, row-major [-] (identity if invalid)
+geometry_msgs/Quaternion orientation   # orientation of body_est in eci (Hamilton), = A_BN^T
+geometry_msgs/Vector3 omega_BN_B       # observer rate estimate, BODY [rad/s]
+geometry_msgs/Vector3 omega_gyro_B     # raw gyro sample of this tick, BODY [rad/s]
+geometry_msgs/Vector3 disturbance_B    # observer disturbance-torque estimate, BODY [N m]
+float64 time_since_fix      # since the last valid star fix [s] (-1 before any)

@@ -1,0 +1,20 @@
+<library path="lib/libadcs_nodes">
+  <class name="cubesat_adcs/TruthDynamics" type="adcs::nodes::TruthDynamicsNodelet" base_class_type="nodelet::Nodelet">
+    <description>Truth dynamics, /clock owner, lockstep tick, tf frames.</description>
+  </class>
+  <class name="cubesat_adcs/Gyro" type="adcs::nodes::GyroNodelet" base_class_type="nodelet::Nodelet">
+    <description>Gyro model (sensor_msgs/Imu).</description>
+  </class>
+  <class name="cubesat_adcs/StarTracker" type="adcs::nodes::StarTrackerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Star tracker model.</description>
+  </class>
+  <class name="cubesat_adcs/Estimator" type="adcs::nodes::EstimatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Wahba / gyro propagation / extended state observer.</description>
+  </class>
+  <class name="cubesat_adcs/ModeManager" type="adcs::nodes::ModeManagerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Mode machine, guidance and control laws.</description>
+  </class>
+  <class name="cubesat_adcs/Allocator" type="adcs::nodes::AllocatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Jet selection, wheel allocation, desaturation.</description>
+  </class>
+</library>
