@@ -8,10 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Werror)
 
-set(ADCS_ROS_DEPS
-  diagnostic_msgs diagnostic_updater geometry_msgs message_filters nodelet pluginlib roscpp
-  rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs)
-find_package(catkin REQUIRED COMPONENTS ${ADCS_ROS_DEPS} message_generation)
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_generation nodelet
+  pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -26,7 +25,9 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES adcs_core adcs_config adcs_nodes
-  CATKIN_DEPENDS ${ADCS_ROS_DEPS} message_runtime
+  CATKIN_DEPENDS
+    diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
+    pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
@@ -46,14 +47,14 @@ target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 add_library(adcs_nodes
-  src/nodes/common.cpp src/nodes/ros_param_source.cpp src/nodes/truth_dynamics_node.cpp
-  src/nodes/sensor_nodes.cpp src/nodes/fsw_nodes.cpp src/nodes/nodelets.cpp)
+  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/nodelets.cpp
+  src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
 target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 set(ADCS_NODE_EXECUTABLES)
-foreach(pair truth_dynamics:TruthDynamicsNode gyro:GyroNode star_tracker:StarTrackerNode
-        estimator:EstimatorNode mode_manager:ModeManagerNode allocator:AllocatorNode)
+foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
+        mode_manager:ModeManagerNode star_tracker:StarTrackerNode truth_dynamics:TruthDynamicsNode)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node_name)
   list(GET parts 1 node_class)
@@ -72,7 +73,9 @@ foreach(tool adcs_env adcs_propagate adcs_sim)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
 
-install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_sim ${ADCS_NODE_EXECUTABLES}
+install(TARGETS ${ADCS_NODE_EXECUTABLES}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -105,4 +108,13 @@ if(benchmark_FOUND)
   target_link_libraries(adcs_bench adcs_core adcs_config benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(adcs_bench PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
   install(TARGETS adcs_bench OPTIONAL RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ---- integration tests (rostest: each starts its own master) ----
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_graph_matches_sim test/integration/graph_matches_sim.test
+    test/integration/test_graph_matches_sim.cpp)
+  target_link_libraries(test_graph_matches_sim adcs_nodes)
+  add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
 endif()

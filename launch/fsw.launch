@@ -4,19 +4,20 @@
   <arg name="actuators" default="wheels_and_jets" doc="jets | wheels_and_jets"/>
   <arg name="in_process" default="false"/>
   <arg name="manager" default="adcs_manager"/>
+  <arg name="required" default="true"/>
 
   <group unless="$(arg in_process)">
-    <node pkg="cubesat_adcs" type="estimator_node" name="estimator" required="true" output="screen"/>
-    <node pkg="cubesat_adcs" type="mode_manager_node" name="mode_manager" required="true" output="screen">
+    <node pkg="cubesat_adcs" type="estimator_node" name="estimator" required="$(arg required)" output="screen"/>
+    <node pkg="cubesat_adcs" type="mode_manager_node" name="mode_manager" required="$(arg required)" output="screen">
       <param name="actuators" value="$(arg actuators)"/>
     </node>
-    <node pkg="cubesat_adcs" type="allocator_node" name="allocator" required="true" output="screen"/>
+    <node pkg="cubesat_adcs" type="allocator_node" name="allocator" required="$(arg required)" output="screen"/>
   </group>
   <group if="$(arg in_process)">
-    <node pkg="nodelet" type="nodelet" name="estimator" args="load cubesat_adcs/Estimator $(arg manager)" required="true" output="screen"/>
-    <node pkg="nodelet" type="nodelet" name="mode_manager" args="load cubesat_adcs/ModeManager $(arg manager)" required="true" output="screen">
+    <node pkg="nodelet" type="nodelet" name="estimator" args="load cubesat_adcs/Estimator $(arg manager)" required="$(arg required)" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="mode_manager" args="load cubesat_adcs/ModeManager $(arg manager)" required="$(arg required)" output="screen">
       <param name="actuators" value="$(arg actuators)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="allocator" args="load cubesat_adcs/Allocator $(arg manager)" required="true" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="allocator" args="load cubesat_adcs/Allocator $(arg manager)" required="$(arg required)" output="screen"/>
   </group>
 </launch>

@@ -8,6 +8,9 @@
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
   <arg name="bag" default="$(env HOME)/mission.bag"/>
+  <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
+  <arg name="required_nodes" default="[gyro, star_tracker, estimator, mode_manager, allocator]"
+       doc="nodes the truth waits for before the first tick"/>
 
   <include file="$(find cubesat_adcs)/launch/config.launch">
     <arg name="duration" value="$(arg duration)"/>
@@ -15,13 +18,16 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
   </include>
 
-  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="true" output="screen"/>
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="$(arg required)" output="screen"/>
   <include file="$(find cubesat_adcs)/launch/sim.launch">
     <arg name="in_process" value="$(arg in_process)"/>
+    <arg name="required" value="$(arg required)"/>
+    <arg name="required_nodes" value="$(arg required_nodes)"/>
   </include>
   <include file="$(find cubesat_adcs)/launch/fsw.launch">
     <arg name="actuators" value="$(arg actuators)"/>
     <arg name="in_process" value="$(arg in_process)"/>
+    <arg name="required" value="$(arg required)"/>
   </include>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"

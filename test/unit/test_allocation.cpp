@@ -48,10 +48,6 @@ Mat3 reportInertia() { return Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiago
 AllocationParams defaultParams() {
   AllocationParams p;
   p.desaturation_tau_s = 5.0;
-  p.desaturation_duration_s = 5.0;
-  p.desaturation_momentum_fraction = 0.8;
-  p.desaturate_at_pericenter = true;
-  p.desaturate_on_high_momentum = true;
   return p;
 }
 
@@ -474,10 +470,6 @@ MapParamSource allocationSource() {
   // config/allocation.yaml defaults (DECISIONS "Actuators").
   MapParamSource s;
   s.set("allocation/desaturation_tau_s", 5.0);
-  s.set("allocation/desaturation_duration_s", 5.0);
-  s.set("allocation/desaturation_momentum_fraction", 0.8);
-  s.set("allocation/desaturate_at_pericenter", true);
-  s.set("allocation/desaturate_on_high_momentum", true);
   return s;
 }
 
@@ -494,22 +486,13 @@ TEST(AllocationParams, LoaderReadsAndValidates) {
   const MapParamSource good = allocationSource();
   const AllocationParams p = loadAllocationParams(ParamReader(good, "allocation"));
   EXPECT_EQ(p.desaturation_tau_s, 5.0);
-  EXPECT_EQ(p.desaturation_duration_s, 5.0);
-  EXPECT_EQ(p.desaturation_momentum_fraction, 0.8);
-  EXPECT_TRUE(p.desaturate_at_pericenter);
-  EXPECT_TRUE(p.desaturate_on_high_momentum);
-  for (const std::string key :
-       {"allocation/desaturation_tau_s", "allocation/desaturation_duration_s",
-        "allocation/desaturation_momentum_fraction", "allocation/desaturate_at_pericenter",
-        "allocation/desaturate_on_high_momentum"}) {
+  {
     MapParamSource src = allocationSource();
-    src.erase(key);
-    expectConfigErrorNaming(src, key);
+    src.erase("allocation/desaturation_tau_s");
+    expectConfigErrorNaming(src, "allocation/desaturation_tau_s");
   }
   const std::pair<std::string, double> bad[] = {{"allocation/desaturation_tau_s", 0.0},
-                                                {"allocation/desaturation_duration_s", -5.0},
-                                                {"allocation/desaturation_momentum_fraction", 1.5},
-                                                {"allocation/desaturation_momentum_fraction", 0.0}};
+                                                {"allocation/desaturation_tau_s", -5.0}};
   for (const auto& [key, value] : bad) {
     MapParamSource src = allocationSource();
     src.set(key, value);
@@ -529,12 +512,8 @@ TEST(AllocationParams, ConstructorRejectsInvalidParams) {
   AllocationParams p = defaultParams();
   p.desaturation_tau_s = -1.0;
   expectNaming(p, "desaturation_tau_s");
-  p = defaultParams();
-  p.desaturation_duration_s = 0.0;
-  expectNaming(p, "desaturation_duration_s");
-  p = defaultParams();
-  p.desaturation_momentum_fraction = std::nan("");
-  expectNaming(p, "desaturation_momentum_fraction");
+  p.desaturation_tau_s = std::nan("");
+  expectNaming(p, "desaturation_tau_s");
   EXPECT_NO_THROW(validate(defaultParams()));
 }
 

@@ -26,6 +26,7 @@ const Mat3 kInertia = Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiagonal();
 // DECISIONS "Attitude determination": k_a = 0.05, k_b = 0.005, w_i = 1/3.
 constexpr double kKa = 0.05;
 constexpr double kKb = 0.005;
+constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, DECISIONS "Orbit"
 constexpr double kTick_s = 0.1;          // 10 Hz flight-software tick (gyro and star tracker rate)
 const Vec3 kR_N_m(6878137.0, 0.0, 0.0);  // a point of the DECISIONS orbit [m]
 
@@ -47,7 +48,6 @@ MapParamSource configSource() {
   s.set("sensors/star_tracker/sun_exclusion_half_angle_deg", 10.0);
   s.set("sensors/star_tracker/earth_limb_exclusion", false);
   s.set("sensors/star_tracker/earth_limb_margin_deg", 10.0);
-  s.set("sensors/star_tracker/earth_radius_km", 6378.137);
   return s;
 }
 
@@ -61,7 +61,7 @@ GyroParams defaultGyro() {
 }
 StarTrackerParams defaultStarTracker() {
   const MapParamSource s = configSource();
-  return loadStarTrackerParams(ParamReader(s, "sensors"));
+  return loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m);
 }
 
 Mat3 randomRotation(NormalSource& n) {

@@ -20,6 +20,7 @@ constexpr double kArw_deg_sqrt_h = 0.15;
 constexpr double kRrw_deg_h_sqrt_h = 0.3;
 constexpr double kBias0_deg_h = 1.0;
 constexpr double kAccuracy_deg = 0.0027778;
+constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, DECISIONS "Orbit"
 // Hand conversions: 1 deg/sqrt(h) = (pi/180)/60 rad/sqrt(s); 1 deg/h/sqrt(h) =
 // (pi/180)/(3600*60) rad/s/sqrt(s); 1 deg/h = (pi/180)/3600 rad/s.
 const double kArw_rad_sqrt_s = kArw_deg_sqrt_h * (kPi / 180.0) / 60.0;
@@ -42,7 +43,6 @@ MapParamSource sensorSource() {
   s.set("sensors/star_tracker/sun_exclusion_half_angle_deg", 10.0);
   s.set("sensors/star_tracker/earth_limb_exclusion", false);
   s.set("sensors/star_tracker/earth_limb_margin_deg", 10.0);
-  s.set("sensors/star_tracker/earth_radius_km", 6378.137);
   return s;
 }
 
@@ -53,7 +53,7 @@ GyroParams defaultGyro() {
 
 StarTrackerParams defaultStarTracker() {
   const MapParamSource s = sensorSource();
-  return loadStarTrackerParams(ParamReader(s, "sensors"));
+  return loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m);
 }
 
 template <typename F>
@@ -382,19 +382,19 @@ TEST(StarTracker, RejectsInvalidParametersAndInputs) {
 
   MapParamSource s = sensorSource();
   s.set("sensors/star_tracker/stars_per_sample", 4.0);
-  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors")); },
+  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m); },
                           "sensors/star_tracker/stars_per_sample");
   s = sensorSource();
   s.set("sensors/star_tracker/a_b_s", std::vector<double>{0, 1, 0, 1, 0, 0, 0, 0, 1});
-  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors")); },
+  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m); },
                           "sensors/star_tracker/a_b_s");
   s = sensorSource();
   s.set("sensors/star_tracker/rate_hz", 20.0);
-  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors")); },
+  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m); },
                           "sensors/star_tracker/rate_hz");
   s = sensorSource();
   s.erase("sensors/star_tracker/fov_deg");
-  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors")); },
+  expectConfigErrorNaming([&] { loadStarTrackerParams(ParamReader(s, "sensors"), kEarthRadius_m); },
                           "sensors/star_tracker/fov_deg");
 
   StarTrackerModel st(defaultStarTracker(), 1);

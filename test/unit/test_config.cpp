@@ -1,0 +1,339 @@
+// Unit tests of the shipped configuration (config/*.yaml): every loader accepts the real
+// files, a few values per file are the DECISIONS defaults converted to SI, and broken files
+// give a ConfigError that names the file and line, or the key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/mission/scenario.h"
+#include "cubesat_adcs/core/mission/simulation.h"
+
+namespace adcs {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Unit conversions, by hand: 1 deg = pi/180 rad; 1 deg/sqrt(h) = (pi/180)/60 rad/sqrt(s);
+// 1 deg/h/sqrt(h) = (pi/180)/(3600*60) rad/s/sqrt(s); 1 deg/h = (pi/180)/3600 rad/s.
+constexpr double kDeg = kPi / 180.0;
+
+MapParamSource shippedConfig() { return loadConfigDirectory(ADCS_CONFIG_DIR); }
+
+// Both loaders, in the order the tools call them.
+void loadAll(const ParamSource& source) {
+  loadPlantConfig(source);
+  loadFlightConfig(source);
+}
+
+// The ConfigError message of f(), or "" (with a test failure) when f() does not throw one.
+std::string configErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return "";
+}
+
+// A scratch copy of config/ (with data/) that a test may edit; removed with the object.
+class ScratchConfig {
+ public:
+  explicit ScratchConfig(const std::string& name)
+      : dir_(fs::path(::testing::TempDir()) / ("adcs_test_config_" + name)) {
+    fs::remove_all(dir_);
+    fs::copy(ADCS_CONFIG_DIR, dir_, fs::copy_options::recursive);
+  }
+  ~ScratchConfig() {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  ScratchConfig(const ScratchConfig&) = delete;
+  ScratchConfig& operator=(const ScratchConfig&) = delete;
+  const fs::path& dir() const { return dir_; }
+
+ private:
+  fs::path dir_;
+};
+
+std::vector<std::string> readLines(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Replace the one line of `path` that starts with `prefix` by `to` ("" deletes it); returns
+// its 1-based line number, 0 when no line or more than one line matched.
+int replaceLine(const fs::path& path, const std::string& prefix, const std::string& to) {
+  std::vector<std::string> lines = readLines(path);
+  int found = 0;
+  int count = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].compare(0, prefix.size(), prefix) == 0) {
+      found = static_cast<int>(i) + 1;
+      ++count;
+    }
+  }
+  if (count != 1) return 0;
+  std::ofstream out(path);
+  for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
+    if (i + 1 != found) {
+      out << lines[i] << '\n';
+    } else if (!to.empty()) {
+      out << to << '\n';
+    }
+  }
+  return found;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// ---------------------------------------------------------------- the shipped files
+
+TEST(ShippedConfig, EveryLoaderAcceptsIt) {
+  const MapParamSource config = shippedConfig();
+  const PlantConfig plant = loadPlantConfig(config);
+  const FlightConfig flight = loadFlightConfig(config);
+  // makeEnvironment reads the IGRF file; the simulation cross-checks plant and flight
+  // (gyro rate a whole multiple of the tick rate, inertia shared by every component).
+  EXPECT_NO_THROW(makeEnvironment(plant));
+  for (ActuatorConfig actuators : {ActuatorConfig::kJets, ActuatorConfig::kWheelsAndJets}) {
+    EXPECT_NO_THROW(MissionSimulation(plant, flight, actuators, plant.mission.seed))
+        << toString(actuators);
+  }
+}
+
+TEST(ShippedConfig, MissionAndOrbitAreTheDecisionsDefaults) {
+  const PlantConfig c = loadPlantConfig(shippedConfig());
+  // DECISIONS "Epoch": t0 = 2024-09-22T12:44:00Z.
+  EXPECT_EQ(c.mission.epoch_utc, "2024-09-22T12:44:00");
+  // DECISIONS "Actuators": one control tick of 0.1 s.
+  EXPECT_DOUBLE_EQ(c.mission.control_period_s, 0.1);
+  // DECISIONS "Control": w0 = [12, -9, -11] deg/s, A_BN(0) = identity.
+  EXPECT_LE((c.mission.initial_omega_BN_B - Vec3(12.0, -9.0, -11.0) * kDeg).norm(), 1e-15);
+  EXPECT_EQ(c.mission.initial_A_BN, Mat3::Identity());
+  // DECISIONS "Orbit": R = 6378.137 km, mu = 398600.4418 km^3/s^2, r_p, r_a = R + 400, 600
+  // km, i = 6 deg, RAAN = argp = theta0 = 0.
+  EXPECT_DOUBLE_EQ(c.orbit.earth_radius_m, 6378137.0);
+  EXPECT_DOUBLE_EQ(c.orbit.mu_m3_s2, 398600.4418e9);
+  EXPECT_DOUBLE_EQ(c.orbit.pericenter_altitude_m, 400e3);
+  EXPECT_DOUBLE_EQ(c.orbit.apocenter_altitude_m, 600e3);
+  EXPECT_NEAR(c.orbit.inclination_rad, 6.0 * kDeg, 1e-15);
+  EXPECT_EQ(c.orbit.raan_rad, 0.0);
+  EXPECT_EQ(c.orbit.arg_perigee_rad, 0.0);
+  EXPECT_EQ(c.orbit.true_anomaly0_rad, 0.0);
+  // DECISIONS "Orbit": a = 6878.137 km, e = 0.0145388, period 5676.98 s.
+  const KeplerOrbit orbit(c.orbit);
+  EXPECT_NEAR(orbit.semiMajorAxis_m(), 6878137.0, 1e-6);
+  EXPECT_NEAR(orbit.eccentricity(), 0.0145388, 1e-7);
+  EXPECT_NEAR(orbit.period_s(), 5676.98, 0.01);
+}
+
+TEST(ShippedConfig, EnvironmentIsTheDecisionsDefaults) {
+  const PlantConfig c = loadPlantConfig(shippedConfig());
+  const EnvironmentParams& e = c.environment;
+  // DECISIONS "Epoch, time, Earth rotation, Sun": ephemeris Sun, cylindrical shadow of
+  // radius R (the orbit's Earth radius, not a second copy).
+  EXPECT_EQ(e.sun.model, SunModelKind::kEphemeris);
+  EXPECT_EQ(e.sun.eclipse, EclipseModelKind::kCylindrical);
+  EXPECT_EQ(e.sun.earth_radius_m, c.orbit.earth_radius_m);
+  // DECISIONS "Perturbation torques": w_E = 2 pi / 86164.1 s, gusts up to 300 km/h redrawn
+  // every 10 s, IGRF degree 13 at reference radius 6371.2 km, all four torques on.
+  EXPECT_NEAR(e.earth_rotation_rate_rad_s, 2.0 * kPi / 86164.1, 1e-18);
+  EXPECT_NEAR(e.gust_max_speed_m_s, 300.0 / 3.6, 1e-12);
+  EXPECT_DOUBLE_EQ(e.gust_period_s, 10.0);
+  EXPECT_EQ(e.igrf_degree, 13);
+  EXPECT_DOUBLE_EQ(e.igrf_reference_radius_m, 6371200.0);
+  EXPECT_TRUE(e.torques.gravity_gradient && e.torques.drag && e.torques.magnetic && e.torques.srp);
+  EXPECT_TRUE(contains(e.igrf_file, "igrf14coeffs.txt")) << e.igrf_file;
+  // Report table 9 (eq. 18): 400 km row, rho = 3.725e-3 kg/km^3 = 3.725e-12 kg/m^3.
+  EXPECT_NEAR(c.atmosphere->density_kg_m3(400e3), 3.725e-12, 1e-24);
+}
+
+TEST(ShippedConfig, SpacecraftAndActuatorsAreTheDecisionsDefaults) {
+  const PlantConfig c = loadPlantConfig(shippedConfig());
+  // DECISIONS "Spacecraft": M = 8 kg, I = diag(1/30, 1/15, 13/150) kg m^2, CoM at
+  // [0.015, 0.015, 0.015] m, cd = 2.10, dipole [0.0015, 0.0077, 0.0015] A m^2 with a
+  // Gauss-Markov term of sigma 1e-4 A m^2 and tau 100 s, 8 surfaces (table 3).
+  EXPECT_DOUBLE_EQ(c.spacecraft.mass_kg, 8.0);
+  const Mat3 inertia = Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiagonal();
+  EXPECT_LE((c.spacecraft.inertia_B - inertia).cwiseAbs().maxCoeff(), 1e-17);
+  EXPECT_LE((c.spacecraft.com_G - Vec3::Constant(0.015)).norm(), 1e-17);
+  EXPECT_DOUBLE_EQ(c.spacecraft.drag_coefficient, 2.10);
+  EXPECT_LE((c.spacecraft.residual_dipole_B - Vec3(0.0015, 0.0077, 0.0015)).norm(), 1e-17);
+  EXPECT_DOUBLE_EQ(c.spacecraft.dipole_noise_sigma_Am2, 1e-4);
+  EXPECT_DOUBLE_EQ(c.spacecraft.dipole_noise_tau_s, 100.0);
+  EXPECT_EQ(c.spacecraft.surfaces.size(), 8u);
+  // DECISIONS "Actuators": F = 5 mN, Isp = 150 s, minimum impulse bit 1.7e-4 N s; flow
+  // per open jet F / (Isp g0) = 0.005 / (150 * 9.80665) = 3.399054e-6 kg/s (hand computed).
+  EXPECT_DOUBLE_EQ(c.jets.thrust_N, 0.005);
+  EXPECT_DOUBLE_EQ(c.jets.isp_s, 150.0);
+  EXPECT_DOUBLE_EQ(c.jets.min_impulse_bit_Ns, 1.7e-4);
+  EXPECT_NEAR(c.jets.massFlowPerJet_kg_s(), 3.399054e-6, 1e-12);
+  // DECISIONS "Actuators": wheel limits 3.2 mN m and 0.020 N m s; report 6.2 pyramid, first
+  // column of A_RW = [-1, -1, 1] / sqrt(3).
+  EXPECT_DOUBLE_EQ(c.wheels.max_torque_Nm, 3.2e-3);
+  EXPECT_DOUBLE_EQ(c.wheels.max_momentum_Nms, 0.020);
+  EXPECT_LE((c.wheels.A_rw.col(0) - Vec3(-1.0, -1.0, 1.0) / std::sqrt(3.0)).norm(), 1e-15);
+}
+
+TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
+  const MapParamSource config = shippedConfig();
+  const FlightConfig f = loadFlightConfig(config);
+  // DECISIONS "Sensors": gyro at 10 Hz, ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h),
+  // b(0) = [1, 1, 1] deg/h (conversions at the top of the file).
+  EXPECT_DOUBLE_EQ(f.gyro.sample_rate_hz, 10.0);
+  EXPECT_NEAR(f.gyro.arw_rad_sqrt_s, 0.15 * kDeg / 60.0, 1e-18);
+  EXPECT_NEAR(f.gyro.rrw_rad_s_sqrt_s, 0.3 * kDeg / (3600.0 * 60.0), 1e-20);
+  EXPECT_LE((f.gyro.initial_bias_rad_s - Vec3::Constant(kDeg / 3600.0)).norm(), 1e-20);
+  // DECISIONS "Sensors": star tracker at 10 Hz, FOV half-angle 10 deg, sigma 0.0027778 deg,
+  // Sun exclusion 10 deg, Earth-limb exclusion off; DECISIONS "Frames": boresight body -y.
+  const StarTrackerParams& st = f.star_tracker;
+  EXPECT_DOUBLE_EQ(st.rate_hz, 10.0);
+  EXPECT_NEAR(st.fov_half_angle_rad, 10.0 * kDeg, 1e-15);
+  EXPECT_NEAR(st.sigma_rad, 0.0027778 * kDeg, 1e-18);
+  EXPECT_NEAR(st.sun_exclusion_half_angle_rad, 10.0 * kDeg, 1e-15);
+  EXPECT_FALSE(st.earth_limb_exclusion);
+  EXPECT_LE((st.A_BS.col(0) - Vec3(0.0, -1.0, 0.0)).norm(), 1e-15);
+  // The limb test uses the orbit's Earth radius (DECISIONS "Orbit": 6378.137 km).
+  EXPECT_EQ(st.earth_radius_m, loadOrbitParams(ParamReader(config, "orbit")).earth_radius_m);
+  EXPECT_DOUBLE_EQ(st.earth_radius_m, 6378137.0);
+  // DECISIONS "Extended state observer": k_a = 0.05, k_b = 0.005; Wahba w_i = 1/3.
+  EXPECT_DOUBLE_EQ(f.estimator.k_a_1_s, 0.05);
+  EXPECT_DOUBLE_EQ(f.estimator.k_b_Nm_rad, 0.005);
+  for (double w : f.estimator.wahba_weights) EXPECT_NEAR(w, 1.0 / 3.0, 1e-15);
+}
+
+TEST(ShippedConfig, ControlModesAndAllocationAreTheDecisionsDefaults) {
+  const FlightConfig f = loadFlightConfig(shippedConfig());
+  const DetumbleParams& d = f.control.detumble;
+  // DECISIONS "Control": k_w1 = 0.8 [1, 1/4, 1/16] N m s, off below 0.02 rad/s;
+  // k_w2 = 0.6 [1/2, 1/2, 1] N m s, off below 0.0007 rad/s.
+  EXPECT_LE((d.k_w1_Nms - 0.8 * Vec3(1.0, 0.25, 0.0625)).norm(), 1e-16);
+  EXPECT_DOUBLE_EQ(d.coarse_cutoff_rad_s, 0.02);
+  EXPECT_LE((d.k_w2_Nms - 0.6 * Vec3(0.5, 0.5, 1.0)).norm(), 1e-16);
+  EXPECT_DOUBLE_EQ(d.fine_cutoff_rad_s, 0.0007);
+  // Report section 9.3 (DECISIONS "Control": the report's gains and bounds): jets kp 0.016,
+  // kd 0.072, |T| <= 1e-2; wheels kp 0.0016, kd 0.0072, |T| <= 1e-3; dead zone 1e-6 N m.
+  const PointingParams& p = f.control.pointing;
+  EXPECT_DOUBLE_EQ(p.jets.kp_Nm, 0.016);
+  EXPECT_DOUBLE_EQ(p.jets.kd_Nms, 0.072);
+  EXPECT_DOUBLE_EQ(p.jets.max_torque_Nm, 1e-2);
+  EXPECT_DOUBLE_EQ(p.wheels.kp_Nm, 0.0016);
+  EXPECT_DOUBLE_EQ(p.wheels.kd_Nms, 0.0072);
+  EXPECT_DOUBLE_EQ(p.wheels.max_torque_Nm, 1e-3);
+  EXPECT_DOUBLE_EQ(p.dead_zone_Nm, 1e-6);
+  // DECISIONS "Control": phases of 2500 s and 60 s; slew done below 2 deg held 20 s.
+  EXPECT_DOUBLE_EQ(f.modes.detumble_coarse_duration_s, 2500.0);
+  EXPECT_DOUBLE_EQ(f.modes.detumble_fine_duration_s, 60.0);
+  EXPECT_NEAR(f.modes.slew_done_rad, 2.0 * kDeg, 1e-16);
+  EXPECT_DOUBLE_EQ(f.modes.slew_settle_s, 20.0);
+  // DECISIONS "Actuators": desaturate for 5 s, or above 80 % of h_max, with tau_d = 5 s.
+  EXPECT_DOUBLE_EQ(f.modes.desaturation_duration_s, 5.0);
+  EXPECT_DOUBLE_EQ(f.modes.desaturation_momentum_fraction, 0.8);
+  EXPECT_DOUBLE_EQ(f.allocation.desaturation_tau_s, 5.0);
+}
+
+// ---------------------------------------------------------------- broken files
+
+TEST(BrokenConfig, YamlSyntaxErrorNamesTheFileAndLine) {
+  const ScratchConfig scratch("syntax");
+  const fs::path& dir = scratch.dir();
+  const fs::path file = dir / "control.yaml";
+  const int line = replaceLine(file, "    slew_done_deg:", "    slew_done_deg: 2.0: 3.0");
+  ASSERT_GT(line, 0) << "control.yaml no longer has the edited line";
+  const std::string what = configErrorOf([&] { loadConfigDirectory(dir.string()); });
+  EXPECT_TRUE(contains(what, file.string())) << what;
+  EXPECT_TRUE(contains(what, "line " + std::to_string(line) + ",")) << what;
+}
+
+TEST(BrokenConfig, StringWhereANumberBelongsNamesTheKey) {
+  const ScratchConfig scratch("type");
+  const fs::path& dir = scratch.dir();
+  ASSERT_GT(replaceLine(dir / "estimator.yaml", "  k_a_1_s:", "  k_a_1_s: fast"), 0);
+  const MapParamSource config = loadConfigDirectory(dir.string());  // valid YAML
+  const std::string what = configErrorOf([&] { loadFlightConfig(config); });
+  EXPECT_TRUE(contains(what, "estimator/k_a_1_s")) << what;
+  EXPECT_TRUE(contains(what, "number")) << what;
+}
+
+TEST(BrokenConfig, KeyMissingFromAFileIsNamed) {
+  const ScratchConfig scratch("missing_key");
+  const fs::path& dir = scratch.dir();
+  ASSERT_GT(replaceLine(dir / "orbit.yaml", "  mu_km3_s2:", ""), 0);
+  const MapParamSource config = loadConfigDirectory(dir.string());
+  const std::string what = configErrorOf([&] { loadPlantConfig(config); });
+  EXPECT_TRUE(contains(what, "orbit/mu_km3_s2")) << what;
+  EXPECT_TRUE(contains(what, "missing")) << what;
+}
+
+TEST(BrokenConfig, MissingFilesAreNamed) {
+  const ScratchConfig scratch("missing_file");
+  const fs::path& dir = scratch.dir();
+  // The IGRF coefficients file the environment names.
+  fs::remove(dir / "data" / "igrf14coeffs.txt");
+  const MapParamSource without_igrf = loadConfigDirectory(dir.string());
+  const std::string igrf = configErrorOf([&] { loadPlantConfig(without_igrf); });
+  EXPECT_TRUE(contains(igrf, "environment/igrf_file")) << igrf;
+  EXPECT_TRUE(contains(igrf, "igrf14coeffs.txt")) << igrf;
+  // A whole configuration file: its first key read is reported.
+  fs::remove(dir / "allocation.yaml");
+  const MapParamSource without_allocation = loadConfigDirectory(dir.string());
+  const std::string alloc = configErrorOf([&] { loadFlightConfig(without_allocation); });
+  EXPECT_TRUE(contains(alloc, "allocation/desaturation_tau_s")) << alloc;
+  // A directory with no configuration at all.
+  const std::string none = configErrorOf([&] { loadConfigDirectory((dir / "data").string()); });
+  EXPECT_TRUE(contains(none, (dir / "data").string())) << none;
+}
+
+// Required keys across every file: removing any one makes the loaders fail naming it.
+TEST(BrokenConfig, EveryRequiredKeyIsNamedWhenMissing) {
+  const std::vector<std::string> required = {
+      "mission/epoch_utc",
+      "mission/control_period_s",
+      "mission/initial_rate_deg_s",
+      "orbit/earth_radius_km",
+      "orbit/inclination_deg",
+      "environment/igrf_file",
+      "environment/igrf_degree",
+      "environment/atmosphere/density_kg_km3",
+      "spacecraft/mass_kg",
+      "spacecraft/inertia_kgm2",
+      "spacecraft/surfaces/z_plus/area_m2",
+      "actuators/jets/thrust_n",
+      "actuators/jets/jet_2/inclination_deg",
+      "actuators/wheels/max_momentum_nms",
+      "sensors/gyro/arw_deg_sqrt_h",
+      "sensors/star_tracker/accuracy_deg",
+      "estimator/k_b_nm_rad",
+      "control/detumble/coarse_gain_nms",
+      "control/pointing/jets/kp_nm",
+      "control/pointing/wheels/max_torque_nm",
+      "control/modes/slew_done_deg",
+      "control/modes/desaturation_duration_s",
+      "allocation/desaturation_tau_s",
+  };
+  const MapParamSource shipped = shippedConfig();
+  ASSERT_NO_THROW(loadAll(shipped));
+  for (const std::string& key : required) {
+    ASSERT_EQ(shipped.values().count(key), 1u) << key << " is not a leaf of the shipped config";
+    MapParamSource config = shipped;
+    config.erase(key);
+    const std::string what = configErrorOf([&] { loadAll(config); });
+    EXPECT_TRUE(contains(what, key + ": missing")) << "removed " << key << ", got: " << what;
+  }
+}
+
+}  // namespace
+}  // namespace adcs
