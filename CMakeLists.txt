@@ -47,14 +47,15 @@ target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 add_library(adcs_nodes
-  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/nodelets.cpp
+  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/mission_monitor.cpp src/nodes/nodelets.cpp
   src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
 target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 set(ADCS_NODE_EXECUTABLES)
 foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
-        mode_manager:ModeManagerNode star_tracker:StarTrackerNode truth_dynamics:TruthDynamicsNode)
+        mission_monitor:MissionMonitorNode mode_manager:ModeManagerNode
+        star_tracker:StarTrackerNode truth_dynamics:TruthDynamicsNode)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node_name)
   list(GET parts 1 node_class)

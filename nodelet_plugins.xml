@@ -17,4 +17,7 @@
   <class name="cubesat_adcs/Allocator" type="adcs::nodes::AllocatorNodelet" base_class_type="nodelet::Nodelet">
     <description>Jet selection, wheel allocation, desaturation.</description>
   </class>
+  <class name="cubesat_adcs/MissionMonitor" type="adcs::nodes::MissionMonitorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Progress lines and the end-of-mission summary.</description>
+  </class>
 </library>

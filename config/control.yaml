@@ -49,9 +49,9 @@ control:
     # is the end of coarse detumbling).
     slew_max_rate_deg_s: 1.0
     # Length of the desaturation at each pericenter crossing or on command [s]
-    # (report section 9.3, DECISIONS "Desaturation").
+    # (report section 9.3, DECISIONS "Actuators" (desaturation)).
     desaturation_duration_s: 5.0
-    # Desaturate when max_i |h_i| / h_max exceeds this [-] (DECISIONS "Desaturation": 80 %).
+    # Desaturate when max_i |h_i| / h_max exceeds this [-] (DECISIONS "Actuators" (desaturation): 80 %).
     desaturation_momentum_fraction: 0.8
     # A momentum-triggered desaturation ends when max_i |h_i| / h_max drops below this [-]
     # (hysteresis, beyond the report; with tau_d = 5 s, 0.8 -> 0.2 takes about 7 s).

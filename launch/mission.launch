@@ -9,7 +9,9 @@
   <arg name="record" default="false"/>
   <arg name="bag" default="$(env HOME)/mission.bag"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
-  <arg name="required_nodes" default="[gyro, star_tracker, estimator, mode_manager, allocator]"
+  <arg name="monitor" default="true" doc="progress lines and the end-of-mission summary"/>
+  <arg name="summary_file" default=""/>
+  <arg name="required_nodes" default="[gyro, star_tracker, estimator, mode_manager, allocator, mission_monitor]"
        doc="nodes the truth waits for before the first tick"/>
 
   <include file="$(find cubesat_adcs)/launch/config.launch">
@@ -30,6 +32,10 @@
     <arg name="required" value="$(arg required)"/>
   </include>
 
+  <node if="$(arg monitor)" pkg="cubesat_adcs" type="mission_monitor_node" name="mission_monitor" output="screen">
+    <param name="title" value="ROS graph, actuators $(arg actuators), seed $(arg seed)"/>
+    <param name="summary_file" value="$(arg summary_file)"/>
+  </node>
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
         args="--all --tcpnodelay --buffsize=1024 -O $(arg bag)"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find cubesat_adcs)/rviz/mission.rviz"/>

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "fsw_nodes.h"
+#include "mission_monitor.h"
 #include "sensor_nodes.h"
 #include "truth_dynamics_node.h"
 
@@ -31,6 +32,7 @@ class StarTrackerNodelet : public NodeletOf<StarTrackerNode> {};
 class EstimatorNodelet : public NodeletOf<EstimatorNode> {};
 class ModeManagerNodelet : public NodeletOf<ModeManagerNode> {};
 class AllocatorNodelet : public NodeletOf<AllocatorNode> {};
+class MissionMonitorNodelet : public NodeletOf<MissionMonitorNode> {};
 
 }  // namespace adcs::nodes
 
@@ -40,3 +42,4 @@ PLUGINLIB_EXPORT_CLASS(adcs::nodes::StarTrackerNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::EstimatorNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::ModeManagerNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::AllocatorNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(adcs::nodes::MissionMonitorNodelet, nodelet::Nodelet)

@@ -4,6 +4,7 @@
 #include <ros/ros.h>
 
 #include "fsw_nodes.h"
+#include "mission_monitor.h"
 #include "sensor_nodes.h"
 #include "truth_dynamics_node.h"
 

@@ -31,16 +31,25 @@ Spacecraft finalizeSpacecraft(Spacecraft sc) {
     throw std::invalid_argument("spacecraft inertia violates the triangle inequality");
   }
   sc.inertia_inv_B = sc.inertia_B.inverse();
-  if (!(sc.drag_coefficient > 0.0)) throw std::invalid_argument("spacecraft drag_coefficient must be positive");
-  if (!(sc.dipole_noise_sigma_Am2 >= 0.0)) throw std::invalid_argument("spacecraft dipole noise sigma must not be negative");
+  if (!(sc.drag_coefficient > 0.0)) {
+    throw std::invalid_argument("spacecraft drag_coefficient must be positive");
+  }
+  if (!(sc.dipole_noise_sigma_Am2 >= 0.0)) {
+    throw std::invalid_argument("spacecraft dipole noise sigma must not be negative");
+  }
   if (sc.dipole_noise_sigma_Am2 > 0.0 && !(sc.dipole_noise_tau_s > 0.0)) {
     throw std::invalid_argument("spacecraft dipole noise tau must be positive");
   }
   for (Surface& s : sc.surfaces) {
-    if (!(s.area_m2 > 0.0)) throw std::invalid_argument("surface " + s.name + ": area must be positive");
-    if (!(s.normal_B.norm() > 0.0)) throw std::invalid_argument("surface " + s.name + ": zero normal");
+    if (!(s.area_m2 > 0.0)) {
+      throw std::invalid_argument("surface " + s.name + ": area must be positive");
+    }
+    if (!(s.normal_B.norm() > 0.0)) {
+      throw std::invalid_argument("surface " + s.name + ": zero normal");
+    }
     if (s.rho_s < 0.0 || s.rho_d < 0.0 || s.rho_s + s.rho_d > 1.0) {
-      throw std::invalid_argument("surface " + s.name + ": need rho_s, rho_d >= 0 and rho_s + rho_d <= 1");
+      throw std::invalid_argument("surface " + s.name +
+                                  ": need rho_s, rho_d >= 0 and rho_s + rho_d <= 1");
     }
     s.normal_B.normalize();
     s.lever_B = s.position_G - sc.com_G;

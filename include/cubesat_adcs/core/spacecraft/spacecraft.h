@@ -11,7 +11,7 @@ namespace adcs {
 
 struct Surface {
   std::string name;
-  Vec3 normal_B = Vec3::Zero();    ///< outward unit normal, BODY
+  Vec3 normal_B = Vec3::Zero();  ///< outward unit normal, BODY
   double area_m2 = 0.0;
   Vec3 position_G = Vec3::Zero();  ///< centre of pressure from the geometric centre [m]
   Vec3 lever_B = Vec3::Zero();     ///< r_i = position - CoM, BODY [m]
@@ -24,7 +24,7 @@ struct Spacecraft {
   Vec3 dimensions_m = Vec3::Zero();  ///< L = [Lx, Ly, Lz] of the bus
   Mat3 inertia_B = Mat3::Zero();     ///< about the CoM, BODY [kg m^2]
   Mat3 inertia_inv_B = Mat3::Zero();
-  Vec3 com_G = Vec3::Zero();         ///< centre of mass from the geometric centre [m]
+  Vec3 com_G = Vec3::Zero();  ///< centre of mass from the geometric centre [m]
   std::vector<Surface> surfaces;
   double drag_coefficient = 0.0;
   Vec3 residual_dipole_B = Vec3::Zero();  ///< mean residual dipole [A m^2]
