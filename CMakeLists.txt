@@ -10,7 +10,8 @@ add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_generation nodelet
-  pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs)
+  pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
+  visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -27,7 +28,8 @@ catkin_package(
   LIBRARIES adcs_core adcs_config adcs_nodes
   CATKIN_DEPENDS
     diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
-    pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros visualization_msgs
+    pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
+    visualization_msgs
   DEPENDS EIGEN3
 )
 
@@ -47,14 +49,16 @@ target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 add_library(adcs_nodes
-  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/mission_monitor.cpp src/nodes/nodelets.cpp
+  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/mission_monitor.cpp
+  src/nodes/mission_recorder.cpp src/nodes/nodelets.cpp
   src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
 target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 set(ADCS_NODE_EXECUTABLES)
 foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
-        mission_monitor:MissionMonitorNode mode_manager:ModeManagerNode
+        mission_monitor:MissionMonitorNode mission_recorder:MissionRecorderNode
+        mode_manager:ModeManagerNode
         star_tracker:StarTrackerNode truth_dynamics:TruthDynamicsNode)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node_name)

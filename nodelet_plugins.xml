@@ -20,4 +20,7 @@
   <class name="cubesat_adcs/MissionMonitor" type="adcs::nodes::MissionMonitorNodelet" base_class_type="nodelet::Nodelet">
     <description>Progress lines and the end-of-mission summary.</description>
   </class>
+  <class name="cubesat_adcs/MissionRecorder" type="adcs::nodes::MissionRecorderNodelet" base_class_type="nodelet::Nodelet">
+    <description>Records every topic of the graph into one bag, nothing dropped.</description>
+  </class>
 </library>

@@ -11,7 +11,7 @@
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines and the end-of-mission summary"/>
   <arg name="summary_file" default=""/>
-  <arg name="required_nodes" default="[gyro, star_tracker, estimator, mode_manager, allocator, mission_monitor]"
+  <arg name="required_nodes" default="$(eval '[gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + (', mission_recorder' if arg('record') else '') + ']')"
        doc="nodes the truth waits for before the first tick"/>
 
   <include file="$(find cubesat_adcs)/launch/config.launch">
@@ -36,7 +36,8 @@
     <param name="title" value="ROS graph, actuators $(arg actuators), seed $(arg seed)"/>
     <param name="summary_file" value="$(arg summary_file)"/>
   </node>
-  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder" output="screen"
-        args="--all --tcpnodelay --buffsize=1024 -O $(arg bag)"/>
+  <node if="$(arg record)" pkg="cubesat_adcs" type="mission_recorder_node" name="mission_recorder" output="screen">
+    <param name="bag" value="$(arg bag)"/>
+  </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find cubesat_adcs)/rviz/mission.rviz"/>
 </launch>

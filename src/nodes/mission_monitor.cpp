@@ -29,7 +29,6 @@ MissionMonitorNode::MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh.param<std::string>("title", title_, "mission");
   pnh.param<std::string>("summary_file", summary_file_, "");
   sync_.registerCallback(&MissionMonitorNode::onTick, this);
-  state_sub_.registerCallback(&MissionMonitorNode::onState, this);
   ready_ = std::make_unique<ReadyAnnouncer>(
       nh, "mission_monitor",
       std::vector<ros::Subscriber>{state_sub_.getSubscriber(), command_sub_.getSubscriber(),
@@ -75,6 +74,7 @@ void MissionMonitorNode::onTick(const cubesat_adcs::TruthState::ConstPtr& state,
   }
   stats_->add(r);
   ++seen_;
+  if (clock_.tickOf(state->header.stamp) + 1 >= ticks_) finish();
   const ros::WallTime now = ros::WallTime::now();
   if ((now - last_progress_).toSec() > 5.0) {
     last_progress_ = now;
@@ -86,13 +86,7 @@ void MissionMonitorNode::onTick(const cubesat_adcs::TruthState::ConstPtr& state,
   }
 }
 
-void MissionMonitorNode::onState(const cubesat_adcs::TruthState::ConstPtr& state) {
-  try {
-    if (clock_.tickOf(state->header.stamp) >= ticks_) finish();
-  } catch (const std::invalid_argument&) {
-    return;
-  }
-}
+MissionMonitorNode::~MissionMonitorNode() { finish(); }
 
 void MissionMonitorNode::finish() {
   if (finished_) return;

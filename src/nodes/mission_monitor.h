@@ -23,6 +23,8 @@ namespace adcs::nodes {
 class MissionMonitorNode {
  public:
   MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  /// Prints the summary if the run ended before its last tick.
+  ~MissionMonitorNode();
 
  private:
   using Sync = message_filters::TimeSynchronizer<cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand,
@@ -34,7 +36,6 @@ class MissionMonitorNode {
               const cubesat_adcs::AttitudeEstimate::ConstPtr& estimate,
               const cubesat_adcs::StarTrackerMeasurement::ConstPtr& star_tracker,
               const cubesat_adcs::ActuatorCommand::ConstPtr& actuators);
-  void onState(const cubesat_adcs::TruthState::ConstPtr& state);
   void finish();
 
   TickClock clock_;

@@ -7,6 +7,7 @@
 
 #include "fsw_nodes.h"
 #include "mission_monitor.h"
+#include "mission_recorder.h"
 #include "sensor_nodes.h"
 #include "truth_dynamics_node.h"
 
@@ -33,6 +34,7 @@ class EstimatorNodelet : public NodeletOf<EstimatorNode> {};
 class ModeManagerNodelet : public NodeletOf<ModeManagerNode> {};
 class AllocatorNodelet : public NodeletOf<AllocatorNode> {};
 class MissionMonitorNodelet : public NodeletOf<MissionMonitorNode> {};
+class MissionRecorderNodelet : public NodeletOf<MissionRecorderNode> {};
 
 }  // namespace adcs::nodes
 
@@ -43,3 +45,4 @@ PLUGINLIB_EXPORT_CLASS(adcs::nodes::EstimatorNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::ModeManagerNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::AllocatorNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(adcs::nodes::MissionMonitorNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(adcs::nodes::MissionRecorderNodelet, nodelet::Nodelet)

@@ -5,6 +5,7 @@
 
 #include "fsw_nodes.h"
 #include "mission_monitor.h"
+#include "mission_recorder.h"
 #include "sensor_nodes.h"
 #include "truth_dynamics_node.h"
 

@@ -112,8 +112,16 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
   add("== %s ==\n", title.c_str());
   add("  simulated                  %10.1f s (%.2f orbits of %.2f s)\n", s.duration_s,
       s.duration_s / s.orbit_period_s, s.orbit_period_s);
-  add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n", s.detumble_time_to_1deg_s);
-  add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n", s.rate_after_fine_deg_s);
+  if (s.detumble_time_to_1deg_s >= 0.0) {
+    add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n", s.detumble_time_to_1deg_s);
+  } else {
+    add("  detumble to |w| < 1 deg/s  not reached    (report: < 2500 s)\n");
+  }
+  if (s.rate_after_fine_deg_s >= 0.0) {
+    add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n", s.rate_after_fine_deg_s);
+  } else {
+    add("  |w| after the fine phase   not reached    (report: ~0.03 deg/s)\n");
+  }
   add("  error angle [deg]           mean      p95       max      time [s]\n");
   for (Mode m : allModes()) {
     const std::size_t i = static_cast<std::size_t>(m);

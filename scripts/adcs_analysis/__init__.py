@@ -1,0 +1,11 @@
+"""Post-processing of cubesat_adcs mission bags: the report's figures and the mission's numbers.
+
+Modules:
+  config   -- the project's YAML configuration (inertia, limits, epoch, orbit period).
+  bagio    -- one pass over a bag into numpy arrays (needs only rosbag, not the workspace).
+  metrics  -- pure functions on arrays (error angles, per-mode statistics, propellant, gaps).
+  analysis -- the metrics of one bag, assembled from bagio and metrics.
+  figures  -- matplotlib (Agg) figures.
+  report   -- metrics.json and summary.md.
+  cli      -- the `scripts/analyze` command line.
+"""

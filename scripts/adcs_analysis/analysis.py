@@ -1,0 +1,224 @@
+"""The metrics and derived series of one mission bag (bagio + metrics, no plotting)."""
+
+import os
+
+import numpy as np
+
+from . import bagio
+from . import metrics as mx
+
+# What each topic is needed for, to name the consequences of a missing topic.
+NEEDED_FOR = {
+    '/sim/state': 'figs 4-6, 8-11 (omega, A_ij, error angle, propellant, wheel momenta), '
+                  'estimation error, eclipse shading, detumble/propellant/momentum metrics',
+    '/sim/disturbances': 'figs 2/3 (disturbance angular accelerations)',
+    '/sensors/star_tracker': 'star-tracker availability',
+    '/fsw/attitude': 'estimation error figure and metric, gyro-propagation intervals',
+    '/fsw/torque_command': 'actuator configuration, true error angle (figs 8/10), per-tick modes',
+    '/actuators/command': 'fig 7 (jet commands u_i)',
+    '/fsw/mode': 'mode transitions list',
+    '/diagnostics': 'lockstep statistics (late commands, real-time factor)',
+}
+
+
+class BagAnalysis(object):
+    """Derived series and metrics of one bag.
+
+    Attributes: path, stem, data (bagio.BagData), cfg (config.AnalysisConfig), config_name
+    ("wheels_and_jets", "jets" or "unknown"), prefix (file-name prefix), notes (list of
+    human-readable remarks), series (name -> dict of arrays for the figures), metrics (dict,
+    JSON-serialisable), t_first_slew, t_end.
+    """
+
+    def __init__(self, data, cfg):
+        self.data = data
+        self.cfg = cfg
+        self.path = data.path
+        self.stem = os.path.splitext(os.path.basename(data.path))[0]
+        self.notes = []
+        self.series = {}
+        self.metrics = {}
+        self.config_name = 'unknown'
+        self.prefix = self.stem + '_'
+        self.t_first_slew = None
+        self.t_end = None
+
+    def table(self, name):
+        """The bagio.Table of a logical topic name, or None."""
+        return self.data.tables.get(name)
+
+    def modes_at(self, k):
+        """ModeStatus.MODE_* at ticks k (-1 where unknown): per-tick TorqueCommand.mode, else
+        the /fsw/mode transitions held until the next one."""
+        k = np.asarray(k)
+        out = np.full(k.shape, -1.0)
+        torque = self.table('torque')
+        if torque is not None:
+            out = mx.step_lookup(k, torque.k, torque.mode)
+        if self.data.transitions:
+            kt = np.array([round(tr.t / self.cfg.control_period_s)
+                           for tr in self.data.transitions])
+            mt = np.array([tr.mode for tr in self.data.transitions], dtype=float)
+            from_transitions = mx.step_lookup(k, kt, mt)
+            out = np.where(out < 0, from_transitions, out)
+        return out.astype(int)
+
+
+def analyze(data, cfg):
+    """BagAnalysis of a bagio.BagData with the project config cfg."""
+    a = BagAnalysis(data, cfg)
+    m = a.metrics
+    dt = cfg.control_period_s
+    for topic in data.missing:
+        a.notes.append('topic %s is missing: no %s' % (topic, NEEDED_FOR.get(topic, 'use')))
+    for topic, why in sorted(data.unusable.items()):
+        a.notes.append('topic %s is unusable (%s): no %s' % (topic, why, NEEDED_FOR.get(topic)))
+    if bagio.TOPICS['diagnostics'] not in data.missing and not data.has_lockstep:
+        a.notes.append('/diagnostics has no lockstep status: no lockstep statistics')
+
+    state, torque = a.table('state'), a.table('torque')
+    if torque is None and not data.transitions:
+        a.notes.append('no mode information (/fsw/torque_command and /fsw/mode both missing): '
+                       'the phases are unknown, the detumbling figures show the whole bag')
+    m['bag'] = os.path.abspath(data.path)
+    m['bag_size_mb'] = data.size_bytes / 1e6
+    m['read_time_s'] = data.read_time_s
+    m['messages'] = dict(data.counts)
+    m['missing_topics'] = list(data.missing) + sorted(data.unusable)
+
+    # Actuator configuration.
+    if torque is not None:
+        a.config_name = mx.actuator_config(torque.mode, torque.actuators)
+        if not np.any(np.isin(torque.mode, mx.POINTING_MODES)):
+            a.notes.append('no torque command in a pointing mode: configuration taken as "jets"')
+        a.prefix = a.config_name + '_'
+    m['actuator_config'] = a.config_name
+
+    # Time line: end of the mission, first SLEW tick.
+    ends = [tb.t[-1] for tb in data.tables.values() if len(tb)]
+    a.t_end = float(state.t[-1]) if state is not None and len(state) else (
+        float(max(ends)) if ends else None)
+    m['duration_s'] = a.t_end
+    k_ref = state.k if state is not None else (torque.k if torque is not None else None)
+    if k_ref is not None:
+        modes_ref = a.modes_at(k_ref)
+        i = mx.first_index(modes_ref == mx.MODE_SLEW)
+        if i is None:
+            i = mx.first_index(np.isin(modes_ref, mx.POINTING_MODES))
+        a.t_first_slew = None if i is None else float(k_ref[i] * dt)
+    elif data.transitions:
+        slews = [tr.t for tr in data.transitions if tr.mode in mx.POINTING_MODES]
+        a.t_first_slew = slews[0] if slews else None
+    m['first_slew_t_s'] = a.t_first_slew
+    m['mode_transitions'] = [{'t_s': tr.t, 'mode': mx.mode_name(tr.mode), 'reason': tr.reason}
+                             for tr in data.transitions]
+
+    if state is not None:
+        m['ticks'] = mx.tick_coverage(state.k, a.t_end, dt)
+        m['ticks']['n_gaps'] = len(m['ticks']['gaps'])
+        w_deg = np.degrees(np.linalg.norm(state.omega_BN_B, axis=1))
+        a.series['state'] = {'t': state.t, 'omega_norm_deg': w_deg,
+                             'mode': a.modes_at(state.k)}
+        m['detumble_time_to_1deg_s'] = mx.first_time_below(state.t, w_deg, 1.0)
+        if state.t[0] > 10 * dt:
+            a.notes.append('the bag starts at t = %.1f s: the first %d ticks are missing'
+                           % (state.t[0], int(round(state.t[0] / dt))))
+        if a.t_first_slew is not None:
+            i = mx.first_index(state.t >= a.t_first_slew - 0.5 * dt)
+            m['rate_after_fine_phase_deg_s'] = None if i is None else float(w_deg[i])
+            per_orbit, used, duration = mx.propellant_per_orbit(
+                state.t, state.propellant_used, a.t_first_slew - 0.5 * dt,
+                cfg.orbit_period_s)
+            m['propellant_per_orbit_pointing_g'] = None if per_orbit is None else per_orbit * 1e3
+            m['propellant_pointing_g'] = None if used is None else used * 1e3
+            m['pointing_duration_s'] = duration
+        else:
+            m['rate_after_fine_phase_deg_s'] = None
+            m['propellant_per_orbit_pointing_g'] = None
+            if torque is not None or data.transitions:
+                a.notes.append('no SLEW tick: no pointing metrics')
+        m['propellant_total_g'] = float(state.propellant_used[-1] * 1e3)
+        m['orbit_period_s'] = cfg.orbit_period_s
+        peak = np.max(np.abs(state.h_rw), axis=0)
+        m['peak_wheel_momentum_nms'] = [float(x) for x in peak]
+        m['peak_wheel_momentum_max_nms'] = float(np.max(peak))
+        m['wheel_momentum_limit_nms'] = cfg.wheel_max_momentum_nms
+        m['eclipse_fraction'] = float(np.mean(state.lit_fraction < 0.5))
+    else:
+        for key in ('detumble_time_to_1deg_s', 'rate_after_fine_phase_deg_s',
+                    'propellant_per_orbit_pointing_g', 'propellant_total_g',
+                    'peak_wheel_momentum_max_nms'):
+            m[key] = None
+
+    # True error angle: A_BN_truth A_TN^T where a target is set.
+    m['error_angle_deg'] = {}
+    if state is not None and torque is not None:
+        _, i_s, i_c = mx.join(state.k, torque.k)
+        has_target = torque.target[i_c] != 0
+        i_s, i_c = i_s[has_target], i_c[has_target]
+        alpha = np.degrees(mx.relative_angle(state.A_BN[i_s], torque.A_TN[i_c]))
+        modes = torque.mode[i_c].astype(int)
+        a.series['error'] = {'t': state.t[i_s], 'alpha_deg': alpha, 'mode': modes,
+                             'alpha_est_deg': np.degrees(torque.error_angle[i_c])}
+        m['error_angle_deg'] = mx.per_mode_stats(alpha, modes)
+        after_slew = np.isin(modes, (mx.MODE_SUN_POINTING, mx.MODE_EARTH_POINTING,
+                                     mx.MODE_DESATURATION))
+        m['error_angle_deg']['POINTING_AFTER_SLEW'] = mx.stats(alpha[after_slew])
+
+    # Estimation error: A_est A_true^T where the estimate is valid.
+    att = a.table('attitude')
+    m['estimation_error_deg'] = mx.stats([])
+    if state is not None and att is not None:
+        _, i_s, i_a = mx.join(state.k, att.k)
+        valid = att.attitude_valid[i_a] != 0
+        err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
+        a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
+        m['estimation_error_deg'] = mx.stats(err[valid])
+        if a.t_first_slew is not None:
+            late = state.t[i_s][valid] >= a.t_first_slew
+            m['estimation_error_after_detumble_deg'] = mx.stats(err[valid][late])
+    if att is not None:
+        gyro = att.source == mx.SOURCE_GYRO_PROPAGATION
+        a.series['gyro_propagation'] = mx.intervals(att.t, gyro, dt)
+        m['gyro_propagation_fraction'] = mx.availability(att.t, gyro)
+        m['gyro_propagation_intervals'] = len(a.series['gyro_propagation'])
+
+    st = a.table('star_tracker')
+    m['star_tracker_availability_after_detumble'] = None
+    if st is not None:
+        a.series['star_tracker_invalid'] = mx.intervals(st.t, st.valid == 0, dt)
+        m['star_tracker_availability'] = mx.availability(st.t, st.valid)
+        if a.t_first_slew is not None:
+            m['star_tracker_availability_after_detumble'] = mx.availability(
+                st.t, st.valid, a.t_first_slew - 0.5 * dt)
+
+    lock = a.table('lockstep')
+    m['lockstep'] = None
+    if lock is not None:
+        sim_t = np.where(np.isfinite(lock.tick), lock.tick * dt, lock.t)
+        ls = mx.lockstep_stats(sim_t, lock.late_commands, lock.rejected_commands,
+                               lock.real_time_factor)
+        a.series['lockstep'] = dict(ls, t=sim_t, late=lock.late_commands,
+                                    rejected=lock.rejected_commands,
+                                    rtf=lock.real_time_factor)
+        m['lockstep'] = dict((k, v) for k, v in ls.items() if not k.startswith('rtf_interval'))
+        m['lockstep']['samples'] = len(lock)
+
+    dist = a.table('disturbances')
+    if dist is not None:
+        I = cfg.inertia_kgm2
+        a.series['disturbances'] = dict(
+            (name, mx.omega_dot_norm(dist[name], I))
+            for name in ('gravity_gradient', 'drag', 'magnetic', 'srp'))
+        a.series['disturbances']['t'] = dist.t
+    m['notes'] = list(a.notes)
+    return a
+
+
+def eclipse_intervals(a):
+    """[(t0, t1)] with TruthState.lit_fraction < 0.5, or [] without the state topic."""
+    state = a.table('state')
+    if state is None:
+        return []
+    return mx.intervals(state.t, state.lit_fraction < 0.5, a.cfg.control_period_s)
+

@@ -1,0 +1,124 @@
+"""Command line of scripts/analyze: bags in, figures + metrics.json + summary.md out."""
+
+import argparse
+import os
+import sys
+import time
+
+from . import analysis
+from . import bagio
+from . import config
+from . import report
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(
+        prog='analyze',
+        description='Turn cubesat_adcs mission bags into the report\'s figures, metrics.json '
+                    'and summary.md. Needs only rosbag (message definitions come from the '
+                    'bag), numpy, matplotlib and yaml.')
+    p.add_argument('bags', nargs='+', metavar='BAG', help='mission bag(s) recorded by the graph')
+    p.add_argument('--out', metavar='DIR',
+                   help='output directory (default: <directory of the first bag>/analysis)')
+    p.add_argument('--config-dir', metavar='DIR', default=config.DEFAULT_CONFIG_DIR,
+                   help='project config directory (default: %(default)s)')
+    return p.parse_args(argv)
+
+
+def _unique_prefixes(runs):
+    seen = {}
+    for a in runs:
+        seen[a.prefix] = seen.get(a.prefix, 0) + 1
+    for a in runs:
+        if seen[a.prefix] > 1:
+            a.prefix = '%s%s_' % (a.prefix, a.stem)
+
+
+def _draw(fn, args, path, log):
+    """(file name or None, reason if not drawn)."""
+    from . import figures
+    try:
+        fn(*args, path)
+        return os.path.basename(path), None
+    except figures.Skip as e:
+        return None, str(e)
+    except Exception as e:  # a figure must not stop the others; reported and fails the run
+        log('warning: %s failed: %s: %s' % (os.path.basename(path), type(e).__name__, e))
+        return None, 'failed (%s: %s)' % (type(e).__name__, e)
+
+
+def main(argv=None, log=None):
+    """Runs the analysis; returns the exit status (0 ok, 1 unreadable input or failure)."""
+    log = log or (lambda s: print(s, flush=True))
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        cfg = config.load_config(args.config_dir)
+    except config.ConfigError as e:
+        log('error: %s' % e)
+        return 1
+    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.bags[0])), 'analysis')
+
+    datas, errors = [], []
+    for path in args.bags:
+        size = os.path.getsize(path) / 1e6 if os.path.exists(path) else 0.0
+        log('reading %s (%.1f MB) ...' % (path, size))
+        try:
+            d = bagio.read_bag(path, cfg.control_period_s, cfg.epoch_unix_s)
+        except bagio.BagError as e:
+            errors.append(str(e))
+            log('error: %s' % e)
+            continue
+        state = d.tables.get('state')
+        log('  read in %.1f s: %s truth ticks%s' % (
+            d.read_time_s, len(state) if state is not None else 'no',
+            '' if not d.missing else '; missing topic(s): ' + ', '.join(d.missing)))
+        datas.append(d)
+    if errors:
+        if len(args.bags) > 1:
+            log('error: %d of %d bags unreadable; nothing written'
+                % (len(errors), len(args.bags)))
+        return 1
+
+    from . import figures  # matplotlib only once the input is known to be good
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        log('error: cannot create the output directory %s: %s' % (out, e))
+        return 1
+    started = time.time()
+    runs = [analysis.analyze(d, cfg) for d in datas]
+    _unique_prefixes(runs)
+    failed = False
+    for a in runs:
+        for note in a.notes:
+            log('  %s: %s' % (a.stem, note))
+        a.figures, a.figures_skipped = [], {}
+        for stem, fn in figures.figure_plan(a):
+            name, why = _draw(fn, (a,), os.path.join(out, a.prefix + stem + '.png'), log)
+            if name:
+                a.figures.append(name)
+            else:
+                a.figures_skipped[a.prefix + stem] = why
+                failed = failed or why.startswith('failed')
+                log('  %s: figure %s not drawn: %s' % (a.stem, a.prefix + stem, why))
+    comparison, comparison_skipped = [], {}
+    if len(runs) > 1:
+        for stem, fn in figures.COMPARISONS:
+            name, why = _draw(fn, (runs,), os.path.join(out, stem + '.png'), log)
+            if name:
+                comparison.append(name)
+            else:
+                comparison_skipped[stem] = why
+                failed = failed or why.startswith('failed')
+                log('  figure %s not drawn: %s' % (stem, why))
+    metrics_path = report.write_metrics_json(runs, os.path.join(out, 'metrics.json'),
+                                             comparison)
+    summary_path = report.write_summary(runs, os.path.join(out, 'summary.md'), comparison,
+                                        comparison_skipped)
+    n_figs = sum(len(a.figures) for a in runs) + len(comparison)
+    log('analysis and figures: %.1f s; bag reading: %s' % (
+        time.time() - started, ', '.join('%.1f s' % d.read_time_s for d in datas)))
+    log('figures (%d PNG): %s' % (n_figs, os.path.abspath(out)))
+    log('summary: %s' % os.path.abspath(summary_path))
+    log('metrics: %s' % os.path.abspath(metrics_path))
+    return 1 if failed else 0

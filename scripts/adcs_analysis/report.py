@@ -1,0 +1,174 @@
+"""metrics.json and summary.md from analysed bags."""
+
+import json
+import math
+import os
+
+import numpy as np
+
+# The reference report's numbers (DECISIONS "Results in the report to compare against").
+REPORT_REFERENCE = {
+    'detumble_time_to_1deg_s': '< 2500',
+    'rate_after_fine_phase_deg_s': '~0.03',
+    'propellant_per_orbit_pointing_g': {'jets': 12.9, 'wheels_and_jets': 0.035},
+    'peak_wheel_momentum_max_nms': 'well below 0.020',
+    'error_angle': 'wheels + jets smaller than jets only',
+}
+PRETTY = {'wheels_and_jets': 'wheels + jets', 'jets': 'jets only', 'unknown': 'unknown'}
+
+
+def clean(obj):
+    """obj with numpy scalars/arrays turned into Python values and NaN/inf into None."""
+    if isinstance(obj, dict):
+        return dict((str(k), clean(v)) for k, v in obj.items())
+    if isinstance(obj, (list, tuple)):
+        return [clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return clean(obj.tolist())
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
+
+
+def write_metrics_json(runs, path, comparison_figures=()):
+    """metrics.json: {"bags": [metrics of each bag, with its figures], "comparison_figures",
+    "report_reference"}."""
+    doc = {'bags': [dict(a.metrics, figures=a.figures, figures_not_drawn=a.figures_skipped)
+                    for a in runs],
+           'comparison_figures': list(comparison_figures),
+           'report_reference': REPORT_REFERENCE}
+    with open(path, 'w') as f:
+        json.dump(clean(doc), f, indent=2, sort_keys=False)
+        f.write('\n')
+    return path
+
+
+def _num(x, fmt='%.4g'):
+    return 'n/a' if x is None or (isinstance(x, float) and not math.isfinite(x)) else fmt % x
+
+
+def _stats(s, fmt='%.3g'):
+    if not s or not s.get('n'):
+        return 'n/a'
+    return '%s / %s / %s' % (_num(s['mean'], fmt), _num(s['p95'], fmt), _num(s['max'], fmt))
+
+
+def _rows(runs):
+    """[(label, [cell per run], report cell)] of the summary table."""
+    modes = []
+    for a in runs:
+        for name in a.metrics.get('error_angle_deg', {}):
+            if name not in modes and name != 'POINTING_AFTER_SLEW':
+                modes.append(name)
+    rows = []
+
+    def row(label, fn, ref=''):
+        rows.append((label, [fn(a.metrics) for a in runs], ref))
+
+    row('actuator configuration', lambda m: PRETTY.get(m['actuator_config'],
+                                                        m['actuator_config']))
+    row('bag', lambda m: '`%s` (%.0f MB, read in %.1f s)' % (
+        os.path.basename(m['bag']), m['bag_size_mb'], m['read_time_s']))
+    row('mission duration [s]', lambda m: _num(m.get('duration_s'), '%.1f'))
+    row('truth ticks in bag / expected (t_end/dt + 1)', lambda m: (
+        '%d / %d (%d missing in %d gap(s))' % (
+            m['ticks']['ticks_in_bag'], m['ticks']['ticks_expected'],
+            m['ticks']['ticks_missing'], m['ticks']['n_gaps']) if m.get('ticks') else 'n/a'))
+    row('detumble: first t with true abs(omega) < 1 deg/s [s]',
+        lambda m: _num(m.get('detumble_time_to_1deg_s'), '%.1f'), '< 2500')
+    row('rate after the fine phase (first SLEW tick) [deg/s]',
+        lambda m: _num(m.get('rate_after_fine_phase_deg_s'), '%.4f'), '~0.03')
+    row('first SLEW tick [s]', lambda m: _num(m.get('first_slew_t_s'), '%.1f'))
+    for name in modes:
+        row('error angle %s mean / p95 / max [deg]' % name,
+            lambda m, n=name: _stats(m.get('error_angle_deg', {}).get(n)))
+    row('error angle after the slew (Sun, Earth, desat.) mean / p95 / max [deg]',
+        lambda m: _stats(m.get('error_angle_deg', {}).get('POINTING_AFTER_SLEW')),
+        'smaller with wheels')
+    row('propellant per orbit in pointing [g]',
+        lambda m: _num(m.get('propellant_per_orbit_pointing_g'), '%.4g'),
+        '12.9 (jets only), 0.035 (wheels + jets)')
+    row('propellant used in pointing [g] / pointing duration [s]',
+        lambda m: '%s / %s' % (_num(m.get('propellant_pointing_g'), '%.4g'),
+                               _num(m.get('pointing_duration_s'), '%.1f')))
+    row('total propellant (final TruthState.propellant_used) [g]',
+        lambda m: _num(m.get('propellant_total_g'), '%.4f'))
+    row('peak abs(h_i) of the wheels [N m s]', lambda m: (
+        '%s (wheels: %s)' % (_num(m.get('peak_wheel_momentum_max_nms'), '%.5f'),
+                             ', '.join('%.4f' % h for h in m['peak_wheel_momentum_nms']))
+        if m.get('peak_wheel_momentum_nms') else 'n/a'), 'well below 0.020')
+    row('star-tracker availability from the first SLEW on',
+        lambda m: _num(None if m.get('star_tracker_availability_after_detumble') is None
+                       else 100 * m['star_tracker_availability_after_detumble'], '%.2f %%'))
+    row('gyro-propagation (source 2) fraction / intervals', lambda m: (
+        '%s / %d' % (_num(100 * m['gyro_propagation_fraction'], '%.2f %%'),
+                     m['gyro_propagation_intervals'])
+        if m.get('gyro_propagation_fraction') is not None else 'n/a'))
+    row('estimation error mean / p95 / max [deg]',
+        lambda m: _stats(m.get('estimation_error_deg'), '%.4g'))
+    row('late / rejected commands', lambda m: (
+        '%s / %s' % (m['lockstep']['late_commands'], m['lockstep']['rejected_commands'])
+        if m.get('lockstep') else 'no lockstep diagnostics in the bag'))
+    row('mean real-time factor (sim s / wall s)', lambda m: (
+        _num(m['lockstep']['real_time_factor_mean'], '%.1f') if m.get('lockstep')
+        else 'no lockstep diagnostics in the bag'))
+    return rows
+
+
+def _table(runs):
+    header = ['quantity'] + [PRETTY.get(a.config_name, a.config_name) for a in runs] + [
+        'report']
+    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+    for label, cells, ref in _rows(runs):
+        lines.append('| ' + ' | '.join([label] + cells + [ref]) + ' |')
+    return lines
+
+
+def write_summary(runs, path, comparison_figures=(), comparison_skipped=None):
+    """summary.md: the comparison table, notes, figures and mode transitions per bag."""
+    lines = ['# Mission analysis', '',
+             'Generated by `scripts/analyze` from %s. Times are sim seconds since the epoch '
+             '(ROS time - %d s). Error angles are true values: rotation angle of '
+             'A_BN(truth) A_TN^T; estimation error: rotation angle of A_est A_true^T.'
+             % (', '.join('`%s`' % a.path for a in runs), int(runs[0].cfg.epoch_unix_s)), '']
+    lines.append('## %s' % ('Configurations side by side' if len(runs) > 1 else 'Results'))
+    lines.append('')
+    lines += _table(runs)
+    lines.append('')
+    lines.append('Propellant per orbit = (propellant at the end - at the first SLEW tick) / '
+                 'pointing duration x orbit period %.2f s.' % runs[0].cfg.orbit_period_s)
+    for a in runs:
+        lines += ['', '## %s: `%s`' % (PRETTY.get(a.config_name, a.config_name), a.path), '']
+        notes = list(a.notes)
+        if a.table('lockstep') is None:
+            notes.append('no lockstep statistics: the bag has no /diagnostics topic'
+                         if '/diagnostics' in a.data.missing else
+                         'no lockstep statistics: no lockstep status in /diagnostics')
+        for name, why in a.figures_skipped.items():
+            notes.append('figure %s not drawn: %s' % (name, why))
+        gaps = (a.metrics.get('ticks') or {}).get('gaps', [])
+        if gaps:
+            notes.append('missing truth ticks: ' + ', '.join(
+                '%.1f-%.1f s' % (g0, g1) for g0, g1 in gaps[:10]) + (
+                ' and %d more' % (len(gaps) - 10) if len(gaps) > 10 else ''))
+        if notes:
+            lines.append('Notes:')
+            lines += ['- %s' % n for n in notes]
+            lines.append('')
+        lines.append('Mode transitions:')
+        for tr in a.data.transitions:
+            lines.append('- t = %.1f s: %s (%s)' % (tr.t, tr.mode_name, tr.reason))
+        if not a.data.transitions:
+            lines.append('- none recorded (/fsw/mode)')
+        lines += ['', 'Figures:']
+        lines += ['- [%s](%s)' % (f, f) for f in a.figures]
+    if len(runs) > 1:
+        lines += ['', '## Comparison figures', '']
+        lines += ['- [%s](%s)' % (f, f) for f in comparison_figures]
+        lines += ['- %s not drawn: %s' % (f, why)
+                  for f, why in sorted((comparison_skipped or {}).items())]
+    with open(path, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+    return path
