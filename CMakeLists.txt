@@ -87,7 +87,10 @@ install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_si
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/bench scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY scripts/adcs_analysis DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  PATTERN __pycache__ EXCLUDE)
 
 # ---- tests ----
 if(CATKIN_ENABLE_TESTING)
@@ -122,4 +125,6 @@ if(CATKIN_ENABLE_TESTING)
     test/integration/test_graph_matches_sim.cpp)
   target_link_libraries(test_graph_matches_sim adcs_nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
+  # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
+  catkin_add_nosetests(test/python)
 endif()

@@ -38,6 +38,7 @@ test: build lint
 bench: build
 	@$(CATKIN_MAKE) adcs_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
 	@$(WS)/devel/lib/cubesat_adcs/adcs_bench --benchmark_counters_tabular=true
+	@$(ROOT)/scripts/bench
 
 format:
 	@cd $(ROOT) && clang-format -i $$(git ls-files '*.cpp' '*.h')

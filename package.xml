@@ -37,10 +37,16 @@
   <exec_depend>liberfa1</exec_depend>
 
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rviz</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>python3-nose</test_depend>
+  <test_depend>genmsg</test_depend>
+  <test_depend>genpy</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -8,9 +8,21 @@ import os
 import numpy as np
 import yaml
 
-# scripts/adcs_analysis/config.py -> <project>/config
-DEFAULT_CONFIG_DIR = os.path.normpath(
-    os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', 'config'))
+
+def _default_config_dir():
+    """<project>/config next to scripts/ (source tree), else the installed package's share."""
+    here = os.path.normpath(
+        os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', 'config'))
+    if os.path.isdir(here):
+        return here
+    try:
+        import rospkg
+        return os.path.join(rospkg.RosPack().get_path('cubesat_adcs'), 'config')
+    except Exception:  # rospkg missing or package not on ROS_PACKAGE_PATH: report `here`
+        return here
+
+
+DEFAULT_CONFIG_DIR = _default_config_dir()
 
 
 class ConfigError(Exception):

@@ -297,6 +297,8 @@ def propellant(a, path):
         ax.axvline(a.t_first_slew, color='k', ls=':', lw=1)
         ax.annotate(' first SLEW', (a.t_first_slew, 0.02), xycoords=('data', 'axes fraction'),
                     fontsize=8)
+    ax.set_xlim(0, a.t_end)
+    ax.set_ylim(0, max(1.05e3 * np.max(state.propellant_used), 1e-3))
     ax.set_xlabel('time t [s]')
     ax.set_ylabel('propellant used m [g]')
     ax.set_title('whole mission: %.3f g' % (state.propellant_used[-1] * 1e3), fontsize=10)
@@ -305,8 +307,9 @@ def propellant(a, path):
     if a.t_first_slew is not None and per_orbit is not None:
         sel = state.t >= a.t_first_slew - 0.5 * a.cfg.control_period_s
         m = (state.propellant_used[sel] - state.propellant_used[sel][0]) * 1e3
-        ax.plot(state.t[sel], m, color='tab:red')
+        ax.plot(*_gapped(state.t[sel], m, a.cfg.control_period_s), color='tab:red')
         ax.set_xlim(state.t[sel][0], state.t[sel][-1])
+        ax.set_ylim(0, max(1.05 * np.max(m), 1e-3))
         ax.set_title('pointing only: %.4g g in %.0f s = %.4g g per orbit (T = %.1f s)'
                      % (m[-1], a.metrics['pointing_duration_s'], per_orbit,
                         a.cfg.orbit_period_s), fontsize=10)

@@ -1,0 +1,396 @@
+"""End-to-end test of scripts/analyze on small synthetic mission bags written here.
+
+No ROS master and no workspace: the message classes are generated from msg/*.msg with genmsg
+and genpy, the bags are written with rosbag.Bag, and the analysis reads them back with the
+definitions stored in the bags. The synthetic mission has closed-form truth (see Mission).
+"""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, '..', '..'))
+sys.path.insert(0, os.path.join(ROOT, 'scripts'))
+
+import genmsg  # noqa: E402
+import genmsg.msg_loader  # noqa: E402
+import genpy  # noqa: E402
+import genpy.dynamic  # noqa: E402
+import rosbag  # noqa: E402
+
+from adcs_analysis import cli  # noqa: E402
+
+EPOCH = 1727009040  # DECISIONS "Epoch": UNIX time of t0
+DT = 0.1  # config/mission.yaml control_period_s
+ORBIT_PERIOD_S = 5676.978  # config/orbit.yaml -> 2 pi sqrt(a^3 / mu)
+TYPES = ['cubesat_adcs/TruthState', 'cubesat_adcs/Disturbances',
+         'cubesat_adcs/StarTrackerMeasurement', 'cubesat_adcs/AttitudeEstimate',
+         'cubesat_adcs/TorqueCommand', 'cubesat_adcs/ActuatorCommand',
+         'cubesat_adcs/ModeStatus', 'diagnostic_msgs/DiagnosticArray']
+
+
+def message_classes():
+    """Python classes of TYPES generated from the .msg files (project and system)."""
+    search = {'cubesat_adcs': [os.path.join(ROOT, 'msg')]}
+    for pkg in ('std_msgs', 'geometry_msgs', 'diagnostic_msgs'):
+        search[pkg] = [os.path.join('/usr/share', pkg, 'msg')]
+    ctx = genmsg.MsgContext.create_default()
+    classes = {}
+    for t in TYPES:
+        spec = genmsg.msg_loader.load_msg_by_type(ctx, t, search)
+        genmsg.msg_loader.load_depends(ctx, spec, search)
+        classes.update(genpy.dynamic.generate_dynamic(t, genmsg.compute_full_text(ctx, spec)))
+    return classes
+
+
+def rot_x(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+
+def rot_y(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]])
+
+
+def rot_z(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+class Mission(object):
+    """A 100 s synthetic mission with closed-form truth, at 10 Hz (ticks 0..1000).
+
+    Modes: coarse 0-40 s, fine 40-50, SLEW 50-60, SUN 60-80, EARTH 80-90, DESAT 90-92,
+    EARTH 92-100. |omega| = 12 exp(-t / 10) deg/s. True error angle per mode (A_TN =
+    R1(alpha) A_BN): SLEW 10, SUN 0.5, EARTH 1, DESAT 2 deg. Estimate = R2(0.01 deg) A_BN, valid
+    from 10 s. Star tracker invalid (gyro propagation) 70-75 s. Propellant 1e-5 kg/s to 50 s,
+    then 1e-6 kg/s. h_rw = c t / 100. Eclipse 80-100 s. Lockstep: 2 late commands from 60 s,
+    real-time factor 25. The recorder misses ticks 0-4 and 300-309.
+    """
+
+    T_END = 100.0
+    MODES = [(0.0, 0), (40.0, 1), (50.0, 2), (60.0, 3), (80.0, 4), (90.0, 5), (92.0, 4)]
+    ALPHA_DEG = {2: 10.0, 3: 0.5, 4: 1.0, 5: 2.0}
+    EST_ERR_DEG = 0.01
+    H_PEAK = [0.001, -0.002, 0.003, -0.004]
+    RATE1, RATE2 = 1e-5, 1e-6
+    MISSING = set(range(0, 5)) | set(range(300, 310))
+
+    def mode(self, t):
+        return [m for t0, m in self.MODES if t >= t0 - 1e-9][-1]
+
+    def ticks(self):
+        return [k for k in range(int(round(self.T_END / DT)) + 1) if k not in self.MISSING]
+
+    def propellant(self, t):
+        return self.RATE1 * min(t, 50.0) + self.RATE2 * max(t - 50.0, 0.0)
+
+
+MODE_NAMES = ['DETUMBLE_COARSE', 'DETUMBLE_FINE', 'SLEW', 'SUN_POINTING', 'EARTH_POINTING',
+              'DESATURATION']  # msg/ModeStatus.msg
+
+
+def stamp(k):
+    return genpy.Time(EPOCH + k // 10, (k % 10) * 100000000)
+
+
+def vec(cls, v):
+    return cls(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+
+
+class FilteredBag(rosbag.Bag):
+    """rosbag.Bag writing only the topics in keep (all if keep is None)."""
+
+    def __init__(self, path, keep):
+        rosbag.Bag.__init__(self, path, 'w')
+        self.keep = keep
+
+    def write(self, topic, msg, t=None, raw=False, **kw):
+        if self.keep is None or topic in self.keep:
+            rosbag.Bag.write(self, topic, msg, t, raw, **kw)
+
+
+def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=None):
+    """Writes the synthetic Mission to path; wheels selects the actuator configuration, keep
+    (a set of topics) drops every other topic."""
+    c = message_classes()
+    Vector3 = c['geometry_msgs/Vector3']
+    mission = Mission()
+    w_dir = np.array([2.0, -1.0, 2.0]) / 3.0  # unit vector
+    with FilteredBag(path, keep) as bag:
+        for k_mode, (t0, mode) in enumerate(Mission.MODES):
+            k = int(round(t0 / DT))
+            m = c['cubesat_adcs/ModeStatus'](
+                mode=mode, mode_name=MODE_NAMES[mode], reason='synthetic',
+                previous_mode=Mission.MODES[k_mode - 1][1] if k_mode else mode)
+            m.header.stamp = stamp(k)
+            bag.write('/fsw/mode', m, stamp(max(k, 5)))
+        for k in mission.ticks():
+            t = k * DT
+            mode = mission.mode(t)
+            A = rot_z(0.01 * t) @ rot_x(0.02 * t)
+            w = np.radians(12.0 * math.exp(-t / 10.0)) * w_dir
+            s = c['cubesat_adcs/TruthState'](tick=k, A_BN=list(A.ravel()),
+                                             omega_BN_B=vec(Vector3, w),
+                                             h_rw=[h * t / 100.0 for h in Mission.H_PEAK],
+                                             propellant_used=mission.propellant(t),
+                                             lit_fraction=0.0 if t >= 80.0 else 1.0)
+            s.header.stamp = stamp(k)
+            bag.write('/sim/state', s, stamp(k))
+            if with_disturbances:
+                d = c['cubesat_adcs/Disturbances'](gravity_gradient=vec(Vector3, [1e-9, 0, 0]),
+                                                   drag=vec(Vector3, [0, 1e-7, 0]),
+                                                   magnetic=vec(Vector3, [0, 0, 1e-7]),
+                                                   srp=vec(Vector3, [1e-8, 1e-8, 0]))
+                d.header.stamp = stamp(k)
+                bag.write('/sim/disturbances', d, stamp(k))
+            blinded = 70.0 <= t < 75.0 - 1e-9
+            st = c['cubesat_adcs/StarTrackerMeasurement'](valid=not blinded, sun_in_fov=blinded)
+            st.header.stamp = stamp(k)
+            bag.write('/sensors/star_tracker', st, stamp(k))
+            A_est = rot_y(math.radians(Mission.EST_ERR_DEG)) @ A
+            est = c['cubesat_adcs/AttitudeEstimate'](attitude_valid=t >= 10.0,
+                                                     source=2 if blinded else 1,
+                                                     A_BN=list(A_est.ravel()))
+            est.header.stamp = stamp(k)
+            bag.write('/fsw/attitude', est, stamp(k))
+            alpha = Mission.ALPHA_DEG.get(mode)
+            A_TN = rot_x(math.radians(alpha)) @ A if alpha is not None else np.eye(3)
+            target = 0 if mode < 2 else (1 if mode == 3 else 2)
+            tc = c['cubesat_adcs/TorqueCommand'](mode=mode, actuators=1 if wheels and mode >= 2
+                                                 else 0, target=target,
+                                                 A_TN=list(A_TN.ravel()),
+                                                 error_angle=math.radians(alpha or 0.0))
+            tc.header.stamp = stamp(k)
+            bag.write('/fsw/torque_command', tc, stamp(k))
+            ac = c['cubesat_adcs/ActuatorCommand'](jet_on=[k % 2 == 0, k % 3 == 0, False,
+                                                           mode == 0])
+            ac.header.stamp = stamp(k)
+            bag.write('/actuators/command', ac, stamp(k))
+            if with_diagnostics and k % 10 == 0:
+                KV = c['diagnostic_msgs/KeyValue']
+                status = c['diagnostic_msgs/DiagnosticStatus'](
+                    name='truth_dynamics: lockstep', values=[
+                        KV(key='tick', value=str(k)),
+                        KV(key='late commands', value='2' if t >= 60.0 else '0'),
+                        KV(key='rejected commands', value='0'),
+                        KV(key='real-time factor', value='25')])
+                other = c['diagnostic_msgs/DiagnosticStatus'](name='gyro: inputs')
+                arr = c['diagnostic_msgs/DiagnosticArray'](status=[other, status])
+                arr.header.stamp = stamp(k)
+                bag.write('/diagnostics', arr, stamp(k))
+
+
+class AnalyzeBagTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix='adcs_analyze_test_')
+        cls.wheels = os.path.join(cls.tmp, 'wheels.bag')
+        cls.jets = os.path.join(cls.tmp, 'jets.bag')
+        write_bag(cls.wheels, wheels=True)
+        # the jets bag lacks /sim/disturbances and /diagnostics
+        write_bag(cls.jets, wheels=False, with_disturbances=False, with_diagnostics=False)
+        cls.out = os.path.join(cls.tmp, 'out')
+        cls.log = []
+        cls.status = cli.main([cls.wheels, cls.jets, '--out', cls.out], log=cls.log.append)
+        with open(os.path.join(cls.out, 'metrics.json')) as f:
+            cls.metrics = json.load(f)
+        cls.by_config = dict((b['actuator_config'], b) for b in cls.metrics['bags'])
+        with open(os.path.join(cls.out, 'summary.md')) as f:
+            cls.summary = f.read()
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_exit_status_and_final_lines(self):
+        self.assertEqual(self.status, 0, '\n'.join(self.log))
+        self.assertTrue(self.log[-3].startswith('figures (') and self.out in self.log[-3])
+        self.assertIn('summary.md', self.log[-2])
+        self.assertIn('metrics.json', self.log[-1])
+
+    def test_every_png_exists_and_is_not_empty(self):
+        expected = ['wheels_and_jets_fig2_disturbance_accelerations',
+                    'wheels_and_jets_fig10_error_angle', 'wheels_and_jets_fig11_wheel_momenta',
+                    'wheels_and_jets_propellant', 'wheels_and_jets_lockstep',
+                    'jets_fig8_error_angle', 'jets_fig9_propellant',
+                    'comparison_error_angle', 'comparison_propellant']
+        for cfg in ('wheels_and_jets', 'jets'):
+            expected += ['%s_%s' % (cfg, f) for f in (
+                'fig4_omega_detumbling', 'fig5_omega_detumbling_zoom', 'fig6_dcm_detumbling',
+                'fig7_jet_commands_detumbling', 'estimation_error', 'mode_timeline')]
+        for name in expected:
+            path = os.path.join(self.out, name + '.png')
+            self.assertTrue(os.path.isfile(path), path)
+            with open(path, 'rb') as f:
+                self.assertEqual(f.read(8), b'\x89PNG\r\n\x1a\n', path)
+            self.assertGreater(os.path.getsize(path), 5000, path)
+        drawn = self.by_config['wheels_and_jets']['figures'] + self.by_config['jets'][
+            'figures'] + self.metrics['comparison_figures']
+        self.assertEqual(sorted(drawn), sorted(n + '.png' for n in expected))
+
+    def test_missing_topics_named(self):
+        jets = self.by_config['jets']
+        self.assertEqual(sorted(jets['missing_topics']), ['/diagnostics', '/sim/disturbances'])
+        self.assertIn('jets_fig3_disturbance_accelerations', jets['figures_not_drawn'])
+        self.assertIn('/sim/disturbances', jets['figures_not_drawn'][
+            'jets_fig3_disturbance_accelerations'])
+        self.assertTrue(any('/sim/disturbances' in line and 'figs 2/3' in line
+                            for line in self.log))
+        self.assertIn('no lockstep statistics: the bag has no /diagnostics topic', self.summary)
+        self.assertIsNone(jets['lockstep'])
+        self.assertIn('comparison_disturbance_accelerations not drawn', self.summary)
+
+    def test_ticks_and_gaps(self):
+        # ticks 0..1000 expected; 0-4 and 300-309 missing
+        for b in self.metrics['bags']:
+            self.assertEqual(b['ticks']['ticks_expected'], 1001)
+            self.assertEqual(b['ticks']['ticks_in_bag'], 1001 - 15)
+            np.testing.assert_allclose(b['ticks']['gaps'], [[0.0, 0.4], [30.0, 30.9]],
+                                       atol=1e-9)
+            self.assertAlmostEqual(b['duration_s'], 100.0, places=6)
+
+    def test_detumble_metrics(self):
+        for b in self.metrics['bags']:
+            # 12 exp(-t / 10) < 1 for t > 10 ln 12 = 24.849 s: first tick 24.9 s
+            self.assertAlmostEqual(b['detumble_time_to_1deg_s'], 24.9, places=6)
+            # first SLEW tick 50 s: 12 exp(-5) deg/s
+            self.assertAlmostEqual(b['first_slew_t_s'], 50.0, places=6)
+            self.assertAlmostEqual(b['rate_after_fine_phase_deg_s'], 12 * math.exp(-5),
+                                   places=6)
+
+    def test_error_angle_per_mode(self):
+        for b in self.metrics['bags']:
+            e = b['error_angle_deg']
+            for name, alpha in (('SLEW', 10.0), ('SUN_POINTING', 0.5), ('EARTH_POINTING', 1.0),
+                                ('DESATURATION', 2.0)):
+                for key in ('mean', 'p95', 'max'):
+                    self.assertAlmostEqual(e[name][key], alpha, places=6, msg=name)
+            # ticks per mode: SLEW 500-599, DESAT 900-919
+            self.assertEqual(e['SLEW']['n'], 100)
+            self.assertEqual(e['DESATURATION']['n'], 20)
+            self.assertNotIn('DETUMBLE_COARSE', e)
+
+    def test_propellant(self):
+        for b in self.metrics['bags']:
+            # final propellant of the state topic: 1e-5 * 50 + 1e-6 * 50 kg = 0.55 g
+            self.assertAlmostEqual(b['propellant_total_g'], 0.55, places=9)
+            # 1e-6 kg/s over the pointing phase, scaled to one orbit, in g
+            self.assertAlmostEqual(b['propellant_per_orbit_pointing_g'],
+                                   1e-3 * ORBIT_PERIOD_S, places=2)
+            self.assertAlmostEqual(b['propellant_pointing_g'], 0.05, places=9)
+
+    def test_wheels_availability_estimation_lockstep(self):
+        w = self.by_config['wheels_and_jets']
+        np.testing.assert_allclose(w['peak_wheel_momentum_nms'], np.abs(Mission.H_PEAK),
+                                   rtol=1e-12)
+        # from 50 s: 501 samples, 70.0-74.9 s (50) invalid
+        self.assertAlmostEqual(w['star_tracker_availability_after_detumble'], 451 / 501)
+        self.assertEqual(w['gyro_propagation_intervals'], 1)
+        for key in ('mean', 'p95', 'max'):
+            self.assertAlmostEqual(w['estimation_error_deg'][key], Mission.EST_ERR_DEG,
+                                   places=9)
+        # valid from 10 s: ticks 100..1000 minus the 10 missing ones
+        self.assertEqual(w['estimation_error_deg']['n'], 901 - 10)
+        self.assertEqual(w['lockstep']['late_commands'], 2)
+        self.assertEqual(w['lockstep']['rejected_commands'], 0)
+        self.assertAlmostEqual(w['lockstep']['real_time_factor_mean'], 25.0)
+
+    def test_summary_side_by_side(self):
+        self.assertIn('| quantity | wheels + jets | jets only | report |', self.summary)
+        self.assertIn('12.9 (jets only), 0.035 (wheels + jets)', self.summary)
+        self.assertIn('0.5500', self.summary)  # total propellant [g], 4 decimals
+
+    def test_one_bag_with_only_state_and_modes(self):
+        # default output directory <bag dir>/analysis; the figures needing only /sim/state
+        # (and the modes) are drawn, every other one is named with its missing topic
+        tmp = tempfile.mkdtemp(prefix='adcs_analyze_one_')
+        try:
+            bag = os.path.join(tmp, 'one.bag')
+            write_bag(bag, wheels=True, keep={'/sim/state', '/fsw/mode'})
+            log = []
+            self.assertEqual(cli.main([bag], log=log.append), 0, '\n'.join(log))
+            out = os.path.join(tmp, 'analysis')
+            with open(os.path.join(out, 'summary.md')) as f:
+                summary = f.read()
+            self.assertIn('## Results', summary)
+            self.assertNotIn('Comparison', summary)
+            with open(os.path.join(out, 'metrics.json')) as f:
+                b = json.load(f)['bags'][0]
+            # without /fsw/torque_command the configuration is unknown: prefix = bag stem
+            self.assertEqual(b['actuator_config'], 'unknown')
+            self.assertEqual(sorted(b['figures']), [
+                'one_fig4_omega_detumbling.png', 'one_fig5_omega_detumbling_zoom.png',
+                'one_fig6_dcm_detumbling.png', 'one_mode_timeline.png', 'one_propellant.png',
+                'one_wheel_momenta.png'])
+            self.assertIn('/fsw/torque_command', b['figures_not_drawn']['one_error_angle'])
+            self.assertIn('/actuators/command',
+                          b['figures_not_drawn']['one_fig7_jet_commands_detumbling'])
+            # the modes come from /fsw/mode alone: first SLEW at 50 s, 0.05 g in pointing
+            self.assertAlmostEqual(b['first_slew_t_s'], 50.0, places=6)
+            self.assertAlmostEqual(b['propellant_pointing_g'], 0.05, places=9)
+            for topic in ('/sim/disturbances', '/fsw/attitude', '/diagnostics'):
+                self.assertIn(topic, summary)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+class UnreadableBagTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix='adcs_analyze_bad_')
+        good = os.path.join(cls.tmp, 'good.bag')
+        write_bag(good, wheels=True, with_disturbances=False)
+        cls.truncated = os.path.join(cls.tmp, 'truncated.bag')
+        with open(good, 'rb') as f:
+            data = f.read()
+        with open(cls.truncated, 'wb') as f:
+            f.write(data[:len(data) // 3])
+        cls.text = os.path.join(cls.tmp, 'notes.bag')
+        with open(cls.text, 'w') as f:
+            f.write('this is not a bag\n')
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def run_cli(self, bag):
+        log = []
+        status = cli.main([bag, '--out', os.path.join(self.tmp, 'out')], log=log.append)
+        return status, [line for line in log if line.startswith('error:')]
+
+    def test_truncated(self):
+        status, errors = self.run_cli(self.truncated)
+        self.assertEqual(status, 1)
+        self.assertIn('rosbag reindex', errors[0])
+        self.assertIn('unindexed', errors[0])
+        self.assertEqual(len(errors[0].splitlines()), 1)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, 'out', 'summary.md')))
+
+    def test_text_file_and_missing_file(self):
+        for bag in (self.text, os.path.join(self.tmp, 'absent.bag')):
+            status, errors = self.run_cli(bag)
+            self.assertEqual(status, 1)
+            self.assertIn(bag, errors[0])
+
+    def test_script_prints_no_traceback(self):
+        p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'analyze'),
+                            self.truncated, '--out', os.path.join(self.tmp, 'out2')],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=60)
+        self.assertEqual(p.returncode, 1)
+        self.assertNotIn('Traceback', p.stdout + p.stderr)
+        self.assertIn('rosbag reindex', p.stdout)
+
+
+if __name__ == '__main__':
+    unittest.main()

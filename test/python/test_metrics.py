@@ -1,0 +1,250 @@
+"""Unit tests of scripts/adcs_analysis/metrics.py (and the pure parts of bagio and config).
+
+Run: /usr/bin/python3 -m unittest discover -s test/python   or   nosetests3 test/python
+Every expected value is a closed form or a hand computation, stated next to it.
+"""
+
+import math
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..',
+                                'scripts'))
+
+from adcs_analysis import bagio  # noqa: E402
+from adcs_analysis import config  # noqa: E402
+from adcs_analysis import metrics as mx  # noqa: E402
+
+
+def rot_x(a):
+    """R1(a) of DECISIONS "Orbit" (frame rotation about x by a)."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+
+def rot_z(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+class RotationAngleTest(unittest.TestCase):
+    def test_angle_of_elementary_rotations(self):
+        # The rotation angle of R1(a) or R3(a) is |a| for a in [0, pi] (definition).
+        for a in (0.0, 1e-7, 1e-3, 0.3, 2.0, math.pi - 1e-4):
+            self.assertAlmostEqual(float(mx.rotation_angle(rot_x(a))), a, delta=1e-12)
+            self.assertAlmostEqual(float(mx.rotation_angle(rot_z(-a))), a, delta=1e-12)
+
+    def test_small_angle_is_accurate(self):
+        # acos((tr - 1) / 2) would give 0 or ~2e-8 here; atan2 keeps 1e-9 rad to 1e-6 relative.
+        self.assertAlmostEqual(float(mx.rotation_angle(rot_x(1e-9))) / 1e-9, 1.0, delta=1e-6)
+
+    def test_stack_and_relative_angle(self):
+        # R3(0.4) R3(0.1)^T = R3(0.3): angle 0.3; R1(a) R1(a)^T = I: angle 0.
+        A = np.stack([rot_z(0.4), rot_x(0.7)])
+        B = np.stack([rot_z(0.1), rot_x(0.7)])
+        np.testing.assert_allclose(mx.relative_angle(A, B), [0.3, 0.0], atol=1e-12)
+
+    def test_composed_rotation(self):
+        # Two quarter turns about orthogonal axes compose to a 120 deg rotation
+        # (quaternion product: cos(theta/2) = cos^2(pi/4) = 1/2).
+        R = rot_x(math.pi / 2) @ rot_z(math.pi / 2)
+        self.assertAlmostEqual(float(mx.rotation_angle(R)), 2 * math.pi / 3, delta=1e-12)
+
+
+class OmegaDotTest(unittest.TestCase):
+    def test_inertia_inverse(self):
+        # I = diag(1/30, 1/15, 13/150) (DECISIONS "Spacecraft"): I^-1 = diag(30, 15, 150/13).
+        inertia = np.diag([1 / 30, 1 / 15, 13 / 150])
+        T = np.array([[1e-6, 0, 0], [0, 1e-6, 1e-6], [0, 0, 0]])
+        expected = [30e-6, math.hypot(15e-6, 150e-6 / 13), 0.0]
+        np.testing.assert_allclose(mx.omega_dot_norm(T, inertia), expected, rtol=1e-12)
+
+
+class StatsTest(unittest.TestCase):
+    def test_stats_of_1_to_20(self):
+        # mean 10.5; numpy's linear p95 at position 0.95 * 19 = 18.05 -> 19 + 0.05 = 19.05.
+        s = mx.stats(np.arange(1, 21))
+        self.assertAlmostEqual(s['mean'], 10.5)
+        self.assertAlmostEqual(s['p95'], 19.05)
+        self.assertEqual(s['max'], 20.0)
+        self.assertEqual(s['n'], 20)
+
+    def test_non_finite_ignored_and_empty(self):
+        s = mx.stats([1.0, float('nan'), 3.0, float('inf')])
+        self.assertEqual((s['mean'], s['max'], s['n']), (2.0, 3.0, 2))
+        self.assertEqual(mx.stats([]), {'mean': None, 'p95': None, 'max': None, 'n': 0})
+
+    def test_per_mode(self):
+        # SLEW ticks carry 10, SUN 1 and 3, EARTH 2; unknown mode -1 is left out.
+        values = [10, 10, 1, 3, 2, 99]
+        modes = [2, 2, 3, 3, 4, -1]
+        out = mx.per_mode_stats(values, modes)
+        self.assertEqual(list(out), ['SLEW', 'SUN_POINTING', 'EARTH_POINTING'])
+        self.assertEqual(out['SLEW']['mean'], 10.0)
+        self.assertEqual(out['SUN_POINTING']['mean'], 2.0)
+        self.assertEqual(out['SUN_POINTING']['max'], 3.0)
+        self.assertEqual(out['EARTH_POINTING']['n'], 1)
+
+    def test_mode_names(self):
+        # msg/ModeStatus.msg: MODE_SLEW = 2, MODE_SAFE = 6.
+        self.assertEqual(mx.mode_name(2), 'SLEW')
+        self.assertEqual(mx.mode_name(6), 'SAFE')
+        self.assertEqual(mx.mode_name(9), 'UNKNOWN')
+
+
+class TimelineTest(unittest.TestCase):
+    def test_first_time_below_with_gap(self):
+        # |w| = 12 exp(-t / 10) deg/s drops below 1 deg/s at t = 10 ln 12 = 24.85 s; with
+        # ticks 24.5-25.4 missing the first sample below is 25.5 s.
+        t = np.round(np.arange(0, 400) * 0.1, 10)
+        t = t[(t < 24.5) | (t > 25.4)]
+        w = 12 * np.exp(-t / 10)
+        self.assertAlmostEqual(mx.first_time_below(t, w, 1.0), 25.5)
+        self.assertIsNone(mx.first_time_below(t, w, 1e-6))
+
+    def test_step_lookup(self):
+        # zero-order hold of modes set at ticks 0, 10, 20; fill before the first
+        out = mx.step_lookup([-1, 0, 5, 10, 19, 25], [0, 10, 20], [0, 1, 2])
+        np.testing.assert_array_equal(out, [-1, 0, 0, 1, 1, 2])
+        np.testing.assert_array_equal(mx.step_lookup([3], [], []), [-1])
+
+    def test_join(self):
+        k, ia, ib = mx.join(np.array([1, 2, 3, 5]), np.array([2, 3, 4, 5]))
+        np.testing.assert_array_equal(k, [2, 3, 5])
+        np.testing.assert_array_equal(ia, [1, 2, 3])
+        np.testing.assert_array_equal(ib, [0, 1, 3])
+
+    def test_tick_coverage(self):
+        # t_end = 2 s at dt = 0.1: 21 ticks expected; ticks 0-2 and 10-11 missing.
+        k = np.array([3, 4, 5, 6, 7, 8, 9, 12, 13, 14, 15, 16, 17, 18, 19, 20])
+        cov = mx.tick_coverage(k, 2.0, 0.1)
+        self.assertEqual(cov['ticks_expected'], 21)
+        self.assertEqual(cov['ticks_in_bag'], 16)
+        self.assertEqual(cov['ticks_missing'], 5)
+        np.testing.assert_allclose(cov['gaps'], [[0.0, 0.2], [1.0, 1.1]])
+
+    def test_tick_coverage_complete(self):
+        cov = mx.tick_coverage(np.arange(11), 1.0, 0.1)
+        self.assertEqual((cov['ticks_missing'], cov['gaps']), (0, []))
+
+    def test_intervals(self):
+        # runs of True; the missing samples 0.4, 0.5 inside a run are bridged unless
+        # max_gap_s is shorter than the gap.
+        t = [0.0, 0.1, 0.2, 0.3, 0.6, 0.7, 0.8]
+        f = [1, 1, 0, 1, 1, 0, 1]
+        self.assertEqual(mx.intervals(t, f, 0.1), [(0.0, 0.2), (0.3, 0.7), (0.8, 0.9)])
+        np.testing.assert_allclose(mx.intervals(t, f, 0.1, max_gap_s=0.15),
+                                   [(0.0, 0.2), (0.3, 0.4), (0.6, 0.7), (0.8, 0.9)])
+        self.assertEqual(mx.intervals([], [], 0.1), [])
+        self.assertEqual(mx.intervals([0.0, 0.1], [0, 0], 0.1), [])
+
+
+class PropellantTest(unittest.TestCase):
+    def test_per_orbit(self):
+        # m = 1e-5 t during detumbling to 50 s, then 1e-6 kg/s: from the first sample at or
+        # after 50 s to 100 s: 5e-5 kg in 50 s -> 1e-6 kg/s x 5676.98 s = 5.67698e-3 kg.
+        t = np.arange(0, 1001) * 0.1
+        t = t[(t < 49.95) | (t > 50.25)]  # the first pointing sample is at 50.3 s
+        m = np.where(t < 50, 1e-5 * t, 5e-4 + 1e-6 * (t - 50))
+        per_orbit, used, duration = mx.propellant_per_orbit(t, m, 50.0, 5676.98)
+        self.assertAlmostEqual(duration, 49.7, places=9)
+        self.assertAlmostEqual(used, 1e-6 * 49.7, places=15)
+        self.assertAlmostEqual(per_orbit, 1e-6 * 5676.98, places=12)
+
+    def test_no_pointing(self):
+        self.assertEqual(mx.propellant_per_orbit([0, 1], [0, 1], 5.0, 100.0),
+                         (None, None, None))
+        self.assertEqual(mx.propellant_per_orbit([0, 1], [0, 1], 1.0, 100.0), (None, 0.0, 0.0))
+
+
+class AvailabilityTest(unittest.TestCase):
+    def test_after_start(self):
+        # from t = 2 on: samples 2..9 (8), of which 4 and 5 invalid -> 6 / 8
+        t = np.arange(10.0)
+        valid = np.ones(10)
+        valid[[0, 1, 4, 5]] = 0
+        self.assertAlmostEqual(mx.availability(t, valid, 2.0), 0.75)
+        self.assertAlmostEqual(mx.availability(t, valid), 0.6)
+        self.assertIsNone(mx.availability(t, valid, 20.0))
+
+
+class ActuatorConfigTest(unittest.TestCase):
+    def test_config_rule(self):
+        # Detumbling (modes 0, 1) always uses jets (actuators 0); a pointing command (2..5)
+        # with ACTUATORS_WHEELS_AND_JETS = 1 makes the run "wheels_and_jets".
+        self.assertEqual(mx.actuator_config([0, 1, 2, 3], [0, 0, 1, 1]), 'wheels_and_jets')
+        self.assertEqual(mx.actuator_config([0, 1, 2, 3], [0, 0, 0, 0]), 'jets')
+        self.assertEqual(mx.actuator_config([0, 1, 6], [1, 1, 1]), 'jets')
+        self.assertEqual(mx.actuator_config([5], [1]), 'wheels_and_jets')
+
+
+class LockstepTest(unittest.TestCase):
+    def test_counters_and_rtf(self):
+        # rtf = sim / wall since the start. Wall times 1, 2, 4 s at sim 10, 20, 30 s:
+        # rtf 10, 10, 7.5; per interval 10 / 1 = 10 and 10 / 2 = 5; counters are cumulative.
+        ls = mx.lockstep_stats([10, 20, 30], [0, 1, 3], [0, 0, 1], [10, 10, 7.5])
+        self.assertEqual(ls['late_commands'], 3)
+        self.assertEqual(ls['rejected_commands'], 1)
+        self.assertAlmostEqual(ls['real_time_factor_mean'], 7.5)
+        self.assertAlmostEqual(ls['wall_time_s'], 4.0)
+        np.testing.assert_allclose(ls['rtf_interval'], [10.0, 5.0])
+        self.assertAlmostEqual(ls['real_time_factor_min_interval'], 5.0)
+
+    def test_empty(self):
+        ls = mx.lockstep_stats([], [], [], [])
+        self.assertIsNone(ls['late_commands'])
+        self.assertIsNone(ls['real_time_factor_mean'])
+
+
+class BuildTableTest(unittest.TestCase):
+    def test_sorted_deduplicated(self):
+        # rows out of order with tick 1 twice: one row per tick, the last one of tick 1 kept.
+        rows = [(0.2, 0.0, 0.0, 0.0), (0.1, 1.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0),
+                (0.1, 0.0, 0.0, 0.0)]
+        tb = bagio.build_table('star_tracker', rows, 0.1)
+        np.testing.assert_array_equal(tb.k, [0, 1, 2])
+        np.testing.assert_array_equal(tb.valid, [0.0, 0.0, 0.0])
+        self.assertEqual(len(tb), 3)
+        self.assertEqual(len(tb.take(tb.k > 0)), 2)
+
+    def test_matrix_columns(self):
+        row = (0.0, 7.0) + tuple(range(9)) + (0.1, 0.2, 0.3) + (1, 2, 3, 4) + (0.5, 1.0)
+        tb = bagio.build_table('state', [row], 0.1)
+        self.assertEqual(tb.A_BN.shape, (1, 3, 3))
+        self.assertEqual(tb.A_BN[0, 1, 2], 5.0)  # row-major: index 1 * 3 + 2
+        np.testing.assert_array_equal(tb.h_rw[0], [1, 2, 3, 4])
+        self.assertEqual(tb.lit_fraction[0], 1.0)
+
+    def test_empty(self):
+        tb = bagio.build_table('torque', [], 0.1)
+        self.assertEqual(len(tb), 0)
+
+
+class ConfigTest(unittest.TestCase):
+    def test_orbit_period(self):
+        # DECISIONS "Orbit": a = 6878.137 km, mu = 398600.4418 km^3/s^2 -> 5676.98 s.
+        self.assertAlmostEqual(config.orbit_period_s(6378.137, 398600.4418, 400.0, 600.0),
+                               5676.98, delta=0.005)
+
+    def test_epoch(self):
+        # DECISIONS "Epoch": 2024-09-22T12:44:00Z is UNIX 1727009040.
+        self.assertEqual(config.epoch_unix_s('2024-09-22T12:44:00'), 1727009040.0)
+
+    def test_project_config(self):
+        cfg = config.load_config()
+        # config/spacecraft.yaml: I = diag(1/30, 1/15, 13/150); actuators.yaml: 0.020 N m s.
+        np.testing.assert_allclose(np.diag(cfg.inertia_kgm2), [1 / 30, 1 / 15, 13 / 150])
+        self.assertEqual(cfg.wheel_max_momentum_nms, 0.020)
+        self.assertEqual(cfg.control_period_s, 0.1)
+
+    def test_missing_dir(self):
+        with self.assertRaises(config.ConfigError) as ctx:
+            config.load_config('/nonexistent/config')
+        self.assertIn('spacecraft.yaml', str(ctx.exception))
+
+
+if __name__ == '__main__':
+    unittest.main()
