@@ -125,6 +125,10 @@ if(CATKIN_ENABLE_TESTING)
     test/integration/test_graph_matches_sim.cpp)
   target_link_libraries(test_graph_matches_sim adcs_nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
+  add_rostest(test/integration/interfaces.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
   catkin_add_nosetests(test/python)
+  # A real recorded mission through the graph, analysed.
+  catkin_add_nosetests(test/integration/test_record_and_analyze.py
+    DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
 endif()
