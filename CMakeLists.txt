@@ -131,4 +131,5 @@ if(CATKIN_ENABLE_TESTING)
   # A real recorded mission through the graph, analysed.
   catkin_add_nosetests(test/integration/test_record_and_analyze.py
     DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  catkin_add_nosetests(test/integration/test_replay.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
 endif()

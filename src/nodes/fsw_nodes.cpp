@@ -8,7 +8,8 @@
 namespace adcs::nodes {
 
 namespace {
-constexpr std::uint32_t kQueue = 20;
+// Deep enough that a replay at many times real time loses nothing (the lockstep needs 2).
+constexpr std::uint32_t kQueue = 1000;
 
 std::uint8_t toMsg(AttitudeSource s) { return static_cast<std::uint8_t>(s); }
 
@@ -59,6 +60,10 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   const PlantConfig plant = loadPlantConfig(config);
   const FlightConfig flight = loadFlightConfig(config);
   estimator_ = std::make_unique<AttitudeEstimator>(flight.estimator, plant.spacecraft.inertia_B);
+  pnh.param("command_wait_ticks", command_wait_ticks_, command_wait_ticks_);
+  if (command_wait_ticks_ < 0) {
+    throw ConfigError(pnh.resolveName("command_wait_ticks") + ": must not be negative");
+  }
   sync_.registerCallback(&EstimatorNode::onSensors, this);
   command_sub_ = nh.subscribe("actuators/command", kQueue, &EstimatorNode::onCommand, this,
                               ros::TransportHints().tcpNoDelay());
@@ -114,7 +119,7 @@ void EstimatorNode::drain() {
     const auto it = delivered_.find(k - 1);
     if (it != delivered_.end()) {
       T_p = it->second;
-    } else if (last_tick_ >= 0 && pending_.size() < 3) {
+    } else if (last_tick_ >= 0 && static_cast<long>(pending_.size()) <= command_wait_ticks_) {
       return;  // the previous tick's command is still on its way
     }
     const auto sample = pending_.begin()->second;

@@ -55,6 +55,10 @@ class EstimatorNode {
   std::map<long, std::pair<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>> pending_;
   std::map<long, Vec3> delivered_;  ///< T_p of the actuator command of each tick
   long last_tick_ = -1;
+  /// Sensor ticks held back while the previous tick's actuator command has not arrived;
+  /// beyond that the estimator goes on with the last delivered torque (a dead allocator
+  /// must not stop the estimate). The replay waits longer: its commands all come, late.
+  int command_wait_ticks_ = 2;
   Vec3 last_T_p_B_ = Vec3::Zero();
   diagnostic_updater::Updater diagnostics_;
   InputHealth health_;

@@ -19,6 +19,7 @@ MissionRecorderNode::MissionRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh
   if (!pnh.getParam("bag", path) || path.empty()) {
     throw ConfigError(pnh.resolveName("bag") + ": missing (the bag file to write)");
   }
+  start_ = makeTickClock(loadRosConfig(nh)).stamp(0);
   bag_.open(path, rosbag::bagmode::Write);
   std::vector<ros::Subscriber> waited;
   auto subscribe = [&](const std::string& topic) {
@@ -43,9 +44,9 @@ MissionRecorderNode::~MissionRecorderNode() {
 
 void MissionRecorderNode::onMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& event,
                                     const std::string& topic) {
-  // Bag time is the receipt time on the sim clock; before the first /clock it is zero,
-  // which a bag cannot hold, so those (latched, start-up) messages get the earliest time.
-  const ros::Time t = std::max(event.getReceiptTime(), ros::TIME_MIN);
+  // Bag time is the receipt time on the sim clock; before the first /clock it is zero, so
+  // those (latched, start-up) messages get the mission epoch, the time of tick 0.
+  const ros::Time t = std::max(event.getReceiptTime(), start_);
   try {
     const auto& header = event.getConnectionHeader();
     const auto latching = header.find("latching");

@@ -27,6 +27,7 @@ class MissionRecorderNode {
   void onMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, const std::string& topic);
 
   rosbag::Bag bag_;
+  ros::Time start_;  ///< the epoch (tick 0): bag time of messages received before /clock
   std::vector<ros::Subscriber> subs_;
   std::map<std::string, long> counts_;
   std::unique_ptr<ReadyAnnouncer> ready_;

@@ -38,7 +38,8 @@ class RecordAndAnalyze(unittest.TestCase):
             ["roslaunch", "-p", str(port), "--no-summary",
              os.path.join(ROOT, "launch", "mission.launch"), "duration:=%g" % DURATION_S,
              "actuators:=jets", "record:=true", "bag:=" + cls.bag],
-            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600)
+            env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+            timeout=600)
         cls.analysis = subprocess.run(
             ["/usr/bin/python3", os.path.join(ROOT, "scripts", "analyze"), cls.bag, "--out",
              os.path.join(cls.dir, "analysis")],

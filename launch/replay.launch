@@ -1,0 +1,19 @@
+<launch>
+  <!-- Offline re-estimation: play the recorded sensor and actuator topics of a mission bag
+       (rosbag play with the recorded clock) into a fresh estimator that reads the current
+       config/*.yaml, so a user can retune it. The replayed estimate is published on
+       replay/attitude, next to the recorded fsw/attitude in the bag. -->
+  <arg name="bag" doc="mission bag recorded with record:=true"/>
+  <arg name="rate" default="10" doc="playback speed, x real time"/>
+  <arg name="config_dir" default="$(find cubesat_adcs)/config"/>
+
+  <include file="$(find cubesat_adcs)/launch/config.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+  </include>
+  <node pkg="cubesat_adcs" type="estimator_node" name="replay_estimator" output="screen">
+    <remap from="fsw/attitude" to="replay/attitude"/>
+    <param name="command_wait_ticks" value="100000"/>
+  </node>
+  <node pkg="rosbag" type="play" name="player" required="true" output="screen"
+        args="--clock --quiet --delay=1 --queue=100000 --rate=$(arg rate) --wait-for-subscribers $(arg bag) --topics /sensors/gyro /sensors/star_tracker /actuators/command"/>
+</launch>

@@ -1,0 +1,99 @@
+"""Replay: record a short mission, play its sensor and actuator topics into a fresh
+estimator (launch/replay.launch) and check that, with nothing changed, the replayed
+estimate equals the recorded one at every tick."""
+import os
+import shutil
+import socket
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rosbag
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+DURATION_S = 200.0
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def ros_env(port, log_dir):
+    return dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
+                ROS_HOSTNAME="127.0.0.1", ROS_LOG_DIR=log_dir)
+
+
+class Replay(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="adcs_replay_")
+        cls.bag = os.path.join(cls.dir, "mission.bag")
+        log = os.path.join(cls.dir, "log")
+        port = free_port()
+        cls.record = subprocess.run(
+            ["roslaunch", "-p", str(port), "--no-summary", os.path.join(ROOT, "launch", "mission.launch"),
+             "duration:=%g" % DURATION_S, "record:=true", "monitor:=false", "bag:=" + cls.bag],
+            env=ros_env(port, log), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT, timeout=600)
+        # Replay on a fresh master; this test process listens to replay/attitude there.
+        port = free_port()
+        os.environ.update(ros_env(port, log))
+        replay = subprocess.Popen(
+            ["roslaunch", "-p", str(port), "--no-summary", os.path.join(ROOT, "launch", "replay.launch"),
+             "bag:=" + cls.bag, "rate:=10"],
+            env=ros_env(port, log), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT)
+        import rospy
+        from cubesat_adcs.msg import AttitudeEstimate
+
+        cls.replayed = {}
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            try:
+                rospy.get_master().getSystemState()
+                break
+            except Exception:  # master not up yet
+                time.sleep(0.2)
+        rospy.init_node("replay_check", anonymous=True)
+        rospy.Subscriber("/replay/attitude", AttitudeEstimate,
+                         lambda m: cls.replayed.__setitem__(m.header.stamp.to_nsec(), m), queue_size=10000)
+        cls.replay_output = replay.communicate(timeout=600)[0]
+        cls.replay_code = replay.returncode
+        time.sleep(1.0)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def test_recording_worked(self):
+        self.assertEqual(self.record.returncode, 0, self.record.stdout.decode()[-3000:])
+
+    def test_replayed_estimate_equals_the_recorded_one(self):
+        self.assertEqual(self.replay_code, 0, self.replay_output.decode()[-3000:])
+        with rosbag.Bag(self.bag) as bag:
+            recorded = {m.header.stamp.to_nsec(): m for _, m, _ in bag.read_messages(topics=["/fsw/attitude"])}
+        self.assertGreater(len(recorded), DURATION_S / 0.1)
+        # Every tick replayed (the subscriber may join a few ticks late, never drop one after).
+        common = sorted(set(recorded) & set(self.replayed))
+        self.assertGreater(len(common), 0.95 * len(recorded))
+        first = min(recorded)
+        for stamp in common:
+            a, b = recorded[stamp], self.replayed[stamp]
+            tick = (stamp - first) // 100000000
+            self.assertEqual(a.attitude_valid, b.attitude_valid)
+            self.assertEqual(a.source, b.source)
+            self.assertEqual(list(a.A_BN), list(b.A_BN), "tick %d" % tick)
+            self.assertEqual((a.omega_BN_B.x, a.omega_BN_B.y, a.omega_BN_B.z),
+                             (b.omega_BN_B.x, b.omega_BN_B.y, b.omega_BN_B.z), "tick %d of %d, first replayed %d" % (tick, len(recorded), (min(self.replayed) - first) // 100000000))
+            self.assertEqual((a.disturbance_B.x, a.disturbance_B.y, a.disturbance_B.z),
+                             (b.disturbance_B.x, b.disturbance_B.y, b.disturbance_B.z))
+
+
+if __name__ == "__main__":
+    unittest.main()
