@@ -52,6 +52,14 @@ TickClock makeTickClock(const ParamSource& config) {
   return TickClock(unixSeconds(epoch), m.inRange("control_period_s", 1e-4, 10.0));
 }
 
+NodeConfig loadNodeConfig(const ros::NodeHandle& nh) {
+  MapParamSource source = loadRosConfig(nh);
+  PlantConfig plant = loadPlantConfig(source);
+  FlightConfig flight = loadFlightConfig(source);
+  TickClock clock = makeTickClock(source);
+  return NodeConfig{std::move(source), std::move(plant), std::move(flight), clock};
+}
+
 geometry_msgs::Vector3 toMsg(const Vec3& v) {
   geometry_msgs::Vector3 m;
   m.x = v.x();

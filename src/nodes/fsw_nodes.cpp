@@ -51,14 +51,13 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, double t_s) {
 
 // ---------------------------------------------------------------- estimator
 EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))),
+    : config_(loadNodeConfig(nh)), clock_(config_.clock),
       gyro_sub_(nh, "sensors/gyro", kQueue, ros::TransportHints().tcpNoDelay()),
       st_sub_(nh, "sensors/star_tracker", kQueue, ros::TransportHints().tcpNoDelay()),
       sync_(gyro_sub_, st_sub_, kQueue),
       diagnostics_(nh, pnh) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   estimator_ = std::make_unique<AttitudeEstimator>(flight.estimator, plant.spacecraft.inertia_B);
   pnh.param("command_wait_ticks", command_wait_ticks_, command_wait_ticks_);
   if (command_wait_ticks_ < 0) {
@@ -93,9 +92,7 @@ void EstimatorNode::onSensors(const sensor_msgs::Imu::ConstPtr& gyro,
     }
     pending_[k] = {*gyro, *st};
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "estimator: rejected sensor samples: %s", e.what());
+    health_.reject("estimator", "sensor samples", e);
   }
   drain();
 }
@@ -105,9 +102,7 @@ void EstimatorNode::onCommand(const cubesat_adcs::ActuatorCommand::ConstPtr& msg
     const long k = clock_.tickOf(msg->header.stamp);
     delivered_[k] = nodes::fromMsg(msg->delivered_torque_B, "delivered_torque_B");
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "estimator: rejected actuator command: %s", e.what());
+    health_.reject("estimator", "actuator command", e);
   }
   drain();
 }
@@ -162,23 +157,20 @@ void EstimatorNode::process(long k, const sensor_msgs::Imu& gyro,
     }
     ++health_.accepted;
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "estimator: rejected tick %ld: %s", k, e.what());
+    health_.reject("estimator", "tick " + std::to_string(k), e);
   }
   diagnostics_.update();
 }
 
 // ---------------------------------------------------------------- mode manager
 ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))),
+    : config_(loadNodeConfig(nh)), clock_(config_.clock),
       att_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
       wheel_sub_(nh, "sensors/wheels", kQueue, ros::TransportHints().tcpNoDelay()),
       sync_(att_sub_, wheel_sub_, kQueue),
       diagnostics_(nh, pnh) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   std::string actuators = "wheels_and_jets";
   pnh.param<std::string>("actuators", actuators, actuators);
   ActuatorConfig which;
@@ -258,9 +250,7 @@ void ModeManagerNode::onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& a
     command_pub_.publish(m);
     ++health_.accepted;
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "mode_manager: rejected inputs: %s", e.what());
+    health_.reject("mode_manager", "inputs", e);
   }
   diagnostics_.update();
 }
@@ -290,15 +280,14 @@ bool ModeManagerNode::onGetStatus(cubesat_adcs::GetStatus::Request&, cubesat_adc
 
 // ---------------------------------------------------------------- allocator
 AllocatorNode::AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))),
+    : config_(loadNodeConfig(nh)), clock_(config_.clock),
       cmd_sub_(nh, "fsw/torque_command", kQueue, ros::TransportHints().tcpNoDelay()),
       att_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
       wheel_sub_(nh, "sensors/wheels", kQueue, ros::TransportHints().tcpNoDelay()),
       sync_(cmd_sub_, att_sub_, wheel_sub_, kQueue),
       diagnostics_(nh, pnh) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   allocator_ = std::make_unique<Allocator>(plant.jets, plant.wheels, plant.spacecraft.inertia_B, flight.allocation);
   sync_.registerCallback(&AllocatorNode::onInputs, this);
   pub_ = nh.advertise<cubesat_adcs::ActuatorCommand>("actuators/command", kQueue);
@@ -347,9 +336,7 @@ void AllocatorNode::onInputs(const cubesat_adcs::TorqueCommand::ConstPtr& cmd,
     pub_.publish(m);
     ++health_.accepted;
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "allocator: rejected inputs: %s", e.what());
+    health_.reject("allocator", "inputs", e);
   }
   diagnostics_.update();
 }

@@ -44,6 +44,7 @@ class EstimatorNode {
   void process(long k, const sensor_msgs::Imu& gyro, const cubesat_adcs::StarTrackerMeasurement& st,
                const Vec3& T_p_B);
 
+  NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<AttitudeEstimator> estimator_;
   message_filters::Subscriber<sensor_msgs::Imu> gyro_sub_;
@@ -77,6 +78,7 @@ class ModeManagerNode {
   bool onGetStatus(cubesat_adcs::GetStatus::Request& req, cubesat_adcs::GetStatus::Response& res);
   void publishTransition(const Transition& t, bool commanded);
 
+  NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<ModeManager> manager_;
   message_filters::Subscriber<cubesat_adcs::AttitudeEstimate> att_sub_;
@@ -105,6 +107,7 @@ class AllocatorNode {
                 const cubesat_adcs::AttitudeEstimate::ConstPtr& att,
                 const cubesat_adcs::WheelMeasurement::ConstPtr& wheels);
 
+  NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<Allocator> allocator_;
   message_filters::Subscriber<cubesat_adcs::TorqueCommand> cmd_sub_;

@@ -13,16 +13,15 @@ constexpr std::uint32_t kQueue = 50;
 }
 
 MissionMonitorNode::MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))),
+    : config_(loadNodeConfig(nh)), clock_(config_.clock),
       state_sub_(nh, "sim/state", kQueue, ros::TransportHints().tcpNoDelay()),
       command_sub_(nh, "fsw/torque_command", kQueue, ros::TransportHints().tcpNoDelay()),
       estimate_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
       st_sub_(nh, "sensors/star_tracker", kQueue, ros::TransportHints().tcpNoDelay()),
       actuator_sub_(nh, "actuators/command", kQueue, ros::TransportHints().tcpNoDelay()),
       sync_(state_sub_, command_sub_, estimate_sub_, st_sub_, actuator_sub_, kQueue) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   const double period = KeplerOrbit(plant.orbit).period_s();
   ticks_ = std::lround(missionDuration_s(plant.mission, flight.modes, period) / plant.mission.control_period_s);
   stats_ = std::make_unique<MissionStatistics>(period, plant.mission.control_period_s);

@@ -38,6 +38,7 @@ class MissionMonitorNode {
               const cubesat_adcs::ActuatorCommand::ConstPtr& actuators);
   void finish();
 
+  NodeConfig config_;
   TickClock clock_;
   long ticks_ = 0;
   std::string title_, summary_file_;

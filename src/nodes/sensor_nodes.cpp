@@ -6,6 +6,12 @@
 
 namespace adcs::nodes {
 
+void InputHealth::reject(const std::string& node, const std::string& what, const std::exception& e) {
+  ++rejected;
+  last_error = what + ": " + e.what();
+  ROS_WARN_THROTTLE(5.0, "%s: rejected %s (%ld so far)", node.c_str(), last_error.c_str(), rejected);
+}
+
 void InputHealth::report(diagnostic_updater::DiagnosticStatusWrapper& stat) const {
   stat.summary(rejected == 0 ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
                rejected == 0 ? "inputs ok" : "rejected malformed input messages");
@@ -15,10 +21,9 @@ void InputHealth::report(diagnostic_updater::DiagnosticStatusWrapper& stat) cons
 }
 
 GyroNode::GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))), diagnostics_(nh, pnh) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+    : config_(loadNodeConfig(nh)), clock_(config_.clock), diagnostics_(nh, pnh) {
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   gyro_ = std::make_unique<GyroSampler>(flight.gyro, plant.mission.seed, plant.mission.control_period_s);
   // Noise of the averaged output: ARW / sqrt(t_s) / sqrt(samples per tick) = ARW / sqrt(dt).
   sigma_rad_s_ = flight.gyro.arw_rad_sqrt_s / std::sqrt(plant.mission.control_period_s);
@@ -46,18 +51,15 @@ void GyroNode::onState(const cubesat_adcs::TruthState::ConstPtr& msg) {
     pub_.publish(imu);
     ++health_.accepted;
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "gyro: rejected sim/state: %s", e.what());
+    health_.reject("gyro", "sim/state", e);
   }
   diagnostics_.update();
 }
 
 StarTrackerNode::StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : clock_(makeTickClock(loadRosConfig(nh))), diagnostics_(nh, pnh) {
-  const MapParamSource config = loadRosConfig(nh);
-  const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+    : config_(loadNodeConfig(nh)), clock_(config_.clock), diagnostics_(nh, pnh) {
+  const PlantConfig& plant = config_.plant;
+  const FlightConfig& flight = config_.flight;
   tracker_ = std::make_unique<StarTrackerModel>(flight.star_tracker, plant.mission.seed);
   pub_ = nh.advertise<cubesat_adcs::StarTrackerMeasurement>("sensors/star_tracker", 10);
   sub_ = nh.subscribe("sim/state", 10, &StarTrackerNode::onState, this, ros::TransportHints().tcpNoDelay());
@@ -95,9 +97,7 @@ void StarTrackerNode::onState(const cubesat_adcs::TruthState::ConstPtr& msg) {
     pub_.publish(out);
     ++health_.accepted;
   } catch (const std::invalid_argument& e) {
-    ++health_.rejected;
-    health_.last_error = e.what();
-    ROS_WARN_THROTTLE(5.0, "star_tracker: rejected sim/state: %s", e.what());
+    health_.reject("star_tracker", "sim/state", e);
   }
   diagnostics_.update();
 }

@@ -18,6 +18,8 @@ struct InputHealth {
   long accepted = 0;
   long rejected = 0;
   std::string last_error;
+  /// Count a rejected input and warn (throttled) naming the node and what was rejected.
+  void reject(const std::string& node, const std::string& what, const std::exception& e);
   void report(diagnostic_updater::DiagnosticStatusWrapper& stat) const;
 };
 
@@ -27,6 +29,7 @@ class GyroNode {
 
  private:
   void onState(const cubesat_adcs::TruthState::ConstPtr& msg);
+  NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<GyroSampler> gyro_;
   double sigma_rad_s_;
@@ -44,6 +47,7 @@ class StarTrackerNode {
 
  private:
   void onState(const cubesat_adcs::TruthState::ConstPtr& msg);
+  NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<StarTrackerModel> tracker_;
   long last_tick_ = -1;

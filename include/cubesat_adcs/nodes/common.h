@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/config/map_param_source.h"
+#include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/types.h"
 
 namespace adcs::nodes {
@@ -50,6 +51,15 @@ MapParamSource loadRosConfig(const ros::NodeHandle& nh);
 
 /// Build the TickClock from the configuration (mission/epoch_utc, control_period_s).
 TickClock makeTickClock(const ParamSource& config);
+
+/// Everything a node reads from the configuration, loaded and validated once.
+struct NodeConfig {
+  MapParamSource source;
+  PlantConfig plant;
+  FlightConfig flight;
+  TickClock clock;
+};
+NodeConfig loadNodeConfig(const ros::NodeHandle& nh);
 
 geometry_msgs::Vector3 toMsg(const Vec3& v);
 /// Throws BadMessage naming `field` when a component is not finite.
