@@ -20,6 +20,11 @@ setup:
 build: setup
 	@echo "build: catkin_make in $(WS)"
 	@$(CATKIN_MAKE) > $(WS)/build.log 2>&1 || { tail -n 60 $(WS)/build.log; echo "build failed (full log: $(WS)/build.log)"; exit 1; }
+	@# On the first build of a clean clone, CMake ran before the generated Python messages
+	@# existed, so the test environment lacks them on PYTHONPATH: configure once more.
+	@if grep -q "^export PYTHONPATH=''" $(WS)/build/catkin_generated/setup_cached.sh; then \
+	  $(CATKIN_MAKE) --force-cmake >> $(WS)/build.log 2>&1 || { tail -n 60 $(WS)/build.log; exit 1; }; \
+	fi
 	@echo "build: ok"
 
 run: build
