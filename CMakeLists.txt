@@ -85,10 +85,11 @@ install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_si
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/bench scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/analyze scripts/viz_markers
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY scripts/adcs_analysis DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)
 
@@ -132,4 +133,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/integration/test_record_and_analyze.py
     DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   catkin_add_nosetests(test/integration/test_replay.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  # rviz with the mission config under xvfb (software GL): it stays up, loads the config
+  # without errors, and renders a non-blank view.
+  catkin_run_tests_target(integration rviz_screenshot rviz_screenshot.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/test/integration/test_rviz_screenshot.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rviz_screenshot.png ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rviz_screenshot.xml"
+    DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
 endif()

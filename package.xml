@@ -37,6 +37,7 @@
   <exec_depend>liberfa1</exec_depend>
 
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rospy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
@@ -47,6 +48,8 @@
   <test_depend>python3-nose</test_depend>
   <test_depend>genmsg</test_depend>
   <test_depend>genpy</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -5,7 +5,7 @@
   <arg name="seed" default="1"/>
   <arg name="realtime_factor" default="0"/>
   <arg name="in_process" default="false" doc="all nodes as nodelets in one manager"/>
-  <arg name="rviz" default="false"/>
+  <arg name="rviz" default="false" doc="rviz with the mission markers (launch/rviz.launch)"/>
   <arg name="record" default="false"/>
   <arg name="bag" default="$(env HOME)/mission.bag"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
@@ -39,5 +39,5 @@
   <node if="$(arg record)" pkg="cubesat_adcs" type="mission_recorder_node" name="mission_recorder" output="screen">
     <param name="bag" value="$(arg bag)"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find cubesat_adcs)/rviz/mission.rviz"/>
+  <include if="$(arg rviz)" file="$(find cubesat_adcs)/launch/rviz.launch"/>
 </launch>
