@@ -34,9 +34,10 @@ const char* kUsage =
     "flags:\n";
 
 int runField(const cli::Args& args, const ParamReader& env) {
-  const IgrfModel model =
-      IgrfModel::fromFile(env.filePath("igrf_file"), env.positive("igrf_reference_radius_km") * 1e3);
-  const int degree = args.integer("degree", env.integer("igrf_degree", 1, 13), 1, model.maxDegree());
+  const IgrfModel model = IgrfModel::fromFile(env.filePath("igrf_file"),
+                                              env.positive("igrf_reference_radius_km") * 1e3);
+  const int degree =
+      args.integer("degree", env.integer("igrf_degree", 1, 13), 1, model.maxDegree());
   std::string line;
   int line_no = 0;
   int bad = 0;
@@ -69,7 +70,7 @@ int runField(const cli::Args& args, const ParamReader& env) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return cli::guarded("adcs_env", [&] {
     if (argc < 2) throw cli::UsageError("missing COMMAND");
     const std::string command = argv[1];
     if (command == "--help" || command == "-h") {
@@ -115,11 +116,5 @@ int main(int argc, char** argv) {
     const Vec3 u = r.normalized();
     std::printf("%.9f %.9f %.9f %.3f\n", u.x(), u.y(), u.z(), r.norm() / 1e3);
     return 0;
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "adcs_env: %s\n(adcs_env --help for usage)\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "adcs_env: %s\n", e.what());
-    return 1;
-  }
+  });
 }

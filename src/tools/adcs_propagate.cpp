@@ -61,7 +61,8 @@ int run(const cli::Args& args) {
   if (args.has("A0")) {
     const auto a = args.numbers("A0", 9);
     A0 << a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8];
-    if (!isRotation(A0, 1e-6)) throw cli::UsageError("--A0: not a rotation matrix (orthonormal, det +1)");
+    if (!isRotation(A0, 1e-6))
+      throw cli::UsageError("--A0: not a rotation matrix (orthonormal, det +1)");
   }
   TorqueSet torques = plant.environment.torques;
   if (args.has("torques")) {
@@ -113,25 +114,9 @@ int run(const cli::Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const cli::Args args(argc, argv, 1, kFlags);
-    if (args.has("help")) {
-      std::cout << "usage: adcs_propagate [FLAGS]\n"
-                   "Truth attitude dynamics alone; CSV columns "
-                   "t,wx,wy,wz,a11..a33,Hx,Hy,Hz (s, rad/s, A_BN row-major, ECI N m s).\n"
-                   "flags:\n"
-                << cli::describeFlags(kFlags);
-      return 0;
-    }
-    if (!args.positionals().empty()) {
-      throw cli::UsageError("unexpected argument '" + args.positionals()[0] + "'");
-    }
-    return run(args);
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "adcs_propagate: %s\n(adcs_propagate --help for usage)\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "adcs_propagate: %s\n", e.what());
-    return 1;
-  }
+  return adcs::cli::runFlagTool(
+      "adcs_propagate",
+      "usage: adcs_propagate [FLAGS]\nTruth attitude dynamics alone; CSV columns "
+      "t,wx,wy,wz,a11..a33,Hx,Hy,Hz (s, rad/s, A_BN row-major, ECI N m s).\n",
+      argc, argv, kFlags, run);
 }

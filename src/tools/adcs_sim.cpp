@@ -83,7 +83,9 @@ int run(const cli::Args& args) {
                               : missionDuration_s(plant.mission, flight.modes, sim.orbitPeriod_s());
   const double dt = sim.controlPeriod_s();
   const long ticks = std::lround(duration / dt);
-  const long every = args.has("out-every") ? std::max(1L, std::lround(args.positiveNumber("out-every", 1.0) / dt)) : 1;
+  const long every = args.has("out-every")
+                         ? std::max(1L, std::lround(args.positiveNumber("out-every", 1.0) / dt))
+                         : 1;
   std::FILE* out = nullptr;
   const std::string path = args.text("out", "");
   if (path == "-") {
@@ -111,17 +113,21 @@ int run(const cli::Args& args) {
       if (std::chrono::duration<double>(now - last_progress).count() > 3.0) {
         last_progress = now;
         const double wall = std::chrono::duration<double>(now - wall0).count();
-        std::fprintf(stderr, "adcs_sim: t=%9.1f / %.1f s  mode %-15s error %8.4f deg  %.0fx real time\n",
+        std::fprintf(stderr,
+                     "adcs_sim: t=%9.1f / %.1f s  mode %-15s error %8.4f deg  %.0fx real time\n",
                      r.t_s, duration, modeName(r.command.mode), r.true_error_angle_rad * kRadToDeg,
                      r.t_s / wall);
       }
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (out != nullptr && out != stdout) std::fclose(out);
   const MissionSummary summary = stats.summary();
-  std::fprintf(stderr, "%s", formatSummary(summary, "adcs_sim, actuators " + toString(actuators) +
-                                                        ", seed " + std::to_string(seed)).c_str());
+  std::fprintf(stderr, "%s",
+               formatSummary(summary, "adcs_sim, actuators " + toString(actuators) + ", seed " +
+                                          std::to_string(seed))
+                   .c_str());
   std::fprintf(stderr, "  speed                      %10.0f sim-s per wall-s (%.2f s wall)\n",
                wall > 0 ? duration / wall : 0.0, wall);
   return 0;
@@ -130,23 +136,9 @@ int run(const cli::Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const cli::Args args(argc, argv, 1, kFlags);
-    if (args.has("help")) {
-      std::cout << "usage: adcs_sim [FLAGS]\nThe whole ADCS mission headless: truth, sensors, "
-                   "estimator, mode manager, allocator.\nflags:\n"
-                << cli::describeFlags(kFlags);
-      return 0;
-    }
-    if (!args.positionals().empty()) {
-      throw cli::UsageError("unexpected argument '" + args.positionals()[0] + "'");
-    }
-    return run(args);
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "adcs_sim: %s\n(adcs_sim --help for usage)\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "adcs_sim: %s\n", e.what());
-    return 1;
-  }
+  return adcs::cli::runFlagTool(
+      "adcs_sim",
+      "usage: adcs_sim [FLAGS]\nThe whole ADCS mission headless: truth, sensors, estimator, mode "
+      "manager, allocator.\n",
+      argc, argv, kFlags, run);
 }

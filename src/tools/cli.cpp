@@ -1,7 +1,9 @@
 #include "cli.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <sstream>
 
 namespace adcs::cli {
@@ -100,6 +102,33 @@ std::string describeFlags(const std::vector<FlagSpec>& specs) {
     os << head << " " << s.help << "\n";
   }
   return os.str();
+}
+
+int guarded(const char* tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n(%s --help for usage)\n", tool, e.what(), tool);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", tool, e.what());
+    return 1;
+  }
+}
+
+int runFlagTool(const char* tool, const std::string& usage, int argc, char** argv,
+                const std::vector<FlagSpec>& specs, const std::function<int(const Args&)>& run) {
+  return guarded(tool, [&] {
+    const Args args(argc, argv, 1, specs);
+    if (args.has("help")) {
+      std::cout << usage << "flags:\n" << describeFlags(specs);
+      return 0;
+    }
+    if (!args.positionals().empty()) {
+      throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
+    }
+    return run(args);
+  });
 }
 
 std::string configDirectory(const Args& args, const char* compiled_default) {

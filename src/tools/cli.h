@@ -2,6 +2,7 @@
 // "--name=value", errors that name the flag, exit status 2 on usage errors.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,15 @@ double parseNumber(const std::string& text, const std::string& what);
 
 /// "--name VALUE  help" lines for a usage message.
 std::string describeFlags(const std::vector<FlagSpec>& specs);
+
+/// Run a tool's body: a UsageError prints "<tool>: <message>" with a --help hint and
+/// returns 2, any other exception prints "<tool>: <message>" and returns 1.
+int guarded(const char* tool, const std::function<int()>& body);
+
+/// main() of a tool that takes flags only: parse them, answer --help with `usage` and the
+/// flag list, refuse positional arguments, then `run`; errors as guarded().
+int runFlagTool(const char* tool, const std::string& usage, int argc, char** argv,
+                const std::vector<FlagSpec>& specs, const std::function<int(const Args&)>& run);
 
 /// The configuration directory: --config, else $ADCS_CONFIG_DIR, else the build's.
 std::string configDirectory(const Args& args, const char* compiled_default);
