@@ -180,7 +180,8 @@ ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw ConfigError(pnh.resolveName("actuators") + ": " + e.what());
   }
   manager_ = std::make_unique<ModeManager>(
-      flight.modes, flight.control, plant.spacecraft.inertia_B, plant.wheels, which,
+      flight.modes, flight.control, plant.spacecraft.inertia_B, plant.jets, plant.wheels, which,
+      flight.fault_detection, plant.mission.control_period_s,
       OnboardGuidance(plant.orbit, plant.environment.sun, MissionClock::fromIso8601(plant.mission.epoch_utc)),
       Mode::DETUMBLE_COARSE, 0.0);
   sync_.registerCallback(&ModeManagerNode::onInputs, this);

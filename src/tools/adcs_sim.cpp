@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "cli.h"
 #include "cubesat_adcs/config/yaml_config.h"
@@ -19,6 +20,9 @@ const std::vector<cli::FlagSpec> kFlags = {
     {"actuators", true, "jets | wheels_and_jets (default wheels_and_jets)"},
     {"duration", true, "simulated time [s] (default: config, 0 = detumble + two orbits)"},
     {"seed", true, "run seed (default: config mission/seed)"},
+    {"fault", true,
+     "inject faults, ';'-separated, as in config mission/faults, e.g. \"wheel_failed unit=2 "
+     "start=4000\" (added to the config's)"},
     {"out", true, "CSV file, '-' for stdout (default: none)"},
     {"out-every", true, "CSV row interval [s] (default: every tick)"},
     {"quiet", false, "no progress lines"},
@@ -67,8 +71,19 @@ void writeRow(std::FILE* f, const TickRecord& r) {
 
 int run(const cli::Args& args) {
   const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
-  const PlantConfig plant = loadPlantConfig(config);
+  PlantConfig plant = loadPlantConfig(config);
   const FlightConfig flight = loadFlightConfig(config);
+  if (args.has("fault")) {
+    std::istringstream specs(args.text("fault", ""));
+    std::string spec;
+    while (std::getline(specs, spec, ';')) {
+      try {
+        plant.mission.faults.add(parseFault(spec));
+      } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(std::string("--fault: ") + e.what());
+      }
+    }
+  }
   ActuatorConfig actuators = ActuatorConfig::kWheelsAndJets;
   try {
     actuators = parseActuatorConfig(args.text("actuators", "wheels_and_jets"));
@@ -107,6 +122,10 @@ int run(const cli::Args& args) {
       std::fprintf(stderr, "adcs_sim: t=%9.1f s  %s -> %s: %s\n", r.t_s,
                    modeName(r.command.transition->from), modeName(r.command.transition->to),
                    r.command.transition->reason.c_str());
+    }
+    for (const std::string& event : r.fault_events) {
+      if (!quiet)
+        std::fprintf(stderr, "adcs_sim: t=%9.1f s  fault detection: %s\n", r.t_s, event.c_str());
     }
     if ((k & 1023) == 0 && !quiet) {
       const auto now = std::chrono::steady_clock::now();

@@ -324,6 +324,18 @@ std::vector<RowCase> rowCases() {
                  {fracAt(1.0, sunlit, 0.5), fracAt(2.0, sunlit, 0.19)},
                  {fracAt(1.0, sunlit, 0.5), fracAt(29.9, sunlit, 0.5)}});
   }
+  // Actuator fault (a jet stuck open, found by the fault detection): SAFE from every mode
+  // at once, ahead of every other row.
+  auto fault = [](ModeInputs& in) { in.actuator_fault = true; };
+  for (Mode from : {DC, DF, SLEW, SUN, EARTH, DESAT}) {
+    const bool sunlit = from != EARTH;
+    c.push_back({"actuator fault",
+                 from,
+                 SAFE,
+                 fresh(from),
+                 {tick(0, sunlit), with(tick(0.1, sunlit), fault)},
+                 {tick(0, sunlit), tick(0.1, sunlit)}});
+  }
   // Attitude lost for longer than 60 s.
   for (Mode from : {SLEW, SUN, EARTH}) {
     const bool sunlit = from != EARTH;
@@ -384,6 +396,7 @@ TEST(ModeTable, EveryRowFiresExactlyWithItsGuard) {
 // Independent statement of the automatic rules (brief / DECISIONS), for constant inputs
 // held since the machine started: tm = time in mode = time the inputs have been held.
 std::optional<Mode> expectedAutomatic(Mode m, const ModeInputs& in, double tm) {
+  if (in.actuator_fault && m != SAFE) return SAFE;
   const bool needs_attitude = m == SLEW || m == SUN || m == EARTH || m == DESAT;
   if (needs_attitude && !in.attitude_valid && tm > 60.0) return SAFE;
   const bool below = in.attitude_valid && in.error_angle_rad < 2.0 * kDegToRad;
@@ -427,41 +440,44 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
             for (bool peri : {true, false})
               for (double frac : {0.1, 0.9})
                 for (ActuatorConfig act : {kJ, kWJ})
-                  for (double T : {1.0, 25.0, 100.0, 3000.0}) {
-                    ModeInputs in = tick(0.0, sunlit);
-                    in.omega_norm_rad_s = omega;
-                    in.attitude_valid = valid;
-                    in.error_angle_rad = err_deg * kDegToRad;
-                    in.pericenter_crossed = peri;
-                    in.wheel_momentum_fraction = frac;
-                    in.actuators = act;
-                    ModeMachine m(P, mode, 0.0);
-                    ++cases;
-                    std::optional<Mode> expected = expectedAutomatic(mode, in, 0.0);
-                    std::optional<Transition> tr = m.update(in);
-                    if (!expected) {
-                      ASSERT_FALSE(tr.has_value()) << modeName(mode) << " t=0: " << tr->reason;
-                      in.t_s = T;
-                      expected = expectedAutomatic(mode, in, T);
-                      tr = m.update(in);
+                  for (bool fault : {false, true})
+                    for (double T : {1.0, 25.0, 100.0, 3000.0}) {
+                      ModeInputs in = tick(0.0, sunlit);
+                      in.actuator_fault = fault;
+                      in.omega_norm_rad_s = omega;
+                      in.attitude_valid = valid;
+                      in.error_angle_rad = err_deg * kDegToRad;
+                      in.pericenter_crossed = peri;
+                      in.wheel_momentum_fraction = frac;
+                      in.actuators = act;
+                      ModeMachine m(P, mode, 0.0);
+                      ++cases;
+                      std::optional<Mode> expected = expectedAutomatic(mode, in, 0.0);
+                      std::optional<Transition> tr = m.update(in);
+                      if (!expected) {
+                        ASSERT_FALSE(tr.has_value()) << modeName(mode) << " t=0: " << tr->reason;
+                        in.t_s = T;
+                        expected = expectedAutomatic(mode, in, T);
+                        tr = m.update(in);
+                      }
+                      const std::string what =
+                          std::string(modeName(mode)) + " T=" + std::to_string(T) +
+                          " valid=" + std::to_string(valid) + " err=" + std::to_string(err_deg) +
+                          " sunlit=" + std::to_string(sunlit) + " peri=" + std::to_string(peri) +
+                          " frac=" + std::to_string(frac) + " wj=" + std::to_string(act == kWJ) +
+                          " fault=" + std::to_string(fault);
+                      ASSERT_EQ(tr.has_value(), expected.has_value()) << what;
+                      if (tr) {
+                        ++transitions;
+                        EXPECT_EQ(tr->from, mode) << what;
+                        EXPECT_EQ(tr->to, *expected) << what;
+                        EXPECT_EQ(m.mode(), *expected) << what;
+                        EXPECT_GE(rowOf(*tr), 0) << what << ": " << tr->reason;
+                      } else {
+                        EXPECT_EQ(m.mode(), mode) << what;
+                      }
                     }
-                    const std::string what =
-                        std::string(modeName(mode)) + " T=" + std::to_string(T) +
-                        " valid=" + std::to_string(valid) + " err=" + std::to_string(err_deg) +
-                        " sunlit=" + std::to_string(sunlit) + " peri=" + std::to_string(peri) +
-                        " frac=" + std::to_string(frac) + " wj=" + std::to_string(act == kWJ);
-                    ASSERT_EQ(tr.has_value(), expected.has_value()) << what;
-                    if (tr) {
-                      ++transitions;
-                      EXPECT_EQ(tr->from, mode) << what;
-                      EXPECT_EQ(tr->to, *expected) << what;
-                      EXPECT_EQ(m.mode(), *expected) << what;
-                      EXPECT_GE(rowOf(*tr), 0) << what << ": " << tr->reason;
-                    } else {
-                      EXPECT_EQ(m.mode(), mode) << what;
-                    }
-                  }
-  EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 4);
+  EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 4);
   EXPECT_GT(transitions, 0);
 }
 

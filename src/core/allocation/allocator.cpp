@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bitset>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -43,18 +44,19 @@ JetSelector::JetSelector(const JetSet& jets, double tie_relative_tolerance)
                    [](unsigned a, unsigned b) { return popCount(a) < popCount(b); });
 }
 
-JetSelection JetSelector::select(const Vec3& T_request_B) const {
+JetSelection JetSelector::select(const Vec3& T_request_B, unsigned required_mask) const {
   if (!T_request_B.allFinite()) throw std::invalid_argument("T_request_B: must be finite");
+  if (required_mask > 15U) invalid("required_mask", "must be 0..15", required_mask);
   std::array<double, 16> residual{};
-  double best = residual[0] = (T_request_B - torque_B_[0]).norm();
-  for (unsigned mask = 1; mask < 16; ++mask) {
+  double best = std::numeric_limits<double>::infinity();
+  for (unsigned mask = 0; mask < 16; ++mask) {
     residual[mask] = (T_request_B - torque_B_[mask]).norm();
-    best = std::min(best, residual[mask]);
+    if ((mask & required_mask) == required_mask) best = std::min(best, residual[mask]);
   }
   const double tie_Nm = tie_relative_tolerance_ * (T_request_B.norm() + max_torque_norm_Nm_);
-  unsigned chosen = order_[0];
+  unsigned chosen = required_mask;
   for (unsigned mask : order_) {
-    if (residual[mask] <= best + tie_Nm) {
+    if ((mask & required_mask) == required_mask && residual[mask] <= best + tie_Nm) {
       chosen = mask;
       break;
     }
@@ -121,6 +123,31 @@ Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, Alloca
   if (!(jets_.thrust_N > 0.0 && jets_.isp_s > 0.0)) {
     throw std::invalid_argument("jets: thrust and Isp must be positive (build with makeJetSet)");
   }
+  A_rw_pinv_ = wheels_.A_rw_pinv;
+}
+
+void Allocator::setJetStuckOn(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
+  jet_stuck_on_[static_cast<std::size_t>(unit - 1)] = true;
+  required_jets_mask_ |= 1U << static_cast<unsigned>(unit - 1);
+}
+
+void Allocator::setWheelFailed(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "wheel number must be 1..4", unit);
+  wheel_failed_[static_cast<std::size_t>(unit - 1)] = true;
+  // Pseudo-inverse over the remaining wheels: A_m^T (A_m A_m^T)^-1 with the failed columns
+  // zeroed, so a failed wheel is never commanded. Fewer than three wheels in general
+  // position cannot make an arbitrary torque: then the jets take over (wheelsUsable()).
+  Mat34 A_m = wheels_.A_rw;
+  for (int i = 0; i < 4; ++i) {
+    if (wheel_failed_[static_cast<std::size_t>(i)]) A_m.col(i).setZero();
+  }
+  const Mat3 AAt = A_m * A_m.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(AAt, Eigen::EigenvaluesOnly);
+  const Vec3 lambda = eig.eigenvalues();  // ascending
+  const double smallest = lambda(0), largest = lambda(2);
+  wheels_usable_ = smallest > 1e-6 * largest;
+  A_rw_pinv_ = wheels_usable_ ? Mat43(A_m.transpose() * AAt.inverse()) : Mat43::Zero();
 }
 
 AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
@@ -133,23 +160,26 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
   const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
   AllocatorOutput out;
   bool use_jets = false;
-  if (in.config == ActuatorConfig::kJets) {
+  if (in.config == ActuatorConfig::kJets || !wheels_usable_) {
     out.h_dot_rw_Nm.setZero();
     out.T_jets_request_B = in.T_c_B;
     use_jets = true;
   } else if (!in.desaturating) {
     // Eq. (14): h_dot = -A+ (T_c + w x I w + w x A h).
-    const Vec4 cmd = -wheels_.A_rw_pinv * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
+    const Vec4 cmd = -A_rw_pinv_ * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
     out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
   } else {
     // Desaturation (DECISIONS): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
-    out.h_dot_rw_Nm =
-        limitWheelRates(-in.h_rw_Nms / params_.desaturation_tau_s, in.h_rw_Nms, wheels_, in.dt_s);
+    Vec4 dump = -in.h_rw_Nms / params_.desaturation_tau_s;
+    for (int i = 0; i < 4; ++i) {
+      if (wheel_failed_[static_cast<std::size_t>(i)]) dump(i) = 0.0;
+    }
+    out.h_dot_rw_Nm = limitWheelRates(dump, in.h_rw_Nms, wheels_, in.dt_s);
     out.T_jets_request_B = in.T_c_B + wheels_.A_rw * out.h_dot_rw_Nm;
     use_jets = true;
   }
-  if (use_jets) {
-    const JetSelection sel = selector_.select(out.T_jets_request_B);
+  if (use_jets || required_jets_mask_ != 0U) {
+    const JetSelection sel = selector_.select(out.T_jets_request_B, required_jets_mask_);
     out.jet_on = sel.on;
     out.jets_open = sel.count;
     out.T_jets_B = sel.torque_B;

@@ -26,6 +26,7 @@ bool wheelsFitted(const GuardContext& c) {
 }
 
 // ---- automatic guards ----
+bool actuatorFault(const GuardContext& c) { return c.in.actuator_fault; }
 bool attitudeLost(const GuardContext& c) {
   return c.attitude_lost_s > c.params.attitude_loss_timeout_s;
 }
@@ -72,10 +73,20 @@ bool slewCommandAllowed(const GuardContext& c) {
   return c.in.omega_norm_rad_s < c.params.slew_max_rate_rad_s && c.in.attitude_valid;
 }
 
+constexpr const char* kFaultLabel = "actuator fault detected";
+constexpr const char* kFaultReason =
+    "actuator fault: disturbance estimate above the stuck-jet threshold for persistence_s "
+    "(a jet stuck open)";
 constexpr const char* kLostLabel = "attitude invalid > attitude_loss_timeout_s";
 constexpr const char* kLostReason = "attitude lost for longer than attitude_loss_timeout_s";
 
 const std::vector<TransitionRow> kTable = {
+    {Mode::DETUMBLE_COARSE, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::DETUMBLE_FINE, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::SLEW, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::SUN_POINTING, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::EARTH_POINTING, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::DESATURATION, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
     {Mode::SLEW, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
     {Mode::SUN_POINTING, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
     {Mode::EARTH_POINTING, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},

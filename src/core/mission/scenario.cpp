@@ -28,6 +28,7 @@ MissionParams loadMissionParams(const ParamReader& r) {
   p.initial_h_rw_Nms = Vec4(h[0], h[1], h[2], h[3]);
   p.realtime_factor = r.inRange("realtime_factor", 0.0, 1e6);
   p.command_timeout_s = r.inRange("command_timeout_s", 1e-3, 3600.0);
+  p.faults = loadFaultSchedule(r);
   return p;
 }
 

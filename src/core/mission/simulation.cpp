@@ -19,6 +19,7 @@ FlightConfig loadFlightConfig(const ParamSource& source) {
   f.control = loadControlParams(control);
   f.modes = loadModeParams(control);
   f.allocation = loadAllocationParams(ParamReader(source, "allocation"));
+  f.fault_detection = loadFaultDetectionParams(ParamReader(source, "allocation"));
   return f;
 }
 
@@ -61,12 +62,14 @@ MissionSimulation::MissionSimulation(const PlantConfig& plant, const FlightConfi
       gyro_(flight.gyro, seed, plant.mission.control_period_s),
       star_tracker_(flight.star_tracker, seed),
       estimator_(flight.estimator, plant.spacecraft.inertia_B),
-      mode_manager_(flight.modes, flight.control, plant.spacecraft.inertia_B, plant.wheels,
-                    actuators,
+      mode_manager_(flight.modes, flight.control, plant.spacecraft.inertia_B, plant.jets,
+                    plant.wheels, actuators, flight.fault_detection, plant.mission.control_period_s,
                     OnboardGuidance(plant.orbit, plant.environment.sun,
                                     MissionClock::fromIso8601(plant.mission.epoch_utc)),
                     Mode::DETUMBLE_COARSE, 0.0),
-      allocator_(plant.jets, plant.wheels, plant.spacecraft.inertia_B, flight.allocation) {
+      allocator_(plant.jets, plant.wheels, plant.spacecraft.inertia_B, flight.allocation),
+      fdir_(plant.jets, flight.fault_detection, plant.mission.control_period_s),
+      faults_(plant.mission.faults) {
   if (std::abs(star_tracker_.samplePeriod_s() - dt_) > 1e-9) {
     throw std::invalid_argument(
         "sensors/star_tracker/rate_hz: the star tracker samples once per control tick");
@@ -84,7 +87,8 @@ TickRecord MissionSimulation::tick() {
   r.disturbances = truth_.disturbances(truth_state_);
 
   // Sim side: sensors sample the truth at t.
-  r.omega_gyro_B = gyro_.sample(truth_state_.omega_BN_B);
+  r.omega_gyro_B = gyro_.sample(truth_state_.omega_BN_B) + faults_.gyroBias_rad_s(t);
+  star_tracker_.setBlackout(faults_.starTrackerBlackout(t));
   r.star_tracker =
       star_tracker_.measure(truth_state_.A_BN, r.environment.sun_dir_N, r.environment.orbit.r_N);
   const Vec4 h_measured = truth_state_.h_rw_Nms;
@@ -100,7 +104,9 @@ TickRecord MissionSimulation::tick() {
   in.omega_BN_B = r.estimate.omega_BN_B;
   in.h_rw_Nms = h_measured;
   in.dt_s = dt_;
+  r.fault_events = fdir_.beforeAllocation(r.estimate.d_est_B, h_measured, allocator_);
   r.actuators = allocator_.allocate(in);
+  fdir_.afterAllocation(r.actuators);
   last_T_p_B_ = r.actuators.T_p_B;
 
   r.true_error_angle_rad = r.command.target == PointingTarget::NONE
@@ -114,7 +120,7 @@ TickRecord MissionSimulation::tick() {
   ActuatorCommand u;
   u.jet_on = r.actuators.jet_on;
   u.h_dot_rw_Nm = r.actuators.h_dot_rw_Nm;
-  truth_.step(truth_state_, dt_, u);
+  truth_.step(truth_state_, dt_, faults_.applyToActuators(u, t));
   ++tick_index_;
   return r;
 }

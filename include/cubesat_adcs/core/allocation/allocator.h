@@ -43,8 +43,9 @@ class JetSelector {
   explicit JetSelector(const JetSet& jets,
                        double tie_relative_tolerance = kJetTieRelativeTolerance);
 
-  /// Best combination for the requested torque T_request_B [N m, BODY].
-  JetSelection select(const Vec3& T_request_B) const;
+  /// Best combination for the requested torque T_request_B [N m, BODY] among those that
+  /// open every jet of required_mask (a jet known to be stuck open).
+  JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
   /// T_thr u for the combination `mask` (0..15) [N m, BODY].
   const Vec3& combinationTorque_B(unsigned mask) const { return torque_B_.at(mask); }
 
@@ -106,6 +107,7 @@ struct AllocatorOutput {
 ///    limited by limitWheelRates; jets off.
 ///  - kWheelsAndJets, desaturating: h_dot = -h / tau_d (limited), jets asked for
 ///    T_d = T_c + A h_dot (eq. 15 per unit time); T_p as in the file comment (eq. 16).
+/// The fault accommodation below changes the wheels used and the jet combinations allowed.
 class Allocator {
  public:
   /// Throws std::invalid_argument when inertia_B is not symmetric positive definite or
@@ -114,6 +116,17 @@ class Allocator {
 
   /// One step; throws std::invalid_argument on non-finite inputs or dt_s <= 0.
   AllocatorOutput allocate(const AllocatorInput& in) const;
+
+  /// Fault accommodation (from the flight software's fault detection). A jet stuck open
+  /// (unit 1..4): every later selection includes it, so the others can balance it and the
+  /// reported T_p counts it, even when the jets were not needed. A failed wheel: eq. (14)
+  /// and the desaturation use the remaining wheels only; when they no longer span 3-D, the
+  /// jets take over. Throws std::invalid_argument on a unit outside 1..4.
+  void setJetStuckOn(int unit);
+  void setWheelFailed(int unit);
+  const std::array<bool, 4>& jetsStuckOn() const { return jet_stuck_on_; }
+  const std::array<bool, 4>& wheelsFailed() const { return wheel_failed_; }
+  bool wheelsUsable() const { return wheels_usable_; }
 
   const JetSet& jets() const { return jets_; }
   const WheelSet& wheels() const { return wheels_; }
@@ -126,6 +139,11 @@ class Allocator {
   Mat3 inertia_B_;
   AllocationParams params_;
   JetSelector selector_;
+  Mat43 A_rw_pinv_ = Mat43::Zero();  ///< pseudo-inverse over the healthy wheels
+  std::array<bool, 4> jet_stuck_on_{};
+  std::array<bool, 4> wheel_failed_{};
+  unsigned required_jets_mask_ = 0U;
+  bool wheels_usable_ = true;
 };
 
 }  // namespace adcs

@@ -91,6 +91,7 @@ struct ModeInputs {
   bool pericenter_crossed = false;       ///< true anomaly crossed 0 since the previous tick
   double wheel_momentum_fraction = 0.0;  ///< max_i |h_i| / h_max
   ActuatorConfig actuators = ActuatorConfig::kJets;  ///< jets or wheels_and_jets
+  bool actuator_fault = false;  ///< fault detection found a jet stuck open (SAFE from any mode)
 };
 
 /// One mode change, to be logged by the caller.

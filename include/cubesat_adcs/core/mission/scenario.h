@@ -9,6 +9,7 @@
 #include "cubesat_adcs/core/config/param_source.h"
 #include "cubesat_adcs/core/dynamics/truth_dynamics.h"
 #include "cubesat_adcs/core/environment/environment.h"
+#include "cubesat_adcs/core/faults/faults.h"
 #include "cubesat_adcs/core/spacecraft/actuators.h"
 #include "cubesat_adcs/core/spacecraft/spacecraft.h"
 
@@ -25,6 +26,7 @@ struct MissionParams {
   Vec4 initial_h_rw_Nms = Vec4::Zero();
   double realtime_factor = 0.0;    ///< 0: lockstep, as fast as possible; r > 0: r x wall clock
   double command_timeout_s = 5.0;  ///< wall-clock wait for a tick's command [s]
+  FaultSchedule faults;            ///< injected faults (optional key mission/faults)
 };
 
 /// Load "mission/..." (config/mission.yaml).

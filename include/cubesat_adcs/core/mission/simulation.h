@@ -5,9 +5,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "cubesat_adcs/core/allocation/allocator.h"
+#include "cubesat_adcs/core/allocation/fault_detection.h"
 #include "cubesat_adcs/core/estimation/estimator.h"
+#include "cubesat_adcs/core/faults/faults.h"
 #include "cubesat_adcs/core/mission/mode_manager.h"
 #include "cubesat_adcs/core/mission/scenario.h"
 #include "cubesat_adcs/core/sensors/gyro.h"
@@ -23,6 +27,7 @@ struct FlightConfig {
   ControlParams control;
   ModeParams modes;
   AllocationParams allocation;
+  FaultDetectionParams fault_detection;
 };
 
 /// Throws ConfigError naming the key.
@@ -51,16 +56,17 @@ class GyroSampler {
 /// Everything one tick produced, for logging and statistics.
 struct TickRecord {
   double t_s = 0.0;
-  TruthState truth;                  ///< at t (before the step)
-  EnvironmentSample environment;     ///< at t
-  DisturbanceTorques disturbances;   ///< at t
+  TruthState truth;                 ///< at t (before the step)
+  EnvironmentSample environment;    ///< at t
+  DisturbanceTorques disturbances;  ///< at t
   Vec3 omega_gyro_B = Vec3::Zero();
   StarTrackerMeasurement star_tracker;
   AttitudeEstimate estimate;
   TorqueCommand command;
   AllocatorOutput actuators;
-  double true_error_angle_rad = 0.0;        ///< truth attitude vs target (NaN without target)
-  double estimation_error_rad = 0.0;        ///< estimated vs true attitude (NaN before a fix)
+  double true_error_angle_rad = 0.0;      ///< truth attitude vs target (NaN without target)
+  double estimation_error_rad = 0.0;      ///< estimated vs true attitude (NaN before a fix)
+  std::vector<std::string> fault_events;  ///< faults the flight software declared this tick
 };
 
 class MissionSimulation {
@@ -89,6 +95,8 @@ class MissionSimulation {
   AttitudeEstimator estimator_;
   ModeManager mode_manager_;
   Allocator allocator_;
+  AllocatorFdir fdir_;
+  FaultSchedule faults_;
   Vec3 last_T_p_B_ = Vec3::Zero();
   long tick_index_ = 0;
 };

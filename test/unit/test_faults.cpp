@@ -1,0 +1,400 @@
+// Injected faults (sim side) and the flight software's fault detection, isolation and
+// accommodation (beyond the report). Expected numbers are closed-form (pseudo-inverse
+// identities, persistence counts) or derived from the configured hardware (jet torques,
+// gyro noise), stated next to each check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/allocation/fault_detection.h"
+#include "cubesat_adcs/core/faults/faults.h"
+#include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/time/epoch.h"
+
+using namespace adcs;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Configured {
+  MapParamSource source = loadConfigDirectory(ADCS_CONFIG_DIR);
+  PlantConfig plant = loadPlantConfig(source);
+  FlightConfig flight = loadFlightConfig(source);
+};
+
+Configured config() { return Configured{}; }
+
+void expectThrowsNaming(const std::function<void()>& f, const std::string& field) {
+  try {
+    f();
+    FAIL() << "expected std::invalid_argument naming " << field;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------ fault specifications
+TEST(FaultSpec, ParsesEveryKindAndRoundTripsTheName) {
+  const Fault w = parseFault("wheel_failed unit=2 start=4000 duration=600");
+  EXPECT_EQ(w.kind, FaultKind::WHEEL_FAILED);
+  EXPECT_EQ(w.unit, 2);
+  EXPECT_DOUBLE_EQ(w.start_s, 4000.0);
+  EXPECT_DOUBLE_EQ(w.duration_s, 600.0);
+  const Fault g = parseFault("gyro_bias_step start=10 bias_deg_s=0.1,-0.2,0.3");
+  EXPECT_TRUE(std::isinf(g.duration_s));  // no duration: to the end of the run
+  EXPECT_NEAR(g.bias_rad_s.y(), -0.2 * kDegToRad, 1e-15);
+  for (FaultKind k : {FaultKind::JET_STUCK_OFF, FaultKind::JET_STUCK_ON, FaultKind::WHEEL_FAILED,
+                      FaultKind::STAR_TRACKER_BLACKOUT, FaultKind::GYRO_BIAS_STEP}) {
+    EXPECT_EQ(faultKindFromName(faultKindName(k)), k);
+  }
+  EXPECT_EQ(parseFault("jet_stuck_on unit=3 start=5").describe(),
+            "jet_stuck_on jet_3 from 5.0 s to the end");
+}
+
+TEST(FaultSpec, RejectsBadSpecificationsNamingTheField) {
+  expectThrowsNaming([] { parseFault("wheel_melted unit=1 start=0"); }, "kind");
+  expectThrowsNaming([] { parseFault("wheel_failed start=0"); }, "unit");
+  expectThrowsNaming([] { parseFault("wheel_failed unit=5 start=0"); }, "unit");
+  expectThrowsNaming([] { parseFault("star_tracker_blackout unit=1 start=0"); }, "unit");
+  expectThrowsNaming([] { parseFault("star_tracker_blackout duration=3"); }, "start");
+  expectThrowsNaming([] { parseFault("star_tracker_blackout start=-1"); }, "start_s");
+  expectThrowsNaming([] { parseFault("star_tracker_blackout start=1 duration=0"); }, "duration_s");
+  expectThrowsNaming([] { parseFault("star_tracker_blackout start=abc"); }, "start");
+  expectThrowsNaming([] { parseFault("gyro_bias_step start=1 bias_deg_s=1,2"); }, "bias_deg_s");
+  expectThrowsNaming([] { parseFault("gyro_bias_step start=1 bias=1"); }, "unknown key");
+}
+
+TEST(FaultSchedule, AppliesActuatorFaultsOverTheHalfOpenWindowOnly) {
+  FaultSchedule s;
+  s.add(parseFault("jet_stuck_on unit=1 start=10 duration=5"));
+  s.add(parseFault("jet_stuck_off unit=2 start=10"));
+  s.add(parseFault("wheel_failed unit=4 start=12"));
+  ActuatorCommand u;
+  u.jet_on = {false, true, true, false};
+  u.h_dot_rw_Nm = Vec4(1e-4, 2e-4, 3e-4, 4e-4);
+  const ActuatorCommand before = s.applyToActuators(u, 9.99);
+  EXPECT_EQ(before.jet_on, u.jet_on);
+  const ActuatorCommand during = s.applyToActuators(u, 12.0);
+  EXPECT_EQ(during.jet_on, (std::array<bool, 4>{true, false, true, false}));
+  EXPECT_EQ(during.h_dot_rw_Nm, Vec4(1e-4, 2e-4, 3e-4, 0.0));
+  const ActuatorCommand after = s.applyToActuators(u, 15.0);  // [10, 15): jet 1 released
+  EXPECT_FALSE(after.jet_on[0]);
+  EXPECT_FALSE(after.jet_on[1]);
+  EXPECT_EQ(s.activeAt(15.0).size(), 2U);
+}
+
+TEST(FaultSchedule, SensorFaults) {
+  FaultSchedule s({parseFault("star_tracker_blackout start=100 duration=50"),
+                   parseFault("gyro_bias_step start=0 bias_deg_s=1,0,0"),
+                   parseFault("gyro_bias_step start=20 duration=10 bias_deg_s=0,0,2")});
+  EXPECT_FALSE(s.starTrackerBlackout(99.9));
+  EXPECT_TRUE(s.starTrackerBlackout(100.0));
+  EXPECT_FALSE(s.starTrackerBlackout(150.0));
+  EXPECT_TRUE(s.gyroBias_rad_s(25.0).isApprox(Vec3(1, 0, 2) * kDegToRad));
+  EXPECT_TRUE(s.gyroBias_rad_s(30.0).isApprox(Vec3(1, 0, 0) * kDegToRad));
+}
+
+TEST(FaultSchedule, LoadedFromTheMissionSectionWithTheEntryNamed) {
+  MapParamSource src = loadConfigDirectory(ADCS_CONFIG_DIR);
+  src.set("mission/faults", std::vector<std::string>{"star_tracker_blackout start=10 duration=5"});
+  EXPECT_EQ(loadPlantConfig(src).mission.faults.faults().size(), 1U);
+  src.set("mission/faults",
+          std::vector<std::string>{"star_tracker_blackout start=1", "jet_stuck_on start=3"});
+  try {
+    loadPlantConfig(src);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mission/faults"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("entry 1"), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------ accommodation
+TEST(Accommodation, JetSelectionKeepsAStuckOpenJetOpenAndIsOptimalAmongThoseCombinations) {
+  const JetSelector sel(config().plant.jets);
+  for (const Vec3& T : {Vec3(0, 0, 0), Vec3(1e-4, -3e-4, 2e-4), Vec3(-5e-4, 0, 0)}) {
+    const JetSelection s = sel.select(T, 0b0010U);
+    EXPECT_TRUE(s.on[1]);
+    for (unsigned m = 0; m < 16; ++m) {  // brute force over the combinations with jet 2
+      if ((m & 0b0010U) != 0U) {
+        EXPECT_LE(s.residual_Nm, (T - sel.combinationTorque_B(m)).norm() + 1e-15);
+      }
+    }
+  }
+  // All four open is a pure couple-free set (report table 7 symmetry): a stuck-open jet can
+  // be balanced exactly when no torque is wanted.
+  EXPECT_LT(sel.select(Vec3::Zero(), 0b0010U).torque_B.norm(), 1e-15);
+}
+
+TEST(Accommodation, FailedWheelIsNeverCommandedAndTheOthersDeliverEq14Exactly) {
+  const Configured& c = config();
+  Allocator a(c.plant.jets, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
+  a.setWheelFailed(2);
+  AllocatorInput in;
+  in.config = ActuatorConfig::kWheelsAndJets;
+  in.T_c_B = Vec3(2e-5, -1e-5, 3e-5);
+  in.dt_s = 0.1;
+  const AllocatorOutput out = a.allocate(in);
+  EXPECT_EQ(out.h_dot_rw_Nm(1), 0.0);
+  EXPECT_EQ(out.jets_open, 0);
+  // w = 0: eq. (14) asks -A h_dot = T_c, which three wheels in general position still meet.
+  EXPECT_LT((-c.plant.wheels.A_rw * out.h_dot_rw_Nm - in.T_c_B).norm(), 1e-15);
+  in.desaturating = true;
+  in.h_rw_Nms = Vec4(1e-3, 2e-3, -1e-3, 5e-4);
+  EXPECT_EQ(a.allocate(in).h_dot_rw_Nm(1), 0.0);  // the failed wheel's momentum cannot be dumped
+  a.setWheelFailed(4);                            // two left do not span 3-D: the jets take over
+  EXPECT_FALSE(a.wheelsUsable());
+  in.desaturating = false;
+  in.T_c_B = Vec3(4e-4, 0, 0);
+  const AllocatorOutput jets = a.allocate(in);
+  EXPECT_EQ(jets.h_dot_rw_Nm, Vec4::Zero());
+  EXPECT_GT(jets.jets_open, 0);
+  expectThrowsNaming([&] { a.setWheelFailed(0); }, "unit");
+  expectThrowsNaming([&] { a.setJetStuckOn(5); }, "unit");
+}
+
+TEST(Accommodation, StuckOpenJetIsCountedInTheDeliveredTorque) {
+  const Configured& c = config();
+  Allocator a(c.plant.jets, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
+  a.setJetStuckOn(3);
+  AllocatorInput in;
+  in.config = ActuatorConfig::kWheelsAndJets;  // wheels work; jets were not needed
+  in.T_c_B = Vec3(1e-5, 0, 0);
+  in.dt_s = 0.1;
+  const AllocatorOutput out = a.allocate(in);
+  EXPECT_TRUE(out.jet_on[2]);
+  EXPECT_GE(out.jets_open, 1);
+  EXPECT_NEAR(out.propellant_rate_kg_s, out.jets_open * c.plant.jets.massFlowPerJet_kg_s(), 1e-18);
+}
+
+// ------------------------------------------------------------------ detection
+TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallDisturbances) {
+  const Configured& c = config();
+  const FaultDetectionParams& p = c.flight.fault_detection;
+  const double dt = c.plant.mission.control_period_s;
+  const long n = std::lround(p.persistence_s / dt);
+  StuckJetDetector d(c.plant.jets, p, dt);
+  double smallest = kInf;
+  for (int j = 0; j < 4; ++j) smallest = std::min(smallest, c.plant.jets.torque_B.col(j).norm());
+  EXPECT_DOUBLE_EQ(d.threshold_Nm(), p.stuck_jet_torque_fraction * smallest);
+  // Nominal missions peak at |d_est| = 3.5e-5 N m (adcs_sim seed 1, jets-only slews): 4x
+  // below the threshold, so the detector must stay quiet there.
+  EXPECT_GT(d.threshold_Nm(), 4.0 * 3.5e-5);
+  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5)).has_value());
+  EXPECT_FALSE(d.faultDetected());
+  const Vec3 T4 = c.plant.jets.torque_B.col(3);
+  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9).has_value()) << k;
+  const auto isolated = d.update(T4 * 0.9);
+  ASSERT_TRUE(isolated.has_value());
+  EXPECT_EQ(*isolated, 4);
+  EXPECT_TRUE(d.faultDetected());
+  EXPECT_FALSE(d.update(T4).has_value());  // reported once
+  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0)), std::invalid_argument);
+}
+
+TEST(StuckJetDetector, AnUnmatchedLargeDisturbanceIsAFaultWithoutIsolation) {
+  const Configured& c = config();
+  StuckJetDetector d(c.plant.jets, c.flight.fault_detection, 0.1);
+  const Vec3 big = c.plant.jets.torque_B.col(0).cross(c.plant.jets.torque_B.col(1)).normalized() *
+                   2.0 * d.threshold_Nm();
+  for (int k = 0; k < 100; ++k) d.update(big);
+  EXPECT_TRUE(d.faultDetected());
+  EXPECT_EQ(d.stuckJet(), 0);
+}
+
+TEST(WheelFailureDetector, FollowsTheCommandOrDeclaresTheWheelFailed) {
+  const Configured c;
+  const FaultDetectionParams& p = c.flight.fault_detection;
+  const double dt = 0.1;
+  const long n = std::lround(p.persistence_s / dt);
+  WheelFailureDetector d(p, dt);
+  Vec4 h = Vec4::Zero();
+  const Vec4 cmd(1e-4, -2e-4, 5e-7, 3e-4);  // wheel 3 below wheel_min_torque_nm: not tested
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_FALSE(d.update(h).has_value());
+    d.commanded(cmd);
+    h += cmd * dt;
+  }
+  long declared_after = -1;
+  for (long k = 0; k < 3 * n && declared_after < 0; ++k) {
+    const auto w = d.update(h);
+    if (w) {
+      EXPECT_EQ(*w, 2);
+      declared_after = k + 1;
+    }
+    d.commanded(cmd);
+    Vec4 step = cmd * dt;
+    step(1) = 0.0;  // wheel 2 gives no torque from here on
+    h += step;
+  }
+  // The first update after the failure sees the first missed tick; n misses declare it.
+  EXPECT_EQ(declared_after, n + 1);
+  EXPECT_TRUE(d.failed()[1]);
+  EXPECT_FALSE(d.failed()[2]);
+}
+
+// ------------------------------------------------------------------ whole mission
+struct FaultRun {
+  std::vector<TickRecord> ticks;
+  std::vector<std::pair<double, std::string>> events;
+};
+
+FaultRun runWithFaults(const std::vector<std::string>& specs, double duration_s,
+                       ActuatorConfig actuators = ActuatorConfig::kWheelsAndJets) {
+  const Configured c;
+  PlantConfig plant = c.plant;
+  for (const auto& s : specs) plant.mission.faults.add(parseFault(s));
+  MissionSimulation sim(plant, c.flight, actuators, plant.mission.seed);
+  FaultRun run;
+  const long ticks = std::lround(duration_s / sim.controlPeriod_s());
+  for (long k = 0; k < ticks; ++k) {
+    TickRecord r = sim.tick();
+    for (const auto& e : r.fault_events) run.events.emplace_back(r.t_s, e);
+    r.fault_events.clear();
+    run.ticks.push_back(std::move(r));
+  }
+  return run;
+}
+
+// The default mission reaches Sun pointing at 2670.6 s (adcs_sim seed 1): the faults below
+// strike during Sun pointing.
+TEST(MissionFaults, NoFaultMeansNoDetection) {
+  const FaultRun run = runWithFaults({}, 4000.0);
+  EXPECT_TRUE(run.events.empty());
+  for (const auto& r : run.ticks) ASSERT_NE(r.command.mode, Mode::SAFE) << r.t_s;
+}
+
+TEST(MissionFaults, StuckOpenJetGoesSafeIsolatesTheJetAndHoldsTheRate) {
+  const FaultRun run = runWithFaults({"jet_stuck_on unit=2 start=2800"}, 3600.0);
+  double t_safe = kInf;
+  for (const auto& r : run.ticks) {
+    if (r.command.mode == Mode::SAFE) {
+      t_safe = std::min(t_safe, r.t_s);
+    }
+  }
+  // Detection needs persistence_s (1 s) of |d_est| above the threshold, and the observer a
+  // few seconds to see the jet: SAFE within 10 s of the fault.
+  EXPECT_GT(t_safe, 2800.0);
+  EXPECT_LT(t_safe, 2810.0);
+  ASSERT_EQ(run.events.size(), 1U);
+  EXPECT_NE(run.events[0].second.find("jet_2"), std::string::npos);
+  EXPECT_LT(run.events[0].first, 2810.0);
+  // Before it is balanced the jet spins the body up at most at |T_2| / I_min for the ~6 s
+  // detection and isolation take (measured peak 2.02 deg/s at 2803.5 s).
+  const Configured c;
+  const double I_min =
+      Eigen::SelfAdjointEigenSolver<Mat3>(c.plant.spacecraft.inertia_B).eigenvalues()(0);
+  const double spin_up_bound_deg_s = c.plant.jets.torque_B.col(1).norm() / I_min * 6.0 * kRadToDeg;
+  // SAFE rate hold on the wheels with the jet balanced by the three others: the rate is damped
+  // below 0.1 deg/s within 200 s and stays there (measured: 0.006-0.036 deg/s from 3000 s on).
+  for (const auto& r : run.ticks) {
+    if (r.t_s > 2800.0) {
+      ASSERT_LT(r.truth.omega_BN_B.norm() * kRadToDeg, spin_up_bound_deg_s) << r.t_s;
+    }
+    if (r.t_s > t_safe + 200.0) {
+      ASSERT_LT(r.truth.omega_BN_B.norm() * kRadToDeg, 0.1) << r.t_s;
+    }
+  }
+  // The stuck jet burns propellant: one jet flows F / (Isp g0) = 3.4e-6 kg/s at least.
+  const double burnt =
+      run.ticks.back().truth.propellant_used_kg - run.ticks[28000].truth.propellant_used_kg;
+  EXPECT_GT(burnt, 0.9 * (3600.0 - 2800.0) * config().plant.jets.massFlowPerJet_kg_s());
+}
+
+TEST(MissionFaults, FailedWheelIsDeclaredAndTheThreeOthersKeepThePointing) {
+  const FaultRun run = runWithFaults({"wheel_failed unit=2 start=2700"}, 4000.0);
+  ASSERT_EQ(run.events.size(), 1U);
+  EXPECT_NE(run.events[0].second.find("rw_2"), std::string::npos);
+  EXPECT_LT(run.events[0].first, 2705.0);
+  const double h2 = run.ticks[27000].truth.h_rw_Nms(1);
+  std::vector<double> errors;
+  for (const auto& r : run.ticks) {
+    if (r.t_s >= 2700.0) {  // zero torque: h kept
+      ASSERT_EQ(r.truth.h_rw_Nms(1), h2) << r.t_s;
+    }
+    if (r.t_s >= 2800.0) errors.push_back(r.true_error_angle_rad * kRadToDeg);
+    if (r.t_s >= 2705.0) {
+      ASSERT_EQ(r.actuators.h_dot_rw_Nm(1), 0.0) << r.t_s;
+    }
+  }
+  // Measured 0.044 deg mean, 0.056 deg p95 after the reallocation (nominal Sun pointing:
+  // p95 0.12 deg over the mission); bound 0.2 deg everywhere after 100 s.
+  for (double e : errors) ASSERT_LT(e, 0.2);
+}
+
+TEST(MissionFaults, StarTrackerBlackoutPropagatesOnTheGyroAndRecovers) {
+  const double t0 = 2700.0, T = 300.0;
+  const FaultRun run = runWithFaults({"star_tracker_blackout start=2700 duration=300"}, 3100.0);
+  // Gyro-only attitude error over T (sensors.yaml): bias |b| = sqrt(3) deg/h integrates to
+  // |b| T = 0.144 deg, angle random walk 3 sigma = 3 x 0.15 deg/sqrt(h) x sqrt(T) = 0.13 deg,
+  // plus the 0.05 deg (p95) of the last star fix: 0.33 deg.
+  const double bound = std::sqrt(3.0) / 3600.0 * T + 3.0 * 0.15 * std::sqrt(T / 3600.0) + 0.05;
+  double worst = 0.0, after_sum = 0.0;
+  long after_n = 0;
+  for (const auto& r : run.ticks) {
+    if (r.t_s >= t0 && r.t_s < t0 + T) {
+      ASSERT_FALSE(r.star_tracker.valid) << r.t_s;
+      ASSERT_EQ(r.estimate.attitude_source, AttitudeSource::GYRO_PROPAGATION) << r.t_s;
+      worst = std::max(worst, r.estimation_error_rad * kRadToDeg);
+    }
+    if (r.t_s >= t0 + T + 1.0) {
+      ASSERT_EQ(r.estimate.attitude_source, AttitudeSource::STAR_TRACKER) << r.t_s;
+    }
+    if (r.t_s >= t0 + T + 1.0) {
+      // Back on single star fixes: their own noise (nominal mean 0.020 deg, p95 0.055 deg,
+      // adcs_sim seed 1), so a max below 0.2 deg and a mean below 0.05 deg.
+      ASSERT_LT(r.estimation_error_rad * kRadToDeg, 0.2) << r.t_s;
+      after_sum += r.estimation_error_rad * kRadToDeg;
+      ++after_n;
+    }
+    ASSERT_NE(r.command.mode, Mode::SAFE);  // 300 s is inside attitude_loss_timeout_s
+  }
+  EXPECT_LT(worst, bound);  // measured 0.145 deg
+  EXPECT_GT(worst, 0.1);    // the blackout is really there: the error grows past star-fix noise
+  ASSERT_GT(after_n, 0);
+  EXPECT_LT(after_sum / after_n,
+            0.05);  // the blackout is really there: the error grows past star-fix noise
+}
+
+TEST(MissionFaults, GyroBiasStepAppearsInTheGyroOutput) {
+  const FaultRun plain = runWithFaults({}, 2710.0);
+  const FaultRun biased = runWithFaults({"gyro_bias_step start=2700 bias_deg_s=0.05,0,0"}, 2710.0);
+  // Same truth and noise at the first biased tick (t = 2700 s): the outputs differ by the step.
+  const Vec3 d = biased.ticks[27000].omega_gyro_B - plain.ticks[27000].omega_gyro_B;
+  EXPECT_LT((d - Vec3(0.05, 0, 0) * kDegToRad).norm(), 1e-12);
+  EXPECT_EQ(biased.ticks[26999].omega_gyro_B, plain.ticks[26999].omega_gyro_B);
+}
+
+TEST(ModeManagerResume, RestartDuringSunPointingResumesSunPointing) {
+  const Configured& c = config();
+  const double dt = c.plant.mission.control_period_s;
+  ModeManager m(c.flight.modes, c.flight.control, c.plant.spacecraft.inertia_B, c.plant.jets,
+                c.plant.wheels, ActuatorConfig::kWheelsAndJets, c.flight.fault_detection, dt,
+                OnboardGuidance(c.plant.orbit, c.plant.environment.sun,
+                                MissionClock::fromIso8601(c.plant.mission.epoch_utc)),
+                Mode::DETUMBLE_COARSE, 0.0);
+  OnboardGuidance g(c.plant.orbit, c.plant.environment.sun,
+                    MissionClock::fromIso8601(c.plant.mission.epoch_utc));
+  AttitudeEstimate e;
+  e.t_s = 3000.0;  // sunlit: the default mission Sun-points from 2670.6 s to past 4000 s
+  const GuidanceSample s = g.at(e.t_s);
+  ASSERT_TRUE(s.sunlit);
+  e.attitude_valid = true;
+  e.attitude_source = AttitudeSource::STAR_TRACKER;
+  e.A_BN = s.A_SN;
+  e.omega_BN_B = Vec3(1e-4, 0, 0);
+  const Transition t = m.resume(e, Vec4::Zero());
+  EXPECT_EQ(t.to, Mode::SUN_POINTING);
+  EXPECT_NE(t.reason.find("restarted"), std::string::npos);
+  EXPECT_EQ(m.update(e, Vec4::Zero()).mode, Mode::SUN_POINTING);
+  e.omega_BN_B = Vec3(0.1, 0, 0);  // tumbling: detumble again
+  EXPECT_EQ(m.resume(e, Vec4::Zero()).to, Mode::DETUMBLE_COARSE);
+}
+
+}  // namespace
