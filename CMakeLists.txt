@@ -20,7 +20,7 @@ pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 add_message_files(FILES
   ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg ModeStatus.msg
   StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg WheelMeasurement.msg)
-add_service_files(FILES GetStatus.srv SetMode.srv)
+add_service_files(FILES GetStatus.srv InjectFault.srv SetMode.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
@@ -49,7 +49,7 @@ target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 add_library(adcs_nodes
-  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/mission_monitor.cpp
+  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/health.cpp src/nodes/mission_monitor.cpp
   src/nodes/mission_recorder.cpp src/nodes/nodelets.cpp
   src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
 target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
@@ -126,6 +126,7 @@ if(CATKIN_ENABLE_TESTING)
     test/integration/test_graph_matches_sim.cpp)
   target_link_libraries(test_graph_matches_sim adcs_nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
+  add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)
   add_rostest(test/integration/interfaces.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
   catkin_add_nosetests(test/python)

@@ -10,6 +10,7 @@
   <arg name="bag" default="$(env HOME)/mission.bag"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines and the end-of-mission summary"/>
+  <arg name="respawn" default="false" doc="restart flight-software processes that die (standalone only)"/>
   <arg name="summary_file" default=""/>
   <arg name="required_nodes" default="$(eval '[gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + (', mission_recorder' if arg('record') else '') + ']')"
        doc="nodes the truth waits for before the first tick"/>
@@ -20,7 +21,11 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
   </include>
 
-  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="$(arg required)" output="screen"/>
+  <!-- Four worker threads: truth_dynamics passes sensor fault requests on to the sensor
+       nodes' services from inside its own service call. -->
+  <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="$(arg required)" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
   <include file="$(find cubesat_adcs)/launch/sim.launch">
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="required" value="$(arg required)"/>
@@ -30,6 +35,7 @@
     <arg name="actuators" value="$(arg actuators)"/>
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="required" value="$(arg required)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
   <node if="$(arg monitor)" pkg="cubesat_adcs" type="mission_monitor_node" name="mission_monitor" output="screen">

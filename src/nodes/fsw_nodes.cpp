@@ -45,17 +45,64 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, double t_s) {
   e.omega_BN_B = nodes::fromMsg(m.omega_BN_B, "omega_BN_B");
   e.omega_gyro_B = nodes::fromMsg(m.omega_gyro_B, "omega_gyro_B");
   e.d_est_B = nodes::fromMsg(m.disturbance_B, "disturbance_B");
-  e.time_since_fix_s = m.time_since_fix < 0.0 ? std::numeric_limits<double>::infinity() : m.time_since_fix;
+  e.time_since_fix_s =
+      m.time_since_fix < 0.0 ? std::numeric_limits<double>::infinity() : m.time_since_fix;
   return e;
+}
+
+void validateGyro(const sensor_msgs::Imu& m) {
+  nodes::fromMsg(m.angular_velocity, "angular_velocity");
+}
+
+void validateStarTracker(const cubesat_adcs::StarTrackerMeasurement& m) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Vec3 v = nodes::fromMsg(m.v_N[i], "v_N");
+    const Vec3 s = nodes::fromMsg(m.s_B[i], "s_B");
+    if (m.valid) {
+      checkUnit(v, "v_N");
+      checkUnit(s, "s_B");
+    }
+  }
+}
+
+void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m) {
+  nodes::fromMsg(m.delivered_torque_B, "delivered_torque_B");
+  nodes::fromMsg(m.jet_torque_B, "jet_torque_B");
+  for (double h : m.h_dot_rw) {
+    if (!std::isfinite(h)) throw BadMessage("h_dot_rw: non-finite element");
+  }
+  if (!(std::isfinite(m.propellant_rate) && m.propellant_rate >= 0.0)) {
+    throw BadMessage("propellant_rate: must be finite and non-negative");
+  }
+}
+
+void validateAttitude(const cubesat_adcs::AttitudeEstimate& m) { fromMsg(m, 0.0); }
+
+void validateWheels(const cubesat_adcs::WheelMeasurement& m) {
+  for (double h : m.h_rw) {
+    if (!std::isfinite(h)) throw BadMessage("h_rw: non-finite element");
+  }
+}
+
+void validateTorqueCommand(const cubesat_adcs::TorqueCommand& m) {
+  nodes::fromMsg(m.torque_B, "torque_B");
+  if (m.actuators > cubesat_adcs::TorqueCommand::ACTUATORS_WHEELS_AND_JETS) {
+    throw BadMessage("actuators: unknown value " + std::to_string(m.actuators));
+  }
+  if (m.mode >= kModeCount) throw BadMessage("mode: unknown value " + std::to_string(m.mode));
 }
 
 // ---------------------------------------------------------------- estimator
 EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : config_(loadNodeConfig(nh)), clock_(config_.clock),
-      gyro_sub_(nh, "sensors/gyro", kQueue, ros::TransportHints().tcpNoDelay()),
-      st_sub_(nh, "sensors/star_tracker", kQueue, ros::TransportHints().tcpNoDelay()),
-      sync_(gyro_sub_, st_sub_, kQueue),
-      diagnostics_(nh, pnh) {
+    : config_(loadNodeConfig(nh)),
+      clock_(config_.clock),
+      diagnostics_(nh, pnh),
+      gyro_in_(nh, "sensors/gyro", kQueue, clock_, health_, "estimator", validateGyro),
+      st_in_(nh, "sensors/star_tracker", kQueue, clock_, health_, "estimator", validateStarTracker),
+      command_in_(nh, "actuators/command", kQueue, clock_, health_, "estimator",
+                  validateActuatorCommand),
+      sync_(gyro_in_.out(), st_in_.out(), kQueue),
+      watchdog_(nh, pnh, health_, diagnostics_, "estimator") {
   const PlantConfig& plant = config_.plant;
   const FlightConfig& flight = config_.flight;
   estimator_ = std::make_unique<AttitudeEstimator>(flight.estimator, plant.spacecraft.inertia_B);
@@ -64,14 +111,15 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     throw ConfigError(pnh.resolveName("command_wait_ticks") + ": must not be negative");
   }
   sync_.registerCallback(&EstimatorNode::onSensors, this);
-  command_sub_ = nh.subscribe("actuators/command", kQueue, &EstimatorNode::onCommand, this,
-                              ros::TransportHints().tcpNoDelay());
+  command_in_.out().registerCallback(&EstimatorNode::onCommand, this);
   pub_ = nh.advertise<cubesat_adcs::AttitudeEstimate>("fsw/attitude", kQueue);
   diagnostics_.setHardwareID("cubesat_adcs/estimator");
-  diagnostics_.add("inputs", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
+  diagnostics_.add("inputs",
+                   [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
   diagnostics_.add("attitude", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
     const AttitudeEstimate& e = estimator_->estimate();
-    s.summary(e.attitude_valid ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
+    s.summary(e.attitude_valid ? diagnostic_msgs::DiagnosticStatus::OK
+                               : diagnostic_msgs::DiagnosticStatus::WARN,
               e.attitude_source == AttitudeSource::STAR_TRACKER       ? "star tracker"
               : e.attitude_source == AttitudeSource::GYRO_PROPAGATION ? "gyro propagation"
                                                                       : "no attitude");
@@ -80,7 +128,8 @@ EstimatorNode::EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   ready_ = std::make_unique<ReadyAnnouncer>(
       nh, "estimator",
-      std::vector<ros::Subscriber>{gyro_sub_.getSubscriber(), st_sub_.getSubscriber(), command_sub_});
+      std::vector<ros::Subscriber>{gyro_in_.subscriber(), st_in_.subscriber(),
+                                   command_in_.subscriber()});
 }
 
 void EstimatorNode::onSensors(const sensor_msgs::Imu::ConstPtr& gyro,
@@ -121,7 +170,8 @@ void EstimatorNode::drain() {
     pending_.erase(pending_.begin());
     process(k, sample.first, sample.second, T_p);
   }
-  while (!delivered_.empty() && delivered_.begin()->first < last_tick_) delivered_.erase(delivered_.begin());
+  while (!delivered_.empty() && delivered_.begin()->first < last_tick_)
+    delivered_.erase(delivered_.begin());
 }
 
 void EstimatorNode::process(long k, const sensor_msgs::Imu& gyro,
@@ -164,11 +214,13 @@ void EstimatorNode::process(long k, const sensor_msgs::Imu& gyro,
 
 // ---------------------------------------------------------------- mode manager
 ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : config_(loadNodeConfig(nh)), clock_(config_.clock),
-      att_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
-      wheel_sub_(nh, "sensors/wheels", kQueue, ros::TransportHints().tcpNoDelay()),
-      sync_(att_sub_, wheel_sub_, kQueue),
-      diagnostics_(nh, pnh) {
+    : config_(loadNodeConfig(nh)),
+      clock_(config_.clock),
+      diagnostics_(nh, pnh),
+      att_in_(nh, "fsw/attitude", kQueue, clock_, health_, "mode_manager", validateAttitude),
+      wheel_in_(nh, "sensors/wheels", kQueue, clock_, health_, "mode_manager", validateWheels),
+      sync_(att_in_.out(), wheel_in_.out(), kQueue),
+      watchdog_(nh, pnh, health_, diagnostics_, "mode_manager") {
   const PlantConfig& plant = config_.plant;
   const FlightConfig& flight = config_.flight;
   std::string actuators = "wheels_and_jets";
@@ -182,7 +234,8 @@ ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   manager_ = std::make_unique<ModeManager>(
       flight.modes, flight.control, plant.spacecraft.inertia_B, plant.jets, plant.wheels, which,
       flight.fault_detection, plant.mission.control_period_s,
-      OnboardGuidance(plant.orbit, plant.environment.sun, MissionClock::fromIso8601(plant.mission.epoch_utc)),
+      OnboardGuidance(plant.orbit, plant.environment.sun,
+                      MissionClock::fromIso8601(plant.mission.epoch_utc)),
       Mode::DETUMBLE_COARSE, 0.0);
   sync_.registerCallback(&ModeManagerNode::onInputs, this);
   command_pub_ = nh.advertise<cubesat_adcs::TorqueCommand>("fsw/torque_command", kQueue);
@@ -196,16 +249,19 @@ ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   last_status_.reason = "initial mode";
   mode_pub_.publish(last_status_);
   diagnostics_.setHardwareID("cubesat_adcs/mode_manager");
-  diagnostics_.add("inputs", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
+  diagnostics_.add("inputs",
+                   [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
   diagnostics_.add("mode", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
     s.summary(manager_->mode() == Mode::SAFE ? diagnostic_msgs::DiagnosticStatus::WARN
-                                              : diagnostic_msgs::DiagnosticStatus::OK,
+                                             : diagnostic_msgs::DiagnosticStatus::OK,
               modeName(manager_->mode()));
     s.add("time in mode [s]", manager_->machine().timeInMode(last_t_s_));
     s.add("error angle [deg]", last_error_rad_ * kRadToDeg);
+    s.add("actuator fault detected", manager_->stuckJetDetector().faultDetected());
   });
   ready_ = std::make_unique<ReadyAnnouncer>(
-      nh, "mode_manager", std::vector<ros::Subscriber>{att_sub_.getSubscriber(), wheel_sub_.getSubscriber()});
+      nh, "mode_manager",
+      std::vector<ros::Subscriber>{att_in_.subscriber(), wheel_in_.subscriber()});
 }
 
 void ModeManagerNode::publishTransition(const Transition& t, bool commanded) {
@@ -224,11 +280,16 @@ void ModeManagerNode::onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& a
                                const cubesat_adcs::WheelMeasurement::ConstPtr& wheels) {
   try {
     const long k = clock_.tickOf(att->header.stamp);
-    if (k <= last_tick_) throw BadMessage("header.stamp: tick " + std::to_string(k) + " is stale or repeated");
+    if (k <= last_tick_)
+      throw BadMessage("header.stamp: tick " + std::to_string(k) + " is stale or repeated");
     const AttitudeEstimate e = fromMsg(*att, clock_.time_s(k));
     Vec4 h;
     for (int i = 0; i < 4; ++i) h(i) = wheels->h_rw[static_cast<std::size_t>(i)];
     if (!h.allFinite()) throw BadMessage("sensors/wheels.h_rw: non-finite element");
+    if (last_tick_ < 0 && k > 0) {
+      // Joining a running mission (a respawned node): resume from the current state.
+      publishTransition(manager_->resume(e, h), false);
+    }
     last_tick_ = k;
     last_t_s_ = e.t_s;
     const TorqueCommand c = manager_->update(e, h);
@@ -240,8 +301,9 @@ void ModeManagerNode::onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& a
     m.header.frame_id = "body";
     m.mode = static_cast<std::uint8_t>(c.mode);
     m.torque_B = nodes::toMsg(c.T_c_B);
-    m.actuators = c.actuators == ActuatorConfig::kJets ? cubesat_adcs::TorqueCommand::ACTUATORS_JETS
-                                                       : cubesat_adcs::TorqueCommand::ACTUATORS_WHEELS_AND_JETS;
+    m.actuators = c.actuators == ActuatorConfig::kJets
+                      ? cubesat_adcs::TorqueCommand::ACTUATORS_JETS
+                      : cubesat_adcs::TorqueCommand::ACTUATORS_WHEELS_AND_JETS;
     m.desaturate = c.desaturate;
     m.target = static_cast<std::uint8_t>(c.target);
     m.A_TN = toArray(c.A_TN);
@@ -256,10 +318,12 @@ void ModeManagerNode::onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& a
   diagnostics_.update();
 }
 
-bool ModeManagerNode::onSetMode(cubesat_adcs::SetMode::Request& req, cubesat_adcs::SetMode::Response& res) {
+bool ModeManagerNode::onSetMode(cubesat_adcs::SetMode::Request& req,
+                                cubesat_adcs::SetMode::Response& res) {
   if (req.mode >= kModeCount) {
     res.accepted = false;
-    res.reason = "mode " + std::to_string(req.mode) + " is not a mode (0.." + std::to_string(kModeCount - 1) + ")";
+    res.reason = "mode " + std::to_string(req.mode) + " is not a mode (0.." +
+                 std::to_string(kModeCount - 1) + ")";
   } else {
     const CommandResult r = manager_->command(static_cast<Mode>(req.mode));
     res.accepted = r.accepted;
@@ -267,11 +331,13 @@ bool ModeManagerNode::onSetMode(cubesat_adcs::SetMode::Request& req, cubesat_adc
     if (r.transition) publishTransition(*r.transition, true);
   }
   res.mode = static_cast<std::uint8_t>(manager_->mode());
-  ROS_INFO("mode_manager: set_mode %u %s: %s", req.mode, res.accepted ? "accepted" : "refused", res.reason.c_str());
+  ROS_INFO("mode_manager: set_mode %u %s: %s", req.mode, res.accepted ? "accepted" : "refused",
+           res.reason.c_str());
   return true;
 }
 
-bool ModeManagerNode::onGetStatus(cubesat_adcs::GetStatus::Request&, cubesat_adcs::GetStatus::Response& res) {
+bool ModeManagerNode::onGetStatus(cubesat_adcs::GetStatus::Request&,
+                                  cubesat_adcs::GetStatus::Response& res) {
   res.status = last_status_;
   res.time_in_mode = manager_->machine().timeInMode(last_t_s_);
   res.error_angle = last_error_rad_;
@@ -281,26 +347,35 @@ bool ModeManagerNode::onGetStatus(cubesat_adcs::GetStatus::Request&, cubesat_adc
 
 // ---------------------------------------------------------------- allocator
 AllocatorNode::AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : config_(loadNodeConfig(nh)), clock_(config_.clock),
-      cmd_sub_(nh, "fsw/torque_command", kQueue, ros::TransportHints().tcpNoDelay()),
-      att_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
-      wheel_sub_(nh, "sensors/wheels", kQueue, ros::TransportHints().tcpNoDelay()),
-      sync_(cmd_sub_, att_sub_, wheel_sub_, kQueue),
-      diagnostics_(nh, pnh) {
+    : config_(loadNodeConfig(nh)),
+      clock_(config_.clock),
+      diagnostics_(nh, pnh),
+      cmd_in_(nh, "fsw/torque_command", kQueue, clock_, health_, "allocator",
+              validateTorqueCommand),
+      att_in_(nh, "fsw/attitude", kQueue, clock_, health_, "allocator", validateAttitude),
+      wheel_in_(nh, "sensors/wheels", kQueue, clock_, health_, "allocator", validateWheels),
+      sync_(cmd_in_.out(), att_in_.out(), wheel_in_.out(), kQueue),
+      watchdog_(nh, pnh, health_, diagnostics_, "allocator") {
   const PlantConfig& plant = config_.plant;
   const FlightConfig& flight = config_.flight;
-  allocator_ = std::make_unique<Allocator>(plant.jets, plant.wheels, plant.spacecraft.inertia_B, flight.allocation);
+  allocator_ = std::make_unique<Allocator>(plant.jets, plant.wheels, plant.spacecraft.inertia_B,
+                                           flight.allocation);
+  fdir_ = std::make_unique<AllocatorFdir>(plant.jets, flight.fault_detection,
+                                          plant.mission.control_period_s);
   sync_.registerCallback(&AllocatorNode::onInputs, this);
   pub_ = nh.advertise<cubesat_adcs::ActuatorCommand>("actuators/command", kQueue);
   diagnostics_.setHardwareID("cubesat_adcs/allocator");
-  diagnostics_.add("inputs", [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
+  diagnostics_.add("inputs",
+                   [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
   diagnostics_.add("propellant", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
     s.summary(diagnostic_msgs::DiagnosticStatus::OK, "commanded propellant");
     s.add("commanded propellant [g]", propellant_commanded_kg_ * 1e3);
   });
+  diagnostics_.add("actuator health", this, &AllocatorNode::diagnoseActuators);
   ready_ = std::make_unique<ReadyAnnouncer>(
       nh, "allocator",
-      std::vector<ros::Subscriber>{cmd_sub_.getSubscriber(), att_sub_.getSubscriber(), wheel_sub_.getSubscriber()});
+      std::vector<ros::Subscriber>{cmd_in_.subscriber(), att_in_.subscriber(),
+                                   wheel_in_.subscriber()});
 }
 
 void AllocatorNode::onInputs(const cubesat_adcs::TorqueCommand::ConstPtr& cmd,
@@ -308,20 +383,29 @@ void AllocatorNode::onInputs(const cubesat_adcs::TorqueCommand::ConstPtr& cmd,
                              const cubesat_adcs::WheelMeasurement::ConstPtr& wheels) {
   try {
     const long k = clock_.tickOf(cmd->header.stamp);
-    if (k <= last_tick_) throw BadMessage("header.stamp: tick " + std::to_string(k) + " is stale or repeated");
+    if (k <= last_tick_)
+      throw BadMessage("header.stamp: tick " + std::to_string(k) + " is stale or repeated");
     AllocatorInput in;
     if (cmd->actuators > cubesat_adcs::TorqueCommand::ACTUATORS_WHEELS_AND_JETS) {
       throw BadMessage("fsw/torque_command.actuators: unknown value");
     }
-    in.config = cmd->actuators == cubesat_adcs::TorqueCommand::ACTUATORS_JETS ? ActuatorConfig::kJets
-                                                                              : ActuatorConfig::kWheelsAndJets;
+    in.config = cmd->actuators == cubesat_adcs::TorqueCommand::ACTUATORS_JETS
+                    ? ActuatorConfig::kJets
+                    : ActuatorConfig::kWheelsAndJets;
     in.desaturating = cmd->desaturate;
     in.T_c_B = nodes::fromMsg(cmd->torque_B, "fsw/torque_command.torque_B");
     in.omega_BN_B = nodes::fromMsg(att->omega_BN_B, "fsw/attitude.omega_BN_B");
     for (int i = 0; i < 4; ++i) in.h_rw_Nms(i) = wheels->h_rw[static_cast<std::size_t>(i)];
     if (!in.h_rw_Nms.allFinite()) throw BadMessage("sensors/wheels.h_rw: non-finite element");
     in.dt_s = clock_.dt_s();
+    const Vec3 d_est_B = nodes::fromMsg(att->disturbance_B, "fsw/attitude.disturbance_B");
+    for (const std::string& event : fdir_->beforeAllocation(d_est_B, in.h_rw_Nms, *allocator_)) {
+      ROS_WARN("allocator: t=%.1f s fault detection: %s", clock_.time_s(k), event.c_str());
+      fault_events_.push_back("t=" + std::to_string(clock_.time_s(k)) + " s: " + event);
+      diagnostics_.force_update();
+    }
     const AllocatorOutput out = allocator_->allocate(in);
+    fdir_->afterAllocation(out);
     last_tick_ = k;
     propellant_commanded_kg_ += out.propellant_rate_kg_s * in.dt_s;
     cubesat_adcs::ActuatorCommand m;
@@ -340,6 +424,29 @@ void AllocatorNode::onInputs(const cubesat_adcs::TorqueCommand::ConstPtr& cmd,
     health_.reject("allocator", "inputs", e);
   }
   diagnostics_.update();
+}
+
+void AllocatorNode::diagnoseActuators(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::string jets, wheels;
+  for (int i = 0; i < 4; ++i) {
+    if (allocator_->jetsStuckOn()[static_cast<std::size_t>(i)])
+      jets += " jet_" + std::to_string(i + 1);
+    if (allocator_->wheelsFailed()[static_cast<std::size_t>(i)])
+      wheels += " rw_" + std::to_string(i + 1);
+  }
+  if (jets.empty() && wheels.empty()) {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "all actuators healthy");
+  } else {
+    stat.summary(allocator_->wheelsUsable() ? diagnostic_msgs::DiagnosticStatus::WARN
+                                            : diagnostic_msgs::DiagnosticStatus::ERROR,
+                 "accommodating actuator faults:" + jets + wheels);
+  }
+  stat.add("jets stuck open", jets.empty() ? "none" : jets.substr(1));
+  stat.add("wheels failed", wheels.empty() ? "none" : wheels.substr(1));
+  stat.add("wheels usable", allocator_->wheelsUsable());
+  stat.add("stuck-jet threshold [N m]", fdir_->jets().threshold_Nm());
+  for (std::size_t i = 0; i < fault_events_.size(); ++i)
+    stat.add("event " + std::to_string(i + 1), fault_events_[i]);
 }
 
 }  // namespace adcs::nodes

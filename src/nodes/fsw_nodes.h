@@ -3,7 +3,6 @@
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <message_filters/subscriber.h>
 #include <message_filters/time_synchronizer.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
@@ -21,9 +20,10 @@
 #include "cubesat_adcs/StarTrackerMeasurement.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/WheelMeasurement.h"
+#include "cubesat_adcs/core/allocation/fault_detection.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/nodes/common.h"
-#include "sensor_nodes.h"
+#include "health.h"
 
 namespace adcs::nodes {
 
@@ -31,12 +31,21 @@ namespace adcs::nodes {
 cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time& stamp);
 AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, double t_s);
 
+/// Content checks of the flight software's inputs; each throws BadMessage naming the field.
+void validateGyro(const sensor_msgs::Imu& m);
+void validateStarTracker(const cubesat_adcs::StarTrackerMeasurement& m);
+void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m);
+void validateAttitude(const cubesat_adcs::AttitudeEstimate& m);
+void validateWheels(const cubesat_adcs::WheelMeasurement& m);
+void validateTorqueCommand(const cubesat_adcs::TorqueCommand& m);
+
 class EstimatorNode {
  public:
   EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  using Sync = message_filters::TimeSynchronizer<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>;
+  using Sync =
+      message_filters::TimeSynchronizer<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>;
   void onSensors(const sensor_msgs::Imu::ConstPtr& gyro,
                  const cubesat_adcs::StarTrackerMeasurement::ConstPtr& st);
   void onCommand(const cubesat_adcs::ActuatorCommand::ConstPtr& msg);
@@ -47,10 +56,13 @@ class EstimatorNode {
   NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<AttitudeEstimator> estimator_;
-  message_filters::Subscriber<sensor_msgs::Imu> gyro_sub_;
-  message_filters::Subscriber<cubesat_adcs::StarTrackerMeasurement> st_sub_;
+  diagnostic_updater::Updater diagnostics_;
+  InputHealth health_;
+  GatedInput<sensor_msgs::Imu> gyro_in_;
+  GatedInput<cubesat_adcs::StarTrackerMeasurement> st_in_;
+  GatedInput<cubesat_adcs::ActuatorCommand> command_in_;
   Sync sync_;
-  ros::Subscriber command_sub_;
+  InputWatchdog watchdog_;
   ros::Publisher pub_;
   tf2_ros::TransformBroadcaster tf_;
   std::map<long, std::pair<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>> pending_;
@@ -61,8 +73,6 @@ class EstimatorNode {
   /// must not stop the estimate). The replay waits longer: its commands all come, late.
   int command_wait_ticks_ = 2;
   Vec3 last_T_p_B_ = Vec3::Zero();
-  diagnostic_updater::Updater diagnostics_;
-  InputHealth health_;
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 
@@ -71,7 +81,8 @@ class ModeManagerNode {
   ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  using Sync = message_filters::TimeSynchronizer<cubesat_adcs::AttitudeEstimate, cubesat_adcs::WheelMeasurement>;
+  using Sync = message_filters::TimeSynchronizer<cubesat_adcs::AttitudeEstimate,
+                                                 cubesat_adcs::WheelMeasurement>;
   void onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& att,
                 const cubesat_adcs::WheelMeasurement::ConstPtr& wheels);
   bool onSetMode(cubesat_adcs::SetMode::Request& req, cubesat_adcs::SetMode::Response& res);
@@ -81,9 +92,12 @@ class ModeManagerNode {
   NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<ModeManager> manager_;
-  message_filters::Subscriber<cubesat_adcs::AttitudeEstimate> att_sub_;
-  message_filters::Subscriber<cubesat_adcs::WheelMeasurement> wheel_sub_;
+  diagnostic_updater::Updater diagnostics_;
+  InputHealth health_;
+  GatedInput<cubesat_adcs::AttitudeEstimate> att_in_;
+  GatedInput<cubesat_adcs::WheelMeasurement> wheel_in_;
   Sync sync_;
+  InputWatchdog watchdog_;
   ros::Publisher command_pub_, mode_pub_;
   ros::ServiceServer set_mode_srv_, status_srv_;
   cubesat_adcs::ModeStatus last_status_;
@@ -91,8 +105,6 @@ class ModeManagerNode {
   long ticks_ = 0;
   long last_tick_ = -1;
   double last_t_s_ = 0.0;
-  diagnostic_updater::Updater diagnostics_;
-  InputHealth health_;
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 
@@ -101,24 +113,30 @@ class AllocatorNode {
   AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
 
  private:
-  using Sync = message_filters::TimeSynchronizer<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
-                                                 cubesat_adcs::WheelMeasurement>;
+  using Sync =
+      message_filters::TimeSynchronizer<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
+                                        cubesat_adcs::WheelMeasurement>;
   void onInputs(const cubesat_adcs::TorqueCommand::ConstPtr& cmd,
                 const cubesat_adcs::AttitudeEstimate::ConstPtr& att,
                 const cubesat_adcs::WheelMeasurement::ConstPtr& wheels);
 
+  void diagnoseActuators(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
   NodeConfig config_;
   TickClock clock_;
   std::unique_ptr<Allocator> allocator_;
-  message_filters::Subscriber<cubesat_adcs::TorqueCommand> cmd_sub_;
-  message_filters::Subscriber<cubesat_adcs::AttitudeEstimate> att_sub_;
-  message_filters::Subscriber<cubesat_adcs::WheelMeasurement> wheel_sub_;
+  std::unique_ptr<AllocatorFdir> fdir_;
+  std::vector<std::string> fault_events_;
+  diagnostic_updater::Updater diagnostics_;
+  InputHealth health_;
+  GatedInput<cubesat_adcs::TorqueCommand> cmd_in_;
+  GatedInput<cubesat_adcs::AttitudeEstimate> att_in_;
+  GatedInput<cubesat_adcs::WheelMeasurement> wheel_in_;
   Sync sync_;
+  InputWatchdog watchdog_;
   ros::Publisher pub_;
   long last_tick_ = -1;
   double propellant_commanded_kg_ = 0.0;
-  diagnostic_updater::Updater diagnostics_;
-  InputHealth health_;
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 

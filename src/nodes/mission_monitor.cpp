@@ -13,7 +13,8 @@ constexpr std::uint32_t kQueue = 50;
 }
 
 MissionMonitorNode::MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : config_(loadNodeConfig(nh)), clock_(config_.clock),
+    : config_(loadNodeConfig(nh)),
+      clock_(config_.clock),
       state_sub_(nh, "sim/state", kQueue, ros::TransportHints().tcpNoDelay()),
       command_sub_(nh, "fsw/torque_command", kQueue, ros::TransportHints().tcpNoDelay()),
       estimate_sub_(nh, "fsw/attitude", kQueue, ros::TransportHints().tcpNoDelay()),
@@ -23,7 +24,8 @@ MissionMonitorNode::MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   const PlantConfig& plant = config_.plant;
   const FlightConfig& flight = config_.flight;
   const double period = KeplerOrbit(plant.orbit).period_s();
-  ticks_ = std::lround(missionDuration_s(plant.mission, flight.modes, period) / plant.mission.control_period_s);
+  ticks_ = std::lround(missionDuration_s(plant.mission, flight.modes, period) /
+                       plant.mission.control_period_s);
   stats_ = std::make_unique<MissionStatistics>(period, plant.mission.control_period_s);
   pnh.param<std::string>("title", title_, "mission");
   pnh.param<std::string>("summary_file", summary_file_, "");
@@ -78,9 +80,9 @@ void MissionMonitorNode::onTick(const cubesat_adcs::TruthState::ConstPtr& state,
   if ((now - last_progress_).toSec() > 5.0) {
     last_progress_ = now;
     const double wall = (now - wall_start_).toSec();
-    std::printf("[%s] t = %8.1f / %.1f s  mode %-15s  error %9.4f deg  %.0fx real time\n", title_.c_str(), r.t_s,
-                clock_.time_s(ticks_), modeName(r.command.mode), r.true_error_angle_rad * kRadToDeg,
-                r.t_s / std::max(wall, 1e-9));
+    std::printf("[%s] t = %8.1f / %.1f s  mode %-15s  error %9.4f deg  %.0fx real time\n",
+                title_.c_str(), r.t_s, clock_.time_s(ticks_), modeName(r.command.mode),
+                r.true_error_angle_rad * kRadToDeg, r.t_s / std::max(wall, 1e-9));
     std::fflush(stdout);
   }
 }
@@ -93,7 +95,9 @@ void MissionMonitorNode::finish() {
   const double wall = (ros::WallTime::now() - wall_start_).toSec();
   std::string text = formatSummary(stats_->summary(), title_);
   char line[160];
-  std::snprintf(line, sizeof(line), "  ticks seen by the monitor  %10ld of %ld\n  speed                      %10.0f sim-s per wall-s (%.1f s wall)\n",
+  std::snprintf(line, sizeof(line),
+                "  ticks seen by the monitor  %10ld of %ld\n  speed                      %10.0f "
+                "sim-s per wall-s (%.1f s wall)\n",
                 seen_, ticks_, clock_.time_s(ticks_) / std::max(wall, 1e-9), wall);
   text += line;
   std::printf("%s", text.c_str());

@@ -27,10 +27,9 @@ class MissionMonitorNode {
   ~MissionMonitorNode();
 
  private:
-  using Sync = message_filters::TimeSynchronizer<cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand,
-                                                 cubesat_adcs::AttitudeEstimate,
-                                                 cubesat_adcs::StarTrackerMeasurement,
-                                                 cubesat_adcs::ActuatorCommand>;
+  using Sync = message_filters::TimeSynchronizer<
+      cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
+      cubesat_adcs::StarTrackerMeasurement, cubesat_adcs::ActuatorCommand>;
   void onTick(const cubesat_adcs::TruthState::ConstPtr& state,
               const cubesat_adcs::TorqueCommand::ConstPtr& command,
               const cubesat_adcs::AttitudeEstimate::ConstPtr& estimate,

@@ -7,10 +7,18 @@ namespace adcs::nodes {
 namespace {
 // Topics whose publisher exists before the first tick (the handshake waits for them). The
 // others (diagnostics, rosout) are recorded too but not waited for.
-const std::vector<std::string> kGraphTopics = {
-    "/clock", "/sim/state", "/sim/disturbances", "/sensors/gyro", "/sensors/star_tracker",
-    "/sensors/wheels", "/fsw/attitude", "/fsw/torque_command", "/fsw/mode", "/actuators/command",
-    "/tf", "/tf_static"};
+const std::vector<std::string> kGraphTopics = {"/clock",
+                                               "/sim/state",
+                                               "/sim/disturbances",
+                                               "/sensors/gyro",
+                                               "/sensors/star_tracker",
+                                               "/sensors/wheels",
+                                               "/fsw/attitude",
+                                               "/fsw/torque_command",
+                                               "/fsw/mode",
+                                               "/actuators/command",
+                                               "/tf",
+                                               "/tf_static"};
 const std::vector<std::string> kExtraTopics = {"/diagnostics", "/rosout_agg"};
 }  // namespace
 
@@ -24,9 +32,11 @@ MissionRecorderNode::MissionRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh
   std::vector<ros::Subscriber> waited;
   auto subscribe = [&](const std::string& topic) {
     boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> cb =
-        [this, topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) { onMessage(e, topic); };
+        [this, topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
+          onMessage(e, topic);
+        };
     subs_.push_back(nh.subscribe<topic_tools::ShapeShifter>(topic, 100000, cb, ros::VoidConstPtr(),
-                                                             ros::TransportHints().tcpNoDelay()));
+                                                            ros::TransportHints().tcpNoDelay()));
     return subs_.back();
   };
   for (const auto& t : kGraphTopics) waited.push_back(subscribe(t));

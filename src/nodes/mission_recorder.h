@@ -24,7 +24,8 @@ class MissionRecorderNode {
   ~MissionRecorderNode();
 
  private:
-  void onMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& event, const std::string& topic);
+  void onMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& event,
+                 const std::string& topic);
 
   rosbag::Bag bag_;
   ros::Time start_;  ///< the epoch (tick 0): bag time of messages received before /clock

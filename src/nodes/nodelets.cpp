@@ -1,9 +1,9 @@
 // Each node as a nodelet (all in one manager with in_process:=true). The node classes take
 // their node handles in the constructor; these wrappers only construct them.
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "fsw_nodes.h"
 #include "mission_monitor.h"

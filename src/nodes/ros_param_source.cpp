@@ -9,12 +9,14 @@ bool isNumber(const XmlRpc::XmlRpcValue& v) {
 }
 double toDouble(const XmlRpc::XmlRpcValue& v) {
   XmlRpc::XmlRpcValue copy = v;  // the accessors are non-const
-  return copy.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(copy))
-                                                        : static_cast<double>(copy);
+  return copy.getType() == XmlRpc::XmlRpcValue::TypeInt
+             ? static_cast<double>(static_cast<int>(copy))
+             : static_cast<double>(copy);
 }
 }  // namespace
 
-RosParamSource::RosParamSource(const ros::NodeHandle& nh, const std::vector<std::string>& namespaces,
+RosParamSource::RosParamSource(const ros::NodeHandle& nh,
+                               const std::vector<std::string>& namespaces,
                                const std::string& base_directory)
     : MapParamSource(base_directory) {
   for (const std::string& ns : namespaces) {

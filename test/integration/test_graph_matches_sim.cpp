@@ -1,6 +1,7 @@
 // The node graph reproduces the headless runner: the same configuration and seed give the
 // same truth trajectory, tick by tick, to 1e-9 in every state component, over the whole
-// mission the launch file was given (default: detumbling plus two orbits).
+// mission the launch file was given (default: detumbling plus two orbits). With ~other_seed
+// the same graph is also compared with a headless run of another seed, which must differ.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -25,12 +26,32 @@ class GraphMatchesSim : public ::testing::Test {
     pnh.param<std::string>("actuators", actuators, "wheels_and_jets");
     sim_ = std::make_unique<MissionSimulation>(plant_, flight_, parseActuatorConfig(actuators),
                                                plant_.mission.seed);
+    int other_seed = -1;
+    pnh.param("other_seed", other_seed, other_seed);
+    if (other_seed >= 0) {
+      other_ = std::make_unique<MissionSimulation>(plant_, flight_, parseActuatorConfig(actuators),
+                                                   static_cast<std::uint64_t>(other_seed));
+    }
     ticks_ = std::lround(missionDuration_s(plant_.mission, flight_.modes, sim_->orbitPeriod_s()) /
                          plant_.mission.control_period_s);
     clock_ = std::make_unique<TickClock>(makeTickClock(config_));
     sub_ = nh.subscribe("sim/state", 100, &GraphMatchesSim::onState, this,
                         ros::TransportHints().tcpNoDelay());
-    ready_ = std::make_unique<ReadyAnnouncer>(nh, "graph_check", std::vector<ros::Subscriber>{sub_});
+    ready_ =
+        std::make_unique<ReadyAnnouncer>(nh, "graph_check", std::vector<ros::Subscriber>{sub_});
+  }
+
+  static double deviation(const cubesat_adcs::TruthState& msg, const TruthState& truth) {
+    double dev = 0.0;
+    for (int i = 0; i < 9; ++i)
+      dev =
+          std::max(dev, std::abs(msg.A_BN[static_cast<std::size_t>(i)] - truth.A_BN(i / 3, i % 3)));
+    dev = std::max(dev, std::abs(msg.omega_BN_B.x - truth.omega_BN_B.x()));
+    dev = std::max(dev, std::abs(msg.omega_BN_B.y - truth.omega_BN_B.y()));
+    dev = std::max(dev, std::abs(msg.omega_BN_B.z - truth.omega_BN_B.z()));
+    for (int i = 0; i < 4; ++i)
+      dev = std::max(dev, std::abs(msg.h_rw[static_cast<std::size_t>(i)] - truth.h_rw_Nms(i)));
+    return std::max(dev, std::abs(msg.propellant_used - truth.propellant_used_kg));
   }
 
   void onState(const cubesat_adcs::TruthState::ConstPtr& msg) {
@@ -43,30 +64,24 @@ class GraphMatchesSim : public ::testing::Test {
       done_ = true;
       return;
     }
-    const TickRecord r = sim_->tick();
-    double dev = 0.0;
-    for (int i = 0; i < 9; ++i) dev = std::max(dev, std::abs(msg->A_BN[static_cast<std::size_t>(i)] - r.truth.A_BN(i / 3, i % 3)));
-    dev = std::max(dev, std::abs(msg->omega_BN_B.x - r.truth.omega_BN_B.x()));
-    dev = std::max(dev, std::abs(msg->omega_BN_B.y - r.truth.omega_BN_B.y()));
-    dev = std::max(dev, std::abs(msg->omega_BN_B.z - r.truth.omega_BN_B.z()));
-    for (int i = 0; i < 4; ++i) dev = std::max(dev, std::abs(msg->h_rw[static_cast<std::size_t>(i)] - r.truth.h_rw_Nms(i)));
-    dev = std::max(dev, std::abs(msg->propellant_used - r.truth.propellant_used_kg));
+    const double dev = deviation(*msg, sim_->tick().truth);
     if (dev > max_dev_) {
       max_dev_ = dev;
       worst_tick_ = k;
     }
+    if (other_) max_dev_other_ = std::max(max_dev_other_, deviation(*msg, other_->tick().truth));
     ++next_tick_;
   }
 
   MapParamSource config_;
   PlantConfig plant_;
   FlightConfig flight_;
-  std::unique_ptr<MissionSimulation> sim_;
+  std::unique_ptr<MissionSimulation> sim_, other_;
   std::unique_ptr<TickClock> clock_;
   ros::Subscriber sub_;
   std::unique_ptr<ReadyAnnouncer> ready_;
   long ticks_ = 0, next_tick_ = 0, gaps_ = 0, worst_tick_ = -1;
-  double max_dev_ = 0.0;
+  double max_dev_ = 0.0, max_dev_other_ = 0.0;
   bool done_ = false;
 };
 
@@ -81,6 +96,12 @@ TEST_F(GraphMatchesSim, TruthTrajectoryIsTheHeadlessOne) {
   EXPECT_EQ(next_tick_, ticks_);
   EXPECT_LT(max_dev_, 1e-9) << "worst at tick " << worst_tick_;
   ROS_INFO("graph_check: %ld ticks compared, max deviation %.3e", next_tick_, max_dev_);
+  if (other_) {
+    // Another seed draws other sensor noise and gusts: the closed loop departs from the
+    // first tick the noise enters (measured ~1e-5 rad/s within the first seconds).
+    EXPECT_GT(max_dev_other_, 1e-6) << "a different seed gave the same trajectory";
+    ROS_INFO("graph_check: max deviation from the other seed's run %.3e", max_dev_other_);
+  }
 }
 
 }  // namespace
