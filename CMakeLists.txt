@@ -128,6 +128,10 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)
   add_rostest(test/integration/interfaces.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  # Fault injection, bad input and dead nodes, through the whole graph.
+  add_rostest(test/integration/faults.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  add_rostest(test/integration/fuzz.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_sim)
+  add_rostest(test/integration/bad_params.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
   catkin_add_nosetests(test/python)
   # A real recorded mission through the graph, analysed.

@@ -10,3 +10,9 @@ mission:
   initial_wheel_momentum_nms: [0.0, 0.0, 0.0, 0.0]   # h_rw(t0) [N m s]
   realtime_factor: 0.0                 # 0: lockstep as fast as the graph allows; r > 0: paced to r x wall clock
   command_timeout_s: 5.0               # wall-clock wait for the tick's actuator command before holding the last one [s]
+  # Injected hardware faults (beyond the report; include/cubesat_adcs/core/faults/faults.h),
+  # one string each: "<kind> [unit=N] start=S [duration=D] [bias_deg_s=x,y,z]" with kind
+  # jet_stuck_off | jet_stuck_on | wheel_failed (unit 1..4) | star_tracker_blackout |
+  # gyro_bias_step; times in sim seconds, no duration: to the end. More at run time through
+  # the sim/inject_fault service.
+  faults: []

@@ -6,6 +6,7 @@
   <arg name="seed" default="1" doc="run seed"/>
   <arg name="realtime_factor" default="0" doc="0: lockstep as fast as possible; r: paced to r x wall clock"/>
   <arg name="config_dir" default="$(find cubesat_adcs)/config"/>
+  <arg name="faults" default="[]" doc="injected faults, a YAML list as in mission/faults, e.g. &quot;[wheel_failed unit=2 start=4000]&quot;"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="adcs/config_dir" value="$(arg config_dir)"/>
@@ -21,4 +22,5 @@
   <param name="mission/duration_s" type="double" value="$(arg duration)"/>
   <param name="mission/seed" type="int" value="$(arg seed)"/>
   <param name="mission/realtime_factor" type="double" value="$(arg realtime_factor)"/>
+  <rosparam param="mission/faults" subst_value="true">$(arg faults)</rosparam>
 </launch>

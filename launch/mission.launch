@@ -10,6 +10,7 @@
   <arg name="bag" default="$(env HOME)/mission.bag"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines and the end-of-mission summary"/>
+  <arg name="faults" default="[]" doc="injected faults as in config mission/faults, e.g. &quot;[star_tracker_blackout start=3000 duration=600]&quot;"/>
   <arg name="respawn" default="false" doc="restart flight-software processes that die (standalone only)"/>
   <arg name="summary_file" default=""/>
   <arg name="required_nodes" default="$(eval '[gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + (', mission_recorder' if arg('record') else '') + ']')"
@@ -19,6 +20,7 @@
     <arg name="duration" value="$(arg duration)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="faults" value="$(arg faults)"/>
   </include>
 
   <!-- Four worker threads: truth_dynamics passes sensor fault requests on to the sensor

@@ -52,6 +52,15 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, double t_s) {
 
 void validateGyro(const sensor_msgs::Imu& m) {
   nodes::fromMsg(m.angular_velocity, "angular_velocity");
+  nodes::fromMsg(m.linear_acceleration, "linear_acceleration");
+  const Eigen::Vector4d q(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w);
+  if (!q.allFinite()) throw BadMessage("orientation: non-finite component");
+  for (const auto* cov : {&m.orientation_covariance, &m.angular_velocity_covariance,
+                          &m.linear_acceleration_covariance}) {
+    for (double c : *cov) {
+      if (!std::isfinite(c)) throw BadMessage("covariance: non-finite element");
+    }
+  }
 }
 
 void validateStarTracker(const cubesat_adcs::StarTrackerMeasurement& m) {
@@ -65,18 +74,16 @@ void validateStarTracker(const cubesat_adcs::StarTrackerMeasurement& m) {
   }
 }
 
-void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m) {
-  nodes::fromMsg(m.delivered_torque_B, "delivered_torque_B");
-  nodes::fromMsg(m.jet_torque_B, "jet_torque_B");
-  for (double h : m.h_dot_rw) {
-    if (!std::isfinite(h)) throw BadMessage("h_dot_rw: non-finite element");
+void validateAttitude(const cubesat_adcs::AttitudeEstimate& m) {
+  fromMsg(m, 0.0);
+  for (double a : m.A_BN) {
+    if (!std::isfinite(a)) throw BadMessage("A_BN: non-finite element");
   }
-  if (!(std::isfinite(m.propellant_rate) && m.propellant_rate >= 0.0)) {
-    throw BadMessage("propellant_rate: must be finite and non-negative");
-  }
+  if (!std::isfinite(m.time_since_fix)) throw BadMessage("time_since_fix: not finite");
+  const Eigen::Vector4d q(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w);
+  if (!q.allFinite() || std::abs(q.norm() - 1.0) > 1e-6)
+    throw BadMessage("orientation: not a unit quaternion");
 }
-
-void validateAttitude(const cubesat_adcs::AttitudeEstimate& m) { fromMsg(m, 0.0); }
 
 void validateWheels(const cubesat_adcs::WheelMeasurement& m) {
   for (double h : m.h_rw) {
@@ -90,6 +97,14 @@ void validateTorqueCommand(const cubesat_adcs::TorqueCommand& m) {
     throw BadMessage("actuators: unknown value " + std::to_string(m.actuators));
   }
   if (m.mode >= kModeCount) throw BadMessage("mode: unknown value " + std::to_string(m.mode));
+  if (m.target > cubesat_adcs::TorqueCommand::TARGET_LVLH) {
+    throw BadMessage("target: unknown value " + std::to_string(m.target));
+  }
+  dcmFromArray(m.A_TN, "A_TN");
+  // NaN means "no error known" (no target, or no attitude yet); else an angle in [0, pi].
+  if (!std::isnan(m.error_angle) && !(m.error_angle >= 0.0 && m.error_angle <= kPi + 1e-9)) {
+    throw BadMessage("error_angle: must be in [0, pi] rad or NaN");
+  }
 }
 
 // ---------------------------------------------------------------- estimator

@@ -34,7 +34,6 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, double t_s);
 /// Content checks of the flight software's inputs; each throws BadMessage naming the field.
 void validateGyro(const sensor_msgs::Imu& m);
 void validateStarTracker(const cubesat_adcs::StarTrackerMeasurement& m);
-void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m);
 void validateAttitude(const cubesat_adcs::AttitudeEstimate& m);
 void validateWheels(const cubesat_adcs::WheelMeasurement& m);
 void validateTorqueCommand(const cubesat_adcs::TorqueCommand& m);

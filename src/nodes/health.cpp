@@ -1,6 +1,7 @@
 #include "health.h"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -82,6 +83,17 @@ void InputWatchdog::check(const ros::WallTimerEvent&) {
   }
 }
 
+void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m) {
+  fromMsg(m.delivered_torque_B, "delivered_torque_B");
+  fromMsg(m.jet_torque_B, "jet_torque_B");
+  for (double h : m.h_dot_rw) {
+    if (!std::isfinite(h)) throw BadMessage("h_dot_rw: non-finite element");
+  }
+  if (!(std::isfinite(m.propellant_rate) && m.propellant_rate >= 0.0)) {
+    throw BadMessage("propellant_rate: must be finite and non-negative");
+  }
+}
+
 Fault faultFromRequest(const cubesat_adcs::InjectFault::Request& req) {
   Fault f;
   if (req.kind > cubesat_adcs::InjectFault::Request::GYRO_BIAS_STEP) {
@@ -111,6 +123,7 @@ FaultSchedule FaultInjector::at(double t_s, double dt_s) {
   const std::lock_guard<std::mutex> lock(mutex_);
   now_s_ = t_s;
   next_tick_s_ = t_s + dt_s;
+  dt_s_ = dt_s;
   return schedule_;
 }
 
@@ -123,7 +136,11 @@ void FaultInjector::add(const cubesat_adcs::InjectFault::Request& req,
                                   " is not injected by " + node_);
     }
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (f.start_s < next_tick_s_) f.start_s = next_tick_s_;
+    // On the tick grid (k dt, the very doubles the node's ticks use), and not before the
+    // node's next tick.
+    const double k_start =
+        std::max(std::ceil(f.start_s / dt_s_ - 1e-9), std::round(next_tick_s_ / dt_s_));
+    f.start_s = k_start * dt_s_;
     schedule_.add(f);
     res.accepted = true;
     res.start = f.start_s;

@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 
+#include "cubesat_adcs/ActuatorCommand.h"
 #include "cubesat_adcs/InjectFault.h"
 #include "cubesat_adcs/core/faults/faults.h"
 #include "cubesat_adcs/nodes/common.h"
@@ -122,8 +123,8 @@ class FaultInjector {
   FaultInjector(ros::NodeHandle& nh, const std::string& service, const FaultSchedule& configured,
                 std::set<FaultKind> kinds, diagnostic_updater::Updater& diagnostics,
                 std::string node);
-  /// The schedule for the tick at t_s; records t_s as the node's current time (a request
-  /// whose start is not after it begins at the next tick, t_s + dt_s).
+  /// The schedule for the tick at t_s; records t_s as the node's current time. A requested
+  /// start is moved up to the tick grid and to no earlier than the next tick, t_s + dt_s.
   FaultSchedule at(double t_s, double dt_s);
   /// Validate and schedule a request; the reply says what was scheduled or why not.
   void add(const cubesat_adcs::InjectFault::Request& req, cubesat_adcs::InjectFault::Response& res);
@@ -138,8 +139,13 @@ class FaultInjector {
   FaultSchedule schedule_;    // guarded by mutex_
   double next_tick_s_ = 0.0;  // guarded by mutex_
   double now_s_ = 0.0;        // guarded by mutex_
+  double dt_s_ = 0.1;         // guarded by mutex_ (set by at())
   ros::ServiceServer server_;
 };
+
+/// Content checks of an actuator command (the truth's and the estimator's input); throws
+/// BadMessage naming the field.
+void validateActuatorCommand(const cubesat_adcs::ActuatorCommand& m);
 
 /// Fault <-> service request.
 Fault faultFromRequest(const cubesat_adcs::InjectFault::Request& req);

@@ -10,6 +10,7 @@ namespace {
 const std::vector<std::string> kGraphTopics = {"/clock",
                                                "/sim/state",
                                                "/sim/disturbances",
+                                               "/sim/applied_command",
                                                "/sensors/gyro",
                                                "/sensors/star_tracker",
                                                "/sensors/wheels",

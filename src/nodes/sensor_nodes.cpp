@@ -9,18 +9,30 @@ namespace adcs::nodes {
 void validateTruthState(const cubesat_adcs::TruthState& m) {
   dcmFromArray(m.A_BN, "A_BN");
   fromMsg(m.omega_BN_B, "omega_BN_B");
-  const Vec3 sun = fromMsg(m.sun_dir_N, "sun_dir_N");
-  if (std::abs(sun.norm() - 1.0) > 1e-6) throw BadMessage("sun_dir_N: not a unit vector");
+  for (double h : m.h_rw) {
+    if (!std::isfinite(h)) throw BadMessage("h_rw: non-finite element");
+  }
+  if (!(std::isfinite(m.propellant_used) && m.propellant_used >= 0.0)) {
+    throw BadMessage("propellant_used: must be finite and non-negative");
+  }
   const Vec3 r(m.r_N.x, m.r_N.y, m.r_N.z);
   if (!r.allFinite()) throw BadMessage("r_N: non-finite component");
   if (r.norm() < 6.0e6) throw BadMessage("r_N: inside the Earth");
+  fromMsg(m.v_N, "v_N");
+  if (!std::isfinite(m.true_anomaly)) throw BadMessage("true_anomaly: not finite");
+  const Vec3 sun = fromMsg(m.sun_dir_N, "sun_dir_N");
+  if (std::abs(sun.norm() - 1.0) > 1e-6) throw BadMessage("sun_dir_N: not a unit vector");
+  if (!(m.lit_fraction >= 0.0 && m.lit_fraction <= 1.0))
+    throw BadMessage("lit_fraction: outside [0, 1]");
+  fromMsg(m.b_N, "b_N");
+  if (!std::isfinite(m.gmst)) throw BadMessage("gmst: not finite");
 }
 
 GyroNode::GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : config_(loadNodeConfig(nh)),
       clock_(config_.clock),
       diagnostics_(nh, pnh),
-      input_(nh, "sim/state", 10, clock_, health_, "gyro", validateTruthState),
+      input_(nh, "sim/state", 100, clock_, health_, "gyro", validateTruthState),
       watchdog_(nh, pnh, health_, diagnostics_, "gyro"),
       faults_(nh, "sim/gyro/inject_fault", config_.plant.mission.faults,
               {FaultKind::GYRO_BIAS_STEP}, diagnostics_, "gyro") {
@@ -61,7 +73,7 @@ StarTrackerNode::StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : config_(loadNodeConfig(nh)),
       clock_(config_.clock),
       diagnostics_(nh, pnh),
-      input_(nh, "sim/state", 10, clock_, health_, "star_tracker", validateTruthState),
+      input_(nh, "sim/state", 100, clock_, health_, "star_tracker", validateTruthState),
       watchdog_(nh, pnh, health_, diagnostics_, "star_tracker"),
       faults_(nh, "sim/star_tracker/inject_fault", config_.plant.mission.faults,
               {FaultKind::STAR_TRACKER_BLACKOUT}, diagnostics_, "star_tracker") {

@@ -73,7 +73,7 @@ TruthDynamicsNode::TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>("sensors/wheels", 10);
   applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>("sim/applied_command", 10);
   inject_srv_ = nh_.advertiseService("sim/inject_fault", &TruthDynamicsNode::onInjectFault, this);
-  command_sub_ = nh_.subscribe("actuators/command", 10, &TruthDynamicsNode::onCommand, this,
+  command_sub_ = nh_.subscribe("actuators/command", 1000, &TruthDynamicsNode::onCommand, this,
                                ros::TransportHints().tcpNoDelay());
   ready_sub_ = nh_.subscribe("adcs/ready", 20, &TruthDynamicsNode::onReady, this);
   diagnostics_.setHardwareID("cubesat_adcs/truth");
@@ -101,11 +101,11 @@ void TruthDynamicsNode::onCommand(const cubesat_adcs::ActuatorCommand::ConstPtr&
   long k = -1;
   try {
     k = clock_.tickOf(msg->header.stamp);
+    validateActuatorCommand(*msg);
     for (int i = 0; i < 4; ++i) {
       u.jet_on[static_cast<std::size_t>(i)] = msg->jet_on[static_cast<std::size_t>(i)];
       u.h_dot_rw_Nm(i) = msg->h_dot_rw[static_cast<std::size_t>(i)];
     }
-    if (!u.h_dot_rw_Nm.allFinite()) throw BadMessage("h_dot_rw: non-finite element");
   } catch (const BadMessage& e) {
     const std::lock_guard<std::mutex> lock(mutex_);
     ++rejected_commands_;
@@ -114,6 +114,12 @@ void TruthDynamicsNode::onCommand(const cubesat_adcs::ActuatorCommand::ConstPtr&
   }
   {
     const std::lock_guard<std::mutex> lock(mutex_);
+    if (k == awaited_tick_ && received_) {
+      ++rejected_commands_;
+      ROS_WARN_THROTTLE(5.0, "truth_dynamics: a second actuator command for tick %ld (repeated)",
+                        k);
+      return;
+    }
     if (k != awaited_tick_) {
       ++rejected_commands_;
       ROS_WARN_THROTTLE(

@@ -21,6 +21,7 @@ EXPECTED_TYPES = {
     "/fsw/torque_command": "cubesat_adcs/TorqueCommand",
     "/fsw/mode": "cubesat_adcs/ModeStatus",
     "/actuators/command": "cubesat_adcs/ActuatorCommand",
+    "/sim/applied_command": "cubesat_adcs/ActuatorCommand",
     "/diagnostics": "diagnostic_msgs/DiagnosticArray",
 }
 PUBLISHER = {
@@ -33,6 +34,7 @@ PUBLISHER = {
     "/fsw/torque_command": "/mode_manager",
     "/fsw/mode": "/mode_manager",
     "/actuators/command": "/allocator",
+    "/sim/applied_command": "/truth_dynamics",
 }
 FLIGHT_SOFTWARE = ["/estimator", "/mode_manager", "/allocator"]
 
@@ -71,6 +73,19 @@ class Interfaces(unittest.TestCase):
         self.assertIn("/estimator", subs.get("/sensors/star_tracker", []))
         self.assertIn("/mode_manager", subs.get("/fsw/attitude", []))
         self.assertIn("/allocator", subs.get("/fsw/torque_command", []))
+
+    def test_services(self):
+        import rosservice
+        expected = {
+            "/fsw/set_mode": "cubesat_adcs/SetMode",
+            "/fsw/get_status": "cubesat_adcs/GetStatus",
+            "/sim/inject_fault": "cubesat_adcs/InjectFault",
+            "/sim/gyro/inject_fault": "cubesat_adcs/InjectFault",
+            "/sim/star_tracker/inject_fault": "cubesat_adcs/InjectFault",
+        }
+        for name, srv_type in expected.items():
+            rospy.wait_for_service(name, timeout=30.0)
+            self.assertEqual(rosservice.get_service_type(name), srv_type, name)
 
     def test_lockstep_rates_in_sim_time(self):
         from cubesat_adcs.msg import ActuatorCommand, TruthState

@@ -1,7 +1,9 @@
-"""Record a short mission through the ROS graph (its own master on a free loopback port),
-then run scripts/analyze on the bag and check its numbers against the run's own truth:
-one truth state per tick with nothing dropped, propellant in the metrics equal to the final
-propellant of the state topic, every figure written and not empty."""
+"""Record the full default mission through the ROS graph (its own master on a free loopback
+port), then run scripts/analyze on the bag and check its numbers against the run's own
+truth: one truth state per tick and every actuator command the truth applied, nothing
+dropped; propellant in the metrics equal to the final propellant of the state topic; every
+figure written and not empty. A second, short recorded run with injected faults checks that
+the faults and the flight software's reactions are in the bag."""
 import json
 import os
 import shutil
@@ -14,8 +16,8 @@ import rosbag
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
-DURATION_S = 300.0
 DT_S = 0.1
+DEFAULT_TICKS = 139140  # detumbling (2500 + 60 s) plus two orbits of 5676.98 s, in 0.1 s ticks
 
 
 def free_port():
@@ -26,20 +28,30 @@ def free_port():
     return port
 
 
+def record(directory, *args):
+    """roslaunch mission.launch with recording on a free loopback port; returns the bag path
+    and the finished process."""
+    bag = os.path.join(directory, "mission.bag")
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
+               ROS_HOSTNAME="127.0.0.1", ROS_LOG_DIR=os.path.join(directory, "log"))
+    launch = subprocess.run(
+        ["roslaunch", "-p", str(port), "--no-summary",
+         os.path.join(ROOT, "launch", "mission.launch"), "record:=true", "bag:=" + bag] + list(args),
+        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        timeout=2400)
+    return bag, launch
+
+
+def tick_of(msg):
+    return int(round((msg.header.stamp.to_sec() - 1727009040.0) / DT_S))
+
+
 class RecordAndAnalyze(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_")
-        cls.bag = os.path.join(cls.dir, "mission.bag")
-        port = free_port()
-        env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-                   ROS_HOSTNAME="127.0.0.1", ROS_LOG_DIR=os.path.join(cls.dir, "log"))
-        cls.launch = subprocess.run(
-            ["roslaunch", "-p", str(port), "--no-summary",
-             os.path.join(ROOT, "launch", "mission.launch"), "duration:=%g" % DURATION_S,
-             "actuators:=jets", "record:=true", "bag:=" + cls.bag],
-            env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-            timeout=600)
+        cls.bag, cls.launch = record(cls.dir, "monitor:=false")
         cls.analysis = subprocess.run(
             ["/usr/bin/python3", os.path.join(ROOT, "scripts", "analyze"), cls.bag, "--out",
              os.path.join(cls.dir, "analysis")],
@@ -53,13 +65,22 @@ class RecordAndAnalyze(unittest.TestCase):
         self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
 
     def test_nothing_dropped(self):
-        ticks = int(round(DURATION_S / DT_S))
+        ticks = DEFAULT_TICKS
+        commanded, applied = {}, {}
         with rosbag.Bag(self.bag) as bag:
             states = [m.tick for _, m, _ in bag.read_messages(topics=["/sim/state"])]
-            commands = bag.get_message_count("/actuators/command")
-        # Ticks 0..N: the N applied states plus the final one.
+            for topic, m, _ in bag.read_messages(topics=["/actuators/command",
+                                                         "/sim/applied_command"]):
+                (commanded if topic == "/actuators/command" else applied)[tick_of(m)] = m
+        # Ticks 0..N: the N integrated states plus the final one.
         self.assertEqual(states, list(range(ticks + 1)))
-        self.assertGreaterEqual(commands, ticks)
+        # One applied command per integrated tick, each the allocator's command of that tick
+        # (no faults, and no tick waited out the command timeout).
+        self.assertEqual(sorted(applied), list(range(ticks)))
+        self.assertEqual(sorted(commanded), list(range(ticks)))
+        for k in range(ticks):
+            self.assertEqual(list(applied[k].jet_on), list(commanded[k].jet_on), k)
+            self.assertEqual(list(applied[k].h_dot_rw), list(commanded[k].h_dot_rw), k)
 
     def test_metrics_agree_with_the_truth(self):
         self.assertEqual(self.analysis.returncode, 0, self.analysis.stdout.decode()[-3000:])
@@ -80,6 +101,57 @@ class RecordAndAnalyze(unittest.TestCase):
         for f in pngs:
             self.assertGreater(os.path.getsize(os.path.join(out, f)), 5000, f)
         self.assertTrue(os.path.getsize(os.path.join(out, "summary.md")) > 0)
+
+
+class RecordFaults(unittest.TestCase):
+    """Faults from the configuration during detumbling: a star tracker blackout and then a
+    jet stuck open. The bag must hold the faults as applied and the reactions."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="adcs_record_faults_")
+        cls.bag, cls.launch = record(
+            cls.dir, "duration:=300", "monitor:=false",
+            "faults:=[star_tracker_blackout start=50 duration=40, jet_stuck_on unit=1 start=150]")
+        cls.diag = []
+        cls.modes, cls.attitude, cls.applied = [], {}, {}
+        with rosbag.Bag(cls.bag) as bag:
+            for topic, m, _ in bag.read_messages(topics=[
+                    "/diagnostics", "/fsw/mode", "/fsw/attitude", "/sim/applied_command"]):
+                if topic == "/diagnostics":
+                    cls.diag.extend(m.status)
+                elif topic == "/fsw/mode":
+                    cls.modes.append(m)
+                elif topic == "/fsw/attitude":
+                    cls.attitude[tick_of(m)] = m
+                else:
+                    cls.applied[tick_of(m)] = m
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def messages(self, name):
+        return [s.message for s in self.diag if s.name == name]
+
+    def test_launch_ends_cleanly(self):
+        self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
+
+    def test_blackout_and_gyro_propagation_are_in_the_bag(self):
+        self.assertTrue(any("star_tracker_blackout" in m for m in self.messages("star_tracker: faults")))
+        self.assertIn("gyro propagation", self.messages("estimator: attitude"))
+        for k in range(500, 900):
+            self.assertEqual(self.attitude[k].source, 2, k)  # SOURCE_GYRO_PROPAGATION
+        self.assertEqual(self.attitude[905].source, 1)  # SOURCE_STAR_TRACKER again
+
+    def test_stuck_jet_and_safe_mode_are_in_the_bag(self):
+        for k in range(1500, 3000):
+            self.assertTrue(self.applied[k].jet_on[0], k)
+        self.assertTrue(any("jet_stuck_on jet_1" in m for m in self.messages("truth_dynamics: faults")))
+        self.assertTrue(any("jet_1" in m for m in self.messages("allocator: actuator health")))
+        safe = [m for m in self.modes if m.mode_name == "SAFE"]
+        self.assertTrue(safe)
+        self.assertIn("actuator fault", safe[0].reason)
 
 
 if __name__ == "__main__":

@@ -43,6 +43,8 @@ double MapParamSource::getDouble(const std::string& key) const {
 std::vector<double> MapParamSource::getDoubleList(const std::string& key) const {
   const Value& v = find(key, "a list of numbers");
   if (const auto* d = std::get_if<std::vector<double>>(&v)) return *d;
+  if (const auto* s = std::get_if<std::vector<std::string>>(&v); s != nullptr && s->empty())
+    return {};
   throw ConfigError(key + ": must be a list of numbers");
 }
 
@@ -61,6 +63,8 @@ bool MapParamSource::getBool(const std::string& key) const {
 std::vector<std::string> MapParamSource::getStringList(const std::string& key) const {
   const Value& v = find(key, "a list of strings");
   if (const auto* s = std::get_if<std::vector<std::string>>(&v)) return *s;
+  // An empty list carries no element type (YAML "[]" and the parameter server's empty array).
+  if (const auto* d = std::get_if<std::vector<double>>(&v); d != nullptr && d->empty()) return {};
   throw ConfigError(key + ": must be a list of strings");
 }
 

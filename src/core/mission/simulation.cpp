@@ -20,6 +20,21 @@ FlightConfig loadFlightConfig(const ParamSource& source) {
   f.modes = loadModeParams(control);
   f.allocation = loadAllocationParams(ParamReader(source, "allocation"));
   f.fault_detection = loadFaultDetectionParams(ParamReader(source, "allocation"));
+  // The sensors run on the lockstep tick: check it here, so every node refuses such a
+  // configuration at start-up, not only the ones that sample.
+  const double dt = ParamReader(source, "mission").inRange("control_period_s", 1e-4, 10.0);
+  const double per_tick = f.gyro.sample_rate_hz * dt;
+  if (std::abs(per_tick - std::round(per_tick)) > 1e-9 || std::round(per_tick) < 1.0) {
+    sensors.sub("gyro").fail(
+        "sample_rate_hz",
+        "must be a whole multiple of the control rate 1 / mission/control_period_s");
+  }
+  if (std::abs(f.star_tracker.rate_hz * dt - 1.0) > 1e-9) {
+    sensors.sub("star_tracker")
+        .fail("rate_hz",
+              "the star tracker samples once per control tick: must be "
+              "1 / mission/control_period_s");
+  }
   return f;
 }
 

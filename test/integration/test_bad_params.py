@@ -1,0 +1,212 @@
+#!/usr/bin/env python3
+"""Bad configuration stops every node at start-up (rostest, its own master): table-driven.
+
+Each case copies the configuration loaded by config.launch into a namespace of its own,
+breaks one parameter (missing, non-finite, negative, out of range, wrong type) and starts
+one of the six node executables in that namespace. The node must exit non-zero within a few
+seconds and name the parameter. Every leaf key of the configuration is tested missing and,
+when numeric, non-finite, each with one of the nodes in turn (every node reads the whole
+configuration); the curated cases add signs, ranges and types. A control case starts each
+node with the intact copy and expects it to keep running, so the harness cannot pass
+vacuously."""
+import copy
+import math
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+import roslib.packages
+import rosgraph
+import rospy
+import rostest
+
+SECTIONS = ["mission", "orbit", "environment", "spacecraft", "actuators", "sensors",
+            "estimator", "control", "allocation"]
+NODES = ["truth_dynamics", "gyro", "star_tracker", "estimator", "mode_manager", "allocator"]
+# Keys the loaders treat as optional, with their documented default.
+OPTIONAL = {"mission/faults"}
+EXIT_WITHIN_S = 20.0
+PARALLEL = 4
+
+
+def leaves(tree, prefix=""):
+    for k, v in sorted(tree.items()):
+        key = prefix + k
+        if isinstance(v, dict):
+            yield from leaves(v, key + "/")
+        else:
+            yield key, v
+
+
+def without(tree, key):
+    t = copy.deepcopy(tree)
+    parts = key.split("/")
+    node = t
+    for p in parts[:-1]:
+        node = node[p]
+    del node[parts[-1]]
+    return t
+
+
+def replaced(tree, key, value):
+    t = copy.deepcopy(tree)
+    parts = key.split("/")
+    node = t
+    for p in parts[:-1]:
+        node = node[p]
+    node[parts[-1]] = value
+    return t
+
+
+def executable(node):
+    paths = roslib.packages.find_node("cubesat_adcs", node + "_node")
+    if not paths:
+        raise RuntimeError("cannot find %s_node (build the workspace)" % node)
+    return paths[0]
+
+
+class Case:
+    def __init__(self, name, node, config, expect, private=None):
+        self.name, self.node, self.config, self.expect = name, node, config, expect
+        self.private = private or {}
+
+
+class BadParameters(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("bad_params", anonymous=True)
+        cls.config = {s: rospy.get_param("/" + s) for s in SECTIONS}
+
+    def cases(self):
+        full = {}
+        for section in SECTIONS:
+            for key, value in leaves(self.config[section], section + "/"):
+                full[key] = value
+        out = []
+        i = 0
+        siblings = {}
+        for key in full:
+            parent = key.rsplit("/", 1)[0]
+            siblings[parent] = siblings.get(parent, 0) + 1
+        for key, value in sorted(full.items()):
+            if key in OPTIONAL:
+                continue
+            # A key that is its map's only entry takes the map with it (rw_1: {axis}); the
+            # loader then names the map's parent ("actuators/wheels: must contain exactly 4").
+            parent = key.rsplit("/", 1)[0]
+            expect = key if siblings[parent] > 1 else parent.rsplit("/", 1)[0]
+            out.append(Case("missing " + key, NODES[i % len(NODES)], ("del", key), expect))
+            i += 1
+            if isinstance(value, bool) or isinstance(value, str):
+                continue
+            if isinstance(value, (int, float)):
+                bad = float("nan") if i % 2 else float("inf")
+            elif isinstance(value, list) and value and isinstance(value[0], (int, float)):
+                bad = [float("nan")] + list(value[1:])
+            else:
+                continue
+            out.append(Case("non-finite " + key, NODES[i % len(NODES)], ("set", key, bad), key))
+            i += 1
+        curated = [
+            ("negative", "mission/control_period_s", -0.1),
+            ("negative", "mission/duration_s", -5.0),
+            ("negative", "actuators/jets/thrust_n", -0.005),
+            ("negative", "actuators/wheels/max_momentum_nms", -0.02),
+            ("negative", "sensors/star_tracker/fov_deg", -20.0),
+            ("negative", "sensors/gyro/arw_deg_sqrt_h", -0.15),
+            ("negative", "allocation/desaturation_tau_s", -5.0),
+            ("negative", "control/modes/detumble_fine_duration_s", -60.0),
+            ("out of range", "mission/physics_substeps", 0),
+            ("out of range", "mission/control_period_s", 100.0),
+            ("out of range", "sensors/star_tracker/stars_per_sample", 4),
+            ("out of range", "sensors/gyro/sample_rate_hz", 15.0),
+            ("out of range", "allocation/fault_detection/stuck_jet_torque_fraction", 2.0),
+            ("out of range", "spacecraft/inertia_kgm2", [1, 0, 0, 0, -1, 0, 0, 0, 1]),
+            ("out of range", "mission/initial_attitude_A_BN", [1, 0, 0, 0, 1, 0, 0, 0, 2]),
+            ("wrong type", "mission/epoch_utc", "yesterday"),
+            ("wrong type", "mission/seed", "one"),
+            ("wrong type", "mission/initial_rate_deg_s", [1.0, 2.0]),
+            ("wrong type", "mission/faults", ["jet_stuck_on start=3"]),
+        ]
+        for j, (what, key, value) in enumerate(curated):
+            expect = "mission/faults" if key == "mission/faults" else key
+            out.append(Case("%s %s" % (what, key), NODES[j % len(NODES)], ("set", key, value),
+                            expect))
+        out += [
+            Case("bad ~actuators", "mode_manager", None, "actuators", {"actuators": "rockets"}),
+            Case("negative ~command_wait_ticks", "estimator", None, "command_wait_ticks",
+                 {"command_wait_ticks": -1}),
+        ]
+        out += [Case("negative ~stale_after_s", n, None, "stale_after_s", {"stale_after_s": -1.0})
+                for n in ["gyro", "star_tracker", "estimator", "mode_manager", "allocator"]]
+        return out
+
+    def start(self, index, case):
+        ns = "/bad_%d" % index
+        config = copy.deepcopy(self.config)
+        if case.config is not None:
+            op, key = case.config[0], case.config[1]
+            section, rest = key.split("/", 1)
+            config[section] = (without(config[section], rest) if op == "del"
+                               else replaced(config[section], rest, case.config[2]))
+        for section, tree in config.items():
+            rospy.set_param(ns + "/" + section, tree)
+        for k, v in case.private.items():
+            rospy.set_param(ns + "/" + case.node + "/" + k, v)
+        return subprocess.Popen([executable(case.node), "__ns:=" + ns, "__name:=" + case.node],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                stdin=subprocess.DEVNULL)
+
+    def test_every_node_refuses_every_bad_parameter(self):
+        cases = self.cases()
+        self.assertGreater(len(cases), 100)
+        failures = []
+        running = []
+        index = 0
+        pending = list(cases)
+        while pending or running:
+            while pending and len(running) < PARALLEL:
+                case = pending.pop(0)
+                running.append((case, self.start(index, case), time.monotonic()))
+                index += 1
+            time.sleep(0.05)
+            still = []
+            for case, proc, t0 in running:
+                code = proc.poll()
+                if code is None and time.monotonic() - t0 < EXIT_WITHIN_S:
+                    still.append((case, proc, t0))
+                    continue
+                if code is None:
+                    proc.kill()
+                    proc.wait()
+                    failures.append("%s (%s): still running after %.0f s" % (
+                        case.name, case.node, EXIT_WITHIN_S))
+                    continue
+                out = proc.stdout.read().decode(errors="replace")
+                if code == 0:
+                    failures.append("%s (%s): exit status 0" % (case.name, case.node))
+                elif case.expect not in out:
+                    failures.append("%s (%s): message does not name %s: %s" % (
+                        case.name, case.node, case.expect, out.strip()[-300:]))
+            running = still
+        self.assertEqual(failures, [], "\n".join(failures))
+        rospy.loginfo("bad_params: %d cases, every node refused every one", len(cases))
+
+    def test_control_intact_configuration_keeps_each_node_running(self):
+        procs = [(n, self.start(1000 + i, Case("control", n, None, ""))) for i, n in
+                 enumerate(NODES)]
+        time.sleep(5.0)
+        try:
+            for n, p in procs:
+                self.assertIsNone(p.poll(), "%s exited with the intact configuration: %s" % (
+                    n, p.stdout.read().decode(errors="replace")[-500:] if p.poll() is not None else ""))
+        finally:
+            for _, p in procs:
+                p.kill()
+                p.wait()
+
+
+if __name__ == "__main__":
+    rostest.rosrun("cubesat_adcs", "bad_params", BadParameters, sys.argv)
