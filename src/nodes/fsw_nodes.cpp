@@ -261,8 +261,7 @@ ModeManagerNode::ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   last_status_.mode = static_cast<std::uint8_t>(manager_->mode());
   last_status_.mode_name = modeName(manager_->mode());
   last_status_.previous_mode = last_status_.mode;
-  last_status_.reason = "initial mode";
-  mode_pub_.publish(last_status_);
+  last_status_.reason = "initial mode";  // published with the first input (tick 0)
   diagnostics_.setHardwareID("cubesat_adcs/mode_manager");
   diagnostics_.add("inputs",
                    [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
@@ -301,7 +300,9 @@ void ModeManagerNode::onInputs(const cubesat_adcs::AttitudeEstimate::ConstPtr& a
     Vec4 h;
     for (int i = 0; i < 4; ++i) h(i) = wheels->h_rw[static_cast<std::size_t>(i)];
     if (!h.allFinite()) throw BadMessage("sensors/wheels.h_rw: non-finite element");
-    if (last_tick_ < 0 && k > 0) {
+    if (last_tick_ < 0 && k == 0) {
+      mode_pub_.publish(last_status_);
+    } else if (last_tick_ < 0) {
       // Joining a running mission (a respawned node): resume from the current state.
       publishTransition(manager_->resume(e, h), false);
     }
