@@ -127,6 +127,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_graph_matches_sim adcs_nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)
+  add_rostest(test/integration/graph_jets.test DEPENDENCIES test_graph_matches_sim)
   add_rostest(test/integration/interfaces.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # Fault injection, bad input and dead nodes, through the whole graph.
   add_rostest(test/integration/faults.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})

@@ -77,7 +77,8 @@ class RecordAndAnalyze(unittest.TestCase):
         # One applied command per integrated tick, each the allocator's command of that tick
         # (no faults, and no tick waited out the command timeout).
         self.assertEqual(sorted(applied), list(range(ticks)))
-        self.assertEqual(sorted(commanded), list(range(ticks)))
+        # The flight software also answers the final state (tick N); the run ends there.
+        self.assertEqual(sorted(commanded), list(range(ticks + 1)))
         for k in range(ticks):
             self.assertEqual(list(applied[k].jet_on), list(commanded[k].jet_on), k)
             self.assertEqual(list(applied[k].h_dot_rw), list(commanded[k].h_dot_rw), k)
