@@ -6,20 +6,16 @@
 #include <iostream>
 #include <sstream>
 
+#include "cubesat_adcs/core/config/param_source.h"
+
 namespace adcs::cli {
 
 double parseNumber(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double v = 0.0;
   try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+    return adcs::parseFiniteNumber(text, what);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) {
-    throw UsageError(what + ": '" + text + "' is not a finite number");
-  }
-  return v;
 }
 
 Args::Args(int argc, char** argv, int first, const std::vector<FlagSpec>& specs) {

@@ -19,8 +19,8 @@
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/TruthState.h"
 #include "cubesat_adcs/core/frames/rotations.h"
-#include "cubesat_adcs/core/mission/statistics.h"
 #include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/mission/statistics.h"
 #include "cubesat_adcs/nodes/common.h"
 
 namespace adcs::nodes {
@@ -45,8 +45,9 @@ class GraphMatchesSim : public ::testing::Test {
     }
     ticks_ = std::lround(missionDuration_s(plant_.mission, flight_.modes, sim_->orbitPeriod_s()) /
                          plant_.mission.control_period_s);
-    fine_end_tick_ = std::lround((flight_.modes.detumble_coarse_duration_s + flight_.modes.detumble_fine_duration_s) /
-                                 plant_.mission.control_period_s);
+    fine_end_tick_ = std::lround(
+        (flight_.modes.detumble_coarse_duration_s + flight_.modes.detumble_fine_duration_s) /
+        plant_.mission.control_period_s);
     clock_ = std::make_unique<TickClock>(makeTickClock(config_));
     jets_only_ = actuators == "jets";
     pnh.param("mission_checks", mission_checks_, false);
@@ -164,8 +165,8 @@ void GraphMatchesSim::checkMission() {
   std::vector<std::uint8_t> seq;
   for (const auto& m : modes_) seq.push_back(m->mode);
   using MS = cubesat_adcs::ModeStatus;
-  std::vector<std::uint8_t> expected{MS::MODE_DETUMBLE_COARSE, MS::MODE_DETUMBLE_FINE, MS::MODE_SLEW,
-                                     MS::MODE_SUN_POINTING, MS::MODE_EARTH_POINTING};
+  std::vector<std::uint8_t> expected{MS::MODE_DETUMBLE_COARSE, MS::MODE_DETUMBLE_FINE,
+                                     MS::MODE_SLEW, MS::MODE_SUN_POINTING, MS::MODE_EARTH_POINTING};
   if (!jets_only_) {
     expected.push_back(MS::MODE_DESATURATION);
     expected.push_back(MS::MODE_EARTH_POINTING);
@@ -173,23 +174,28 @@ void GraphMatchesSim::checkMission() {
   ASSERT_GE(seq.size(), expected.size());
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), seq.begin()));
   EXPECT_EQ(std::count(seq.begin(), seq.end(), MS::MODE_SAFE), 0);
-  const double orbits = (ticks_ - fine_end_tick_) * plant_.mission.control_period_s / sim_->orbitPeriod_s();
+  const double orbits =
+      (ticks_ - fine_end_tick_) * plant_.mission.control_period_s / sim_->orbitPeriod_s();
   const double per_orbit_g = (propellant_end_ - propellant_at_fine_end_) * 1e3 / orbits;
-  ROS_INFO("graph_check: |w| < 1 deg/s at %.1f s, %.4f deg/s after the fine phase, pointing mean %.3f deg, "
-           "Sun pointing p95 %.3f deg, %.3f g per orbit, peak |h| %.5f N m s",
-           t_below_1deg_, rate_after_fine_deg_s_, pointing_.mean(), sun_.quantile(0.95), per_orbit_g, peak_h_);
+  ROS_INFO(
+      "graph_check: |w| < 1 deg/s at %.1f s, %.4f deg/s after the fine phase, pointing mean %.3f "
+      "deg, "
+      "Sun pointing p95 %.3f deg, %.3f g per orbit, peak |h| %.5f N m s",
+      t_below_1deg_, rate_after_fine_deg_s_, pointing_.mean(), sun_.quantile(0.95), per_orbit_g,
+      peak_h_);
   if (jets_only_) {
-    // Jets only: the quantised torque limit-cycles; the mean over all pointing (measured
-    // 5.8 deg) is dominated by the ~110 deg SUN <-> EARTH re-pointing at each eclipse
-    // boundary: bound 10 deg. Propellant: measured 9.17 g per orbit of pointing (report
-    // 12.9 g, docs/results.md explains the gap); band 8-10.5 g.
+    // Jets only: the quantised torque limit-cycles; the mean over every tick with a target
+    // (measured 6.3 deg, slews included) is dominated by the ~110 deg SUN <-> EARTH
+    // re-pointing at each eclipse boundary: bound 10 deg. Propellant: measured 9.17 g per orbit of
+    // pointing (report 12.9 g, docs/results.md explains the gap); band 8-10.5 g.
     EXPECT_LT(pointing_.mean(), 10.0);
     EXPECT_GT(per_orbit_g, 8.0);
     EXPECT_LT(per_orbit_g, 10.5);
     EXPECT_EQ(peak_h_, 0.0);
   } else {
-    // Wheels: Sun pointing p95 measured 0.12 deg (bound 0.5 deg); the mean over all
-    // pointing (0.82 deg) carries the eclipse-boundary re-pointing: bound 2 deg. Peak |h|
+    // Wheels: Sun pointing p95 measured 0.115 deg (bound 0.5 deg); the mean over every
+    // tick with a target (1.04 deg, slews included) carries the eclipse-boundary
+    // re-pointing: bound 2 deg. Peak |h|
     // 0.0072 N m s, below the 0.020 N m s limit.
     EXPECT_LT(sun_.quantile(0.95), 0.5);
     EXPECT_LT(pointing_.mean(), 2.0);
@@ -200,9 +206,11 @@ void GraphMatchesSim::checkMission() {
       if (modes_[i]->mode != MS::MODE_DESATURATION) continue;
       ++desats;
       EXPECT_EQ(modes_[i]->reason.rfind("pericenter crossed", 0), 0U) << modes_[i]->reason;
-      const long k0 = clock_->tickOf(modes_[i]->header.stamp), k1 = clock_->tickOf(modes_[i + 1]->header.stamp);
+      const long k0 = clock_->tickOf(modes_[i]->header.stamp),
+                 k1 = clock_->tickOf(modes_[i + 1]->header.stamp);
       ASSERT_TRUE(h_max_.count(k0) && h_max_.count(k1));
-      EXPECT_LT(h_max_[k1], h_max_[k0]) << "desaturation at " << k0 * plant_.mission.control_period_s << " s";
+      EXPECT_LT(h_max_[k1], h_max_[k0])
+          << "desaturation at " << k0 * plant_.mission.control_period_s << " s";
     }
     EXPECT_GE(desats, 1);
   }

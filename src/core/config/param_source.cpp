@@ -4,8 +4,23 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace adcs {
+
+double parseFiniteNumber(const std::string& text, const std::string& what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) {
+    throw std::invalid_argument(what + ": '" + text + "' is not a finite number");
+  }
+  return v;
+}
 
 ParamReader::ParamReader(const ParamSource& source, std::string prefix)
     : source_(&source), prefix_(std::move(prefix)) {}

@@ -22,20 +22,6 @@ constexpr std::array<KindName, 5> kKinds{
      {FaultKind::STAR_TRACKER_BLACKOUT, "star_tracker_blackout"},
      {FaultKind::GYRO_BIAS_STEP, "gyro_bias_step"}}};
 
-double parseNumber(const std::string& field, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw std::invalid_argument(field + ": '" + text + "' is not a number");
-  }
-  return v;
-}
-
 }  // namespace
 
 const char* faultKindName(FaultKind kind) {
@@ -114,19 +100,19 @@ Fault parseFault(const std::string& spec) {
     }
     const std::string key = word.substr(0, eq), value = word.substr(eq + 1);
     if (key == "unit") {
-      const double u = parseNumber("unit", value);
+      const double u = parseFiniteNumber(value, "unit");
       if (u != std::floor(u)) throw std::invalid_argument("unit: must be a whole number");
       f.unit = static_cast<int>(u);
     } else if (key == "start") {
-      f.start_s = parseNumber("start", value);
+      f.start_s = parseFiniteNumber(value, "start");
       have_start = true;
     } else if (key == "duration") {
-      f.duration_s = parseNumber("duration", value);
+      f.duration_s = parseFiniteNumber(value, "duration");
     } else if (key == "bias_deg_s") {
       std::istringstream parts(value);
       std::string part;
       std::vector<double> b;
-      while (std::getline(parts, part, ',')) b.push_back(parseNumber("bias_deg_s", part));
+      while (std::getline(parts, part, ',')) b.push_back(parseFiniteNumber(part, "bias_deg_s"));
       if (b.size() != 3) throw std::invalid_argument("bias_deg_s: needs three components x,y,z");
       f.bias_rad_s = Vec3(b[0], b[1], b[2]) * kDegToRad;
     } else {

@@ -35,6 +35,10 @@ class ParamSource {
   virtual std::string baseDirectory() const = 0;
 };
 
+/// A whole string as one finite number, e.g. a value in a fault specification or a
+/// command-line flag; throws std::invalid_argument "<what>: '<text>' is not a finite number".
+double parseFiniteNumber(const std::string& text, const std::string& what);
+
 /// Typed, validated access on top of a ParamSource. Every accessor throws ConfigError
 /// with a message of the form "<key>: <what is wrong>".
 class ParamReader {
