@@ -313,8 +313,10 @@ void TruthDynamicsNode::run() {
     publishApplied(k, u);
     truth_->step(state_, clock_.dt_s(), u);
     if (!(state_.omega_BN_B.allFinite() && state_.A_BN.allFinite())) {
-      ROS_FATAL("truth_dynamics: the truth state became non-finite at tick %ld", k);
-      break;
+      // Nothing sensible can follow: stop the mission without publishing the bad state.
+      ROS_FATAL("truth_dynamics: the truth state became non-finite at tick %ld: mission aborted", k);
+      ros::shutdown();
+      return;
     }
     diagnostics_.update();
   }
@@ -322,8 +324,7 @@ void TruthDynamicsNode::run() {
   publishTick(ticks_);
   ROS_INFO(
       "truth_dynamics: mission complete at t = %.1f s (%ld commands held after the timeout, %ld "
-      "after "
-      "their paced tick, %ld rejected)",
+      "after their paced tick, %ld rejected)",
       clock_.time_s(ticks_), late_commands_, paced_late_commands_, rejected_commands_);
   ros::shutdown();
 }
