@@ -314,7 +314,8 @@ void TruthDynamicsNode::run() {
     truth_->step(state_, clock_.dt_s(), u);
     if (!(state_.omega_BN_B.allFinite() && state_.A_BN.allFinite())) {
       // Nothing sensible can follow: stop the mission without publishing the bad state.
-      ROS_FATAL("truth_dynamics: the truth state became non-finite at tick %ld: mission aborted", k);
+      ROS_FATAL("truth_dynamics: the truth state became non-finite at tick %ld: mission aborted",
+                k);
       ros::shutdown();
       return;
     }
