@@ -26,6 +26,8 @@
 namespace adcs::nodes {
 namespace {
 
+constexpr std::uint32_t kBacklog = 200000;  // ~1.4 orbits of ticks
+
 class GraphMatchesSim : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -51,9 +53,12 @@ class GraphMatchesSim : public ::testing::Test {
     clock_ = std::make_unique<TickClock>(makeTickClock(config_));
     jets_only_ = actuators == "jets";
     pnh.param("mission_checks", mission_checks_, false);
-    sub_ = nh.subscribe("sim/state", 100, &GraphMatchesSim::onState, this,
+    // The checker is not in the lockstep loop: on a loaded machine it may fall behind the
+    // graph for a while, so its queues must hold a long backlog (a dropped state would be
+    // a gap, and the comparison would stop there).
+    sub_ = nh.subscribe("sim/state", kBacklog, &GraphMatchesSim::onState, this,
                         ros::TransportHints().tcpNoDelay());
-    torque_sub_ = nh.subscribe("fsw/torque_command", 1000, &GraphMatchesSim::onTorque, this,
+    torque_sub_ = nh.subscribe("fsw/torque_command", kBacklog, &GraphMatchesSim::onTorque, this,
                                ros::TransportHints().tcpNoDelay());
     mode_sub_ = nh.subscribe("fsw/mode", 100, &GraphMatchesSim::onMode, this);
     ready_ = std::make_unique<ReadyAnnouncer>(
@@ -112,12 +117,12 @@ class GraphMatchesSim : public ::testing::Test {
 
   void onState(const cubesat_adcs::TruthState::ConstPtr& msg) {
     const long k = clock_->tickOf(msg->header.stamp);
-    if (k != next_tick_) {
-      ++gaps_;
+    if (k >= ticks_) {  // the final state, after the last tick (gaps, if any, fail below)
+      done_ = true;
       return;
     }
-    if (k >= ticks_) {  // the final state, after the last tick
-      done_ = true;
+    if (k != next_tick_) {
+      ++gaps_;
       return;
     }
     if (mission_checks_) record(k, *msg);
