@@ -45,13 +45,9 @@ long TickGate::admit(const ros::Time& stamp) const {
     throw BadMessage("header.stamp: tick " + std::to_string(k) +
                      " is stale or repeated (last accepted " + std::to_string(last_) + ")");
   }
-  const ros::Time now = ros::Time::now();
-  if (!now.isZero() && now >= clock_.stamp(0)) {
-    const long now_k = std::lround((now - clock_.stamp(0)).toSec() / clock_.dt_s());
-    if (k > now_k + max_lead_) {
-      throw BadMessage("header.stamp: tick " + std::to_string(k) +
-                       " is in the future (sim clock at tick " + std::to_string(now_k) + ")");
-    }
+  if (last_ >= 0 && k > last_ + max_lead_) {
+    throw BadMessage("header.stamp: tick " + std::to_string(k) +
+                     " is in the future (last accepted " + std::to_string(last_) + ")");
   }
   return k;
 }

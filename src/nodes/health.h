@@ -39,12 +39,14 @@ struct InputHealth {
 };
 
 /// Stamp checks of one input topic: on the tick grid, newer than the last tick accepted on
-/// it (stale and repeated stamps are refused), and not beyond the node's sim time by more
-/// than max_lead_ticks (data and /clock travel on separate connections, so a message may
-/// legitimately arrive a little ahead of the node's clock).
+/// it (stale and repeated stamps are refused), and at most max_lead_ticks after it (a stamp
+/// far in the future would make every later real message look stale). The reference is the
+/// input's own last tick, not the node's /clock: under load a node's sim clock can lag the
+/// data by tens of ticks, since /clock arrives on a connection of its own. The first message
+/// is taken as it comes (a node may join a running mission).
 class TickGate {
  public:
-  explicit TickGate(const TickClock& clock, long max_lead_ticks = 50);
+  explicit TickGate(const TickClock& clock, long max_lead_ticks = 1000);
   /// The tick of the stamp; throws BadMessage naming header.stamp.
   long admit(const ros::Time& stamp) const;
   void accept(long k) { last_ = k; }
