@@ -7,40 +7,16 @@ the faults and the flight software's reactions are in the bag."""
 import json
 import os
 import shutil
-import socket
 import subprocess
 import tempfile
 import unittest
 
 import rosbag
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+from launch_helpers import ROOT, record_mission
+
 DT_S = 0.1
 DEFAULT_TICKS = 139140  # detumbling (2500 + 60 s) plus two orbits of 5676.98 s, in 0.1 s ticks
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def record(directory, *args):
-    """roslaunch mission.launch with recording on a free loopback port; returns the bag path
-    and the finished process."""
-    bag = os.path.join(directory, "mission.bag")
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-               ROS_HOSTNAME="127.0.0.1", ROS_LOG_DIR=os.path.join(directory, "log"))
-    launch = subprocess.run(
-        ["roslaunch", "-p", str(port), "--no-summary",
-         os.path.join(ROOT, "launch", "mission.launch"), "record:=true", "bag:=" + bag] + list(args),
-        env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-        timeout=2400)
-    return bag, launch
 
 
 def tick_of(msg):
@@ -51,7 +27,7 @@ class RecordAndAnalyze(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_")
-        cls.bag, cls.launch = record(cls.dir, "monitor:=false")
+        cls.bag, cls.launch = record_mission(cls.dir, "monitor:=false")
         cls.analysis = subprocess.run(
             ["/usr/bin/python3", os.path.join(ROOT, "scripts", "analyze"), cls.bag, "--out",
              os.path.join(cls.dir, "analysis")],
@@ -111,7 +87,7 @@ class RecordFaults(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_faults_")
-        cls.bag, cls.launch = record(
+        cls.bag, cls.launch = record_mission(
             cls.dir, "duration:=300", "monitor:=false",
             "faults:=[star_tracker_blackout start=50 duration=40, jet_stuck_on unit=1 start=150]")
         cls.diag = []

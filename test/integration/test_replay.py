@@ -3,7 +3,6 @@ estimator (launch/replay.launch) and check that, with nothing changed, the repla
 estimate equals the recorded one at every tick."""
 import os
 import shutil
-import socket
 import subprocess
 import tempfile
 import time
@@ -11,36 +10,18 @@ import unittest
 
 import rosbag
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+from launch_helpers import ROOT, free_port, record_mission, ros_env
+
 DURATION_S = 200.0
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def ros_env(port, log_dir):
-    return dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-                ROS_HOSTNAME="127.0.0.1", ROS_LOG_DIR=log_dir)
 
 
 class Replay(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_replay_")
-        cls.bag = os.path.join(cls.dir, "mission.bag")
         log = os.path.join(cls.dir, "log")
-        port = free_port()
-        cls.record = subprocess.run(
-            ["roslaunch", "-p", str(port), "--no-summary", os.path.join(ROOT, "launch", "mission.launch"),
-             "duration:=%g" % DURATION_S, "record:=true", "monitor:=false", "bag:=" + cls.bag],
-            env=ros_env(port, log), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT, timeout=600)
+        cls.bag, cls.record = record_mission(cls.dir, "duration:=%g" % DURATION_S, "monitor:=false",
+                                             timeout_s=600)
         # Replay on a fresh master; this test process listens to replay/attitude there.
         port = free_port()
         os.environ.update(ros_env(port, log))
