@@ -8,11 +8,14 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import unittest
 
 import rosbag
 
+# catkin runs nosetests from elsewhere: the shared helper sits next to this file.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from launch_helpers import ROOT, record_mission
 
 DT_S = 0.1
