@@ -25,7 +25,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES adcs_core adcs_config adcs_nodes
+  LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_nodes
   CATKIN_DEPENDS
     diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
     pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
@@ -38,21 +38,36 @@ set(ADCS_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
 include_directories(include)
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
 
-# ---- adcs_core: the ROS-free physics, sensors, estimation, control and allocation ----
-file(GLOB_RECURSE ADCS_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
-add_library(adcs_core ${ADCS_CORE_SOURCES})
-target_link_libraries(adcs_core PUBLIC PkgConfig::ERFA)
+# ---- the ROS-free core, split along the hardware-in-the-loop boundary ----
+# adcs_common: time, frames, orbit, Sun, configuration, spacecraft and sensor descriptions,
+#              the plant <-> flight-software interface structs.
+# adcs_plant:  environment, torques, truth dynamics, sensor models, injected faults (the sim).
+# adcs_fsw:    estimation, control, allocation, fault detection, guidance, modes. It links
+#              adcs_common only: flight software never sees the plant (test_layering checks).
+# adcs_mission: the headless runner chaining both sides' stages, and the mission statistics.
+file(GLOB ADCS_COMMON_SOURCES CONFIGURE_DEPENDS src/core/common/*.cpp)
+add_library(adcs_common ${ADCS_COMMON_SOURCES})
+target_link_libraries(adcs_common PUBLIC PkgConfig::ERFA)
+file(GLOB ADCS_PLANT_SOURCES CONFIGURE_DEPENDS src/core/plant/*.cpp)
+add_library(adcs_plant ${ADCS_PLANT_SOURCES})
+target_link_libraries(adcs_plant PUBLIC adcs_common)
+file(GLOB ADCS_FSW_SOURCES CONFIGURE_DEPENDS src/core/fsw/*.cpp)
+add_library(adcs_fsw ${ADCS_FSW_SOURCES})
+target_link_libraries(adcs_fsw PUBLIC adcs_common)
+file(GLOB ADCS_MISSION_SOURCES CONFIGURE_DEPENDS src/core/mission/*.cpp)
+add_library(adcs_mission ${ADCS_MISSION_SOURCES})
+target_link_libraries(adcs_mission PUBLIC adcs_plant adcs_fsw)
 
 # ---- adcs_config: YAML configuration files -> ParamSource ----
 add_library(adcs_config src/config/yaml_config.cpp)
-target_link_libraries(adcs_config PUBLIC adcs_core ${YAML_CPP_LIBRARIES})
+target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 add_library(adcs_nodes
   src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/health.cpp src/nodes/mission_monitor.cpp
   src/nodes/mission_recorder.cpp src/nodes/nodelets.cpp
   src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
-target_link_libraries(adcs_nodes adcs_core ${catkin_LIBRARIES})
+target_link_libraries(adcs_nodes adcs_mission ${catkin_LIBRARIES})
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 set(ADCS_NODE_EXECUTABLES)
@@ -74,13 +89,13 @@ endforeach()
 # ---- command-line tools ----
 foreach(tool adcs_env adcs_propagate adcs_sim)
   add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
-  target_link_libraries(${tool} adcs_core adcs_config)
+  target_link_libraries(${tool} adcs_mission adcs_config)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS adcs_config adcs_core adcs_env adcs_nodes adcs_propagate adcs_sim
+install(TARGETS adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_env adcs_nodes adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -99,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_src ${ADCS_UNIT_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
     catkin_add_gtest(${test_name} ${test_src})
-    target_link_libraries(${test_name} adcs_core adcs_config GTest::gtest_main)
+    target_link_libraries(${test_name} adcs_mission adcs_config GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
       ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}"
       ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -114,7 +129,7 @@ if(benchmark_FOUND)
   file(GLOB ADCS_BENCH_SOURCES CONFIGURE_DEPENDS test/bench/bench_*.cpp)
   # Built on demand by `make bench`; installed only if it was built.
   add_executable(adcs_bench EXCLUDE_FROM_ALL ${ADCS_BENCH_SOURCES})
-  target_link_libraries(adcs_bench adcs_core adcs_config benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(adcs_bench adcs_mission adcs_config benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(adcs_bench PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
   install(TARGETS adcs_bench OPTIONAL RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

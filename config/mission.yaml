@@ -4,7 +4,10 @@ mission:
   control_period_s: 0.1                # one lockstep tick (10 Hz) [s]
   physics_substeps: 2                  # RK4 steps of the truth dynamics per tick (2: |H| kept to 1e-10 over 600 s)
   seed: 1                              # run seed: every random source derives its stream from it
-  duration_s: 0                        # 0: detumble phases plus two orbits
+  duration_s: 0                        # simulated time [s]; 0: the default length below
+  default_duration:                    # the report's scenario: detumbling, then two orbits
+    detumble_s: 2560.0                 # detumbling allowance [s] (control/modes: 2500 s coarse + 60 s fine)
+    orbits: 2.0                        # orbit periods after it [-]
   initial_rate_deg_s: [12.0, -9.0, -11.0]           # omega_BN_B(t0) [deg/s]
   initial_attitude_A_BN: [1, 0, 0, 0, 1, 0, 0, 0, 1] # A_BN(t0), row-major
   initial_wheel_momentum_nms: [0.0, 0.0, 0.0, 0.0]   # h_rw(t0) [N m s]

@@ -1,8 +1,8 @@
 #include "cubesat_adcs/nodes/common.h"
 
-#include "cubesat_adcs/core/config/param_source.h"
-#include "cubesat_adcs/core/frames/rotations.h"
-#include "cubesat_adcs/core/time/epoch.h"
+#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/common/epoch.h"
 #include "cubesat_adcs/nodes/ros_param_source.h"
 
 namespace adcs::nodes {

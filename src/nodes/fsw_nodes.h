@@ -20,7 +20,7 @@
 #include "cubesat_adcs/StarTrackerMeasurement.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/WheelMeasurement.h"
-#include "cubesat_adcs/core/allocation/fault_detection.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/nodes/common.h"
 #include "health.h"

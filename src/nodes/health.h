@@ -16,7 +16,7 @@
 
 #include "cubesat_adcs/ActuatorCommand.h"
 #include "cubesat_adcs/InjectFault.h"
-#include "cubesat_adcs/core/faults/faults.h"
+#include "cubesat_adcs/core/plant/faults.h"
 #include "cubesat_adcs/nodes/common.h"
 
 namespace adcs::nodes {

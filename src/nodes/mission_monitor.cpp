@@ -4,7 +4,7 @@
 #include <fstream>
 #include <limits>
 
-#include "cubesat_adcs/core/frames/rotations.h"
+#include "cubesat_adcs/core/common/rotations.h"
 
 namespace adcs::nodes {
 

@@ -8,8 +8,8 @@
 #include "cubesat_adcs/Disturbances.h"
 #include "cubesat_adcs/TruthState.h"
 #include "cubesat_adcs/WheelMeasurement.h"
-#include "cubesat_adcs/core/frames/frames.h"
-#include "cubesat_adcs/core/frames/rotations.h"
+#include "cubesat_adcs/core/common/frames.h"
+#include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 
 namespace adcs::nodes {

@@ -18,7 +18,7 @@
 
 #include "cubesat_adcs/ActuatorCommand.h"
 #include "cubesat_adcs/InjectFault.h"
-#include "cubesat_adcs/core/mission/scenario.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 #include "cubesat_adcs/nodes/common.h"
 #include "health.h"
 #include "std_msgs/String.h"

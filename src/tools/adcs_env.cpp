@@ -7,10 +7,10 @@
 
 #include "cli.h"
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/environment/atmosphere.h"
-#include "cubesat_adcs/core/environment/igrf.h"
-#include "cubesat_adcs/core/environment/sun.h"
-#include "cubesat_adcs/core/time/epoch.h"
+#include "cubesat_adcs/core/plant/atmosphere.h"
+#include "cubesat_adcs/core/plant/igrf.h"
+#include "cubesat_adcs/core/common/sun.h"
+#include "cubesat_adcs/core/common/epoch.h"
 
 namespace {
 

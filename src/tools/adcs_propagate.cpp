@@ -9,9 +9,9 @@
 
 #include "cli.h"
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/dynamics/truth_dynamics.h"
-#include "cubesat_adcs/core/frames/rotations.h"
-#include "cubesat_adcs/core/mission/scenario.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 
 namespace {
 

@@ -72,7 +72,7 @@ void writeRow(std::FILE* f, const TickRecord& r) {
 int run(const cli::Args& args) {
   const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
   PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const OnboardConfig onboard = loadOnboardConfig(config);
   if (args.has("fault")) {
     std::istringstream specs(args.text("fault", ""));
     std::string spec;
@@ -92,12 +92,12 @@ int run(const cli::Args& args) {
   }
   const std::uint64_t seed = static_cast<std::uint64_t>(
       args.integer("seed", static_cast<int>(plant.mission.seed), 0, 2147483647));
-  MissionSimulation sim(plant, flight, actuators, seed);
-  const double duration = args.has("duration")
-                              ? args.positiveNumber("duration", 1.0)
-                              : missionDuration_s(plant.mission, flight.modes, sim.orbitPeriod_s());
+  plant.mission.seed = seed;
+  if (args.has("duration")) plant.mission.duration_s = args.positiveNumber("duration", 1.0);
+  MissionSimulation sim(plant, onboard, actuators);
+  const double duration = plant.duration_s();
   const double dt = sim.controlPeriod_s();
-  const long ticks = std::lround(duration / dt);
+  const long ticks = sim.ticks();
   const long every = args.has("out-every")
                          ? std::max(1L, std::lround(args.positiveNumber("out-every", 1.0) / dt))
                          : 1;

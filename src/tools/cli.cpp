@@ -6,7 +6,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "cubesat_adcs/core/config/param_source.h"
+#include "cubesat_adcs/core/common/param_source.h"
 
 namespace adcs::cli {
 

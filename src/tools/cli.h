@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/types.h"
+#include "cubesat_adcs/core/common/types.h"
 
 namespace adcs::cli {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "cubesat_adcs/core/environment/igrf.h"
+#include "cubesat_adcs/core/plant/igrf.h"
 
 #ifndef ADCS_CONFIG_DIR
 #error "ADCS_CONFIG_DIR (the project's config directory) must be defined by the build"

@@ -18,7 +18,7 @@
 #include "cubesat_adcs/ModeStatus.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/TruthState.h"
-#include "cubesat_adcs/core/frames/rotations.h"
+#include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/mission/statistics.h"
 #include "cubesat_adcs/nodes/common.h"

@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "cubesat_adcs/core/allocation/allocator.h"
-#include "cubesat_adcs/core/config/map_param_source.h"
-#include "cubesat_adcs/core/random.h"
+#include "cubesat_adcs/core/fsw/allocator.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/random.h"
 
 namespace adcs {
 namespace {

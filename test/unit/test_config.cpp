@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/mission/scenario.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 
 namespace adcs {
@@ -28,9 +28,9 @@ constexpr double kDeg = kPi / 180.0;
 MapParamSource shippedConfig() { return loadConfigDirectory(ADCS_CONFIG_DIR); }
 
 // Both loaders, in the order the tools call them.
-void loadAll(const ParamSource& source) {
+void loadAll(const MapParamSource& source) {
   loadPlantConfig(source);
-  loadFlightConfig(source);
+  loadOnboardConfig(source);
 }
 
 // The ConfigError message of f(), or "" (with a test failure) when f() does not throw one.
@@ -104,12 +104,12 @@ bool contains(const std::string& text, const std::string& part) {
 TEST(ShippedConfig, EveryLoaderAcceptsIt) {
   const MapParamSource config = shippedConfig();
   const PlantConfig plant = loadPlantConfig(config);
-  const FlightConfig flight = loadFlightConfig(config);
+  const OnboardConfig flight = loadOnboardConfig(config);
   // makeEnvironment reads the IGRF file; the simulation cross-checks plant and flight
   // (gyro rate a whole multiple of the tick rate, inertia shared by every component).
   EXPECT_NO_THROW(makeEnvironment(plant));
   for (ActuatorConfig actuators : {ActuatorConfig::kJets, ActuatorConfig::kWheelsAndJets}) {
-    EXPECT_NO_THROW(MissionSimulation(plant, flight, actuators, plant.mission.seed))
+    EXPECT_NO_THROW(MissionSimulation(plant, flight, actuators))
         << toString(actuators);
   }
 }
@@ -190,7 +190,7 @@ TEST(ShippedConfig, SpacecraftAndActuatorsAreTheDecisionsDefaults) {
 
 TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
   const MapParamSource config = shippedConfig();
-  const FlightConfig f = loadFlightConfig(config);
+  const OnboardConfig f = loadOnboardConfig(config);
   // DECISIONS "Sensors": gyro at 10 Hz, ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h),
   // b(0) = [1, 1, 1] deg/h (conversions at the top of the file).
   EXPECT_DOUBLE_EQ(f.gyro.sample_rate_hz, 10.0);
@@ -216,7 +216,7 @@ TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
 }
 
 TEST(ShippedConfig, ControlModesAndAllocationAreTheDecisionsDefaults) {
-  const FlightConfig f = loadFlightConfig(shippedConfig());
+  const OnboardConfig f = loadOnboardConfig(shippedConfig());
   const DetumbleParams& d = f.control.detumble;
   // DECISIONS "Control": k_w1 = 0.8 [1, 1/4, 1/16] N m s, off below 0.02 rad/s;
   // k_w2 = 0.6 [1/2, 1/2, 1] N m s, off below 0.0007 rad/s.
@@ -263,7 +263,7 @@ TEST(BrokenConfig, StringWhereANumberBelongsNamesTheKey) {
   const fs::path& dir = scratch.dir();
   ASSERT_GT(replaceLine(dir / "estimator.yaml", "  k_a_1_s:", "  k_a_1_s: fast"), 0);
   const MapParamSource config = loadConfigDirectory(dir.string());  // valid YAML
-  const std::string what = configErrorOf([&] { loadFlightConfig(config); });
+  const std::string what = configErrorOf([&] { loadOnboardConfig(config); });
   EXPECT_TRUE(contains(what, "estimator/k_a_1_s")) << what;
   EXPECT_TRUE(contains(what, "number")) << what;
 }
@@ -290,7 +290,7 @@ TEST(BrokenConfig, MissingFilesAreNamed) {
   // A whole configuration file: its first key read is reported.
   fs::remove(dir / "allocation.yaml");
   const MapParamSource without_allocation = loadConfigDirectory(dir.string());
-  const std::string alloc = configErrorOf([&] { loadFlightConfig(without_allocation); });
+  const std::string alloc = configErrorOf([&] { loadOnboardConfig(without_allocation); });
   EXPECT_TRUE(contains(alloc, "allocation/desaturation_tau_s")) << alloc;
   // A directory with no configuration at all.
   const std::string none = configErrorOf([&] { loadConfigDirectory((dir / "data").string()); });

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/config/map_param_source.h"
-#include "cubesat_adcs/core/control/control_laws.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/fsw/control_laws.h"
 
 namespace adcs {
 namespace {

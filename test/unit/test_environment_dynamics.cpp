@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/dynamics/truth_dynamics.h"
-#include "cubesat_adcs/core/frames/rotations.h"
-#include "cubesat_adcs/core/mission/scenario.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 
 using namespace adcs;
 
@@ -228,16 +228,39 @@ TEST_F(TruthTest, JetsChangeMomentumByTheirImpulseAndBurnPropellant) {
 }
 
 TEST_F(TruthTest, WheelLimitsAreEnforcedByTheHardware) {
-  TruthDynamics truth(plant_.spacecraft, plant_.jets, plant_.wheels, *env_, TorqueSet::none(), 1);
-  // 3.2 mN m torque and 0.020 N m s momentum per wheel (DECISIONS / report table 8).
-  const Vec4 r = truth.limitWheelRates(Vec4(0.0, 0.0, 0.0199, -0.0199), Vec4(1.0, -1.0, 1e-3, -1e-3), 0.1);
+  // 3.2 mN m torque and 0.020 N m s momentum per wheel (report table 8).
+  const Vec4 r = limitWheelRates(Vec4(1.0, -1.0, 1e-3, -1e-3), Vec4(0.0, 0.0, 0.0199, -0.0199),
+                                 plant_.wheels, 0.1);
   EXPECT_DOUBLE_EQ(r(0), 0.0032);
   EXPECT_DOUBLE_EQ(r(1), -0.0032);
   EXPECT_NEAR(r(2), 1e-3, 1e-15);  // lands exactly on the limit
   EXPECT_NEAR(r(3), -1e-3, 1e-15);
-  const Vec4 at = truth.limitWheelRates(Vec4(0.02, -0.02, 0, 0), Vec4(1e-3, -1e-3, 0, 0), 0.1);
+  const Vec4 at = limitWheelRates(Vec4(1e-3, -1e-3, 0, 0), Vec4(0.02, -0.02, 0, 0), plant_.wheels,
+                                  0.1);
   EXPECT_EQ(at(0), 0.0);
   EXPECT_EQ(at(1), 0.0);
+}
+
+// One definition of what a wheel can do in a tick (issue 10, seam 1): the hardware applies
+// exactly the rates limitWheelRates gives, which is also what the allocator commands, over a
+// grid of momenta inside, at and beyond the limit and commands inside and beyond the torque
+// limit, in both directions.
+TEST_F(TruthTest, TheHardwareAppliesTheSharedWheelLimit) {
+  TruthDynamics truth(plant_.spacecraft, plant_.jets, plant_.wheels, *env_, TorqueSet::none(), 1);
+  const double h_max = plant_.wheels.max_momentum_Nms;
+  const std::vector<double> momenta = {0.0, 0.5 * h_max, h_max - 1e-5, h_max, h_max + 2e-3,
+                                       -h_max - 2e-3};
+  const std::vector<double> commands = {0.0, 1e-4, -1e-4, 3.2e-3, -5e-3, 1.0};
+  for (double h0 : momenta) {
+    for (double cmd : commands) {
+      TruthState s = truth.initialState(0.0, Mat3::Identity(), Vec3::Zero(), Vec4::Constant(h0));
+      ActuatorCommand u;
+      u.h_dot_rw_Nm = Vec4(cmd, -cmd, 0.5 * cmd, -0.5 * cmd);
+      const Vec4 expected = limitWheelRates(u.h_dot_rw_Nm, s.h_rw_Nms, plant_.wheels, 0.1);
+      const ActuatorEffect e = truth.step(s, 0.1, u);
+      EXPECT_EQ(e.h_dot_rw_Nm, expected) << "h0 " << h0 << " cmd " << cmd;
+    }
+  }
 }
 
 TEST_F(TruthTest, DisturbancesAreSeparatelyAvailableAndSumUp) {

@@ -11,12 +11,12 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-#include "cubesat_adcs/core/config/map_param_source.h"
-#include "cubesat_adcs/core/estimation/estimator.h"
-#include "cubesat_adcs/core/estimation/wahba.h"
-#include "cubesat_adcs/core/random.h"
-#include "cubesat_adcs/core/sensors/gyro.h"
-#include "cubesat_adcs/core/sensors/star_tracker.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/fsw/estimator.h"
+#include "cubesat_adcs/core/fsw/wahba.h"
+#include "cubesat_adcs/core/common/random.h"
+#include "cubesat_adcs/core/plant/gyro.h"
+#include "cubesat_adcs/core/plant/star_tracker.h"
 
 namespace adcs {
 namespace {

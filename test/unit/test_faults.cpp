@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/allocation/fault_detection.h"
-#include "cubesat_adcs/core/faults/faults.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
+#include "cubesat_adcs/core/plant/faults.h"
 #include "cubesat_adcs/core/mission/simulation.h"
-#include "cubesat_adcs/core/time/epoch.h"
+#include "cubesat_adcs/core/common/epoch.h"
 
 using namespace adcs;
 
@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Configured {
   MapParamSource source = loadConfigDirectory(ADCS_CONFIG_DIR);
   PlantConfig plant = loadPlantConfig(source);
-  FlightConfig flight = loadFlightConfig(source);
+  OnboardConfig flight = loadOnboardConfig(source);
 };
 
 Configured config() { return Configured{}; }
@@ -250,7 +250,7 @@ FaultRun runWithFaults(const std::vector<std::string>& specs, double duration_s,
   const Configured c;
   PlantConfig plant = c.plant;
   for (const auto& s : specs) plant.mission.faults.add(parseFault(s));
-  MissionSimulation sim(plant, c.flight, actuators, plant.mission.seed);
+  MissionSimulation sim(plant, c.flight, actuators);
   FaultRun run;
   const long ticks = std::lround(duration_s / sim.controlPeriod_s());
   for (long k = 0; k < ticks; ++k) {

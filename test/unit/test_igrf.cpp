@@ -6,8 +6,8 @@
 #include <fstream>
 #include <string>
 
-#include "cubesat_adcs/core/config/param_source.h"
-#include "cubesat_adcs/core/environment/igrf.h"
+#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/plant/igrf.h"
 
 #ifndef ADCS_CONFIG_DIR
 #error "ADCS_CONFIG_DIR (the project's config directory) must be defined by the build"

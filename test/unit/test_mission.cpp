@@ -25,9 +25,10 @@ struct MissionRun {
 
 MissionRun runMission(ActuatorConfig actuators, double orbits_of_pointing, std::uint64_t seed = 1) {
   const MapParamSource cfg = loadConfigDirectory(ADCS_CONFIG_DIR);
-  const PlantConfig plant = loadPlantConfig(cfg);
-  const FlightConfig flight = loadFlightConfig(cfg);
-  MissionSimulation sim(plant, flight, actuators, seed);
+  PlantConfig plant = loadPlantConfig(cfg);
+  plant.mission.seed = seed;
+  const OnboardConfig flight = loadOnboardConfig(cfg);
+  MissionSimulation sim(plant, flight, actuators);
   const double duration = flight.modes.detumble_coarse_duration_s +
                           flight.modes.detumble_fine_duration_s +
                           orbits_of_pointing * sim.orbitPeriod_s();
@@ -50,7 +51,7 @@ MissionRun runMission(ActuatorConfig actuators, double orbits_of_pointing, std::
     }
   }
   run.summary = stats.summary();
-  run.final_state = sim.truthState();
+  run.final_state = sim.truth().sample().state;
   return run;
 }
 

@@ -13,8 +13,8 @@
 #include <tuple>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/config/map_param_source.h"
-#include "cubesat_adcs/core/mission/mode_machine.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/fsw/mode_machine.h"
 
 namespace adcs {
 namespace {

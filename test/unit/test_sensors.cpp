@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/config/map_param_source.h"
-#include "cubesat_adcs/core/random.h"
-#include "cubesat_adcs/core/sensors/gyro.h"
-#include "cubesat_adcs/core/sensors/star_tracker.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/random.h"
+#include "cubesat_adcs/core/plant/gyro.h"
+#include "cubesat_adcs/core/plant/star_tracker.h"
 
 namespace adcs {
 namespace {

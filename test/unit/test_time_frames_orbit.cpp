@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/environment/sun.h"
-#include "cubesat_adcs/core/frames/frames.h"
-#include "cubesat_adcs/core/frames/rotations.h"
-#include "cubesat_adcs/core/orbit/kepler.h"
-#include "cubesat_adcs/core/time/epoch.h"
+#include "cubesat_adcs/core/common/sun.h"
+#include "cubesat_adcs/core/common/frames.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/common/kepler.h"
+#include "cubesat_adcs/core/common/epoch.h"
 
 using namespace adcs;
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/config/map_param_source.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/mission/simulation.h"
-#include "cubesat_adcs/core/types.h"
+#include "cubesat_adcs/core/common/types.h"
 
 namespace adcs::nodes {
 

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "cubesat_adcs/core/config/map_param_source.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 
 namespace adcs {
 

@@ -1,57 +1,20 @@
-// The whole mission in one process, without ROS: the same core components as the node
-// graph, wired in the same tick order (sensors -> estimator -> mode manager -> allocator ->
-// truth), from the same configuration. One tick() is one lockstep tick of the graph.
+// The whole mission in one process, without ROS: the stages of the plant
+// (core/plant/stages.h) and of the flight software (core/fsw/stages.h) chained in the
+// graph's tick order, from the same configuration. One tick() is one lockstep tick of the
+// graph; each stage is the one its node calls, so the two runners share every line of tick
+// logic (docs/architecture.md "One tick").
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/allocation/allocator.h"
-#include "cubesat_adcs/core/allocation/fault_detection.h"
-#include "cubesat_adcs/core/estimation/estimator.h"
-#include "cubesat_adcs/core/faults/faults.h"
-#include "cubesat_adcs/core/mission/mode_manager.h"
-#include "cubesat_adcs/core/mission/scenario.h"
-#include "cubesat_adcs/core/sensors/gyro.h"
-#include "cubesat_adcs/core/sensors/star_tracker.h"
+#include "cubesat_adcs/core/fsw/onboard_config.h"
+#include "cubesat_adcs/core/fsw/stages.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/plant/stages.h"
 
 namespace adcs {
-
-/// Flight-software and sensor configuration (config/{sensors,estimator,control,allocation}.yaml).
-struct FlightConfig {
-  GyroParams gyro;
-  StarTrackerParams star_tracker;
-  EstimatorParams estimator;
-  ControlParams control;
-  ModeParams modes;
-  AllocationParams allocation;
-  FaultDetectionParams fault_detection;
-};
-
-/// Throws ConfigError naming the key.
-FlightConfig loadFlightConfig(const ParamSource& source);
-
-/// The run length: mission/duration_s, or when it is 0 the two detumbling phases plus two
-/// orbits (the report's scenario).
-double missionDuration_s(const MissionParams& mission, const ModeParams& modes,
-                         double orbit_period_s);
-
-/// The gyro as the sim side runs it once per control tick: `samples_per_tick` samples of
-/// the rate held over the tick, averaged (a decimating IMU output). Throws
-/// std::invalid_argument when the gyro rate is not a whole multiple of the tick rate.
-class GyroSampler {
- public:
-  GyroSampler(const GyroParams& params, std::uint64_t seed, double control_period_s);
-  Vec3 sample(const Vec3& omega_BN_B_true);
-  GyroModel& model() { return gyro_; }
-  int samplesPerTick() const { return samples_per_tick_; }
-
- private:
-  GyroModel gyro_;
-  int samples_per_tick_;
-};
 
 /// Everything one tick produced, for logging and statistics.
 struct TickRecord {
@@ -59,11 +22,13 @@ struct TickRecord {
   TruthState truth;                 ///< at t (before the step)
   EnvironmentSample environment;    ///< at t
   DisturbanceTorques disturbances;  ///< at t
+  Vec3 H_N_Nms = Vec3::Zero();      ///< total angular momentum at t, ECI [N m s]
   Vec3 omega_gyro_B = Vec3::Zero();
   StarTrackerMeasurement star_tracker;
   AttitudeEstimate estimate;
   TorqueCommand command;
-  AllocatorOutput actuators;
+  ActuatorCommand actuators;              ///< commanded by the flight software
+  ActuatorCommand applied;                ///< what the hardware did over the tick
   double true_error_angle_rad = 0.0;      ///< truth attitude vs target (NaN without target)
   double estimation_error_rad = 0.0;      ///< estimated vs true attitude (NaN before a fix)
   std::vector<std::string> fault_events;  ///< faults the flight software declared this tick
@@ -71,34 +36,34 @@ struct TickRecord {
 
 class MissionSimulation {
  public:
-  MissionSimulation(const PlantConfig& plant, const FlightConfig& flight, ActuatorConfig actuators,
-                    std::uint64_t seed);
+  /// The plant runs with plant.mission.seed; the flight software knows only `onboard`.
+  MissionSimulation(const PlantConfig& plant, const OnboardConfig& onboard,
+                    ActuatorConfig actuators);
 
   /// One tick at the current time; the truth then advances by the control period.
   TickRecord tick();
 
-  double time_s() const { return truth_state_.t_s; }
-  double controlPeriod_s() const { return dt_; }
-  const TruthState& truthState() const { return truth_state_; }
-  double orbitPeriod_s() const { return environment_->orbit().period_s(); }
-  ModeManager& modeManager() { return mode_manager_; }
-  StarTrackerModel& starTracker() { return star_tracker_; }
-  GyroSampler& gyro() { return gyro_; }
+  double time_s() const { return truth_.time_s(); }
+  double controlPeriod_s() const { return truth_.controlPeriod_s(); }
+  double orbitPeriod_s() const { return orbit_period_s_; }
+  /// Length of the configured run in ticks (PlantConfig::ticks).
+  long ticks() const { return truth_.ticks(); }
+  TruthStage& truth() { return truth_; }
+  GyroStage& gyro() { return gyro_; }
+  StarTrackerStage& starTracker() { return star_tracker_; }
+  EstimatorStage& estimator() { return estimator_; }
+  ModeStage& modeStage() { return mode_; }
+  AllocatorStage& allocatorStage() { return allocator_; }
 
  private:
-  double dt_;
-  std::unique_ptr<Environment> environment_;
-  TruthDynamics truth_;
-  TruthState truth_state_;
-  GyroSampler gyro_;
-  StarTrackerModel star_tracker_;
-  AttitudeEstimator estimator_;
-  ModeManager mode_manager_;
-  Allocator allocator_;
-  AllocatorFdir fdir_;
-  FaultSchedule faults_;
+  double orbit_period_s_;
+  TruthStage truth_;
+  GyroStage gyro_;
+  StarTrackerStage star_tracker_;
+  EstimatorStage estimator_;
+  ModeStage mode_;
+  AllocatorStage allocator_;
   Vec3 last_T_p_B_ = Vec3::Zero();
-  long tick_index_ = 0;
 };
 
 }  // namespace adcs

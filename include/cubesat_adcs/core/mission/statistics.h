@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/mission/mode_machine.h"
+#include "cubesat_adcs/core/fsw/mode_machine.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 
 namespace adcs {

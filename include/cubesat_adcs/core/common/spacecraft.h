@@ -1,0 +1,48 @@
+// Rigid spacecraft model (report section 4, table 3; DECISIONS "Spacecraft").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/types.h"
+
+namespace adcs {
+
+struct Surface {
+  std::string name;
+  Vec3 normal_B = Vec3::Zero();  ///< outward unit normal, BODY
+  double area_m2 = 0.0;
+  Vec3 position_G = Vec3::Zero();  ///< centre of pressure from the geometric centre [m]
+  Vec3 lever_B = Vec3::Zero();     ///< r_i = position - CoM, BODY [m]
+  double rho_s = 0.0;              ///< specular reflection coefficient
+  double rho_d = 0.0;              ///< diffuse reflection coefficient
+};
+
+struct Spacecraft {
+  double mass_kg = 0.0;
+  Vec3 dimensions_m = Vec3::Zero();  ///< L = [Lx, Ly, Lz] of the bus
+  Mat3 inertia_B = Mat3::Zero();     ///< about the CoM, BODY [kg m^2]
+  Mat3 inertia_inv_B = Mat3::Zero();
+  Vec3 com_G = Vec3::Zero();  ///< centre of mass from the geometric centre [m]
+  std::vector<Surface> surfaces;
+  double drag_coefficient = 0.0;
+  Vec3 residual_dipole_B = Vec3::Zero();  ///< mean residual dipole [A m^2]
+  double dipole_noise_sigma_Am2 = 0.0;    ///< Gauss-Markov on-board activity, per axis
+  double dipole_noise_tau_s = 0.0;        ///< its correlation time
+};
+
+/// Principal moments of inertia, ascending [kg m^2]. Throws std::invalid_argument
+/// "<name> must be finite|symmetric|positive definite" when inertia_B is not a finite,
+/// symmetric (to 1e-12 relative) positive definite matrix.
+Vec3 principalMoments(const Mat3& inertia_B, const std::string& name);
+
+/// Validate and complete (inverse inertia, lever arms, unit normals). Throws
+/// std::invalid_argument naming the field: non-symmetric or non-positive-definite inertia,
+/// non-positive mass, zero-area or zero-normal surfaces, negative reflectivities.
+Spacecraft finalizeSpacecraft(Spacecraft sc);
+
+/// Load "spacecraft/..." (config/spacecraft.yaml) and finalize; errors name the key.
+Spacecraft loadSpacecraft(const ParamReader& spacecraft);
+
+}  // namespace adcs

@@ -1,0 +1,143 @@
+// Flight-software torque allocation: turns the commanded control torque T_c into jet
+// on/off states and reaction-wheel momentum rates (report sections 6.1-6.2, eqs. 13-16,
+// DECISIONS "Actuators"), and reports the torque actually delivered for the observer.
+//
+// Delivered torque T_p. The truth dynamics (DECISIONS "Actuators") is
+//   I w_dot = T_ext + T_jets - w x (I w + A h) - A h_dot,
+// and the extended state observer (DECISIONS "Extended state observer") models it as
+//   I w_dot = -w x I w + T_p + T_ext.
+// T_p is therefore defined as T_p = T_jets - A h_dot - w x A h, with A = A_RW, h the
+// measured wheel momenta, h_dot the commanded (clamped) wheel momentum rates and w the
+// estimated body rate. With unsaturated wheels, eq. (14) makes T_p = T_c + w x I w, so the
+// body sees I w_dot = T_c + T_ext.
+#pragma once
+
+#include <array>
+
+#include "cubesat_adcs/core/common/actuator_config.h"
+#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/types.h"
+
+namespace adcs {
+
+/// Two jet combinations are tied when their residuals |T - T_thr u| differ by at most this
+/// fraction of (|T| + largest combination torque); a floating-point tolerance, not a model
+/// parameter (e.g. all four jets open give a zero torque couple up to round-off).
+constexpr double kJetTieRelativeTolerance = 1e-9;
+
+/// One jet combination u in {0,1}^4 (report eq. 13).
+struct JetSelection {
+  std::array<bool, 4> on{};      ///< on[j]: jet j+1 open
+  unsigned mask = 0;             ///< bit j set when jet j+1 is open (the "pattern index")
+  int count = 0;                 ///< number of open jets
+  Vec3 torque_B = Vec3::Zero();  ///< delivered jet torque T_thr u, BODY [N m]
+  double residual_Nm = 0.0;      ///< |T_request - T_thr u| [N m]
+};
+
+/// Exhaustive search over the 16 jet combinations with their torques precomputed.
+/// Among the combinations whose residual is within the tie tolerance of the minimum, the
+/// one with the fewest open jets wins, then the lowest mask.
+class JetSelector {
+ public:
+  explicit JetSelector(const JetSet& jets,
+                       double tie_relative_tolerance = kJetTieRelativeTolerance);
+
+  /// Best combination for the requested torque T_request_B [N m, BODY] among those that
+  /// open every jet of required_mask (a jet known to be stuck open).
+  JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
+  /// T_thr u for the combination `mask` (0..15) [N m, BODY].
+  const Vec3& combinationTorque_B(unsigned mask) const { return torque_B_.at(mask); }
+
+ private:
+  std::array<Vec3, 16> torque_B_;
+  std::array<unsigned, 16> order_{};  ///< masks sorted by (open jets, mask)
+  double max_torque_norm_Nm_ = 0.0;
+  double tie_relative_tolerance_ = 0.0;
+};
+
+/// Convenience: JetSelector(jets).select(T_c_B).
+JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B);
+
+/// Desaturation law parameters (DECISIONS "Actuators", config/allocation.yaml). When and for
+/// how long to desaturate is the mode machine's decision (ModeParams, config/control.yaml).
+struct AllocationParams {
+  double desaturation_tau_s = 0.0;  ///< tau_d in h_dot = -h / tau_d [s]
+};
+
+/// Throws std::invalid_argument naming the field when a value is not physical.
+void validate(const AllocationParams& params);
+
+/// Load "allocation/..." (reader positioned at `allocation`); ConfigError names the key.
+AllocationParams loadAllocationParams(const ParamReader& r);
+
+/// True when any |h_i| > fraction * max_momentum_Nms (DECISIONS: fraction 0.8).
+bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction);
+
+/// Inputs of one allocation step (flight-software knowledge only).
+struct AllocatorInput {
+  ActuatorConfig config = ActuatorConfig::kJets;
+  bool desaturating = false;       ///< desaturation window active (ignored for kJets)
+  Vec3 T_c_B = Vec3::Zero();       ///< commanded control torque, BODY [N m]
+  Vec3 omega_BN_B = Vec3::Zero();  ///< estimated body rate, BODY [rad/s]
+  Vec4 h_rw_Nms = Vec4::Zero();    ///< measured wheel momenta [N m s]
+  double dt_s = 0.0;               ///< control step the commands are held for [s]
+};
+
+/// Commands and bookkeeping of one allocation step.
+struct AllocatorOutput {
+  std::array<bool, 4> jet_on{};          ///< jet j+1 open during the step
+  int jets_open = 0;                     ///< number of open jets
+  Vec4 h_dot_rw_Nm = Vec4::Zero();       ///< commanded wheel momentum rate (wheel torque) [N m]
+  Vec3 T_jets_B = Vec3::Zero();          ///< torque of the open jets T_thr u, BODY [N m]
+  Vec3 T_jets_request_B = Vec3::Zero();  ///< torque the jets were asked for, BODY [N m]
+  Vec3 T_p_B = Vec3::Zero();             ///< delivered torque T_jets - A h_dot - w x A h [N m]
+  double propellant_rate_kg_s = 0.0;     ///< jets_open * F / (Isp g0) [kg/s]
+};
+
+/// The allocator of the flight software. Modes:
+///  - kJets: jets asked for T_c, h_dot = 0.
+///  - kWheelsAndJets, not desaturating: h_dot = -A+ (T_c + w x I w + w x A h) (eq. 14),
+///    limited by limitWheelRates; jets off.
+///  - kWheelsAndJets, desaturating: h_dot = -h / tau_d (limited), jets asked for
+///    T_d = T_c + A h_dot (eq. 15 per unit time); T_p as in the file comment (eq. 16).
+/// The fault accommodation below changes the wheels used and the jet combinations allowed.
+class Allocator {
+ public:
+  /// Throws std::invalid_argument when inertia_B is not symmetric positive definite or
+  /// params are invalid.
+  Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, AllocationParams params);
+
+  /// One step; throws std::invalid_argument on non-finite inputs or dt_s <= 0.
+  AllocatorOutput allocate(const AllocatorInput& in) const;
+
+  /// Fault accommodation (from the flight software's fault detection). A jet stuck open
+  /// (unit 1..4): every later selection includes it, so the others can balance it and the
+  /// reported T_p counts it, even when the jets were not needed. A failed wheel: eq. (14)
+  /// and the desaturation use the remaining wheels only; when they no longer span 3-D, the
+  /// jets take over. Throws std::invalid_argument on a unit outside 1..4.
+  void setJetStuckOn(int unit);
+  void setWheelFailed(int unit);
+  const std::array<bool, 4>& jetsStuckOn() const { return jet_stuck_on_; }
+  const std::array<bool, 4>& wheelsFailed() const { return wheel_failed_; }
+  bool wheelsUsable() const { return wheels_usable_; }
+
+  const JetSet& jets() const { return jets_; }
+  const WheelSet& wheels() const { return wheels_; }
+  const AllocationParams& params() const { return params_; }
+  const JetSelector& jetSelector() const { return selector_; }
+
+ private:
+  JetSet jets_;
+  WheelSet wheels_;
+  Mat3 inertia_B_;
+  AllocationParams params_;
+  JetSelector selector_;
+  Mat43 A_rw_pinv_ = Mat43::Zero();  ///< pseudo-inverse over the healthy wheels
+  std::array<bool, 4> jet_stuck_on_{};
+  std::array<bool, 4> wheel_failed_{};
+  unsigned required_jets_mask_ = 0U;
+  bool wheels_usable_ = true;
+};
+
+}  // namespace adcs

@@ -1,0 +1,82 @@
+// Flight-side attitude determination (report section 8, DECISIONS "Attitude
+// determination"): Wahba solution from a valid star-tracker sample, gyro propagation of
+// the last solution otherwise, and the extended state observer of report eq. (35) for the
+// body rate and the disturbance torque.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/types.h"
+
+namespace adcs {
+
+/// Estimator tuning (config/estimator.yaml).
+struct EstimatorParams {
+  double k_a_1_s = 0.0;                                 ///< ESO rate-innovation gain k_a [1/s], > 0
+  double k_b_Nm_rad = 0.0;                              ///< ESO disturbance gain k_b [N m/rad], > 0
+  std::array<double, kStarsPerSample> wahba_weights{};  ///< w_i of B = sum w_i s_i v_i^T, > 0
+};
+
+/// Where the attitude of an estimate comes from.
+enum class AttitudeSource { NONE, STAR_TRACKER, GYRO_PROPAGATION };
+
+/// Output of one estimator tick.
+struct AttitudeEstimate {
+  double t_s = 0.0;                  ///< time of the estimate [s]
+  bool attitude_valid = false;       ///< false until the first star fix
+  Mat3 A_BN = Mat3::Identity();      ///< estimated DCM (identity when invalid)
+  Vec3 omega_BN_B = Vec3::Zero();    ///< ESO rate estimate w_est, BODY [rad/s]
+  Vec3 omega_gyro_B = Vec3::Zero();  ///< last raw gyro sample, BODY [rad/s]
+  Vec3 d_est_B = Vec3::Zero();       ///< ESO disturbance estimate, BODY [N m]
+  AttitudeSource attitude_source = AttitudeSource::NONE;
+  double time_since_fix_s = 0.0;  ///< t_s minus the last star fix; +infinity before any fix
+};
+
+class AttitudeEstimator {
+ public:
+  /// Throws std::invalid_argument naming the field on non-positive gains or weights, or an
+  /// inertia [kg m^2] that is not symmetric positive definite.
+  AttitudeEstimator(const EstimatorParams& params, const Mat3& inertia_B_kgm2);
+
+  /// One tick at time t_s, dt_s after the previous one. omega_gyro_B is this tick's gyro
+  /// sample, st the star-tracker sample of this tick (nullptr if none), T_p_B the torque the
+  /// actuators delivered over the last tick [N m]. The first tick after construction or
+  /// reset() initialises w_est = omega_gyro_B, d_est = 0 and ignores dt_s. A valid sample
+  /// with degenerate geometry counts as rejected and the attitude is propagated instead.
+  /// Throws std::invalid_argument naming the field, with the state unchanged, on non-finite
+  /// inputs, negative dt_s or a decreasing t_s.
+  AttitudeEstimate update(double t_s, double dt_s, const Vec3& omega_gyro_B,
+                          const StarTrackerMeasurement* st, const Vec3& T_p_B);
+
+  /// Forget everything: the next update() initialises again.
+  void reset();
+
+  /// Latest estimate (default-constructed before the first update).
+  const AttitudeEstimate& estimate() const { return estimate_; }
+  bool initialized() const { return initialized_; }
+  /// Valid star samples whose geometry Wahba rejected since construction or reset().
+  std::uint64_t rejectedFixCount() const { return rejected_fixes_; }
+
+ private:
+  /// RK4 of the ESO over dt with omega_gyro and T_p held.
+  void propagateObserver(double dt_s, const Vec3& omega_gyro_B, const Vec3& T_p_B);
+
+  EstimatorParams params_;
+  Mat3 inertia_B_;
+  Mat3 inertia_inv_B_;
+  double rate_scale_1_s_;  ///< fastest linear ESO rate, sets the RK4 sub-step
+  double inertia_ratio_;   ///< largest over smallest principal inertia
+
+  bool initialized_ = false;
+  double last_fix_t_s_ = 0.0;
+  std::uint64_t rejected_fixes_ = 0;
+  AttitudeEstimate estimate_;
+};
+
+/// Load "estimator/..." (config/estimator.yaml); the reader is positioned at "estimator".
+EstimatorParams loadEstimatorParams(const ParamReader& estimator);
+
+}  // namespace adcs

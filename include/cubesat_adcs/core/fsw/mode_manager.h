@@ -1,0 +1,73 @@
+// The mode manager of the flight software, ROS-free: on-board guidance, the mode machine
+// and the control law of the current mode, one update per control tick. The ROS node and
+// the headless runner both drive this class, so they command the same torques.
+#pragma once
+
+#include <optional>
+
+#include "cubesat_adcs/core/fsw/allocator.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
+#include "cubesat_adcs/core/fsw/control_laws.h"
+#include "cubesat_adcs/core/fsw/estimator.h"
+#include "cubesat_adcs/core/fsw/guidance.h"
+#include "cubesat_adcs/core/fsw/mode_machine.h"
+#include "cubesat_adcs/core/common/actuators.h"
+
+namespace adcs {
+
+/// Output of one mode-manager tick: what the allocator needs, and what is logged.
+struct TorqueCommand {
+  double t_s = 0.0;
+  Mode mode = Mode::DETUMBLE_COARSE;
+  Vec3 T_c_B = Vec3::Zero();                         ///< commanded control torque, BODY [N m]
+  ActuatorConfig actuators = ActuatorConfig::kJets;  ///< who delivers T_c this tick
+  bool desaturate = false;                           ///< wheels dump momentum, jets compensate
+  PointingTarget target = PointingTarget::NONE;
+  Mat3 A_TN = Mat3::Identity();  ///< target attitude (identity when NONE)
+  double error_angle_rad = 0.0;  ///< estimated error to the target (NaN when none)
+  bool sunlit = true;            ///< on-board eclipse state
+  bool pericenter_crossed = false;
+  std::optional<Transition> transition;  ///< set on the tick a mode change happened
+};
+
+class ModeManager {
+ public:
+  /// `actuators` is the mission's configuration (jets or wheels_and_jets); detumbling
+  /// always uses the jets, as the report does; SAFE (not in the report) holds the rate with
+  /// the mission's actuators. The stuck-jet detector (SAFE on an
+  /// actuator fault) runs on the observer's disturbance estimate with `faults` and dt_s.
+  ModeManager(const ModeParams& modes, const ControlParams& control, const Mat3& inertia_B,
+              const JetSet& jets, const WheelSet& wheels, ActuatorConfig actuators,
+              const FaultDetectionParams& faults, double dt_s, OnboardGuidance guidance,
+              Mode initial, double t0_s);
+
+  /// One tick with the estimate of this tick and the measured wheel momenta.
+  TorqueCommand update(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms);
+
+  /// A restarted mode manager joining a running mission: re-enter the mode the current
+  /// state calls for (ModeMachine::resumeMode) at estimate.t_s instead of detumbling from
+  /// scratch. Returns the transition, whose reason says so. Call before the first update().
+  Transition resume(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms);
+
+  /// Commanded mode change (fsw/set_mode), judged with the latest inputs.
+  CommandResult command(Mode target);
+
+  Mode mode() const { return machine_.mode(); }
+  ActuatorConfig actuators() const { return actuators_; }
+  const ModeMachine& machine() const { return machine_; }
+  const StuckJetDetector& stuckJetDetector() const { return stuck_jet_; }
+
+ private:
+  ModeInputs inputs(const AttitudeEstimate& e, const GuidanceSample& g, const Vec4& h) const;
+
+  ModeMachine machine_;
+  ControlParams control_;
+  PointingGains gains_;
+  WheelSet wheels_;
+  ActuatorConfig actuators_;
+  OnboardGuidance guidance_;
+  ModeInputs last_inputs_;
+  StuckJetDetector stuck_jet_;
+};
+
+}  // namespace adcs

@@ -1,0 +1,102 @@
+// The flight software's work per control tick, as the headless runner (adcs_sim) and the
+// flight-software nodes (estimator, mode_manager, allocator) both run it: one stage per
+// node, each taking and returning core structs, built from the on-board configuration only.
+// Tick k: EstimatorStage (gyro + star tracker of tick k, torque delivered over tick k-1) ->
+// ModeStage (estimate, wheels) -> AllocatorStage (torque command, estimate, wheels) -> the
+// actuator command of tick k.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/fsw/allocator.h"
+#include "cubesat_adcs/core/fsw/estimator.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
+#include "cubesat_adcs/core/fsw/mode_manager.h"
+#include "cubesat_adcs/core/fsw/onboard_config.h"
+
+namespace adcs {
+
+/// The estimator node's stage.
+class EstimatorStage {
+ public:
+  explicit EstimatorStage(const OnboardConfig& onboard);
+
+  /// Tick k with its gyro output and star-tracker sample and the torque T_p the actuators
+  /// delivered over the previous tick. The first tick initialises (dt = 0); later ticks
+  /// propagate over (k - previous k) control periods. Throws std::invalid_argument (state
+  /// unchanged) on a tick that does not advance or non-finite inputs.
+  AttitudeEstimate update(long k, const GyroMeasurement& gyro, const StarTrackerMeasurement& star,
+                          const Vec3& T_p_previous_B);
+
+  long lastTick() const { return last_tick_; }
+  const AttitudeEstimator& estimator() const { return estimator_; }
+
+ private:
+  double dt_;
+  AttitudeEstimator estimator_;
+  long last_tick_ = -1;
+};
+
+/// What the mode manager produced in one tick.
+struct ModeOutput {
+  TorqueCommand command;
+  /// Set on the first tick of a mode manager that joined a running mission (k > 0, e.g.
+  /// respawned): the mode it resumed, with the reason. command.transition may follow it.
+  std::optional<Transition> resumed;
+};
+
+/// The mode manager node's stage: on-board guidance, the mode machine and the control law.
+class ModeStage {
+ public:
+  /// `actuators` is the mission's actuator set (jets or wheels_and_jets).
+  ModeStage(const OnboardConfig& onboard, ActuatorConfig actuators);
+
+  /// Tick k with this tick's estimate and wheel tachometers. Throws std::invalid_argument
+  /// when k does not advance.
+  ModeOutput update(long k, const AttitudeEstimate& estimate, const WheelMeasurement& wheels);
+
+  /// Commanded mode change (fsw/set_mode), judged with the latest inputs.
+  CommandResult command(Mode target) { return manager_.command(target); }
+
+  const ModeManager& manager() const { return manager_; }
+  long lastTick() const { return last_tick_; }
+
+ private:
+  ModeManager manager_;
+  long last_tick_ = -1;
+};
+
+/// What the allocator produced in one tick.
+struct AllocatorStageOutput {
+  ActuatorCommand command;                ///< actuators/command of the tick
+  AllocatorOutput detail;                 ///< with the torque the jets were asked for
+  std::vector<std::string> fault_events;  ///< faults the allocator's FDIR isolated this tick
+};
+
+/// The allocator node's stage: fault detection and isolation on the measurements, then the
+/// allocation of the commanded torque to jets and wheels.
+class AllocatorStage {
+ public:
+  explicit AllocatorStage(const OnboardConfig& onboard);
+
+  /// Tick k. Throws std::invalid_argument when k does not advance or an input is not finite.
+  AllocatorStageOutput update(long k, const TorqueCommand& command,
+                              const AttitudeEstimate& estimate, const WheelMeasurement& wheels);
+
+  const Allocator& allocator() const { return allocator_; }
+  const AllocatorFdir& fdir() const { return fdir_; }
+  double commandedPropellant_kg() const { return propellant_kg_; }
+  long lastTick() const { return last_tick_; }
+
+ private:
+  double dt_;
+  Allocator allocator_;
+  AllocatorFdir fdir_;
+  double propellant_kg_ = 0.0;
+  long last_tick_ = -1;
+};
+
+}  // namespace adcs

@@ -1,0 +1,68 @@
+// The plant side of a scenario, loaded from the configuration in one place: the mission
+// clock and initial conditions, the orbit, the environment, the spacecraft hardware as it
+// really is, and the sensor models. It reads the nominal configuration with the "plant/"
+// overrides on top (sideView), never the flight software's "onboard/" ones.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/spacecraft.h"
+#include "cubesat_adcs/core/plant/environment.h"
+#include "cubesat_adcs/core/plant/faults.h"
+#include "cubesat_adcs/core/plant/gyro.h"
+#include "cubesat_adcs/core/plant/star_tracker.h"
+
+namespace adcs {
+
+struct MissionParams {
+  std::string epoch_utc;
+  double control_period_s = 0.1;
+  int physics_substeps = 1;
+  std::uint64_t seed = 1;
+  /// Simulated time [s]; 0 means default_detumble_s + default_orbits orbit periods.
+  double duration_s = 0.0;
+  double default_detumble_s = 2560.0;  ///< detumbling allowance of the default length [s]
+  double default_orbits = 2.0;         ///< orbits after it in the default length [-]
+  Vec3 initial_omega_BN_B = Vec3::Zero();
+  Mat3 initial_A_BN = Mat3::Identity();
+  Vec4 initial_h_rw_Nms = Vec4::Zero();
+  double realtime_factor = 0.0;    ///< 0: lockstep, as fast as possible; r > 0: r x wall clock
+  double command_timeout_s = 5.0;  ///< wall-clock wait for a tick's command [s]
+  FaultSchedule faults;            ///< injected faults (optional key mission/faults)
+};
+
+/// Load "mission/..." (config/mission.yaml).
+MissionParams loadMissionParams(const ParamReader& mission);
+
+struct PlantConfig {
+  MissionParams mission;
+  OrbitParams orbit;
+  EnvironmentParams environment;
+  std::shared_ptr<const ExponentialAtmosphere> atmosphere;
+  Spacecraft spacecraft;
+  JetSet jets;
+  WheelSet wheels;
+  GyroParams gyro;
+  StarTrackerParams star_tracker;
+
+  /// The run length: mission.duration_s, or the default length when it is 0 [s].
+  double duration_s() const;
+  /// Number of control ticks of the run.
+  long ticks() const;
+  /// Orbit period of the configured orbit [s].
+  double orbitPeriod_s() const;
+};
+
+/// Load and validate the whole plant configuration from the plant's view of `config`
+/// (sideView(config, ConfigSide::kPlant)); throws ConfigError naming the key.
+PlantConfig loadPlantConfig(const MapParamSource& config);
+
+/// Build the environment (reads the IGRF coefficients file) for the run seed
+/// mission.seed. Throws ConfigError naming the file when it cannot be parsed.
+std::unique_ptr<Environment> makeEnvironment(const PlantConfig& config);
+
+}  // namespace adcs

@@ -1,0 +1,173 @@
+#include "cubesat_adcs/core/fsw/allocator.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "cubesat_adcs/core/common/spacecraft.h"
+
+namespace adcs {
+
+namespace {
+
+int popCount(unsigned mask) { return static_cast<int>(std::bitset<4>(mask).count()); }
+
+[[noreturn]] void invalid(const std::string& name, const std::string& what, double value) {
+  std::ostringstream os;
+  os << name << ": " << what << ", got " << value;
+  throw std::invalid_argument(os.str());
+}
+
+}  // namespace
+
+JetSelector::JetSelector(const JetSet& jets, double tie_relative_tolerance)
+    : tie_relative_tolerance_(tie_relative_tolerance) {
+  if (!(std::isfinite(tie_relative_tolerance) && tie_relative_tolerance >= 0.0)) {
+    invalid("tie_relative_tolerance", "must be a non-negative finite number",
+            tie_relative_tolerance);
+  }
+  if (!jets.torque_B.allFinite()) throw std::invalid_argument("jets.torque_B: must be finite");
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    Vec3 t = Vec3::Zero();
+    for (int j = 0; j < 4; ++j) {
+      if ((mask >> j) & 1U) t += jets.torque_B.col(j);
+    }
+    torque_B_[mask] = t;
+    max_torque_norm_Nm_ = std::max(max_torque_norm_Nm_, t.norm());
+    order_[mask] = mask;
+  }
+  std::stable_sort(order_.begin(), order_.end(),
+                   [](unsigned a, unsigned b) { return popCount(a) < popCount(b); });
+}
+
+JetSelection JetSelector::select(const Vec3& T_request_B, unsigned required_mask) const {
+  if (!T_request_B.allFinite()) throw std::invalid_argument("T_request_B: must be finite");
+  if (required_mask > 15U) invalid("required_mask", "must be 0..15", required_mask);
+  std::array<double, 16> residual{};
+  double best = std::numeric_limits<double>::infinity();
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    residual[mask] = (T_request_B - torque_B_[mask]).norm();
+    if ((mask & required_mask) == required_mask) best = std::min(best, residual[mask]);
+  }
+  const double tie_Nm = tie_relative_tolerance_ * (T_request_B.norm() + max_torque_norm_Nm_);
+  unsigned chosen = required_mask;
+  for (unsigned mask : order_) {
+    if ((mask & required_mask) == required_mask && residual[mask] <= best + tie_Nm) {
+      chosen = mask;
+      break;
+    }
+  }
+  JetSelection s;
+  s.mask = chosen;
+  s.count = popCount(chosen);
+  for (int j = 0; j < 4; ++j) s.on[j] = ((chosen >> j) & 1U) != 0;
+  s.torque_B = torque_B_[chosen];
+  s.residual_Nm = residual[chosen];
+  return s;
+}
+
+JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B) {
+  return JetSelector(jets).select(T_c_B);
+}
+
+void validate(const AllocationParams& p) {
+  if (!(std::isfinite(p.desaturation_tau_s) && p.desaturation_tau_s > 0.0)) {
+    invalid("desaturation_tau_s", "must be a positive finite number", p.desaturation_tau_s);
+  }
+}
+
+AllocationParams loadAllocationParams(const ParamReader& r) {
+  AllocationParams p;
+  p.desaturation_tau_s = r.positive("desaturation_tau_s");
+  return p;
+}
+
+bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction) {
+  return (h_rw_Nms.array().abs() > fraction * wheels.max_momentum_Nms).any();
+}
+
+Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, AllocationParams params)
+    : jets_(std::move(jets)),
+      wheels_(std::move(wheels)),
+      inertia_B_(inertia_B),
+      params_(params),
+      selector_(jets_) {
+  validate(params_);
+  principalMoments(inertia_B_, "inertia_B");
+  if (!(wheels_.max_torque_Nm > 0.0 && wheels_.max_momentum_Nms > 0.0)) {
+    throw std::invalid_argument("wheels: limits must be positive (build with makeWheelSet)");
+  }
+  if (!(jets_.thrust_N > 0.0 && jets_.isp_s > 0.0)) {
+    throw std::invalid_argument("jets: thrust and Isp must be positive (build with makeJetSet)");
+  }
+  A_rw_pinv_ = wheels_.A_rw_pinv;
+}
+
+void Allocator::setJetStuckOn(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
+  jet_stuck_on_[static_cast<std::size_t>(unit - 1)] = true;
+  required_jets_mask_ |= 1U << static_cast<unsigned>(unit - 1);
+}
+
+void Allocator::setWheelFailed(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "wheel number must be 1..4", unit);
+  wheel_failed_[static_cast<std::size_t>(unit - 1)] = true;
+  // Pseudo-inverse over the remaining wheels: A_m^T (A_m A_m^T)^-1 with the failed columns
+  // zeroed, so a failed wheel is never commanded. Fewer than three wheels in general
+  // position cannot make an arbitrary torque: then the jets take over (wheelsUsable()).
+  Mat34 A_m = wheels_.A_rw;
+  for (int i = 0; i < 4; ++i) {
+    if (wheel_failed_[static_cast<std::size_t>(i)]) A_m.col(i).setZero();
+  }
+  const Mat3 AAt = A_m * A_m.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(AAt, Eigen::EigenvaluesOnly);
+  const Vec3 lambda = eig.eigenvalues();  // ascending
+  const double smallest = lambda(0), largest = lambda(2);
+  wheels_usable_ = smallest > 1e-6 * largest;
+  A_rw_pinv_ = wheels_usable_ ? Mat43(A_m.transpose() * AAt.inverse()) : Mat43::Zero();
+}
+
+AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
+  if (!in.T_c_B.allFinite()) throw std::invalid_argument("T_c_B: must be finite");
+  if (!in.omega_BN_B.allFinite()) throw std::invalid_argument("omega_BN_B: must be finite");
+  if (!in.h_rw_Nms.allFinite()) throw std::invalid_argument("h_rw_Nms: must be finite");
+  if (!(std::isfinite(in.dt_s) && in.dt_s > 0.0)) invalid("dt_s", "must be positive", in.dt_s);
+
+  const Vec3& w = in.omega_BN_B;
+  const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
+  AllocatorOutput out;
+  bool use_jets = false;
+  if (in.config == ActuatorConfig::kJets || !wheels_usable_) {
+    out.h_dot_rw_Nm.setZero();
+    out.T_jets_request_B = in.T_c_B;
+    use_jets = true;
+  } else if (!in.desaturating) {
+    // Eq. (14): h_dot = -A+ (T_c + w x I w + w x A h).
+    const Vec4 cmd = -A_rw_pinv_ * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
+    out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
+  } else {
+    // Desaturation (DECISIONS): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
+    Vec4 dump = -in.h_rw_Nms / params_.desaturation_tau_s;
+    for (int i = 0; i < 4; ++i) {
+      if (wheel_failed_[static_cast<std::size_t>(i)]) dump(i) = 0.0;
+    }
+    out.h_dot_rw_Nm = limitWheelRates(dump, in.h_rw_Nms, wheels_, in.dt_s);
+    out.T_jets_request_B = in.T_c_B + wheels_.A_rw * out.h_dot_rw_Nm;
+    use_jets = true;
+  }
+  if (use_jets || required_jets_mask_ != 0U) {
+    const JetSelection sel = selector_.select(out.T_jets_request_B, required_jets_mask_);
+    out.jet_on = sel.on;
+    out.jets_open = sel.count;
+    out.T_jets_B = sel.torque_B;
+  }
+  out.T_p_B = out.T_jets_B - wheels_.A_rw * out.h_dot_rw_Nm - w.cross(Ah);
+  out.propellant_rate_kg_s = out.jets_open * jets_.massFlowPerJet_kg_s();
+  return out;
+}
+
+}  // namespace adcs

@@ -1,0 +1,164 @@
+#include "cubesat_adcs/core/fsw/estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/fsw/wahba.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/common/spacecraft.h"
+
+namespace adcs {
+
+namespace {
+
+/// RK4 sub-step bound: h times the fastest ESO rate stays below this (well inside the RK4
+/// stability region, |h lambda| < 2.78).
+constexpr double kMaxStepRateProduct = 0.2;
+/// Upper bound on RK4 sub-steps per tick (reached only for rates far beyond any detumble).
+constexpr int kMaxSubsteps = 1000;
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument("AttitudeEstimator: " + what);
+}
+
+void requireFinite(double x, const char* name) {
+  if (!std::isfinite(x)) fail(std::string(name) + " must be finite");
+}
+
+void requireFinite(const Vec3& x, const std::string& name) {
+  if (!x.allFinite()) fail(name + " must be finite");
+}
+
+}  // namespace
+
+AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& inertia_B_kgm2)
+    : params_(params), inertia_B_(inertia_B_kgm2) {
+  if (!std::isfinite(params.k_a_1_s) || !(params.k_a_1_s > 0.0)) fail("k_a_1_s must be positive");
+  if (!std::isfinite(params.k_b_Nm_rad) || !(params.k_b_Nm_rad > 0.0)) {
+    fail("k_b_Nm_rad must be positive");
+  }
+  for (std::size_t i = 0; i < params.wahba_weights.size(); ++i) {
+    if (!std::isfinite(params.wahba_weights[i]) || !(params.wahba_weights[i] > 0.0)) {
+      fail("wahba_weights[" + std::to_string(i) + "] must be positive");
+    }
+  }
+  const Vec3 lambda = principalMoments(inertia_B_kgm2, "AttitudeEstimator: inertia_B_kgm2");
+  inertia_inv_B_ = inertia_B_kgm2.inverse();
+  // Linearised ESO error per principal axis: s^2 + k_a s + k_b / J = 0.
+  rate_scale_1_s_ = params.k_a_1_s + std::sqrt(params.k_b_Nm_rad / lambda(0));
+  inertia_ratio_ = lambda(2) / lambda(0);
+}
+
+void AttitudeEstimator::reset() {
+  initialized_ = false;
+  last_fix_t_s_ = 0.0;
+  rejected_fixes_ = 0;
+  estimate_ = AttitudeEstimate();
+}
+
+void AttitudeEstimator::propagateObserver(double dt_s, const Vec3& omega_gyro_B,
+                                          const Vec3& T_p_B) {
+  const double k_a = params_.k_a_1_s;
+  const double k_b = params_.k_b_Nm_rad;
+  // DECISIONS eq. (35): w' = I^-1(-w x I w + d + T_p) + k_a (w_g - w), d' = k_b (w_g - w).
+  auto f = [&](const Vec3& w, const Vec3& d, Vec3& w_dot, Vec3& d_dot) {
+    const Vec3 innovation = omega_gyro_B - w;
+    w_dot = inertia_inv_B_ * (-w.cross(inertia_B_ * w) + d + T_p_B) + k_a * innovation;
+    d_dot = k_b * innovation;
+  };
+  Vec3 w = estimate_.omega_BN_B;
+  Vec3 d = estimate_.d_est_B;
+  const double rate =
+      rate_scale_1_s_ + 2.0 * inertia_ratio_ * std::max(w.norm(), omega_gyro_B.norm());
+  const double steps = std::ceil(dt_s * rate / kMaxStepRateProduct);
+  const int n = steps <= 1.0 ? 1 : (steps < kMaxSubsteps ? static_cast<int>(steps) : kMaxSubsteps);
+  const double h = dt_s / n;
+  for (int i = 0; i < n; ++i) {
+    Vec3 kw1, kd1, kw2, kd2, kw3, kd3, kw4, kd4;
+    f(w, d, kw1, kd1);
+    f(w + 0.5 * h * kw1, d + 0.5 * h * kd1, kw2, kd2);
+    f(w + 0.5 * h * kw2, d + 0.5 * h * kd2, kw3, kd3);
+    f(w + h * kw3, d + h * kd3, kw4, kd4);
+    w += h / 6.0 * (kw1 + 2.0 * kw2 + 2.0 * kw3 + kw4);
+    d += h / 6.0 * (kd1 + 2.0 * kd2 + 2.0 * kd3 + kd4);
+  }
+  estimate_.omega_BN_B = w;
+  estimate_.d_est_B = d;
+}
+
+AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& omega_gyro_B,
+                                           const StarTrackerMeasurement* st, const Vec3& T_p_B) {
+  // Validate everything before touching the state.
+  requireFinite(t_s, "t_s");
+  requireFinite(dt_s, "dt_s");
+  if (dt_s < 0.0) fail("dt_s must not be negative");
+  if (initialized_ && t_s < estimate_.t_s) fail("t_s must not decrease");
+  requireFinite(omega_gyro_B, "omega_gyro_B");
+  requireFinite(T_p_B, "T_p_B");
+  const bool star_valid = st != nullptr && st->valid;
+  if (star_valid) {
+    for (int i = 0; i < kStarsPerSample; ++i) {
+      requireFinite(st->v_N[i], "st.v_N[" + std::to_string(i) + "]");
+      requireFinite(st->s_B[i], "st.s_B[" + std::to_string(i) + "]");
+    }
+  }
+
+  Mat3 A_fix = Mat3::Identity();
+  bool have_fix = false;
+  if (star_valid) {
+    try {
+      A_fix = solveWahba(
+          std::vector<Vec3>(st->s_B.begin(), st->s_B.end()),
+          std::vector<Vec3>(st->v_N.begin(), st->v_N.end()),
+          std::vector<double>(params_.wahba_weights.begin(), params_.wahba_weights.end()));
+      have_fix = true;
+    } catch (const std::invalid_argument&) {
+      ++rejected_fixes_;
+    }
+  }
+
+  const Vec3 omega_gyro_prev_B = estimate_.omega_gyro_B;
+  if (!initialized_) {
+    estimate_.omega_BN_B = omega_gyro_B;
+    estimate_.d_est_B = Vec3::Zero();
+  } else {
+    propagateObserver(dt_s, omega_gyro_B, T_p_B);
+  }
+
+  if (have_fix) {
+    estimate_.A_BN = A_fix;
+    estimate_.attitude_valid = true;
+    estimate_.attitude_source = AttitudeSource::STAR_TRACKER;
+    last_fix_t_s_ = t_s;
+  } else if (estimate_.attitude_valid) {
+    // Trapezoidal rate over the tick: mean of the previous and the current sample.
+    const Vec3 omega_mean_B = 0.5 * (omega_gyro_prev_B + omega_gyro_B);
+    estimate_.A_BN = orthonormalize(propagateDcm(estimate_.A_BN, omega_mean_B, dt_s));
+    estimate_.attitude_source = AttitudeSource::GYRO_PROPAGATION;
+  }
+
+  estimate_.t_s = t_s;
+  estimate_.omega_gyro_B = omega_gyro_B;
+  estimate_.time_since_fix_s =
+      estimate_.attitude_valid ? t_s - last_fix_t_s_ : std::numeric_limits<double>::infinity();
+  initialized_ = true;
+  return estimate_;
+}
+
+EstimatorParams loadEstimatorParams(const ParamReader& estimator) {
+  EstimatorParams p;
+  p.k_a_1_s = estimator.positive("k_a_1_s");
+  p.k_b_Nm_rad = estimator.positive("k_b_nm_rad");
+  const std::vector<double> w = estimator.numbers("wahba_weights", kStarsPerSample);
+  for (int i = 0; i < kStarsPerSample; ++i) {
+    if (!(w[i] > 0.0)) estimator.fail("wahba_weights", "every weight must be positive");
+    p.wahba_weights[i] = w[i];
+  }
+  return p;
+}
+
+}  // namespace adcs

@@ -1,0 +1,446 @@
+#include "cubesat_adcs/core/fsw/mode_machine.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace adcs {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const std::vector<Mode> kAllModes = {
+    Mode::DETUMBLE_COARSE, Mode::DETUMBLE_FINE, Mode::SLEW, Mode::SUN_POINTING,
+    Mode::EARTH_POINTING,  Mode::DESATURATION,  Mode::SAFE};
+
+bool needsAttitude(Mode m) {
+  return m == Mode::SLEW || m == Mode::SUN_POINTING || m == Mode::EARTH_POINTING ||
+         m == Mode::DESATURATION;
+}
+
+bool wheelsFitted(const GuardContext& c) {
+  return c.in.actuators == ActuatorConfig::kWheelsAndJets;
+}
+
+// ---- automatic guards ----
+bool actuatorFault(const GuardContext& c) { return c.in.actuator_fault; }
+bool attitudeLost(const GuardContext& c) {
+  return c.attitude_lost_s > c.params.attitude_loss_timeout_s;
+}
+bool coarseDone(const GuardContext& c) {
+  return c.time_in_mode_s >= c.params.detumble_coarse_duration_s;
+}
+bool fineDone(const GuardContext& c) {
+  return c.time_in_mode_s >= c.params.detumble_fine_duration_s;
+}
+bool slewSettled(const GuardContext& c) { return c.slew_settled_s >= c.params.slew_settle_s; }
+bool slewSettledSunlit(const GuardContext& c) { return slewSettled(c) && c.in.sunlit; }
+bool slewSettledEclipse(const GuardContext& c) { return slewSettled(c) && !c.in.sunlit; }
+bool pericenterDesaturation(const GuardContext& c) {
+  return c.in.pericenter_crossed && wheelsFitted(c);
+}
+bool momentumDesaturation(const GuardContext& c) {
+  return c.in.wheel_momentum_fraction > c.params.desaturation_momentum_fraction && wheelsFitted(c);
+}
+bool inEclipseUnforced(const GuardContext& c) { return !c.in.sunlit && !c.forced_target; }
+bool sunlitUnforced(const GuardContext& c) { return c.in.sunlit && !c.forced_target; }
+bool timedDesaturationDone(const GuardContext& c) {
+  return !c.momentum_desaturation && c.time_in_mode_s >= c.params.desaturation_duration_s;
+}
+bool timedDesaturationDoneSunlit(const GuardContext& c) {
+  return timedDesaturationDone(c) && c.in.sunlit;
+}
+bool timedDesaturationDoneEclipse(const GuardContext& c) {
+  return timedDesaturationDone(c) && !c.in.sunlit;
+}
+bool momentumDesaturationDone(const GuardContext& c) {
+  return c.momentum_desaturation &&
+         (c.in.wheel_momentum_fraction < c.params.desaturation_release_fraction ||
+          c.time_in_mode_s >= c.params.desaturation_max_duration_s);
+}
+bool momentumDesaturationDoneSunlit(const GuardContext& c) {
+  return momentumDesaturationDone(c) && c.in.sunlit;
+}
+bool momentumDesaturationDoneEclipse(const GuardContext& c) {
+  return momentumDesaturationDone(c) && !c.in.sunlit;
+}
+
+// ---- command guards ----
+bool slewCommandAllowed(const GuardContext& c) {
+  return c.in.omega_norm_rad_s < c.params.slew_max_rate_rad_s && c.in.attitude_valid;
+}
+
+constexpr const char* kFaultLabel = "actuator fault detected";
+constexpr const char* kFaultReason =
+    "actuator fault: disturbance estimate above the stuck-jet threshold for persistence_s "
+    "(a jet stuck open)";
+constexpr const char* kLostLabel = "attitude invalid > attitude_loss_timeout_s";
+constexpr const char* kLostReason = "attitude lost for longer than attitude_loss_timeout_s";
+
+const std::vector<TransitionRow> kTable = {
+    {Mode::DETUMBLE_COARSE, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::DETUMBLE_FINE, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::SLEW, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::SUN_POINTING, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::EARTH_POINTING, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::DESATURATION, Mode::SAFE, actuatorFault, kFaultLabel, kFaultReason},
+    {Mode::SLEW, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
+    {Mode::SUN_POINTING, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
+    {Mode::EARTH_POINTING, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
+    {Mode::DESATURATION, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
+    {Mode::DETUMBLE_COARSE, Mode::DETUMBLE_FINE, coarseDone,
+     "time in mode >= detumble_coarse_duration_s",
+     "coarse detumbling done (time in mode >= detumble_coarse_duration_s)"},
+    {Mode::DETUMBLE_FINE, Mode::SLEW, fineDone, "time in mode >= detumble_fine_duration_s",
+     "fine detumbling done (time in mode >= detumble_fine_duration_s)"},
+    {Mode::SLEW, Mode::SUN_POINTING, slewSettledSunlit,
+     "error < slew_done_deg for slew_settle_s, sunlit",
+     "slew done (error below slew_done_deg for slew_settle_s), sunlit: Sun pointing"},
+    {Mode::SLEW, Mode::EARTH_POINTING, slewSettledEclipse,
+     "error < slew_done_deg for slew_settle_s, eclipse",
+     "slew done (error below slew_done_deg for slew_settle_s), in eclipse: Earth pointing"},
+    {Mode::SUN_POINTING, Mode::DESATURATION, pericenterDesaturation,
+     "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
+    {Mode::SUN_POINTING, Mode::DESATURATION, momentumDesaturation,
+     "max|h|/h_max > desaturation_momentum_fraction, wheels_and_jets",
+     "wheel momentum above desaturation_momentum_fraction"},
+    {Mode::EARTH_POINTING, Mode::DESATURATION, pericenterDesaturation,
+     "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
+    {Mode::EARTH_POINTING, Mode::DESATURATION, momentumDesaturation,
+     "max|h|/h_max > desaturation_momentum_fraction, wheels_and_jets",
+     "wheel momentum above desaturation_momentum_fraction"},
+    {Mode::SUN_POINTING, Mode::EARTH_POINTING, inEclipseUnforced, "eclipse (target not forced)",
+     "entered eclipse: Earth pointing"},
+    {Mode::EARTH_POINTING, Mode::SUN_POINTING, sunlitUnforced, "sunlit (target not forced)",
+     "left eclipse: Sun pointing"},
+    {Mode::DESATURATION, Mode::SUN_POINTING, timedDesaturationDoneSunlit,
+     "timed: time in mode >= desaturation_duration_s, sunlit",
+     "desaturation done (desaturation_duration_s elapsed), sunlit: Sun pointing"},
+    {Mode::DESATURATION, Mode::EARTH_POINTING, timedDesaturationDoneEclipse,
+     "timed: time in mode >= desaturation_duration_s, eclipse",
+     "desaturation done (desaturation_duration_s elapsed), in eclipse: Earth pointing"},
+    {Mode::DESATURATION, Mode::SUN_POINTING, momentumDesaturationDoneSunlit,
+     "momentum: max|h|/h_max < desaturation_release_fraction or time in mode >= "
+     "desaturation_max_duration_s, sunlit",
+     "momentum desaturation done (below desaturation_release_fraction or "
+     "desaturation_max_duration_s elapsed), sunlit: Sun pointing"},
+    {Mode::DESATURATION, Mode::EARTH_POINTING, momentumDesaturationDoneEclipse,
+     "momentum: max|h|/h_max < desaturation_release_fraction or time in mode >= "
+     "desaturation_max_duration_s, eclipse",
+     "momentum desaturation done (below desaturation_release_fraction or "
+     "desaturation_max_duration_s elapsed), in eclipse: Earth pointing"},
+};
+
+constexpr const char* kAlways = "always allowed";
+constexpr const char* kSlewNeeds = "|w| < slew_max_rate_deg_s and a valid attitude";
+constexpr const char* kForced = "always allowed; forces the target until the sunlit state changes";
+constexpr const char* kWheelsOnly = "actuators wheels_and_jets";
+
+const std::vector<CommandRow> kCommandTable = {
+    {Mode::DETUMBLE_COARSE, Mode::SAFE, nullptr, kAlways},
+    {Mode::DETUMBLE_FINE, Mode::SAFE, nullptr, kAlways},
+    {Mode::SLEW, Mode::SAFE, nullptr, kAlways},
+    {Mode::SUN_POINTING, Mode::SAFE, nullptr, kAlways},
+    {Mode::EARTH_POINTING, Mode::SAFE, nullptr, kAlways},
+    {Mode::DESATURATION, Mode::SAFE, nullptr, kAlways},
+    {Mode::SAFE, Mode::DETUMBLE_COARSE, nullptr, kAlways},
+    {Mode::SAFE, Mode::DETUMBLE_FINE, nullptr, kAlways},
+    {Mode::SAFE, Mode::SLEW, slewCommandAllowed, kSlewNeeds},
+    {Mode::DETUMBLE_COARSE, Mode::SLEW, slewCommandAllowed, kSlewNeeds},
+    {Mode::DETUMBLE_FINE, Mode::SLEW, slewCommandAllowed, kSlewNeeds},
+    {Mode::SUN_POINTING, Mode::SLEW, nullptr, kAlways},
+    {Mode::EARTH_POINTING, Mode::SLEW, nullptr, kAlways},
+    {Mode::SUN_POINTING, Mode::EARTH_POINTING, nullptr, kForced},
+    {Mode::EARTH_POINTING, Mode::SUN_POINTING, nullptr, kForced},
+    {Mode::SUN_POINTING, Mode::DESATURATION, wheelsFitted, kWheelsOnly},
+    {Mode::EARTH_POINTING, Mode::DESATURATION, wheelsFitted, kWheelsOnly},
+};
+
+bool isPointing(Mode m) { return m == Mode::SUN_POINTING || m == Mode::EARTH_POINTING; }
+
+// One-line snapshot of the state a guard looked at, appended to reasons.
+std::string describe(const GuardContext& c) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << "time in mode " << c.time_in_mode_s << " s, |w| "
+     << c.in.omega_norm_rad_s * kRadToDeg << " deg/s, attitude "
+     << (c.in.attitude_valid ? "valid" : "invalid") << ", error "
+     << c.in.error_angle_rad * kRadToDeg << " deg, " << (c.in.sunlit ? "sunlit" : "eclipse")
+     << ", pericenter " << (c.in.pericenter_crossed ? "crossed" : "not crossed")
+     << ", wheel momentum fraction " << c.in.wheel_momentum_fraction << ", actuators "
+     << toString(c.in.actuators);
+  return os.str();
+}
+
+void requireNonNegative(double v, const char* name) {
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string("ModeParams.") + name +
+                                " must be finite and non-negative");
+  }
+}
+
+void requirePositive(double v, const char* name) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string("ModeParams.") + name + " must be finite and positive");
+  }
+}
+
+void validate(const ModeParams& p) {
+  requireNonNegative(p.detumble_coarse_duration_s, "detumble_coarse_duration_s");
+  requireNonNegative(p.detumble_fine_duration_s, "detumble_fine_duration_s");
+  requirePositive(p.slew_done_rad, "slew_done_rad");
+  if (p.slew_done_rad > kPi) {
+    throw std::invalid_argument("ModeParams.slew_done_rad must not exceed pi");
+  }
+  requireNonNegative(p.slew_settle_s, "slew_settle_s");
+  requirePositive(p.slew_max_rate_rad_s, "slew_max_rate_rad_s");
+  requirePositive(p.desaturation_duration_s, "desaturation_duration_s");
+  requirePositive(p.desaturation_momentum_fraction, "desaturation_momentum_fraction");
+  requireNonNegative(p.desaturation_release_fraction, "desaturation_release_fraction");
+  if (p.desaturation_momentum_fraction > 1.0) {
+    throw std::invalid_argument("ModeParams.desaturation_momentum_fraction must not exceed 1");
+  }
+  if (!(p.desaturation_release_fraction < p.desaturation_momentum_fraction)) {
+    throw std::invalid_argument(
+        "ModeParams.desaturation_release_fraction must be below desaturation_momentum_fraction");
+  }
+  requirePositive(p.desaturation_max_duration_s, "desaturation_max_duration_s");
+  requireNonNegative(p.attitude_loss_timeout_s, "attitude_loss_timeout_s");
+}
+
+void requireTime(double t_s, double t_last_s, const char* where) {
+  if (!std::isfinite(t_s)) {
+    throw std::invalid_argument(std::string(where) + ": t_s must be finite");
+  }
+  if (t_s < t_last_s) {
+    std::ostringstream os;
+    os << where << ": t_s = " << t_s << " s is earlier than the previous call (" << t_last_s
+       << " s)";
+    throw std::invalid_argument(os.str());
+  }
+}
+
+}  // namespace
+
+const char* modeName(Mode mode) {
+  switch (mode) {
+    case Mode::DETUMBLE_COARSE:
+      return "DETUMBLE_COARSE";
+    case Mode::DETUMBLE_FINE:
+      return "DETUMBLE_FINE";
+    case Mode::SLEW:
+      return "SLEW";
+    case Mode::SUN_POINTING:
+      return "SUN_POINTING";
+    case Mode::EARTH_POINTING:
+      return "EARTH_POINTING";
+    case Mode::DESATURATION:
+      return "DESATURATION";
+    case Mode::SAFE:
+      return "SAFE";
+  }
+  throw std::invalid_argument("modeName: invalid Mode value " +
+                              std::to_string(static_cast<int>(mode)));
+}
+
+Mode modeFromName(const std::string& name) {
+  for (Mode m : kAllModes) {
+    if (name == modeName(m)) return m;
+  }
+  std::string known;
+  for (Mode m : kAllModes) known += std::string(known.empty() ? "" : ", ") + modeName(m);
+  throw std::invalid_argument("unknown mode '" + name + "' (known: " + known + ")");
+}
+
+const std::vector<Mode>& allModes() { return kAllModes; }
+
+PointingTarget pointingTarget(Mode mode, bool sunlit) {
+  switch (mode) {
+    case Mode::SUN_POINTING:
+      return PointingTarget::SUN;
+    case Mode::EARTH_POINTING:
+      return PointingTarget::LVLH;
+    case Mode::SLEW:
+    case Mode::DESATURATION:
+      return sunlit ? PointingTarget::SUN : PointingTarget::LVLH;
+    case Mode::DETUMBLE_COARSE:
+    case Mode::DETUMBLE_FINE:
+    case Mode::SAFE:
+      return PointingTarget::NONE;
+  }
+  throw std::invalid_argument("pointingTarget: invalid Mode value " +
+                              std::to_string(static_cast<int>(mode)));
+}
+
+ModeParams loadModeParams(const ParamReader& control) {
+  const ParamReader r = control.sub("modes");
+  ModeParams p;
+  p.detumble_coarse_duration_s = r.nonNegative("detumble_coarse_duration_s");
+  p.detumble_fine_duration_s = r.nonNegative("detumble_fine_duration_s");
+  const double done_deg = r.inRange("slew_done_deg", 0.0, 180.0);
+  if (!(done_deg > 0.0)) r.fail("slew_done_deg", "must be positive");
+  p.slew_done_rad = done_deg * kDegToRad;
+  p.slew_settle_s = r.nonNegative("slew_settle_s");
+  p.slew_max_rate_rad_s = r.positive("slew_max_rate_deg_s") * kDegToRad;
+  p.desaturation_duration_s = r.positive("desaturation_duration_s");
+  p.desaturation_momentum_fraction = r.inRange("desaturation_momentum_fraction", 0.0, 1.0);
+  if (!(p.desaturation_momentum_fraction > 0.0)) {
+    r.fail("desaturation_momentum_fraction", "must be positive");
+  }
+  p.desaturation_release_fraction = r.inRange("desaturation_release_fraction", 0.0, 1.0);
+  if (!(p.desaturation_release_fraction < p.desaturation_momentum_fraction)) {
+    r.fail("desaturation_release_fraction", "must be below desaturation_momentum_fraction");
+  }
+  p.desaturation_max_duration_s = r.positive("desaturation_max_duration_s");
+  p.attitude_loss_timeout_s = r.nonNegative("attitude_loss_timeout_s");
+  return p;
+}
+
+ModeMachine::ModeMachine(const ModeParams& params, Mode initial, double t0_s)
+    : params_(params),
+      mode_(initial),
+      t_entry_s_(t0_s),
+      t_last_s_(t0_s),
+      settle_start_s_(kNaN),
+      attitude_lost_since_s_(kNaN) {
+  validate(params_);
+  const int m = static_cast<int>(initial);
+  if (m < 0 || m >= kModeCount) {
+    throw std::invalid_argument("ModeMachine: initial mode value " + std::to_string(m) +
+                                " is not a Mode");
+  }
+  if (!std::isfinite(t0_s)) throw std::invalid_argument("ModeMachine: t0_s must be finite");
+}
+
+const std::vector<TransitionRow>& ModeMachine::table() { return kTable; }
+
+const std::vector<CommandRow>& ModeMachine::commandTable() { return kCommandTable; }
+
+void ModeMachine::enter(Mode to, double t_s) {
+  mode_ = to;
+  t_entry_s_ = t_s;
+  settle_start_s_ = kNaN;
+  momentum_desaturation_ = false;
+  if (!needsAttitude(to)) attitude_lost_since_s_ = kNaN;
+}
+
+GuardContext ModeMachine::context(const ModeInputs& in) const {
+  return GuardContext{in,
+                      params_,
+                      in.t_s - t_entry_s_,
+                      in.t_s - settle_start_s_,
+                      in.t_s - attitude_lost_since_s_,
+                      forced_target_,
+                      momentum_desaturation_};
+}
+
+std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
+  requireTime(in.t_s, t_last_s_, "ModeMachine::update");
+  t_last_s_ = in.t_s;
+
+  if (last_sunlit_.has_value() && *last_sunlit_ != in.sunlit) forced_target_ = false;
+  last_sunlit_ = in.sunlit;
+
+  if (needsAttitude(mode_) && !in.attitude_valid) {
+    if (std::isnan(attitude_lost_since_s_)) attitude_lost_since_s_ = in.t_s;
+  } else {
+    attitude_lost_since_s_ = kNaN;
+  }
+
+  const bool below = in.attitude_valid && in.error_angle_rad < params_.slew_done_rad;
+  if (mode_ == Mode::SLEW && below) {
+    if (std::isnan(settle_start_s_)) settle_start_s_ = in.t_s;
+  } else {
+    settle_start_s_ = kNaN;
+  }
+
+  const GuardContext ctx = context(in);
+  for (const TransitionRow& row : kTable) {
+    if (row.from != mode_ || !row.guard(ctx)) continue;
+    Transition tr{mode_, row.to, in.t_s, std::string(row.reason) + " [" + describe(ctx) + "]"};
+    enter(row.to, in.t_s);
+    forced_target_ = false;
+    momentum_desaturation_ = row.guard == momentumDesaturation;
+    return tr;
+  }
+  return std::nullopt;
+}
+
+CommandResult ModeMachine::command(Mode target, const ModeInputs& in) {
+  requireTime(in.t_s, t_last_s_, "ModeMachine::command");
+  const int target_value = static_cast<int>(target);
+  if (target_value < 0 || target_value >= kModeCount) {
+    return {false, "command refused: mode value " + std::to_string(target_value) + " is not a Mode",
+            std::nullopt};
+  }
+  t_last_s_ = in.t_s;
+  const std::string edge = std::string(modeName(mode_)) + " -> " + modeName(target);
+  if (target == mode_) {
+    return {true, std::string("already in ") + modeName(mode_) + ": no-op", std::nullopt};
+  }
+
+  const CommandRow* row = nullptr;
+  std::string allowed;
+  for (const CommandRow& r : kCommandTable) {
+    if (r.from != mode_) continue;
+    allowed += std::string(allowed.empty() ? "" : ", ") + modeName(r.to);
+    if (r.to == target) row = &r;
+  }
+  const GuardContext ctx = context(in);
+  if (row == nullptr) {
+    return {false,
+            "command " + edge + " refused: not an allowed commanded transition (allowed from " +
+                modeName(mode_) + ": " + allowed + ")",
+            std::nullopt};
+  }
+  if (row->guard != nullptr && !row->guard(ctx)) {
+    return {
+        false,
+        "command " + edge + " refused: requires " + row->requirement + " [" + describe(ctx) + "]",
+        std::nullopt};
+  }
+
+  const std::string reason = "command " + edge + " accepted (" + row->requirement + ")";
+  Transition tr{mode_, target, in.t_s, reason + " [" + describe(ctx) + "]"};
+  const bool forced = isPointing(mode_) && isPointing(target);
+  enter(target, in.t_s);
+  forced_target_ = forced;
+  last_sunlit_ = in.sunlit;
+  return {true, reason, tr};
+}
+
+Mode ModeMachine::resumeMode(const ModeParams& params, const ModeInputs& in) {
+  if (!(in.omega_norm_rad_s < params.slew_max_rate_rad_s)) return Mode::DETUMBLE_COARSE;
+  if (!in.attitude_valid) return Mode::DETUMBLE_FINE;
+  if (!(in.error_angle_rad < params.slew_done_rad)) return Mode::SLEW;
+  return in.sunlit ? Mode::SUN_POINTING : Mode::EARTH_POINTING;
+}
+
+std::string ModeMachine::toDot() {
+  std::ostringstream os;
+  os << "// Generated by adcs::ModeMachine::toDot(); test_mode_machine checks it is current.\n"
+     << "// Solid: automatic transitions (one per table row, in evaluation order, labelled\n"
+     << "// with the guard). Dashed: transitions allowed by command (fsw/set_mode).\n"
+     << "digraph modes {\n"
+     << "  rankdir=LR;\n"
+     << "  node [shape=box, style=rounded];\n";
+  for (Mode m : kAllModes) {
+    os << "  " << modeName(m) << " [label=\"" << modeName(m) << " (" << static_cast<int>(m)
+       << ")\"];\n";
+  }
+  for (const TransitionRow& r : kTable) {
+    os << "  " << modeName(r.from) << " -> " << modeName(r.to) << " [label=\"" << r.label
+       << "\"];\n";
+  }
+  for (const CommandRow& r : kCommandTable) {
+    os << "  " << modeName(r.from) << " -> " << modeName(r.to) << " [style=dashed, label=\"cmd";
+    if (std::string(r.requirement) != kAlways) os << ": " << r.requirement;
+    os << "\"];\n";
+  }
+  os << "}\n";
+  return os.str();
+}
+
+}  // namespace adcs

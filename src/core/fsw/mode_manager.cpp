@@ -1,0 +1,115 @@
+#include "cubesat_adcs/core/fsw/mode_manager.h"
+
+#include <cmath>
+#include <limits>
+
+namespace adcs {
+
+namespace {
+const Mat3& targetOf(const GuidanceSample& g, PointingTarget t) {
+  return t == PointingTarget::SUN ? g.A_SN : g.A_LN;
+}
+const Vec3& targetRateOf(const GuidanceSample& g, PointingTarget t) {
+  return t == PointingTarget::SUN ? g.omega_SN_S : g.omega_LN_L;
+}
+}  // namespace
+
+ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
+                         const Mat3& inertia_B, const JetSet& jets, const WheelSet& wheels,
+                         ActuatorConfig actuators, const FaultDetectionParams& faults, double dt_s,
+                         OnboardGuidance guidance, Mode initial, double t0_s)
+    : machine_(modes, initial, t0_s),
+      control_(control),
+      gains_(makePointingGains(control.pointing, actuators, inertia_B)),
+      wheels_(wheels),
+      actuators_(actuators),
+      guidance_(std::move(guidance)),
+      stuck_jet_(jets, faults, dt_s) {
+  last_inputs_.t_s = t0_s;
+  last_inputs_.actuators = actuators;
+}
+
+ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& g,
+                               const Vec4& h) const {
+  ModeInputs in;
+  in.t_s = e.t_s;
+  in.omega_norm_rad_s = e.omega_BN_B.norm();
+  in.attitude_valid = e.attitude_valid;
+  const PointingTarget target = pointingTarget(machine_.mode(), g.sunlit);
+  in.error_angle_rad = (e.attitude_valid && target != PointingTarget::NONE)
+                           ? attitudeErrorAngle(e.A_BN * targetOf(g, target).transpose())
+                           : std::numeric_limits<double>::quiet_NaN();
+  in.sunlit = g.sunlit;
+  in.pericenter_crossed = g.pericenter_crossed;
+  in.wheel_momentum_fraction = h.cwiseAbs().maxCoeff() / wheels_.max_momentum_Nms;
+  in.actuators = actuators_;
+  in.actuator_fault = stuck_jet_.faultDetected();
+  return in;
+}
+
+TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {
+  const GuidanceSample g = guidance_.at(e.t_s);
+  stuck_jet_.update(e.d_est_B);
+  last_inputs_ = inputs(e, g, h_rw_Nms);
+  TorqueCommand c;
+  c.t_s = e.t_s;
+  c.transition = machine_.update(last_inputs_);
+  c.mode = machine_.mode();
+  c.sunlit = g.sunlit;
+  c.pericenter_crossed = g.pericenter_crossed;
+  c.target = pointingTarget(c.mode, g.sunlit);
+  c.error_angle_rad = std::numeric_limits<double>::quiet_NaN();
+  c.actuators = ActuatorConfig::kJets;
+  switch (c.mode) {
+    case Mode::DETUMBLE_COARSE:
+      c.T_c_B = detumbleCoarseTorque(control_.detumble, e.omega_gyro_B);
+      break;
+    case Mode::DETUMBLE_FINE:
+      c.T_c_B = detumbleFineTorque(control_.detumble, e.omega_BN_B, e.d_est_B);
+      break;
+    case Mode::SAFE:
+      // Rate hold with the mission's actuators: with wheels fitted they damp the rate
+      // smoothly while the jets stay closed (or, with a jet stuck open, balance it).
+      c.T_c_B = safeRateHoldTorque(control_.detumble, e.omega_BN_B, e.d_est_B);
+      c.actuators = actuators_;
+      break;
+    case Mode::SLEW:
+    case Mode::SUN_POINTING:
+    case Mode::EARTH_POINTING:
+    case Mode::DESATURATION: {
+      c.actuators = actuators_;
+      c.desaturate = c.mode == Mode::DESATURATION && actuators_ == ActuatorConfig::kWheelsAndJets;
+      c.A_TN = targetOf(g, c.target);
+      if (e.attitude_valid) {
+        const PointingResult p =
+            pointingTorque(gains_, e.A_BN, c.A_TN, e.omega_BN_B, targetRateOf(g, c.target));
+        c.T_c_B = p.T_c_B;
+        c.error_angle_rad = p.error_angle_rad;
+      }
+      break;
+    }
+  }
+  return c;
+}
+
+Transition ModeManager::resume(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {
+  const GuidanceSample g = guidance_.at(e.t_s);
+  ModeInputs in = inputs(e, g, h_rw_Nms);
+  const PointingTarget target = g.sunlit ? PointingTarget::SUN : PointingTarget::LVLH;
+  in.error_angle_rad = e.attitude_valid
+                           ? attitudeErrorAngle(e.A_BN * targetOf(g, target).transpose())
+                           : std::numeric_limits<double>::quiet_NaN();
+  const Mode from = machine_.mode();
+  const Mode to = ModeMachine::resumeMode(machine_.params(), in);
+  machine_ = ModeMachine(machine_.params(), to, e.t_s);
+  last_inputs_ = in;
+  return {from, to, e.t_s,
+          std::string("restarted: resumed the mode the current state calls for (|w| ") +
+              std::to_string(in.omega_norm_rad_s * kRadToDeg) + " deg/s, attitude " +
+              (e.attitude_valid ? "valid" : "invalid") + ", " + (g.sunlit ? "sunlit" : "eclipse") +
+              ")"};
+}
+
+CommandResult ModeManager::command(Mode target) { return machine_.command(target, last_inputs_); }
+
+}  // namespace adcs

@@ -1,0 +1,87 @@
+#include "cubesat_adcs/core/plant/plant_config.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/kepler.h"
+#include "cubesat_adcs/core/common/rotations.h"
+
+namespace adcs {
+
+MissionParams loadMissionParams(const ParamReader& r) {
+  MissionParams p;
+  p.epoch_utc = r.text("epoch_utc");
+  try {
+    parseIso8601(p.epoch_utc);
+  } catch (const std::invalid_argument& e) {
+    r.fail("epoch_utc", e.what());
+  }
+  p.control_period_s = r.inRange("control_period_s", 1e-4, 10.0);
+  p.physics_substeps = r.integer("physics_substeps", 1, 1000);
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 2147483647));
+  p.duration_s = r.nonNegative("duration_s");
+  p.default_detumble_s = r.nonNegative("default_duration/detumble_s");
+  p.default_orbits = r.nonNegative("default_duration/orbits");
+  p.initial_omega_BN_B = r.vec3("initial_rate_deg_s") * kDegToRad;
+  p.initial_A_BN = r.mat3("initial_attitude_A_BN");
+  if (!isRotation(p.initial_A_BN, 1e-6)) {
+    r.fail("initial_attitude_A_BN", "must be a proper rotation matrix (orthonormal, det +1)");
+  }
+  const auto h = r.numbers("initial_wheel_momentum_nms", 4);
+  p.initial_h_rw_Nms = Vec4(h[0], h[1], h[2], h[3]);
+  p.realtime_factor = r.inRange("realtime_factor", 0.0, 1e6);
+  p.command_timeout_s = r.inRange("command_timeout_s", 1e-3, 3600.0);
+  p.faults = loadFaultSchedule(r);
+  return p;
+}
+
+double PlantConfig::orbitPeriod_s() const { return KeplerOrbit(orbit).period_s(); }
+
+double PlantConfig::duration_s() const {
+  if (mission.duration_s > 0.0) return mission.duration_s;
+  return mission.default_detumble_s + mission.default_orbits * orbitPeriod_s();
+}
+
+long PlantConfig::ticks() const { return std::lround(duration_s() / mission.control_period_s); }
+
+PlantConfig loadPlantConfig(const MapParamSource& config) {
+  const MapParamSource source = sideView(config, ConfigSide::kPlant);
+  PlantConfig c;
+  const ParamReader mission(source, "mission");
+  c.mission = loadMissionParams(mission);
+  c.orbit = loadOrbitParams(ParamReader(source, "orbit"));
+  try {
+    KeplerOrbit check(c.orbit);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("orbit: ") + e.what());
+  }
+  const ParamReader env(source, "environment");
+  c.environment = loadEnvironmentParams(env, c.orbit.earth_radius_m);
+  c.atmosphere = std::make_shared<const ExponentialAtmosphere>(loadAtmosphere(env.sub("atmosphere")));
+  c.spacecraft = loadSpacecraft(ParamReader(source, "spacecraft"));
+  const ParamReader act(source, "actuators");
+  c.jets = loadJetSet(act, c.spacecraft.com_G);
+  c.wheels = loadWheelSet(act);
+  if (c.mission.initial_h_rw_Nms.cwiseAbs().maxCoeff() > c.wheels.max_momentum_Nms) {
+    mission.fail("initial_wheel_momentum_nms",
+                 "every |h_i| must be within the wheel momentum limit "
+                 "actuators/wheels/max_momentum_nms = " +
+                     std::to_string(c.wheels.max_momentum_Nms) + " N m s");
+  }
+  const ParamReader sensors(source, "sensors");
+  c.gyro = loadGyroParams(sensors);
+  c.star_tracker = loadStarTrackerParams(sensors, c.orbit.earth_radius_m);
+  checkSensorRates(sensors, c.gyro, c.star_tracker, c.mission.control_period_s);
+  return c;
+}
+
+std::unique_ptr<Environment> makeEnvironment(const PlantConfig& c) {
+  IgrfModel igrf =
+      IgrfModel::fromFile(c.environment.igrf_file, c.environment.igrf_reference_radius_m);
+  return std::make_unique<Environment>(c.environment, c.orbit,
+                                       MissionClock::fromIso8601(c.mission.epoch_utc),
+                                       *c.atmosphere, std::move(igrf), c.mission.seed);
+}
+
+}  // namespace adcs
