@@ -18,8 +18,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
 add_message_files(FILES
-  ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg ModeStatus.msg
-  StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg WheelMeasurement.msg)
+  ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg MissionMetadata.msg
+  MissionStatus.msg ModeStatus.msg StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg
+  WheelMeasurement.msg)
 add_service_files(FILES GetStatus.srv InjectFault.srv SetMode.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
@@ -63,11 +64,17 @@ add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE ADCS_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 add_library(adcs_nodes
-  src/nodes/common.cpp src/nodes/fsw_nodes.cpp src/nodes/health.cpp src/nodes/mission_monitor.cpp
-  src/nodes/mission_recorder.cpp src/nodes/nodelets.cpp
-  src/nodes/ros_param_source.cpp src/nodes/sensor_nodes.cpp src/nodes/truth_dynamics_node.cpp)
+  src/nodes/allocator_node.cpp src/nodes/estimator_node.cpp src/nodes/gyro_node.cpp
+  src/nodes/mission_monitor_node.cpp src/nodes/mission_recorder_node.cpp
+  src/nodes/mode_manager_node.cpp src/nodes/msg_conversions.cpp src/nodes/node_base.cpp
+  src/nodes/ros_param_source.cpp src/nodes/star_tracker_node.cpp src/nodes/tick_clock.cpp
+  src/nodes/truth_dynamics_node.cpp)
 target_link_libraries(adcs_nodes adcs_mission ${catkin_LIBRARIES})
+target_compile_definitions(adcs_nodes PRIVATE
+  ADCS_SOFTWARE_VERSION="${PROJECT_NAME} 0.2.0 ${ADCS_GIT_VERSION}")
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 set(ADCS_NODE_EXECUTABLES)
@@ -80,7 +87,7 @@ foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
   list(GET parts 1 node_class)
   add_executable(${node_name}_node src/nodes/standalone_main.cpp)
   target_compile_definitions(${node_name}_node PRIVATE
-    ADCS_NODE_NAME="${node_name}" ADCS_NODE_CLASS=${node_class})
+    ADCS_NODE_NAME="${node_name}" ADCS_NODE_FACTORY=make${node_class})
   target_include_directories(${node_name}_node PRIVATE src/nodes)
   target_link_libraries(${node_name}_node adcs_nodes)
   list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
@@ -140,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_graph_matches_sim test/integration/graph_matches_sim.test
     test/integration/test_graph_matches_sim.cpp)
   target_link_libraries(test_graph_matches_sim adcs_nodes)
+  target_include_directories(test_graph_matches_sim PRIVATE src/nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)
   add_rostest(test/integration/graph_jets.test DEPENDENCIES test_graph_matches_sim)

@@ -1,5 +1,5 @@
 # Actuator hardware of the 6U CubeSat: four on/off jets and four reaction wheels
-# (report section 6, DECISIONS "Actuators"). Vectors are in BODY axes.
+# (report section 6, docs/model.md "Actuators"). Vectors are in BODY axes.
 actuators:
   # Constant-thrust jets, report section 6.1, table 6 (Micro Aerospace Solutions M005).
   # Every child map other than the three scalar keys is one jet; exactly 4 are required and
@@ -11,7 +11,7 @@ actuators:
     # position_m: [m] nozzle position from the GEOMETRIC centre (the loader subtracts the
     # CoM), [-Lx/2, -/+Ly/4, -/+Lz/4] with L = [0.3, 0.2, 0.1] m; report table 7.
     # inclination_deg: [deg] angle delta from -Y in the y-z plane, thrust direction
-    # d = [0, -cos(delta), sin(delta)]; report table 7, DECISIONS "Actuators".
+    # d = [0, -cos(delta), sin(delta)]; report table 7, docs/model.md "Actuators".
     jet_1:
       position_m: [-0.15, -0.05, -0.025]  # [m] location [-y0, -z0]; report table 7
       inclination_deg: -25.0  # [deg] report table 7

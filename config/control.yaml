@@ -1,4 +1,4 @@
-# Control laws and mode machine of the flight software (report section 9, DECISIONS "Control").
+# Control laws and mode machine of the flight software (report section 9, docs/model.md "Control").
 # Loaded by adcs::loadControlParams (detumble, pointing) and adcs::loadModeParams (modes).
 control:
   detumble:
@@ -33,25 +33,25 @@ control:
       kd_nms: 0.0072
       # Per-axis torque bound scale when the wheels point [N m] (report section 9.3: +-1e-3).
       max_torque_nm: 1.0e-3
-    # T_c is zeroed when |T_c| is below this [N m] (report section 9.3, DECISIONS "Control").
+    # T_c is zeroed when |T_c| is below this [N m] (report section 9.3, docs/model.md "Control").
     dead_zone_nm: 1.0e-6
   modes:
     # Time spent in DETUMBLE_COARSE before DETUMBLE_FINE [s] (report section 9.1).
     detumble_coarse_duration_s: 2500.0
     # Time spent in DETUMBLE_FINE before SLEW [s] (report section 9.1).
     detumble_fine_duration_s: 60.0
-    # SLEW is done when the error angle stays below this [deg] (DECISIONS "Control").
+    # SLEW is done when the error angle stays below this [deg] (docs/model.md "Control").
     slew_done_deg: 2.0
-    # ... continuously for this long [s] (DECISIONS "Control").
+    # ... continuously for this long [s] (docs/model.md "Control").
     slew_settle_s: 20.0
     # A commanded SLEW from DETUMBLE_* or SAFE needs |w| below this [deg/s]; also the rate
     # above which a restarted mode manager resumes in DETUMBLE_COARSE (report 9.1: 1 deg/s
     # is the end of coarse detumbling).
     slew_max_rate_deg_s: 1.0
     # Length of the desaturation at each pericenter crossing or on command [s]
-    # (report section 9.3, DECISIONS "Actuators" (desaturation)).
+    # (report section 9.3, docs/model.md "Actuators" (desaturation)).
     desaturation_duration_s: 5.0
-    # Desaturate when max_i |h_i| / h_max exceeds this [-] (DECISIONS "Actuators" (desaturation): 80 %).
+    # Desaturate when max_i |h_i| / h_max exceeds this [-] (docs/model.md "Actuators" (desaturation): 80 %).
     desaturation_momentum_fraction: 0.8
     # A momentum-triggered desaturation ends when max_i |h_i| / h_max drops below this [-]
     # (hysteresis, beyond the report; with tau_d = 5 s, 0.8 -> 0.2 takes about 7 s).

@@ -1,4 +1,4 @@
-# Space environment (report sections 2, 3 and 7; DECISIONS "Epoch, time, Earth rotation, Sun"
+# Space environment (report sections 2, 3 and 7; docs/model.md "Epoch, time, Earth rotation, Sun"
 # and "Perturbation torques").
 environment:
   sun_model: ephemeris             # ephemeris (ERFA eraEpv00) | report (circular, eq. after 5)
@@ -12,7 +12,7 @@ environment:
   igrf_file: data/igrf14coeffs.txt # IGRF-14 coefficients, relative to this directory
   igrf_degree: 13                  # spherical-harmonic degree of the field model (1..13)
   igrf_reference_radius_km: 6371.2 # IGRF reference radius [km]
-  gust_max_speed_km_h: 300.0       # gust speed ~ U[0, max], random direction (DECISIONS) [km/h]
+  gust_max_speed_km_h: 300.0       # gust speed ~ U[0, max], random direction (docs/model.md) [km/h]
   gust_period_s: 10.0              # a new gust every period [s]
   torques: [gg, ad, mf, srp]       # disturbance torques acting on the truth: gg, ad, mf, srp
   atmosphere:                      # table 9 (eq. 18): rho = rho_k exp(-(h - h_k) / H_k)

@@ -1,4 +1,4 @@
-# Mission scenario: epoch, clock, initial conditions (DECISIONS "Epoch", "Control").
+# Mission scenario: epoch, clock, initial conditions (docs/model.md "Epoch, time, Earth rotation, Sun", "Control").
 mission:
   epoch_utc: "2024-09-22T12:44:00"     # t0, the 2024 September equinox (UTC); ROS time = 1727009040 + t
   control_period_s: 0.1                # one lockstep tick (10 Hz) [s]

@@ -1,4 +1,4 @@
-# Keplerian orbit (report section 2, table 2; DECISIONS "Orbit").
+# Keplerian orbit (report section 2, table 2; docs/model.md "Orbit").
 orbit:
   earth_radius_km: 6378.137        # equatorial radius R, altitude reference and shadow radius [km]
   mu_km3_s2: 398600.4418           # Earth's gravitational parameter [km^3/s^2]

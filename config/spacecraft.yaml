@@ -1,4 +1,4 @@
-# 6U CubeSat, 3U x 2U x 1U (report section 4, table 3; DECISIONS "Spacecraft").
+# 6U CubeSat, 3U x 2U x 1U (report section 4, table 3; docs/model.md "Spacecraft").
 spacecraft:
   mass_kg: 8.0                     # M [kg]
   dimensions_m: [0.3, 0.2, 0.1]    # L = [Lx, Ly, Lz] [m]

@@ -1,11 +1,14 @@
 <launch>
   <!-- The configuration every node reads: config/*.yaml on the parameter server (global
-       namespaces mission, orbit, environment, ...) and the directory relative file names
-       in it are resolved against. Scenario overrides come in as arguments. -->
-  <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits"/>
-  <arg name="seed" default="1" doc="run seed"/>
-  <arg name="realtime_factor" default="0" doc="0: lockstep as fast as possible; r: paced to r x wall clock"/>
-  <arg name="config_dir" default="$(find cubesat_adcs)/config"/>
+       namespaces mission, orbit, environment, ...), an optional override file on top (it may
+       hold nominal keys and the plant/ and onboard/ override trees: docs/architecture.md
+       "Configuration"), and the scenario arguments. -->
+  <arg name="config_dir" default="$(eval optenv('ADCS_CONFIG_DIR', find('cubesat_adcs') + '/config'))"
+       doc="directory of the configuration files (default: the environment variable ADCS_CONFIG_DIR, else the package's config/)"/>
+  <arg name="overrides" default="" doc="YAML file loaded after config_dir's files, e.g. plant: {spacecraft: {mass_kg: 8.2}}"/>
+  <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits (mission/default_duration)"/>
+  <arg name="seed" default="1" doc="run seed (every random source of the plant derives from it)"/>
+  <arg name="realtime_factor" default="0" doc="0: lockstep as fast as possible; r > 0: paced to r x wall clock"/>
   <arg name="faults" default="[]" doc="injected faults, a YAML list as in mission/faults, e.g. &quot;[wheel_failed unit=2 start=4000]&quot;"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -19,6 +22,7 @@
   <rosparam command="load" file="$(arg config_dir)/estimator.yaml"/>
   <rosparam command="load" file="$(arg config_dir)/control.yaml"/>
   <rosparam command="load" file="$(arg config_dir)/allocation.yaml"/>
+  <rosparam if="$(eval arg('overrides') != '')" command="load" file="$(arg overrides)"/>
   <param name="mission/duration_s" type="double" value="$(arg duration)"/>
   <param name="mission/seed" type="int" value="$(arg seed)"/>
   <param name="mission/realtime_factor" type="double" value="$(arg realtime_factor)"/>

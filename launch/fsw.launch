@@ -1,25 +1,27 @@
 <launch>
-  <!-- Flight software: estimator, mode manager, allocator. Alone, it runs against a
-       simulator on another machine (see the README's HIL section). -->
+  <!-- Flight software: estimator, mode manager, allocator. They read only the on-board view
+       of the configuration (the nominal values and onboard/ overrides) that the simulator
+       side loaded on the shared master. Alone, it is the flight computer of a
+       hardware-in-the-loop bench (README "Hardware in the loop"). -->
   <arg name="actuators" default="wheels_and_jets" doc="jets | wheels_and_jets"/>
-  <arg name="in_process" default="false"/>
-  <arg name="manager" default="adcs_manager"/>
-  <arg name="required" default="true"/>
+  <arg name="in_process" default="false" doc="load the nodes as nodelets into the manager"/>
+  <arg name="manager" default="adcs_manager" doc="nodelet manager name (in_process)"/>
+  <arg name="required" default="true" doc="end the launch when a flight-software node dies"/>
   <arg name="respawn" default="false" doc="restart a flight-software process that dies (standalone nodes; then not required)"/>
   <arg name="req" value="$(eval arg('required') and not arg('respawn'))"/>
 
   <group unless="$(arg in_process)">
-    <node pkg="cubesat_adcs" type="estimator_node" name="estimator" required="$(arg req)" respawn="$(arg respawn)" output="screen"/>
-    <node pkg="cubesat_adcs" type="mode_manager_node" name="mode_manager" required="$(arg req)" respawn="$(arg respawn)" output="screen">
+    <node pkg="cubesat_adcs" type="estimator_node" name="estimator" required="$(arg req)" respawn="$(arg respawn)" output="log"/>
+    <node pkg="cubesat_adcs" type="mode_manager_node" name="mode_manager" required="$(arg req)" respawn="$(arg respawn)" output="log">
       <param name="actuators" value="$(arg actuators)"/>
     </node>
-    <node pkg="cubesat_adcs" type="allocator_node" name="allocator" required="$(arg req)" respawn="$(arg respawn)" output="screen"/>
+    <node pkg="cubesat_adcs" type="allocator_node" name="allocator" required="$(arg req)" respawn="$(arg respawn)" output="log"/>
   </group>
   <group if="$(arg in_process)">
-    <node pkg="nodelet" type="nodelet" name="estimator" args="load cubesat_adcs/Estimator $(arg manager)" required="$(arg required)" output="screen"/>
-    <node pkg="nodelet" type="nodelet" name="mode_manager" args="load cubesat_adcs/ModeManager $(arg manager)" required="$(arg required)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="estimator" args="load cubesat_adcs/Estimator $(arg manager)" required="$(arg required)" output="log"/>
+    <node pkg="nodelet" type="nodelet" name="mode_manager" args="load cubesat_adcs/ModeManager $(arg manager)" required="$(arg required)" output="log">
       <param name="actuators" value="$(arg actuators)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="allocator" args="load cubesat_adcs/Allocator $(arg manager)" required="$(arg required)" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="allocator" args="load cubesat_adcs/Allocator $(arg manager)" required="$(arg required)" output="log"/>
   </group>
 </launch>

@@ -1,22 +1,48 @@
 <launch>
-  <!-- Simulator side: truth dynamics (owns /clock) and the sensor models. -->
-  <arg name="in_process" default="false" doc="load the nodes as nodelets into manager"/>
-  <arg name="manager" default="adcs_manager"/>
-  <arg name="required" default="true"/>
-  <arg name="required_nodes" default="[gyro, star_tracker, estimator, mode_manager, allocator]"/>
+  <!-- Simulator side: truth dynamics (owns /clock) and the sensor models, with the ground
+       monitor. Alone, it is the simulator host of a hardware-in-the-loop bench: it loads the
+       configuration and waits for the flight software (fsw.launch) on the same master. -->
+  <arg name="in_process" default="false" doc="load the nodes as nodelets into the manager"/>
+  <arg name="manager" default="adcs_manager" doc="nodelet manager name (in_process)"/>
+  <arg name="required" default="true" doc="end the launch when a node of this side dies"/>
+  <arg name="load_config" default="true" doc="load the configuration (false when an including launch already did)"/>
+  <arg name="config_dir" default="$(eval optenv('ADCS_CONFIG_DIR', find('cubesat_adcs') + '/config'))" doc="configuration directory"/>
+  <arg name="overrides" default="" doc="YAML override file (config.launch)"/>
+  <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits"/>
+  <arg name="seed" default="1" doc="run seed"/>
+  <arg name="realtime_factor" default="0" doc="0: lockstep; r > 0: paced to r x wall clock"/>
+  <arg name="faults" default="[]" doc="injected faults (config.launch)"/>
+  <arg name="monitor" default="true" doc="progress lines, transitions and the summary (mission_monitor)"/>
+  <arg name="title" default="simulator, seed $(arg seed)" doc="title of the monitor's lines"/>
+  <arg name="summary_file" default="" doc="the monitor also writes its summary here"/>
+  <arg name="required_nodes" default="$(eval '[gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + ']')"
+       doc="nodes the truth waits for (adcs/ready) before the first tick"/>
+
+  <include if="$(arg load_config)" file="$(find cubesat_adcs)/launch/config.launch">
+    <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="faults" value="$(arg faults)"/>
+  </include>
 
   <group unless="$(arg in_process)">
-    <node pkg="cubesat_adcs" type="truth_dynamics_node" name="truth_dynamics" required="$(arg required)" output="screen">
+    <node pkg="cubesat_adcs" type="truth_dynamics_node" name="truth_dynamics" required="$(arg required)" output="log">
       <rosparam param="required_nodes" subst_value="true">$(arg required_nodes)</rosparam>
     </node>
-    <node pkg="cubesat_adcs" type="gyro_node" name="gyro" required="$(arg required)" output="screen"/>
-    <node pkg="cubesat_adcs" type="star_tracker_node" name="star_tracker" required="$(arg required)" output="screen"/>
+    <node pkg="cubesat_adcs" type="gyro_node" name="gyro" required="$(arg required)" output="log"/>
+    <node pkg="cubesat_adcs" type="star_tracker_node" name="star_tracker" required="$(arg required)" output="log"/>
   </group>
   <group if="$(arg in_process)">
-    <node pkg="nodelet" type="nodelet" name="truth_dynamics" args="load cubesat_adcs/TruthDynamics $(arg manager)" required="$(arg required)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="truth_dynamics" args="load cubesat_adcs/TruthDynamics $(arg manager)" required="$(arg required)" output="log">
       <rosparam param="required_nodes" subst_value="true">$(arg required_nodes)</rosparam>
     </node>
-    <node pkg="nodelet" type="nodelet" name="gyro" args="load cubesat_adcs/Gyro $(arg manager)" required="$(arg required)" output="screen"/>
-    <node pkg="nodelet" type="nodelet" name="star_tracker" args="load cubesat_adcs/StarTracker $(arg manager)" required="$(arg required)" output="screen"/>
+    <node pkg="nodelet" type="nodelet" name="gyro" args="load cubesat_adcs/Gyro $(arg manager)" required="$(arg required)" output="log"/>
+    <node pkg="nodelet" type="nodelet" name="star_tracker" args="load cubesat_adcs/StarTracker $(arg manager)" required="$(arg required)" output="log"/>
   </group>
+  <node if="$(arg monitor)" pkg="cubesat_adcs" type="mission_monitor_node" name="mission_monitor" output="screen">
+    <param name="title" value="$(arg title)"/>
+    <param name="summary_file" value="$(arg summary_file)"/>
+  </node>
 </launch>

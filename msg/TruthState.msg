@@ -13,3 +13,6 @@ geometry_msgs/Vector3 sun_dir_N    # unit vector to the Sun, ECI [-]
 float64 lit_fraction        # 0 umbra .. 1 full sunlight [-]
 geometry_msgs/Vector3 b_N   # geomagnetic field, ECI [T]
 float64 gmst                # Greenwich mean sidereal time [rad] (ECEF = R3(gmst) ECI)
+geometry_msgs/Vector3 H_N   # total angular momentum, body + wheels, ECI [N m s]
+bool star_tracker_blackout  # injected fault active this tick: no valid star-tracker output
+geometry_msgs/Vector3 gyro_bias_fault_B  # injected gyro bias step active this tick, BODY [rad/s]

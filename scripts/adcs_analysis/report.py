@@ -6,7 +6,7 @@ import os
 
 import numpy as np
 
-# The reference report's numbers (DECISIONS "Results in the report to compare against").
+# The reference report's numbers (docs/model.md "Results the report gives").
 REPORT_REFERENCE = {
     'detumble_time_to_1deg_s': '< 2500',
     'rate_after_fine_phase_deg_s': '~0.03',

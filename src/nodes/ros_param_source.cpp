@@ -17,7 +17,8 @@ double toDouble(const XmlRpc::XmlRpcValue& v) {
 
 RosParamSource::RosParamSource(const ros::NodeHandle& nh,
                                const std::vector<std::string>& namespaces,
-                               const std::string& base_directory)
+                               const std::string& base_directory,
+                               const std::vector<std::string>& optional)
     : MapParamSource(base_directory) {
   for (const std::string& ns : namespaces) {
     XmlRpc::XmlRpcValue tree;
@@ -26,6 +27,10 @@ RosParamSource::RosParamSource(const ros::NodeHandle& nh,
                         ".yaml)");
     }
     add(ns, tree);
+  }
+  for (const std::string& ns : optional) {
+    XmlRpc::XmlRpcValue tree;
+    if (nh.getParam(ns, tree)) add(ns, tree);
   }
 }
 

@@ -1,23 +1,31 @@
-// Standalone entry point of one node (one process each, the HIL picture). The node class
-// is chosen at compile time (ADCS_NODE_CLASS, ADCS_NODE_NAME); a configuration error stops
-// the process with a message naming the parameter and exit status 1.
+// Standalone entry point of one node (one process each, the HIL picture). The node is chosen
+// at compile time (ADCS_NODE_NAME, ADCS_NODE_FACTORY from CMakeLists.txt). A configuration
+// error stops the process with a message naming the parameter and exit status 1; otherwise
+// the exit status is the node's (truth_dynamics: 3 when the mission was aborted).
 #include <ros/ros.h>
 
-#include "fsw_nodes.h"
-#include "mission_monitor.h"
-#include "mission_recorder.h"
-#include "sensor_nodes.h"
-#include "truth_dynamics_node.h"
+#include <cstdio>
+
+#include "node_base.h"
+
+namespace adcs::nodes {
+std::unique_ptr<NodeBase> ADCS_NODE_FACTORY(ros::NodeHandle nh, ros::NodeHandle pnh);
+}
 
 int main(int argc, char** argv) {
+  // Line-buffered output, so progress and transitions reach a log file as they happen.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, ADCS_NODE_NAME);
   ros::NodeHandle nh, pnh("~");
-  std::unique_ptr<adcs::nodes::ADCS_NODE_CLASS> node;
-  if (!adcs::nodes::reportStartupError(ADCS_NODE_NAME, [&] {
-        node = std::make_unique<adcs::nodes::ADCS_NODE_CLASS>(nh, pnh);
-      })) {
+  std::unique_ptr<adcs::nodes::NodeBase> node;
+  try {
+    node = adcs::nodes::ADCS_NODE_FACTORY(nh, pnh);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: cannot start: %s", ADCS_NODE_NAME, e.what());
     return 1;
   }
   ros::spin();
-  return 0;
+  const int status = node->exitCode();
+  node.reset();
+  return status;
 }

@@ -1,16 +1,23 @@
-#include "truth_dynamics_node.h"
-
+// truth_dynamics: owns time. Each tick it publishes /clock, the truth (sim/state), the
+// disturbances, the wheel tachometers and the frames, then waits for the tick's actuator
+// command from the allocator and integrates the truth over the tick with it (TruthStage).
+// Event-driven: the command callback steps the truth and publishes the next tick, so one
+// thread can carry a whole tick around the graph; a wall-clock timer holds the last command
+// when none comes within mission/command_timeout_s, and with realtime_factor r > 0 a second
+// timer starts each tick at its paced wall time.
+#include <cubesat_adcs/MissionStatus.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
 
-#include <chrono>
+#include <pluginlib/class_list_macros.hpp>
+#include <set>
 
-#include "cubesat_adcs/Disturbances.h"
-#include "cubesat_adcs/TruthState.h"
-#include "cubesat_adcs/WheelMeasurement.h"
+#include "cubesat_adcs/InjectFault.h"
 #include "cubesat_adcs/core/common/frames.h"
-#include "cubesat_adcs/core/common/rotations.h"
-#include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/mission/statistics.h"
+#include "node_base.h"
 
 namespace adcs::nodes {
 
@@ -42,307 +49,293 @@ Mat3 frameWithX(const Vec3& x_B) {
 
 }  // namespace
 
-TruthDynamicsNode::TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh),
-      pnh_(pnh),
-      config_(loadRosConfig(nh)),
-      plant_(loadPlantConfig(config_)),
-      clock_(makeTickClock(config_)),
-      diagnostics_(nh, pnh),
-      faults_(nh, "", plant_.mission.faults,
-              {FaultKind::JET_STUCK_OFF, FaultKind::JET_STUCK_ON, FaultKind::WHEEL_FAILED},
-              diagnostics_, "truth_dynamics") {
-  const FlightConfig flight = loadFlightConfig(config_);
-  environment_ = makeEnvironment(plant_);
-  truth_ = std::make_unique<TruthDynamics>(plant_.spacecraft, plant_.jets, plant_.wheels,
-                                           *environment_, plant_.environment.torques,
-                                           plant_.mission.seed, plant_.mission.physics_substeps);
-  state_ = truth_->initialState(0.0, plant_.mission.initial_A_BN, plant_.mission.initial_omega_BN_B,
-                                plant_.mission.initial_h_rw_Nms);
-  ticks_ = std::lround(
-      missionDuration_s(plant_.mission, flight.modes, environment_->orbit().period_s()) /
-      plant_.mission.control_period_s);
-  std::vector<std::string> required{"gyro", "star_tracker", "estimator", "mode_manager",
-                                    "allocator"};
-  pnh_.param("required_nodes", required, required);
-  required_.insert(required.begin(), required.end());
+class TruthDynamicsNode : public NodeBase {
+ public:
+  TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant),
+        stage_(plant()),
+        jitter_us_(1e-3, 1e7, 2000) {
+    std::vector<std::string> required(names::kRequiredNodes.begin(), names::kRequiredNodes.end());
+    pnh_.param("required_nodes", required, required);
+    required_.insert(required.begin(), required.end());
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(names::kClock, 10);
+    state_pub_ = nh_.advertise<cubesat_adcs::TruthState>(names::kTruthState, 10);
+    disturbance_pub_ = nh_.advertise<cubesat_adcs::Disturbances>(names::kDisturbances, 10);
+    wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>(names::kWheels, 10);
+    applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, 10);
+    status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::kMissionStatus, 1, true);
+    command_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
+        names::kActuatorCommand, 1000,
+        [](const cubesat_adcs::ActuatorCommand& m) { return fromMsg(m); },
+        [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
+    ready_sub_ = nh_.subscribe(names::kReady, 20, &TruthDynamicsNode::onReady, this);
+    inject_srv_ = nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
+    diagnostics_.add("lockstep", this, &TruthDynamicsNode::diagnoseLockstep);
+    diagnostics_.add("faults", this, &TruthDynamicsNode::diagnoseFaults);
+    publishStaticFrames();
+    publishStatus(cubesat_adcs::MissionStatus::WAITING, "waiting for the graph");
+    const double timeout = plant().mission.command_timeout_s;
+    timeout_timer_ = nh_.createWallTimer(ros::WallDuration(timeout), &TruthDynamicsNode::onTimeout,
+                                         this, true, false);
+    pace_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TruthDynamicsNode::onPace, this,
+                                      true, false);
+    start_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TruthDynamicsNode::onStartCheck,
+                                       this);
+    start_wall_s_ = wallNow_s();
+  }
 
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-  state_pub_ = nh_.advertise<cubesat_adcs::TruthState>("sim/state", 10);
-  disturbance_pub_ = nh_.advertise<cubesat_adcs::Disturbances>("sim/disturbances", 10);
-  wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>("sensors/wheels", 10);
-  applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>("sim/applied_command", 10);
-  inject_srv_ = nh_.advertiseService("sim/inject_fault", &TruthDynamicsNode::onInjectFault, this);
-  command_sub_ = nh_.subscribe("actuators/command", 1000, &TruthDynamicsNode::onCommand, this,
-                               ros::TransportHints().tcpNoDelay());
-  ready_sub_ = nh_.subscribe("adcs/ready", 20, &TruthDynamicsNode::onReady, this);
-  diagnostics_.setHardwareID("cubesat_adcs/truth");
-  diagnostics_.add("lockstep", this, &TruthDynamicsNode::diagnose);
-  publishStaticFrames();
-  worker_ = std::thread(&TruthDynamicsNode::run, this);
-}
+  int exitCode() const override { return aborted_ ? 3 : 0; }
 
-TruthDynamicsNode::~TruthDynamicsNode() {
-  stop_ = true;
-  cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
-}
-
-void TruthDynamicsNode::onReady(const std_msgs::String::ConstPtr& msg) {
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
+ private:
+  // ---- start-up: wait until every required node announced that its inputs are connected
+  void onReady(const std_msgs::String::ConstPtr& msg) {
+    const std::lock_guard<std::mutex> lock(mutex());
     ready_.insert(msg->data);
   }
-  cv_.notify_all();
-}
 
-void TruthDynamicsNode::onCommand(const cubesat_adcs::ActuatorCommand::ConstPtr& msg) {
-  ActuatorCommand u;
-  long k = -1;
-  try {
-    k = clock_.tickOf(msg->header.stamp);
-    validateActuatorCommand(*msg);
-    for (int i = 0; i < 4; ++i) {
-      u.jet_on[static_cast<std::size_t>(i)] = msg->jet_on[static_cast<std::size_t>(i)];
-      u.h_dot_rw_Nm(i) = msg->h_dot_rw[static_cast<std::size_t>(i)];
-    }
-  } catch (const BadMessage& e) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++rejected_commands_;
-    ROS_WARN_THROTTLE(5.0, "truth_dynamics: rejected actuator command: %s", e.what());
-    return;
-  }
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (k == awaited_tick_ && received_) {
-      ++rejected_commands_;
-      ROS_WARN_THROTTLE(5.0, "truth_dynamics: a second actuator command for tick %ld (repeated)",
-                        k);
-      return;
-    }
-    if (k != awaited_tick_) {
-      ++rejected_commands_;
-      ROS_WARN_THROTTLE(
-          5.0, "truth_dynamics: actuator command for tick %ld while at tick %ld (stale or future)",
-          k, awaited_tick_);
-      return;
-    }
-    received_ = u;
-    received_wall_s_ = wallNow_s();
-  }
-  cv_.notify_all();
-}
-
-bool TruthDynamicsNode::onInjectFault(cubesat_adcs::InjectFault::Request& req,
-                                      cubesat_adcs::InjectFault::Response& res) {
-  using Srv = cubesat_adcs::InjectFault::Request;
-  if (req.kind == Srv::STAR_TRACKER_BLACKOUT || req.kind == Srv::GYRO_BIAS_STEP) {
-    const std::string service =
-        req.kind == Srv::GYRO_BIAS_STEP ? "sim/gyro/inject_fault" : "sim/star_tracker/inject_fault";
-    cubesat_adcs::InjectFault call;
-    call.request = req;
-    if (!ros::service::call(nh_.resolveName(service), call)) {
-      res.accepted = false;
-      res.reason = "kind: the sensor node's " + nh_.resolveName(service) + " did not answer";
-      return true;
-    }
-    res = call.response;
-    return true;
-  }
-  faults_.add(req, res);
-  return true;
-}
-
-void TruthDynamicsNode::publishApplied(long k, const ActuatorCommand& u) {
-  cubesat_adcs::ActuatorCommand m;
-  m.header.stamp = clock_.stamp(k);
-  m.header.frame_id = "body";
-  Vec3 T_jets = Vec3::Zero();
-  int open = 0;
-  for (std::size_t j = 0; j < 4; ++j) {
-    m.jet_on[j] = u.jet_on[j];
-    m.h_dot_rw[j] = u.h_dot_rw_Nm(static_cast<int>(j));
-    if (u.jet_on[j]) {
-      T_jets += plant_.jets.torque_B.col(static_cast<int>(j));
-      ++open;
-    }
-  }
-  m.jet_torque_B = toMsg(T_jets);
-  m.delivered_torque_B = toMsg(T_jets - plant_.wheels.A_rw * u.h_dot_rw_Nm);
-  m.propellant_rate = open * plant_.jets.massFlowPerJet_kg_s();
-  applied_pub_.publish(m);
-}
-
-bool TruthDynamicsNode::waitForGraph() {
-  const double t0 = wallNow_s();
-  double last_log = t0;
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (ros::ok() && !stop_) {
-    bool all = command_sub_.getNumPublishers() > 0;
-    for (const auto& name : required_) all = all && ready_.count(name) != 0;
-    if (all) return true;
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (wallNow_s() - last_log > 5.0) {
-      last_log = wallNow_s();
-      std::string missing;
-      for (const auto& name : required_) {
-        if (ready_.count(name) == 0) missing += " " + name;
+  void onStartCheck(const ros::WallTimerEvent&) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    bool all = command_->subscriber().getNumPublishers() > 0;
+    std::string missing;
+    for (const auto& name : required_) {
+      if (ready_.count(name) == 0) {
+        all = false;
+        missing += " " + name;
       }
-      ROS_INFO("truth_dynamics: waiting for the graph:%s", missing.c_str());
     }
+    if (!all) {
+      if (wallNow_s() - last_wait_log_s_ > 5.0 && wallNow_s() - start_wall_s_ > 5.0) {
+        last_wait_log_s_ = wallNow_s();
+        ROS_INFO("truth_dynamics: waiting for the graph:%s", missing.c_str());
+      }
+      return;
+    }
+    start_timer_.stop();
+    ROS_INFO("truth_dynamics: graph ready, %ld ticks of %.3f s (realtime_factor %.1f)",
+             stage_.ticks(), stage_.controlPeriod_s(), plant().mission.realtime_factor);
+    wall_start_s_ = wallNow_s();
+    running_ = true;
+    publishStatus(cubesat_adcs::MissionStatus::RUNNING, "ticking");
+    publishTick();
   }
-  return false;
-}
 
-ActuatorCommand TruthDynamicsNode::commandFor(long k) {
-  const double rf = plant_.mission.realtime_factor;
-  const double deadline_pace = rf > 0.0 ? wall_start_s_ + clock_.time_s(k + 1) / rf : 0.0;
-  std::unique_lock<std::mutex> lock(mutex_);
-  const bool got =
-      cv_.wait_for(lock, std::chrono::duration<double>(plant_.mission.command_timeout_s),
-                   [&] { return received_.has_value() || !ros::ok() || stop_; });
-  if (got && received_) {
-    held_ = *received_;
-    if (rf > 0.0 && received_wall_s_ > deadline_pace) {
-      ++paced_late_commands_;
-      ROS_WARN_THROTTLE(5.0,
-                        "truth_dynamics: actuator command for tick %ld came %.3f s after its paced "
-                        "tick (%ld late at realtime_factor %.1f)",
-                        k, received_wall_s_ - deadline_pace, paced_late_commands_, rf);
+  // ---- one tick
+  double pacedWall_s(long k) const {
+    return wall_start_s_ + stage_.controlPeriod_s() * static_cast<double>(k) /
+                               plant().mission.realtime_factor;
+  }
+
+  void publishTick() {
+    const TruthSample& t = stage_.sample();
+    const ros::Time stamp = clock().stamp(t.tick);
+    if (plant().mission.realtime_factor > 0.0) {
+      jitter_us_.add(std::max(0.0, (wallNow_s() - pacedWall_s(t.tick)) * 1e6));
     }
-  } else if (ros::ok()) {
-    ++late_commands_;
+    rosgraph_msgs::Clock c;
+    c.clock = stamp;
+    clock_pub_.publish(c);
+    const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
+    const Vec3& r_N = t.environment.orbit.r_N;
+    tf_.sendTransform(
+        {frame(stamp, names::kFrameEci, names::kFrameEcef, A_EN(t.environment.gmst_rad),
+               Vec3::Zero()),
+         frame(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
+         frame(stamp, names::kFrameEci, names::kFrameSun,
+               A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
+         frame(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)});
+    WheelMeasurement w;
+    w.h_rw_Nms = t.state.h_rw_Nms;
+    wheels_pub_.publish(toMsg(w, stamp));
+    disturbance_pub_.publish(disturbancesMsg(t, stamp));
+    state_pub_.publish(toMsg(t, stamp));
+    tick_published_wall_s_ = wallNow_s();
+    timeout_timer_.stop();
+    if (stage_.tick() < stage_.ticks()) timeout_timer_.start();
+  }
+
+  void onCommand(long k, const ActuatorCommand& u) {
+    if (finished_) return;  // the answer to the final state: nothing left to step
+    if (!running_ || k != stage_.tick()) {
+      reject("actuator command", BadMessage("tick " + std::to_string(k) + " while at tick " +
+                                            std::to_string(stage_.tick()) +
+                                            " (stale, future or repeated)"));
+      return;
+    }
+    ++health_.accepted;
+    if (plant().mission.realtime_factor > 0.0 && wallNow_s() > pacedWall_s(k + 1)) ++paced_late_;
+    advance(u);
+  }
+
+  void onTimeout(const ros::WallTimerEvent&) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (!running_) return;
+    ++held_commands_;
     ROS_WARN_THROTTLE(5.0,
                       "truth_dynamics: no actuator command for tick %ld within %.1f s: holding the "
-                      "last one (%ld late)",
-                      k, plant_.mission.command_timeout_s, late_commands_);
+                      "last one (%ld held)",
+                      stage_.tick(), plant().mission.command_timeout_s, held_commands_);
+    advance(held_);
   }
-  received_.reset();
-  lock.unlock();
-  if (rf > 0.0) {
-    const double wait = deadline_pace - wallNow_s();
-    if (wait > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+
+  void onPace(const ros::WallTimerEvent&) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (running_) publishTick();
   }
-  return held_;
-}
 
-void TruthDynamicsNode::publishTick(long k) {
-  const ros::Time stamp = clock_.stamp(k);
-  rosgraph_msgs::Clock c;
-  c.clock = stamp;
-  clock_pub_.publish(c);
-
-  state_.t_s = clock_.time_s(k);
-  const EnvironmentSample& e = truth_->environmentAt(state_.t_s);
-  cubesat_adcs::TruthState s;
-  s.header.stamp = stamp;
-  s.header.frame_id = "eci";
-  s.tick = static_cast<std::uint64_t>(k);
-  s.A_BN = toArray(state_.A_BN);
-  s.omega_BN_B = toMsg(state_.omega_BN_B);
-  for (int i = 0; i < 4; ++i) s.h_rw[static_cast<std::size_t>(i)] = state_.h_rw_Nms(i);
-  s.propellant_used = state_.propellant_used_kg;
-  s.r_N.x = e.orbit.r_N.x();
-  s.r_N.y = e.orbit.r_N.y();
-  s.r_N.z = e.orbit.r_N.z();
-  s.v_N = toMsg(e.orbit.v_N);
-  s.true_anomaly = e.orbit.true_anomaly_rad;
-  s.sun_dir_N = toMsg(e.sun_dir_N);
-  s.lit_fraction = e.lit_fraction;
-  s.b_N = toMsg(e.b_N_T);
-  s.gmst = e.gmst_rad;
-
-  cubesat_adcs::WheelMeasurement w;
-  w.header = s.header;
-  w.header.frame_id = "body";
-  w.h_rw = s.h_rw;
-
-  const DisturbanceTorques d = truth_->disturbances(state_);
-  cubesat_adcs::Disturbances dm;
-  dm.header = w.header;
-  dm.gravity_gradient = toMsg(d.gg_B);
-  dm.drag = toMsg(d.ad_B);
-  dm.magnetic = toMsg(d.mf_B);
-  dm.srp = toMsg(d.srp_B);
-  dm.total = toMsg(d.total_B());
-  dm.density = e.density_kg_m3;
-  dm.gust_N = toMsg(e.gust_N);
-
-  const Mat3 L = A_LN(e.orbit.r_N, e.orbit.v_N);
-  tf_.sendTransform(
-      {frame(stamp, "eci", "ecef", A_EN(e.gmst_rad), Vec3::Zero()),
-       frame(stamp, "eci", "lvlh", L, e.orbit.r_N),
-       frame(stamp, "eci", "sun", A_SN(e.sun_dir_N, L.row(1).transpose()), e.orbit.r_N),
-       frame(stamp, "eci", "body", state_.A_BN, e.orbit.r_N)});
-  wheels_pub_.publish(w);
-  disturbance_pub_.publish(dm);
-  state_pub_.publish(s);
-}
-
-void TruthDynamicsNode::publishStaticFrames() {
-  const ros::Time stamp = clock_.stamp(0);
-  std::vector<geometry_msgs::TransformStamped> frames;
-  const ParamReader st(config_, "sensors/star_tracker");
-  const Mat3 A_BS = st.mat3("a_b_s");
-  frames.push_back(frame(stamp, "body", "star_tracker", A_BS.transpose(), Vec3::Zero()));
-  for (int j = 0; j < 4; ++j) {
-    frames.push_back(frame(stamp, "body", "jet_" + std::to_string(j + 1),
-                           frameWithX(plant_.jets.direction_B[static_cast<std::size_t>(j)]),
-                           plant_.jets.position_B[static_cast<std::size_t>(j)]));
-    const Vec3 axis = plant_.wheels.A_rw.col(j);
-    frames.push_back(
-        frame(stamp, "body", "rw_" + std::to_string(j + 1), frameWithX(axis), 0.03 * axis));
-  }
-  static_tf_.sendTransform(frames);
-}
-
-void TruthDynamicsNode::run() {
-  if (!waitForGraph()) return;
-  ROS_INFO("truth_dynamics: graph ready, %ld ticks of %.3f s (realtime_factor %.1f)", ticks_,
-           clock_.dt_s(), plant_.mission.realtime_factor);
-  wall_start_s_ = wallNow_s();
-  for (long k = 0; k < ticks_ && ros::ok() && !stop_; ++k) {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      awaited_tick_ = k;
-      current_tick_ = k;
-    }
-    publishTick(k);
-    const double t = clock_.time_s(k);
-    const ActuatorCommand u = faults_.at(t, clock_.dt_s()).applyToActuators(commandFor(k), t);
-    publishApplied(k, u);
-    truth_->step(state_, clock_.dt_s(), u);
-    if (!(state_.omega_BN_B.allFinite() && state_.A_BN.allFinite())) {
-      // Nothing sensible can follow: stop the mission without publishing the bad state.
-      ROS_FATAL("truth_dynamics: the truth state became non-finite at tick %ld: mission aborted",
-                k);
-      ros::shutdown();
+  void advance(const ActuatorCommand& u) {
+    timeout_timer_.stop();
+    held_ = u;
+    const long k = stage_.tick();
+    const ActuatorCommand applied = stage_.step(u);
+    applied_pub_.publish(toMsg(applied, clock().stamp(k)));
+    const TruthState& s = stage_.sample().state;
+    if (!(s.omega_BN_B.allFinite() && s.A_BN.allFinite())) {
+      // Nothing sensible can follow: stop without publishing the bad state.
+      finish(cubesat_adcs::MissionStatus::ABORTED,
+             "the truth state became non-finite at tick " + std::to_string(k));
       return;
     }
-    diagnostics_.update();
+    tickDone();
+    if (stage_.tick() >= stage_.ticks()) {
+      publishTick();  // the final state, for the monitor and the bag
+      finish(cubesat_adcs::MissionStatus::COMPLETE, "mission complete");
+      return;
+    }
+    if (plant().mission.realtime_factor > 0.0) {
+      const double wait = pacedWall_s(stage_.tick()) - wallNow_s();
+      if (wait > 0.0) {
+        pace_timer_.setPeriod(ros::WallDuration(wait));
+        pace_timer_.start();
+        return;
+      }
+    }
+    publishTick();
   }
-  if (stop_) return;
-  publishTick(ticks_);
-  ROS_INFO(
-      "truth_dynamics: mission complete at t = %.1f s (%ld commands held after the timeout, %ld "
-      "after their paced tick, %ld rejected)",
-      clock_.time_s(ticks_), late_commands_, paced_late_commands_, rejected_commands_);
-  ros::shutdown();
-}
 
-void TruthDynamicsNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  const double wall = wallNow_s() - wall_start_s_;
-  stat.summary(late_commands_ == 0 && rejected_commands_ == 0 && paced_late_commands_ == 0
-                   ? diagnostic_msgs::DiagnosticStatus::OK
-                   : diagnostic_msgs::DiagnosticStatus::WARN,
-               late_commands_ == 0 ? "lockstep" : "late actuator commands held");
-  stat.add("tick", current_tick_);
-  stat.add("sim time [s]", clock_.time_s(current_tick_));
-  stat.add("late commands", late_commands_);
-  stat.add("commands after their paced tick", paced_late_commands_);
-  stat.add("rejected commands", rejected_commands_);
-  stat.add("real-time factor", wall > 0.0 ? clock_.time_s(current_tick_) / wall : 0.0);
-}
+  void finish(std::uint8_t state, const std::string& reason) {
+    running_ = false;
+    finished_ = true;
+    aborted_ = state == cubesat_adcs::MissionStatus::ABORTED;
+    timeout_timer_.stop();
+    publishStatus(state, reason);
+    diagnostics_.force_update();
+    if (aborted_) {
+      ROS_ERROR("truth_dynamics: mission aborted: %s", reason.c_str());
+    } else {
+      ROS_INFO(
+          "truth_dynamics: %s at t = %.1f s (%ld commands held after the timeout, %ld after "
+          "their paced tick, %ld rejected, %ld from untrusted publishers)",
+          reason.c_str(), stage_.time_s(), held_commands_, paced_late_, health_.rejected,
+          health_.untrusted);
+    }
+    // Let the latched status reach its subscribers, then end the node.
+    end_timer_ = nh_.createWallTimer(
+        ros::WallDuration(0.5), [](const ros::WallTimerEvent&) { ros::shutdown(); }, true);
+  }
+
+  void publishStatus(std::uint8_t state, const std::string& reason) {
+    cubesat_adcs::MissionStatus m;
+    m.header.stamp = clock().stamp(stage_.tick());
+    m.state = state;
+    m.reason = reason;
+    m.ticks_done = static_cast<std::uint64_t>(stage_.tick());
+    m.ticks_total = static_cast<std::uint64_t>(stage_.ticks());
+    m.commands_held = static_cast<std::uint64_t>(held_commands_);
+    m.commands_rejected = static_cast<std::uint64_t>(health_.rejected);
+    m.commands_untrusted = static_cast<std::uint64_t>(health_.untrusted);
+    m.commands_late = static_cast<std::uint64_t>(paced_late_);
+    const double wall = wallNow_s() - wall_start_s_;
+    m.realtime_factor = running_ || state != cubesat_adcs::MissionStatus::WAITING
+                            ? (wall > 0.0 ? stage_.time_s() / wall : 0.0)
+                            : 0.0;
+    status_pub_.publish(m);
+  }
+
+  // ---- faults: the whole schedule lives here; sensor faults travel with sim/state
+  bool onInjectFault(cubesat_adcs::InjectFault::Request& req,
+                     cubesat_adcs::InjectFault::Response& res) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    try {
+      const Fault f = stage_.schedule(fromMsg(req));
+      res.accepted = true;
+      res.start = f.start_s;
+      res.reason = "scheduled: " + f.describe();
+      ROS_WARN("truth_dynamics: fault injected: %s", f.describe().c_str());
+    } catch (const std::invalid_argument& e) {
+      res.accepted = false;
+      res.reason = e.what();
+      ROS_WARN("truth_dynamics: fault request refused: %s", e.what());
+    }
+    return true;
+  }
+
+  void publishStaticFrames() {
+    const ros::Time stamp = clock().stamp(0);
+    std::vector<geometry_msgs::TransformStamped> frames;
+    frames.push_back(frame(stamp, names::kFrameBody, names::kFrameStarTracker,
+                           plant().star_tracker.A_BS.transpose(), Vec3::Zero()));
+    for (std::size_t j = 0; j < 4; ++j) {
+      const std::string n = std::to_string(j + 1);
+      frames.push_back(frame(stamp, names::kFrameBody, names::kFrameJetPrefix + n,
+                             frameWithX(plant().jets.direction_B[j]), plant().jets.position_B[j]));
+      const Vec3 axis = plant().wheels.A_rw.col(static_cast<int>(j));
+      frames.push_back(frame(stamp, names::kFrameBody, names::kFrameWheelPrefix + n,
+                             frameWithX(axis), 0.03 * axis));
+    }
+    static_tf_.sendTransform(frames);
+  }
+
+  void diagnoseLockstep(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const double wall = wallNow_s() - wall_start_s_;
+    const bool ok = held_commands_ == 0 && health_.rejected == 0 && paced_late_ == 0 &&
+                    health_.untrusted == 0;
+    stat.summary(ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
+                 held_commands_ == 0 ? "lockstep" : "late actuator commands held");
+    stat.add("tick", stage_.tick());
+    stat.add("sim time [s]", stage_.time_s());
+    stat.add("late commands", held_commands_);
+    stat.add("commands after their paced tick", paced_late_);
+    stat.add("rejected commands", health_.rejected);
+    stat.add("untrusted commands", health_.untrusted);
+    stat.add("real-time factor", wall > 0.0 && wall_start_s_ > 0.0 ? stage_.time_s() / wall : 0.0);
+    if (plant().mission.realtime_factor > 0.0 && jitter_us_.count() > 0) {
+      stat.add("tick start jitter p50 [us]", jitter_us_.quantile(0.5));
+      stat.add("tick start jitter p99 [us]", jitter_us_.quantile(0.99));
+      stat.add("tick start jitter max [us]", jitter_us_.max());
+    }
+  }
+
+  void diagnoseFaults(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    const std::vector<Fault> active = stage_.faults().activeAt(stage_.time_s());
+    std::string list;
+    for (const Fault& f : active) list += (list.empty() ? "" : "; ") + f.describe();
+    stat.summary(active.empty() ? diagnostic_msgs::DiagnosticStatus::OK
+                                : diagnostic_msgs::DiagnosticStatus::WARN,
+                 active.empty() ? "no active fault" : "injected fault active: " + list);
+    stat.add("scheduled faults", stage_.faults().faults().size());
+    stat.add("active faults", active.size());
+    for (std::size_t i = 0; i < stage_.faults().faults().size(); ++i) {
+      stat.add("fault " + std::to_string(i + 1), stage_.faults().faults()[i].describe());
+    }
+  }
+
+  TruthStage stage_;
+  std::set<std::string> required_, ready_;
+  ros::Publisher clock_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_, status_pub_;
+  std::unique_ptr<Input<cubesat_adcs::ActuatorCommand, ActuatorCommand>> command_;
+  ros::Subscriber ready_sub_;
+  ros::ServiceServer inject_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  ros::WallTimer start_timer_, timeout_timer_, pace_timer_, end_timer_;
+  ActuatorCommand held_;
+  bool running_ = false, finished_ = false, aborted_ = false;
+  long held_commands_ = 0, paced_late_ = 0;
+  double start_wall_s_ = 0.0, wall_start_s_ = 0.0, last_wait_log_s_ = 0.0;
+  double tick_published_wall_s_ = 0.0;
+  StreamingStats jitter_us_;
+};
 
 }  // namespace adcs::nodes
+
+ADCS_NODE(TruthDynamicsNode)

@@ -12,7 +12,7 @@
 namespace adcs {
 namespace {
 
-/// IGRF reference radius 6371.2 km (DECISIONS.md, "Magnetic").
+/// IGRF reference radius 6371.2 km (docs/model.md "Perturbation torques").
 constexpr double kIgrfRadius_m = 6371.2e3;
 
 IgrfModel loadModel() {

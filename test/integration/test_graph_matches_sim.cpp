@@ -21,7 +21,8 @@
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/mission/statistics.h"
-#include "cubesat_adcs/nodes/common.h"
+#include "cubesat_adcs/core/common/epoch.h"
+#include "node_base.h"
 
 namespace adcs::nodes {
 namespace {
@@ -32,25 +33,26 @@ class GraphMatchesSim : public ::testing::Test {
  protected:
   void SetUp() override {
     ros::NodeHandle nh, pnh("~");
-    config_ = loadRosConfig(nh);
+    config_ = loadRosParams(nh, NodeSide::kGround);
     plant_ = loadPlantConfig(config_);
-    flight_ = loadFlightConfig(config_);
+    flight_ = loadOnboardConfig(config_);
     std::string actuators;
     pnh.param<std::string>("actuators", actuators, "wheels_and_jets");
-    sim_ = std::make_unique<MissionSimulation>(plant_, flight_, parseActuatorConfig(actuators),
-                                               plant_.mission.seed);
+    sim_ = std::make_unique<MissionSimulation>(plant_, flight_, parseActuatorConfig(actuators));
     int other_seed = -1;
     pnh.param("other_seed", other_seed, other_seed);
     if (other_seed >= 0) {
-      other_ = std::make_unique<MissionSimulation>(plant_, flight_, parseActuatorConfig(actuators),
-                                                   static_cast<std::uint64_t>(other_seed));
+      PlantConfig other = plant_;
+      other.mission.seed = static_cast<std::uint64_t>(other_seed);
+      other_ = std::make_unique<MissionSimulation>(other, flight_, parseActuatorConfig(actuators));
     }
-    ticks_ = std::lround(missionDuration_s(plant_.mission, flight_.modes, sim_->orbitPeriod_s()) /
-                         plant_.mission.control_period_s);
+    ticks_ = plant_.ticks();
     fine_end_tick_ = std::lround(
         (flight_.modes.detumble_coarse_duration_s + flight_.modes.detumble_fine_duration_s) /
         plant_.mission.control_period_s);
-    clock_ = std::make_unique<TickClock>(makeTickClock(config_));
+    clock_ = std::make_unique<TickClock>(
+        MissionClock::fromIso8601(plant_.mission.epoch_utc).epochUnixSeconds(),
+        plant_.mission.control_period_s);
     jets_only_ = actuators == "jets";
     pnh.param("mission_checks", mission_checks_, false);
     // The checker is not in the lockstep loop: on a loaded machine it may fall behind the
@@ -62,7 +64,7 @@ class GraphMatchesSim : public ::testing::Test {
                                ros::TransportHints().tcpNoDelay());
     mode_sub_ = nh.subscribe("fsw/mode", 100, &GraphMatchesSim::onMode, this);
     ready_ = std::make_unique<ReadyAnnouncer>(
-        nh, "graph_check", std::vector<ros::Subscriber>{sub_, torque_sub_, mode_sub_});
+        nh, "graph_check", std::vector<ros::Subscriber*>{&sub_, &torque_sub_, &mode_sub_});
   }
 
   void checkMission();
@@ -137,7 +139,7 @@ class GraphMatchesSim : public ::testing::Test {
 
   MapParamSource config_;
   PlantConfig plant_;
-  FlightConfig flight_;
+  OnboardConfig flight_;
   std::unique_ptr<MissionSimulation> sim_, other_;
   std::unique_ptr<TickClock> clock_;
   ros::Subscriber sub_, torque_sub_, mode_sub_;

@@ -28,7 +28,7 @@ import rosbag  # noqa: E402
 
 from adcs_analysis import cli  # noqa: E402
 
-EPOCH = 1727009040  # DECISIONS "Epoch": UNIX time of t0
+EPOCH = 1727009040  # docs/model.md "Epoch, time, Earth rotation, Sun": UNIX time of t0
 DT = 0.1  # config/mission.yaml control_period_s
 ORBIT_PERIOD_S = 5676.978  # config/orbit.yaml -> 2 pi sqrt(a^3 / mu)
 TYPES = ['cubesat_adcs/TruthState', 'cubesat_adcs/Disturbances',

@@ -20,7 +20,7 @@ from adcs_analysis import metrics as mx  # noqa: E402
 
 
 def rot_x(a):
-    """R1(a) of DECISIONS "Orbit" (frame rotation about x by a)."""
+    """R1(a) of docs/model.md "Orbit" (frame rotation about x by a)."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
 
@@ -56,7 +56,7 @@ class RotationAngleTest(unittest.TestCase):
 
 class OmegaDotTest(unittest.TestCase):
     def test_inertia_inverse(self):
-        # I = diag(1/30, 1/15, 13/150) (DECISIONS "Spacecraft"): I^-1 = diag(30, 15, 150/13).
+        # I = diag(1/30, 1/15, 13/150) (docs/model.md "Spacecraft"): I^-1 = diag(30, 15, 150/13).
         inertia = np.diag([1 / 30, 1 / 15, 13 / 150])
         T = np.array([[1e-6, 0, 0], [0, 1e-6, 1e-6], [0, 0, 0]])
         expected = [30e-6, math.hypot(15e-6, 150e-6 / 13), 0.0]
@@ -225,12 +225,12 @@ class BuildTableTest(unittest.TestCase):
 
 class ConfigTest(unittest.TestCase):
     def test_orbit_period(self):
-        # DECISIONS "Orbit": a = 6878.137 km, mu = 398600.4418 km^3/s^2 -> 5676.98 s.
+        # docs/model.md "Orbit": a = 6878.137 km, mu = 398600.4418 km^3/s^2 -> 5676.98 s.
         self.assertAlmostEqual(config.orbit_period_s(6378.137, 398600.4418, 400.0, 600.0),
                                5676.98, delta=0.005)
 
     def test_epoch(self):
-        # DECISIONS "Epoch": 2024-09-22T12:44:00Z is UNIX 1727009040.
+        # docs/model.md "Epoch, time, Earth rotation, Sun": 2024-09-22T12:44:00Z is UNIX 1727009040.
         self.assertEqual(config.epoch_unix_s('2024-09-22T12:44:00'), 1727009040.0)
 
     def test_project_config(self):

@@ -16,7 +16,7 @@ const std::array<Vec3, 4> kJetPositions_G = {Vec3(-0.15, -0.05, -0.025), Vec3(-0
                                              Vec3(-0.15, 0.05, 0.025), Vec3(-0.15, -0.05, 0.025)};
 // Report table 7 inclinations [deg].
 const std::array<double, 4> kJetInclinations_deg = {-25.0, -155.0, 155.0, 25.0};
-// DECISIONS "Spacecraft": CoM from the geometric centre [m].
+// docs/model.md "Spacecraft": CoM from the geometric centre [m].
 const Vec3 kCom_G(0.015, 0.015, 0.015);
 // Report table 6.
 constexpr double kThrust_N = 0.005;
@@ -102,7 +102,7 @@ TEST(Jets, ColumnOneMatchesHandComputation) {
 TEST(Jets, DirectionsAndSymmetry) {
   const JetSet jets = reportJets();
   for (int j = 0; j < 4; ++j) {
-    // Unit direction d = [0, -cos, sin] in the y-z plane (DECISIONS "Actuators").
+    // Unit direction d = [0, -cos, sin] in the y-z plane (docs/model.md "Actuators").
     EXPECT_NEAR(jets.direction_B[j].norm(), 1.0, 1e-15);
     EXPECT_EQ(jets.direction_B[j].x(), 0.0);
     EXPECT_LE((Vec3(jets.force_B.col(j)) - kThrust_N * jets.direction_B[j]).norm(), 1e-18);
@@ -115,10 +115,10 @@ TEST(Jets, DirectionsAndSymmetry) {
 
 TEST(Jets, MassFlowPerJet) {
   const JetSet jets = reportJets();
-  // DECISIONS "Actuators": F / (Isp g0), g0 = 9.80665 m/s^2 -> 3.39905e-6 kg/s.
+  // docs/model.md "Actuators": F / (Isp g0), g0 = 9.80665 m/s^2 -> 3.39905e-6 kg/s.
   EXPECT_DOUBLE_EQ(jets.massFlowPerJet_kg_s(), 0.005 / (150.0 * 9.80665));
   EXPECT_NEAR(jets.massFlowPerJet_kg_s(), 3.39905e-6, 1e-11);
-  // DECISIONS: a 0.1 s pulse gives 5e-4 N s, above the minimum impulse bit.
+  // docs/model.md: a 0.1 s pulse gives 5e-4 N s, above the minimum impulse bit.
   EXPECT_GT(jets.thrust_N * 0.1, jets.min_impulse_bit_Ns);
 }
 

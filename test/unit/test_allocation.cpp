@@ -17,12 +17,12 @@ namespace adcs {
 namespace {
 
 constexpr std::uint64_t kSeed = 20240922;
-// Report tables 6-8, table 7 geometry, DECISIONS "Spacecraft" CoM and inertia.
+// Report tables 6-8, table 7 geometry, docs/model.md "Spacecraft" CoM and inertia.
 constexpr double kThrust_N = 0.005;
 constexpr double kIsp_s = 150.0;
 constexpr double kMaxTorque_Nm = 0.0032;
 constexpr double kMaxMomentum_Nms = 0.020;
-constexpr double kDt_s = 0.1;  // control tick (DECISIONS "Actuators")
+constexpr double kDt_s = 0.1;  // control tick (docs/model.md "Actuators")
 
 std::array<double, 4> inclinationsRad(double d1, double d2, double d3, double d4) {
   return {d1 * kDegToRad, d2 * kDegToRad, d3 * kDegToRad, d4 * kDegToRad};
@@ -44,7 +44,7 @@ WheelSet reportWheels() {
 
 Mat3 reportInertia() { return Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiagonal(); }
 
-// DECISIONS "Actuators" / config/allocation.yaml defaults.
+// docs/model.md "Actuators" / config/allocation.yaml defaults.
 AllocationParams defaultParams() {
   AllocationParams p;
   p.desaturation_tau_s = 5.0;
@@ -76,7 +76,7 @@ Vec4 uniformVec4(NormalSource& rng, double bound) {
   return v;
 }
 
-// Right-hand side of the truth dynamics I w_dot (DECISIONS "Actuators").
+// Right-hand side of the truth dynamics I w_dot (docs/model.md "Actuators").
 Vec3 truthRhs(const Mat3& I, const WheelSet& wheels, const Vec3& w, const Vec4& h,
               const Vec4& h_dot, const Vec3& T_jets, const Vec3& T_ext) {
   return T_ext + T_jets - w.cross(I * w + wheels.A_rw * h) - wheels.A_rw * h_dot;
@@ -192,7 +192,7 @@ TEST(Allocator, JetsConfigDeliversTthrUAndNeverCommandsWheels) {
   const JetSet& jets = alloc.jets();
   const WheelSet& wheels = alloc.wheels();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/jets_config"));
-  const double flow = 0.005 / (150.0 * 9.80665);  // F / (Isp g0), DECISIONS "Actuators"
+  const double flow = 0.005 / (150.0 * 9.80665);  // F / (Isp g0), docs/model.md "Actuators"
   int fired = 0;
   for (int k = 0; k < 2000; ++k) {
     AllocatorInput in;
@@ -230,7 +230,7 @@ TEST(Allocator, PropellantForAnOnTime) {
   constexpr int kTicks = 100;  // 10 s on-time
   for (int k = 0; k < kTicks; ++k) mass_kg += alloc.allocate(in).propellant_rate_kg_s * in.dt_s;
   ASSERT_EQ(alloc.allocate(in).jets_open, 2);
-  // 2 jets x 10 s x F / (Isp g0) (DECISIONS "Actuators") = 6.79810e-5 kg.
+  // 2 jets x 10 s x F / (Isp g0) (docs/model.md "Actuators") = 6.79810e-5 kg.
   EXPECT_NEAR(mass_kg, 2.0 * 10.0 * 0.005 / (150.0 * 9.80665), 1e-18);
   EXPECT_NEAR(mass_kg, 6.7981e-5, 1e-9);
 }
@@ -295,7 +295,7 @@ TEST(Allocator, MomentumLimitRespected) {
 
 TEST(Allocator, Eq14CancelsGyroscopicTerms) {
   // Without saturation, substituting h_dot of eq. (14) into the truth dynamics gives
-  // I w_dot = T_c + T_ext (DECISIONS "Actuators"), and T_p = T_c + w x I w.
+  // I w_dot = T_c + T_ext (docs/model.md "Actuators"), and T_p = T_c + w x I w.
   const Allocator alloc = reportAllocator();
   const WheelSet& wheels = alloc.wheels();
   const Mat3 I = reportInertia();
@@ -369,7 +369,7 @@ TEST(Allocator, Desaturation) {
   in.omega_BN_B = Vec3(1e-3, -2e-3, 5e-4);
   in.dt_s = kDt_s;
 
-  // |h_i| / tau_d < 3.2 mN m: h_dot = -h / tau_d exactly (DECISIONS, tau_d = 5 s).
+  // |h_i| / tau_d < 3.2 mN m: h_dot = -h / tau_d exactly (docs/model.md, tau_d = 5 s).
   in.h_rw_Nms = Vec4(0.01, -0.005, 0.002, -0.008);
   AllocatorOutput out = alloc.allocate(in);
   EXPECT_EQ(out.h_dot_rw_Nm, -in.h_rw_Nms / 5.0);
@@ -433,7 +433,7 @@ TEST(Allocator, WheelsConfigFiresJetsOnlyWhileDesaturating) {
 
 TEST(Allocator, WheelMomentumHigh) {
   const WheelSet wheels = reportWheels();
-  // DECISIONS: 80 % of 0.020 N m s = 0.016 N m s; strictly greater triggers.
+  // docs/model.md: 80 % of 0.020 N m s = 0.016 N m s; strictly greater triggers.
   EXPECT_FALSE(wheelMomentumHigh(Vec4(0.016, -0.016, 0.0, 0.01), wheels, 0.8));
   EXPECT_TRUE(wheelMomentumHigh(Vec4(0.0, 0.0, 0.01601, 0.0), wheels, 0.8));
   EXPECT_TRUE(wheelMomentumHigh(Vec4(0.0, -0.0161, 0.0, 0.0), wheels, 0.8));
@@ -467,7 +467,7 @@ TEST(Allocator, InvalidInputsThrow) {
 }
 
 MapParamSource allocationSource() {
-  // config/allocation.yaml defaults (DECISIONS "Actuators").
+  // config/allocation.yaml defaults (docs/model.md "Actuators").
   MapParamSource s;
   s.set("allocation/desaturation_tau_s", 5.0);
   return s;

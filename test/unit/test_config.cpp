@@ -1,5 +1,5 @@
 // Unit tests of the shipped configuration (config/*.yaml): every loader accepts the real
-// files, a few values per file are the DECISIONS defaults converted to SI, and broken files
+// files, a few values per file are the docs/model.md defaults converted to SI, and broken files
 // give a ConfigError that names the file and line, or the key.
 #include <gtest/gtest.h>
 
@@ -116,14 +116,14 @@ TEST(ShippedConfig, EveryLoaderAcceptsIt) {
 
 TEST(ShippedConfig, MissionAndOrbitAreTheDecisionsDefaults) {
   const PlantConfig c = loadPlantConfig(shippedConfig());
-  // DECISIONS "Epoch": t0 = 2024-09-22T12:44:00Z.
+  // docs/model.md "Epoch, time, Earth rotation, Sun": t0 = 2024-09-22T12:44:00Z.
   EXPECT_EQ(c.mission.epoch_utc, "2024-09-22T12:44:00");
-  // DECISIONS "Actuators": one control tick of 0.1 s.
+  // docs/model.md "Actuators": one control tick of 0.1 s.
   EXPECT_DOUBLE_EQ(c.mission.control_period_s, 0.1);
-  // DECISIONS "Control": w0 = [12, -9, -11] deg/s, A_BN(0) = identity.
+  // docs/model.md "Control": w0 = [12, -9, -11] deg/s, A_BN(0) = identity.
   EXPECT_LE((c.mission.initial_omega_BN_B - Vec3(12.0, -9.0, -11.0) * kDeg).norm(), 1e-15);
   EXPECT_EQ(c.mission.initial_A_BN, Mat3::Identity());
-  // DECISIONS "Orbit": R = 6378.137 km, mu = 398600.4418 km^3/s^2, r_p, r_a = R + 400, 600
+  // docs/model.md "Orbit": R = 6378.137 km, mu = 398600.4418 km^3/s^2, r_p, r_a = R + 400, 600
   // km, i = 6 deg, RAAN = argp = theta0 = 0.
   EXPECT_DOUBLE_EQ(c.orbit.earth_radius_m, 6378137.0);
   EXPECT_DOUBLE_EQ(c.orbit.mu_m3_s2, 398600.4418e9);
@@ -133,7 +133,7 @@ TEST(ShippedConfig, MissionAndOrbitAreTheDecisionsDefaults) {
   EXPECT_EQ(c.orbit.raan_rad, 0.0);
   EXPECT_EQ(c.orbit.arg_perigee_rad, 0.0);
   EXPECT_EQ(c.orbit.true_anomaly0_rad, 0.0);
-  // DECISIONS "Orbit": a = 6878.137 km, e = 0.0145388, period 5676.98 s.
+  // docs/model.md "Orbit": a = 6878.137 km, e = 0.0145388, period 5676.98 s.
   const KeplerOrbit orbit(c.orbit);
   EXPECT_NEAR(orbit.semiMajorAxis_m(), 6878137.0, 1e-6);
   EXPECT_NEAR(orbit.eccentricity(), 0.0145388, 1e-7);
@@ -143,12 +143,12 @@ TEST(ShippedConfig, MissionAndOrbitAreTheDecisionsDefaults) {
 TEST(ShippedConfig, EnvironmentIsTheDecisionsDefaults) {
   const PlantConfig c = loadPlantConfig(shippedConfig());
   const EnvironmentParams& e = c.environment;
-  // DECISIONS "Epoch, time, Earth rotation, Sun": ephemeris Sun, cylindrical shadow of
+  // docs/model.md "Epoch, time, Earth rotation, Sun": ephemeris Sun, cylindrical shadow of
   // radius R (the orbit's Earth radius, not a second copy).
   EXPECT_EQ(e.sun.model, SunModelKind::kEphemeris);
   EXPECT_EQ(e.sun.eclipse, EclipseModelKind::kCylindrical);
   EXPECT_EQ(e.sun.earth_radius_m, c.orbit.earth_radius_m);
-  // DECISIONS "Perturbation torques": w_E = 2 pi / 86164.1 s, gusts up to 300 km/h redrawn
+  // docs/model.md "Perturbation torques": w_E = 2 pi / 86164.1 s, gusts up to 300 km/h redrawn
   // every 10 s, IGRF degree 13 at reference radius 6371.2 km, all four torques on.
   EXPECT_NEAR(e.earth_rotation_rate_rad_s, 2.0 * kPi / 86164.1, 1e-18);
   EXPECT_NEAR(e.gust_max_speed_m_s, 300.0 / 3.6, 1e-12);
@@ -163,7 +163,7 @@ TEST(ShippedConfig, EnvironmentIsTheDecisionsDefaults) {
 
 TEST(ShippedConfig, SpacecraftAndActuatorsAreTheDecisionsDefaults) {
   const PlantConfig c = loadPlantConfig(shippedConfig());
-  // DECISIONS "Spacecraft": M = 8 kg, I = diag(1/30, 1/15, 13/150) kg m^2, CoM at
+  // docs/model.md "Spacecraft": M = 8 kg, I = diag(1/30, 1/15, 13/150) kg m^2, CoM at
   // [0.015, 0.015, 0.015] m, cd = 2.10, dipole [0.0015, 0.0077, 0.0015] A m^2 with a
   // Gauss-Markov term of sigma 1e-4 A m^2 and tau 100 s, 8 surfaces (table 3).
   EXPECT_DOUBLE_EQ(c.spacecraft.mass_kg, 8.0);
@@ -175,13 +175,13 @@ TEST(ShippedConfig, SpacecraftAndActuatorsAreTheDecisionsDefaults) {
   EXPECT_DOUBLE_EQ(c.spacecraft.dipole_noise_sigma_Am2, 1e-4);
   EXPECT_DOUBLE_EQ(c.spacecraft.dipole_noise_tau_s, 100.0);
   EXPECT_EQ(c.spacecraft.surfaces.size(), 8u);
-  // DECISIONS "Actuators": F = 5 mN, Isp = 150 s, minimum impulse bit 1.7e-4 N s; flow
+  // docs/model.md "Actuators": F = 5 mN, Isp = 150 s, minimum impulse bit 1.7e-4 N s; flow
   // per open jet F / (Isp g0) = 0.005 / (150 * 9.80665) = 3.399054e-6 kg/s (hand computed).
   EXPECT_DOUBLE_EQ(c.jets.thrust_N, 0.005);
   EXPECT_DOUBLE_EQ(c.jets.isp_s, 150.0);
   EXPECT_DOUBLE_EQ(c.jets.min_impulse_bit_Ns, 1.7e-4);
   EXPECT_NEAR(c.jets.massFlowPerJet_kg_s(), 3.399054e-6, 1e-12);
-  // DECISIONS "Actuators": wheel limits 3.2 mN m and 0.020 N m s; report 6.2 pyramid, first
+  // docs/model.md "Actuators": wheel limits 3.2 mN m and 0.020 N m s; report 6.2 pyramid, first
   // column of A_RW = [-1, -1, 1] / sqrt(3).
   EXPECT_DOUBLE_EQ(c.wheels.max_torque_Nm, 3.2e-3);
   EXPECT_DOUBLE_EQ(c.wheels.max_momentum_Nms, 0.020);
@@ -191,14 +191,14 @@ TEST(ShippedConfig, SpacecraftAndActuatorsAreTheDecisionsDefaults) {
 TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
   const MapParamSource config = shippedConfig();
   const OnboardConfig f = loadOnboardConfig(config);
-  // DECISIONS "Sensors": gyro at 10 Hz, ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h),
+  // docs/model.md "Sensors": gyro at 10 Hz, ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h),
   // b(0) = [1, 1, 1] deg/h (conversions at the top of the file).
   EXPECT_DOUBLE_EQ(f.gyro.sample_rate_hz, 10.0);
   EXPECT_NEAR(f.gyro.arw_rad_sqrt_s, 0.15 * kDeg / 60.0, 1e-18);
   EXPECT_NEAR(f.gyro.rrw_rad_s_sqrt_s, 0.3 * kDeg / (3600.0 * 60.0), 1e-20);
   EXPECT_LE((f.gyro.initial_bias_rad_s - Vec3::Constant(kDeg / 3600.0)).norm(), 1e-20);
-  // DECISIONS "Sensors": star tracker at 10 Hz, FOV half-angle 10 deg, sigma 0.0027778 deg,
-  // Sun exclusion 10 deg, Earth-limb exclusion off; DECISIONS "Frames": boresight body -y.
+  // docs/model.md "Sensors": star tracker at 10 Hz, FOV half-angle 10 deg, sigma 0.0027778 deg,
+  // Sun exclusion 10 deg, Earth-limb exclusion off; docs/model.md "Frames": boresight body -y.
   const StarTrackerParams& st = f.star_tracker;
   EXPECT_DOUBLE_EQ(st.rate_hz, 10.0);
   EXPECT_NEAR(st.fov_half_angle_rad, 10.0 * kDeg, 1e-15);
@@ -206,10 +206,10 @@ TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
   EXPECT_NEAR(st.sun_exclusion_half_angle_rad, 10.0 * kDeg, 1e-15);
   EXPECT_FALSE(st.earth_limb_exclusion);
   EXPECT_LE((st.A_BS.col(0) - Vec3(0.0, -1.0, 0.0)).norm(), 1e-15);
-  // The limb test uses the orbit's Earth radius (DECISIONS "Orbit": 6378.137 km).
+  // The limb test uses the orbit's Earth radius (docs/model.md "Orbit": 6378.137 km).
   EXPECT_EQ(st.earth_radius_m, loadOrbitParams(ParamReader(config, "orbit")).earth_radius_m);
   EXPECT_DOUBLE_EQ(st.earth_radius_m, 6378137.0);
-  // DECISIONS "Extended state observer": k_a = 0.05, k_b = 0.005; Wahba w_i = 1/3.
+  // docs/model.md "Attitude determination": k_a = 0.05, k_b = 0.005; Wahba w_i = 1/3.
   EXPECT_DOUBLE_EQ(f.estimator.k_a_1_s, 0.05);
   EXPECT_DOUBLE_EQ(f.estimator.k_b_Nm_rad, 0.005);
   for (double w : f.estimator.wahba_weights) EXPECT_NEAR(w, 1.0 / 3.0, 1e-15);
@@ -218,13 +218,13 @@ TEST(ShippedConfig, SensorsAndEstimatorAreTheDecisionsDefaults) {
 TEST(ShippedConfig, ControlModesAndAllocationAreTheDecisionsDefaults) {
   const OnboardConfig f = loadOnboardConfig(shippedConfig());
   const DetumbleParams& d = f.control.detumble;
-  // DECISIONS "Control": k_w1 = 0.8 [1, 1/4, 1/16] N m s, off below 0.02 rad/s;
+  // docs/model.md "Control": k_w1 = 0.8 [1, 1/4, 1/16] N m s, off below 0.02 rad/s;
   // k_w2 = 0.6 [1/2, 1/2, 1] N m s, off below 0.0007 rad/s.
   EXPECT_LE((d.k_w1_Nms - 0.8 * Vec3(1.0, 0.25, 0.0625)).norm(), 1e-16);
   EXPECT_DOUBLE_EQ(d.coarse_cutoff_rad_s, 0.02);
   EXPECT_LE((d.k_w2_Nms - 0.6 * Vec3(0.5, 0.5, 1.0)).norm(), 1e-16);
   EXPECT_DOUBLE_EQ(d.fine_cutoff_rad_s, 0.0007);
-  // Report section 9.3 (DECISIONS "Control": the report's gains and bounds): jets kp 0.016,
+  // Report section 9.3 (docs/model.md "Control": the report's gains and bounds): jets kp 0.016,
   // kd 0.072, |T| <= 1e-2; wheels kp 0.0016, kd 0.0072, |T| <= 1e-3; dead zone 1e-6 N m.
   const PointingParams& p = f.control.pointing;
   EXPECT_DOUBLE_EQ(p.jets.kp_Nm, 0.016);
@@ -234,12 +234,12 @@ TEST(ShippedConfig, ControlModesAndAllocationAreTheDecisionsDefaults) {
   EXPECT_DOUBLE_EQ(p.wheels.kd_Nms, 0.0072);
   EXPECT_DOUBLE_EQ(p.wheels.max_torque_Nm, 1e-3);
   EXPECT_DOUBLE_EQ(p.dead_zone_Nm, 1e-6);
-  // DECISIONS "Control": phases of 2500 s and 60 s; slew done below 2 deg held 20 s.
+  // docs/model.md "Control": phases of 2500 s and 60 s; slew done below 2 deg held 20 s.
   EXPECT_DOUBLE_EQ(f.modes.detumble_coarse_duration_s, 2500.0);
   EXPECT_DOUBLE_EQ(f.modes.detumble_fine_duration_s, 60.0);
   EXPECT_NEAR(f.modes.slew_done_rad, 2.0 * kDeg, 1e-16);
   EXPECT_DOUBLE_EQ(f.modes.slew_settle_s, 20.0);
-  // DECISIONS "Actuators": desaturate for 5 s, or above 80 % of h_max, with tau_d = 5 s.
+  // docs/model.md "Actuators": desaturate for 5 s, or above 80 % of h_max, with tau_d = 5 s.
   EXPECT_DOUBLE_EQ(f.modes.desaturation_duration_s, 5.0);
   EXPECT_DOUBLE_EQ(f.modes.desaturation_momentum_fraction, 0.8);
   EXPECT_DOUBLE_EQ(f.allocation.desaturation_tau_s, 5.0);

@@ -1,4 +1,4 @@
-// Control laws (report section 9, eqs. 34-38, DECISIONS "Control").
+// Control laws (report section 9, eqs. 34-38, docs/model.md "Control").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +11,7 @@
 namespace adcs {
 namespace {
 
-// Spacecraft inertia, DECISIONS "Spacecraft": diag(1/30, 1/15, 13/150) kg m^2, so
+// Spacecraft inertia, docs/model.md "Spacecraft": diag(1/30, 1/15, 13/150) kg m^2, so
 // Ix/Iz = 5/13 and Iy/Iz = 10/13.
 Mat3 inertia() { return Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiagonal(); }
 const Vec3 kScale(5.0 / 13.0, 10.0 / 13.0, 1.0);
@@ -161,7 +161,7 @@ TEST(Detumble, FineLawHandComputed) {
   // Eq. 36 by hand: -[0.3 * 0.001, 0.3 * 0.002, 0.6 * -0.002] - d.
   const Vec3 expected(-3.1e-4, -5.8e-4, 1.17e-3);
   expectVecNear(detumbleFineTorque(d, w, dist), expected, 1e-15);
-  // SAFE rate hold is the phase-2 law (DECISIONS "Control" via the brief).
+  // SAFE rate hold is the phase-2 law (docs/model.md "Control" via the brief).
   expectVecNear(safeRateHoldTorque(d, w, dist), expected, 1e-15);
 }
 
@@ -185,7 +185,7 @@ TEST(Pointing, ErrorVectorAndAngleOfFiniteRotation) {
   EXPECT_NEAR(attitudeErrorAngle(A_e), th, 1e-14);
   EXPECT_NEAR(attitudeErrorAngle(dcm(179.0 * kDegToRad, n)), 179.0 * kDegToRad, 1e-12);
   EXPECT_DOUBLE_EQ(attitudeErrorAngle(Mat3::Identity()), 0.0);
-  // Equals acos(clamp((tr - 1) / 2)) (DECISIONS "Control") on arbitrary rotations.
+  // Equals acos(clamp((tr - 1) / 2)) (docs/model.md "Control") on arbitrary rotations.
   for (double deg : {0.5, 10.0, 45.0, 90.0, 135.0, 170.0}) {
     const Mat3 A = dcm(deg * kDegToRad, Vec3(0.3, 0.4, -0.2));
     const double c = std::clamp((A.trace() - 1.0) / 2.0, -1.0, 1.0);
@@ -213,7 +213,7 @@ TEST(Pointing, HandComputedCase) {
 }
 
 TEST(Pointing, RowYUsesOmegaY) {
-  // Eq. 38 prints w_z in row y (DECISIONS: typo); aligned attitude, only w_z non-zero.
+  // Eq. 38 prints w_z in row y (docs/model.md: typo); aligned attitude, only w_z non-zero.
   const PointingResult r = pointingTorque(jetGains(), Mat3::Identity(), Mat3::Identity(),
                                           Vec3(0, 0, 0.01), Vec3::Zero());
   EXPECT_EQ(r.T_c_B(1), 0.0);

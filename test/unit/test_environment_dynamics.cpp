@@ -211,7 +211,7 @@ TEST_F(TruthTest, SpinningWheelsWithoutTorqueConserveTotalMomentum) {
 
 TEST_F(TruthTest, JetsChangeMomentumByTheirImpulseAndBurnPropellant) {
   // One open jet for 10 s, no disturbances: Delta H_N = integral of A_BN^T T_thr,1 dt and
-  // propellant = 10 s x F / (Isp g0) (DECISIONS "Actuators").
+  // propellant = 10 s x F / (Isp g0) (docs/model.md "Actuators").
   TruthDynamics truth(plant_.spacecraft, plant_.jets, plant_.wheels, *env_, TorqueSet::none(), 1);
   TruthState s = truth.initialState(0.0, Mat3::Identity(), Vec3::Zero(), Vec4::Zero());
   ActuatorCommand u;
@@ -305,7 +305,7 @@ TEST_F(TruthTest, SrpVanishesInEclipse) {
 }
 
 TEST_F(TruthTest, GustsArePiecewiseConstantAndBounded) {
-  // DECISIONS: random direction, magnitude uniform in [0, 300 km/h], redrawn every 10 s.
+  // docs/model.md: random direction, magnitude uniform in [0, 300 km/h], redrawn every 10 s.
   double max_speed = 0.0;
   for (int k = 0; k < 2000; ++k) {
     const Vec3 g = env_->gust_N(10.0 * k + 0.05);

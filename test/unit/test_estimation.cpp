@@ -1,5 +1,5 @@
 // Unit tests of attitude determination: Wahba by SVD (report eqs. 32-33 as fixed by
-// DECISIONS), gyro propagation and the extended state observer (report eq. 35).
+// docs/model.md), gyro propagation and the extended state observer (report eq. 35).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,14 +21,14 @@
 namespace adcs {
 namespace {
 
-// DECISIONS "Spacecraft": I = diag(1/30, 1/15, 13/150) kg m^2.
+// docs/model.md "Spacecraft": I = diag(1/30, 1/15, 13/150) kg m^2.
 const Mat3 kInertia = Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiagonal();
-// DECISIONS "Attitude determination": k_a = 0.05, k_b = 0.005, w_i = 1/3.
+// docs/model.md "Attitude determination": k_a = 0.05, k_b = 0.005, w_i = 1/3.
 constexpr double kKa = 0.05;
 constexpr double kKb = 0.005;
-constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, DECISIONS "Orbit"
+constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, docs/model.md "Orbit"
 constexpr double kTick_s = 0.1;          // 10 Hz flight-software tick (gyro and star tracker rate)
-const Vec3 kR_N_m(6878137.0, 0.0, 0.0);  // a point of the DECISIONS orbit [m]
+const Vec3 kR_N_m(6878137.0, 0.0, 0.0);  // a point of the docs/model.md orbit [m]
 
 // config/estimator.yaml and config/sensors.yaml, flattened.
 MapParamSource configSource() {

@@ -1,4 +1,4 @@
-// Tests of the IGRF-14 field model (DECISIONS.md, "Magnetic").
+// Tests of the IGRF-14 field model (docs/model.md "Perturbation torques").
 #include <erfa.h>
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ namespace adcs {
 namespace {
 
 constexpr double kNanoTesla = 1e-9;
-/// IGRF reference radius 6371.2 km (DECISIONS.md, "Magnetic").
+/// IGRF reference radius 6371.2 km (docs/model.md "Perturbation torques").
 constexpr double kIgrfRadius_m = 6371.2e3;
 
 std::string coefficientFile() { return std::string(ADCS_CONFIG_DIR) + "/data/igrf14coeffs.txt"; }

@@ -1,6 +1,6 @@
 // The headless mission with the report's defaults and a fixed seed: detumbling, the mode
 // sequence, pointing with each actuator configuration, propellant, determinism. Expected
-// numbers: the report (section 9) and DECISIONS "Results in the report to compare against";
+// numbers: the report (section 9) and docs/model.md "Results the report gives";
 // where the project measures otherwise, docs/results.md explains why.
 #include <gtest/gtest.h>
 

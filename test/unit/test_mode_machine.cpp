@@ -1,4 +1,4 @@
-// Mode machine (ARCHITECTURE "Modes", DECISIONS "Control"): automatic table, commanded
+// Mode machine (docs/architecture.md "Modes", docs/model.md "Control"): automatic table, commanded
 // transitions, resume, configuration and the committed docs/modes.dot.
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ constexpr Mode SAFE = Mode::SAFE;
 constexpr ActuatorConfig kJ = ActuatorConfig::kJets;
 constexpr ActuatorConfig kWJ = ActuatorConfig::kWheelsAndJets;
 
-// Same values as config/control.yaml (report section 9, DECISIONS "Control").
+// Same values as config/control.yaml (report section 9, docs/model.md "Control").
 MapParamSource modeSource() {
   MapParamSource s;
   s.set("control/modes/detumble_coarse_duration_s", 2500.0);
@@ -138,7 +138,7 @@ TEST(Modes, StableValuesAndNames) {
 }
 
 TEST(Modes, PointingTargets) {
-  // ARCHITECTURE/DECISIONS: Sun pointing -> SUN frame, Earth pointing -> LVLH; slew and
+  // docs/model.md "Control": Sun pointing -> SUN frame, Earth pointing -> LVLH; slew and
   // desaturation aim at the target the eclipse state calls for.
   EXPECT_EQ(pointingTarget(SUN, false), PointingTarget::SUN);
   EXPECT_EQ(pointingTarget(EARTH, true), PointingTarget::LVLH);
@@ -158,11 +158,11 @@ TEST(ModeParams, ConfigFileValues) {
   const ModeParams p = loadModeParams(ParamReader(src, "control"));
   EXPECT_DOUBLE_EQ(p.detumble_coarse_duration_s, 2500.0);   // report 9.1
   EXPECT_DOUBLE_EQ(p.detumble_fine_duration_s, 60.0);       // report 9.1
-  EXPECT_DOUBLE_EQ(p.slew_done_rad, 2.0 * kPi / 180.0);     // DECISIONS "Control"
-  EXPECT_DOUBLE_EQ(p.slew_settle_s, 20.0);                  // DECISIONS "Control"
+  EXPECT_DOUBLE_EQ(p.slew_done_rad, 2.0 * kPi / 180.0);     // docs/model.md "Control"
+  EXPECT_DOUBLE_EQ(p.slew_settle_s, 20.0);                  // docs/model.md "Control"
   EXPECT_DOUBLE_EQ(p.slew_max_rate_rad_s, kPi / 180.0);     // 1 deg/s, brief
   EXPECT_DOUBLE_EQ(p.desaturation_duration_s, 5.0);         // report 9.3
-  EXPECT_DOUBLE_EQ(p.desaturation_momentum_fraction, 0.8);  // DECISIONS "Actuators"
+  EXPECT_DOUBLE_EQ(p.desaturation_momentum_fraction, 0.8);  // docs/model.md "Actuators"
   EXPECT_DOUBLE_EQ(p.desaturation_release_fraction, 0.2);   // brief
   EXPECT_DOUBLE_EQ(p.desaturation_max_duration_s, 30.0);    // config choice
   EXPECT_DOUBLE_EQ(p.attitude_loss_timeout_s, 60.0);        // config choice
@@ -277,7 +277,7 @@ std::vector<RowCase> rowCases() {
   // Report 9.1: 2500 s of coarse and 60 s of fine detumbling.
   c.push_back({"coarse done", DC, DF, fresh(DC), {tick(0), tick(2500.0)}, {tick(0), tick(2499.9)}});
   c.push_back({"fine done", DF, SLEW, fresh(DF), {tick(0), tick(60.0)}, {tick(0), tick(59.9)}});
-  // DECISIONS: error < 2 deg for 20 s (ticks every 0.5 s: settled at t = 20).
+  // docs/model.md: error < 2 deg for 20 s (ticks every 0.5 s: settled at t = 20).
   for (bool sunlit : {true, false}) {
     const ModeInputs e = with(tick(0, sunlit), err(1.9));
     c.push_back({sunlit ? "slew done sunlit" : "slew done eclipse", SLEW, sunlit ? SUN : EARTH,
@@ -393,7 +393,7 @@ TEST(ModeTable, EveryRowFiresExactlyWithItsGuard) {
   EXPECT_EQ(fired.size(), ModeMachine::table().size());
 }
 
-// Independent statement of the automatic rules (brief / DECISIONS), for constant inputs
+// Independent statement of the automatic rules (brief / docs/model.md), for constant inputs
 // held since the machine started: tm = time in mode = time the inputs have been held.
 std::optional<Mode> expectedAutomatic(Mode m, const ModeInputs& in, double tm) {
   if (in.actuator_fault && m != SAFE) return SAFE;
@@ -502,7 +502,7 @@ TEST(ModeTable, SlewSettleTimerResetsWhenErrorRises) {
 
 TEST(ModeTable, SlewThresholdStrictAndNeedsValidAttitude) {
   {
-    // Exactly slew_done_deg is not "below" (DECISIONS: error angle below 2 deg).
+    // Exactly slew_done_deg is not "below" (docs/model.md: error angle below 2 deg).
     ModeMachine m(params(), SLEW, 0.0);
     ModeInputs in = tick(0.0);
     in.error_angle_rad = 2.0 * kDegToRad;
@@ -521,7 +521,7 @@ TEST(ModeTable, SlewThresholdStrictAndNeedsValidAttitude) {
 
 TEST(ModeTable, EclipseToggling) {
   ModeMachine m(params(), SUN, 0.0);
-  // Sunlit 0-1736 s, eclipse to 3944 s, sunlit again (the report's timetable, DECISIONS).
+  // Sunlit 0-1736 s, eclipse to 3944 s, sunlit again (the report's timetable, docs/model.md).
   std::vector<std::pair<double, Mode>> seen;
   for (int k = 0; k <= 60000; ++k) {
     const double t = k * 0.1;
@@ -595,7 +595,7 @@ TEST(ModeTable, PericenterDesaturationIsTimedEvenWithHighMomentum) {
 }
 
 TEST(ModeTable, AttitudeLossTimerRestartsAfterDetumbling) {
-  // No attitude during detumbling (DECISIONS) must not count as a loss when SLEW starts.
+  // No attitude during detumbling (docs/model.md) must not count as a loss when SLEW starts.
   ModeMachine m(params(), DF, 0.0);
   ModeInputs in = lost(tick(0.0));
   auto tr = runTicks(m, ramp(in, 0.0, 60.0, 0.5), "fine");
@@ -837,7 +837,7 @@ TEST(ModeSequence, NominalMission) {
       if (tr->to == SLEW) slew_start = t;
     }
     // Wheel momentum grows 2e-4 /s while pointing and decays with tau_d = 5 s while
-    // desaturating (DECISIONS "Desaturation").
+    // desaturating (docs/model.md "Actuators").
     if (m.mode() == SUN || m.mode() == EARTH) frac += 2e-4 * dt;
     if (m.mode() == DESAT) frac *= std::exp(-dt / 5.0);
   }

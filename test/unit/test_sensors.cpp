@@ -1,5 +1,5 @@
 // Unit tests of the sensor models: STIM300 gyro (report eq. 7) and Terma T1 star tracker
-// (report eqs. 8-11), with the DECISIONS "Sensors" parameters.
+// (report eqs. 8-11), with the docs/model.md "Sensors" parameters.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,18 +15,18 @@
 namespace adcs {
 namespace {
 
-// DECISIONS "Sensors" / report tables 4-5: the values of config/sensors.yaml.
+// docs/model.md "Sensors" / report tables 4-5: the values of config/sensors.yaml.
 constexpr double kArw_deg_sqrt_h = 0.15;
 constexpr double kRrw_deg_h_sqrt_h = 0.3;
 constexpr double kBias0_deg_h = 1.0;
 constexpr double kAccuracy_deg = 0.0027778;
-constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, DECISIONS "Orbit"
+constexpr double kEarthRadius_m = 6378137.0;  // R = 6378.137 km, docs/model.md "Orbit"
 // Hand conversions: 1 deg/sqrt(h) = (pi/180)/60 rad/sqrt(s); 1 deg/h/sqrt(h) =
 // (pi/180)/(3600*60) rad/s/sqrt(s); 1 deg/h = (pi/180)/3600 rad/s.
 const double kArw_rad_sqrt_s = kArw_deg_sqrt_h * (kPi / 180.0) / 60.0;
 const double kRrw_rad_s_sqrt_s = kRrw_deg_h_sqrt_h * (kPi / 180.0) / (3600.0 * 60.0);
 const double kBias0_rad_s = kBias0_deg_h * (kPi / 180.0) / 3600.0;
-const Vec3 kR_N_m(6878137.0, 0.0, 0.0);  // a point of the DECISIONS orbit (perigee) [m]
+const Vec3 kR_N_m(6878137.0, 0.0, 0.0);  // a point of the docs/model.md orbit (perigee) [m]
 
 // The content of config/sensors.yaml, flattened as a YAML/ROS source would deliver it.
 MapParamSource sensorSource() {
@@ -137,7 +137,7 @@ TEST(Gyro, WhiteNoiseAndBiasIncrementsMatchConfiguredDensities) {
     sum_db2 += db.squaredNorm();
   }
   const double count = 3.0 * kN;
-  // DECISIONS "Sensors": sigma_n = ARW / sqrt(t_s), sigma_db = RRW sqrt(t_s). Sample std of
+  // docs/model.md "Sensors": sigma_n = ARW / sqrt(t_s), sigma_db = RRW sqrt(t_s). Sample std of
   // 6e5 normals has a relative spread 1/sqrt(2 * 6e5) = 0.09 %, so 2 % / 5 % cannot be
   // missed by chance.
   const double sigma_n = std::sqrt(sum_n2 / count);
@@ -217,7 +217,7 @@ TEST(StarTracker, LoaderConvertsUnitsAndMountsBoresightOnMinusY) {
   EXPECT_FALSE(p.earth_limb_exclusion);
   EXPECT_DOUBLE_EQ(p.earth_radius_m, 6378137.0);
   const StarTrackerModel st(p, 1);
-  // Eq. (8): A_B/S [1,0,0] = [0,-1,0] (DECISIONS "Frames": boresight is body -y).
+  // Eq. (8): A_B/S [1,0,0] = [0,-1,0] (docs/model.md "Frames": boresight is body -y).
   EXPECT_LE((st.boresight_B() - Vec3(0.0, -1.0, 0.0)).norm(), 1e-15);
   EXPECT_DOUBLE_EQ(st.samplePeriod_s(), 0.1);
 }
@@ -291,7 +291,7 @@ TEST(StarTracker, SunExclusionBoundary) {
     for (double angle_deg : {0.0, 5.0, 9.99, 10.01, 30.0, 180.0}) {
       const Vec3 sun_B = Eigen::AngleAxisd(angle_deg * kDegToRad, perp) * bore_B;
       const StarTrackerMeasurement m = st.measure(A, 1.5e11 * (A.transpose() * sun_B), kR_N_m);
-      // DECISIONS "Sensors": blinded while the Sun-boresight angle is below 10 deg.
+      // docs/model.md "Sensors": blinded while the Sun-boresight angle is below 10 deg.
       const bool inside = angle_deg < 10.0;
       EXPECT_EQ(m.sun_in_fov, inside) << azimuth_deg << " " << angle_deg;
       EXPECT_EQ(m.valid, !inside) << azimuth_deg << " " << angle_deg;
@@ -320,7 +320,7 @@ TEST(StarTracker, EarthLimbExclusionIsOptional) {
     StarTrackerModel off(p, 15);
     const StarTrackerMeasurement m_off = off.measure(A, sun_N, r_N);
     EXPECT_EQ(m_off.earth_in_fov, inside);
-    EXPECT_TRUE(m_off.valid);  // off by default (DECISIONS "Sensors")
+    EXPECT_TRUE(m_off.valid);  // off by default (docs/model.md "Sensors")
     p.earth_limb_exclusion = true;
     StarTrackerModel on(p, 15);
     const StarTrackerMeasurement m_on = on.measure(A, sun_N, r_N);

@@ -1,4 +1,4 @@
-// Time, frames, orbit and Sun: against the report, DECISIONS, closed forms and
+// Time, frames, orbit and Sun: against the report, docs/model.md, closed forms and
 // independent published formulas.
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ void expectRightHandedRotation(const Mat3& A) {
 }  // namespace
 
 TEST(Time, EpochIsTheReportsInstantAndRosTimeBase) {
-  // DECISIONS: t0 = 2024-09-22T12:44:00Z, ROS time = 1727009040 + t (UNIX time of t0,
+  // docs/model.md: t0 = 2024-09-22T12:44:00Z, ROS time = 1727009040 + t (UNIX time of t0,
   // computed independently: 19988 days since 1970-01-01 = 1726963200 s, plus 12:44).
   const UtcJd t0 = parseIso8601("2024-09-22T12:44:00");
   EXPECT_DOUBLE_EQ(unixSeconds(t0), 1727009040.0);
@@ -61,7 +61,7 @@ TEST(Time, GmstAgreesWithMeeusFormula) {
 }
 
 TEST(Frames, ElementaryRotationsFollowDecisions) {
-  // DECISIONS: R1(a) = [[1,0,0],[0,c,s],[0,-s,c]] (the report's sign typo fixed).
+  // docs/model.md: R1(a) = [[1,0,0],[0,c,s],[0,-s,c]] (the report's sign typo fixed).
   const double a = 0.3;
   Mat3 r1;
   r1 << 1, 0, 0, 0, std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a);
@@ -92,7 +92,7 @@ TEST(Frames, DcmHelpers) {
 }
 
 TEST(Orbit, ReportValues) {
-  // DECISIONS: a = 6878.137 km, e = 0.0145388, period 5676.98 s (report 5677.061 s with
+  // docs/model.md: a = 6878.137 km, e = 0.0145388, period 5676.98 s (report 5677.061 s with
   // rounded constants, 0.002 % apart).
   const KeplerOrbit orbit(defaultOrbit());
   EXPECT_NEAR(orbit.semiMajorAxis_m(), 6878137.0, 1e-6);
@@ -109,7 +109,7 @@ TEST(Orbit, ReportValues) {
 }
 
 TEST(Orbit, KeplerAgreesWithIntegratedTrueAnomalyRate) {
-  // DECISIONS eq. (1) fixed: theta_dot = n (1 + e cos theta)^2 / (1 - e^2)^(3/2); RK4 of it
+  // docs/model.md eq. (1) fixed: theta_dot = n (1 + e cos theta)^2 / (1 - e^2)^(3/2); RK4 of it
   // must agree with Kepler's equation to 1e-9 rad over one orbit.
   const KeplerOrbit orbit(defaultOrbit());
   const double n = orbit.meanMotion_rad_s(), e = orbit.eccentricity();
@@ -179,7 +179,7 @@ TEST(Frames, LvlhAndSunFramesAreRightHandedAndLvlhRateIsThetaDot) {
 
 TEST(Sun, EphemerisAtTheEquinox) {
   // At the 2024 September equinox (2024-09-22T12:44Z) the Sun is at RA 180 deg, Dec 0 of
-  // date (DECISIONS); Earth-Sun distance 1.0035 AU that day (Astronomical Almanac 2024:
+  // date (docs/model.md); Earth-Sun distance 1.0035 AU that day (Astronomical Almanac 2024:
   // 1.00346). Tolerances: nutation (< 17") and aberration (20") are not modelled.
   SunParams sp;
   sp.earth_radius_m = 6378137.0;
@@ -237,7 +237,7 @@ TEST(Sun, ReportModelEclipseTableAndWhereTheReportsNumbersComeFrom) {
   // shadow boundary is where r(theta) sin(theta) = R; Kepler's equation turns that into a
   // time (closed form below, independent of the propagator). The report's table, sunlit
   // 0-1736 s and 3944-5677 s, is 18 s off these on each side: it was computed with the slip
-  // of its eq. (1) (sqrt(mu/r^3) for n), which DECISIONS fixes. Integrating that slipped
+  // of its eq. (1) (sqrt(mu/r^3) for n), which docs/model.md fixes. Integrating that slipped
   // equation here reproduces the report's 1736 s and 3944 s within 5 s, which shows the gap
   // is the slip and not the shadow or Sun model.
   const KeplerOrbit orbit(defaultOrbit());

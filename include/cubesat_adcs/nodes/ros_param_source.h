@@ -16,9 +16,11 @@ namespace adcs {
 /// (the package's config directory).
 class RosParamSource : public MapParamSource {
  public:
-  /// Throws ConfigError naming the first missing namespace or unsupported value.
+  /// Throws ConfigError naming the first missing namespace or unsupported value. The
+  /// `optional` namespaces (the side's override tree, plant/ or onboard/) may be absent.
   RosParamSource(const ros::NodeHandle& nh, const std::vector<std::string>& namespaces,
-                 const std::string& base_directory);
+                 const std::string& base_directory,
+                 const std::vector<std::string>& optional = {});
 
  private:
   void add(const std::string& key, const XmlRpc::XmlRpcValue& value);

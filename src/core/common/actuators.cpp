@@ -85,7 +85,7 @@ JetSet makeJetSet(double thrust_N, double isp_s, double min_impulse_bit_Ns,
       throw std::invalid_argument("inclinations_rad[jet " + idx + "]: must be finite");
     }
     const double delta = inclinations_rad[j];
-    // DECISIONS "Actuators": d = [0, -cos(delta), sin(delta)], delta from -Y in the y-z plane.
+    // docs/model.md "Actuators": d = [0, -cos(delta), sin(delta)], delta from -Y in the y-z plane.
     jets.direction_B[j] = Vec3(0.0, -std::cos(delta), std::sin(delta));
     jets.position_B[j] = positions_G[j] - com_G;
     jets.force_B.col(j) = thrust_N * jets.direction_B[j];

@@ -1,6 +1,8 @@
 #include "cubesat_adcs/core/common/map_param_source.h"
 
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 namespace adcs {
 
@@ -105,6 +107,35 @@ std::vector<std::string> MapParamSource::childKeys(const std::string& key) const
   }
   if (names.empty()) throw ConfigError(key + ": missing (expected a map)");
   return {names.begin(), names.end()};
+}
+
+}  // namespace adcs
+
+namespace adcs {
+
+std::string toText(const MapParamSource& config) {
+  std::ostringstream os;
+  os << std::setprecision(17);
+  for (const auto& [key, value] : config.values()) {
+    os << key << ": ";
+    if (const double* d = std::get_if<double>(&value)) {
+      os << *d;
+    } else if (const bool* b = std::get_if<bool>(&value)) {
+      os << (*b ? "true" : "false");
+    } else if (const std::string* t = std::get_if<std::string>(&value)) {
+      os << std::quoted(*t);
+    } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+      os << "[";
+      for (std::size_t i = 0; i < v->size(); ++i) os << (i ? ", " : "") << (*v)[i];
+      os << "]";
+    } else if (const auto* l = std::get_if<std::vector<std::string>>(&value)) {
+      os << "[";
+      for (std::size_t i = 0; i < l->size(); ++i) os << (i ? ", " : "") << std::quoted((*l)[i]);
+      os << "]";
+    }
+    os << "\n";
+  }
+  return os.str();
 }
 
 }  // namespace adcs

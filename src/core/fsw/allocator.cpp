@@ -150,7 +150,7 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
     const Vec4 cmd = -A_rw_pinv_ * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
     out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
   } else {
-    // Desaturation (DECISIONS): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
+    // Desaturation (docs/model.md): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
     Vec4 dump = -in.h_rw_Nms / params_.desaturation_tau_s;
     for (int i = 0; i < 4; ++i) {
       if (wheel_failed_[static_cast<std::size_t>(i)]) dump(i) = 0.0;

@@ -64,7 +64,7 @@ void AttitudeEstimator::propagateObserver(double dt_s, const Vec3& omega_gyro_B,
                                           const Vec3& T_p_B) {
   const double k_a = params_.k_a_1_s;
   const double k_b = params_.k_b_Nm_rad;
-  // DECISIONS eq. (35): w' = I^-1(-w x I w + d + T_p) + k_a (w_g - w), d' = k_b (w_g - w).
+  // docs/model.md eq. (35): w' = I^-1(-w x I w + d + T_p) + k_a (w_g - w), d' = k_b (w_g - w).
   auto f = [&](const Vec3& w, const Vec3& d, Vec3& w_dot, Vec3& d_dot) {
     const Vec3 innovation = omega_gyro_B - w;
     w_dot = inertia_inv_B_ * (-w.cross(inertia_B_ * w) + d + T_p_B) + k_a * innovation;

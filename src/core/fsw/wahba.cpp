@@ -78,7 +78,7 @@ Mat3 attitudeFromProfileMatrix(const Mat3& B) {
   }
   const Mat3& U = svd.matrixU();
   const Mat3& V = svd.matrixV();
-  // DECISIONS "Attitude determination": A = U diag(1, 1, det U det V) V^T, a proper
+  // docs/model.md "Attitude determination": A = U diag(1, 1, det U det V) V^T, a proper
   // rotation even when U V^T is a reflection.
   const Vec3 d(1.0, 1.0, U.determinant() * V.determinant() < 0.0 ? -1.0 : 1.0);
   return U * d.asDiagonal() * V.transpose();

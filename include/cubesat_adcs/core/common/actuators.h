@@ -9,7 +9,7 @@
 
 namespace adcs {
 
-/// Four constant-thrust on/off jets (report section 6.1, DECISIONS "Actuators").
+/// Four constant-thrust on/off jets (report section 6.1, docs/model.md "Actuators").
 struct JetSet {
   double thrust_N = 0.0;              ///< thrust of one open jet [N]
   double isp_s = 0.0;                 ///< specific impulse [s]

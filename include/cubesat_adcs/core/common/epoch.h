@@ -1,5 +1,5 @@
 // Time: the mission epoch, UTC <-> Julian dates and UNIX time, and Earth orientation
-// (GMST, obliquity) through ERFA. UT1 = UTC is assumed (DECISIONS "Epoch, time").
+// (GMST, obliquity) through ERFA. UT1 = UTC is assumed (docs/model.md "Epoch, time, Earth rotation, Sun").
 #pragma once
 
 #include <string>

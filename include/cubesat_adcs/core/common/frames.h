@@ -1,4 +1,4 @@
-// Mission reference frames (DECISIONS "Frames"): ECEF, LVLH and SUN as DCMs from ECI.
+// Mission reference frames (docs/model.md "Frames"): ECEF, LVLH and SUN as DCMs from ECI.
 #pragma once
 
 #include "cubesat_adcs/core/common/types.h"

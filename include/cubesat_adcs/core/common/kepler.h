@@ -1,4 +1,4 @@
-// Keplerian orbit (report section 2, DECISIONS "Orbit"): closed-form propagation through
+// Keplerian orbit (report section 2, docs/model.md "Orbit"): closed-form propagation through
 // Kepler's equation, position and velocity in ECI from the perifocal frame
 // A_P/N = R3(argp) R1(i) R3(RAAN).
 #pragma once

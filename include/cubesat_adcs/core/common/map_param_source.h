@@ -43,6 +43,10 @@ class MapParamSource : public ParamSource {
 
  private:
   friend MapParamSource sideView(const MapParamSource& all, ConfigSide side);
+
+/// Every leaf as a "key: value" line (YAML flow values), sorted by key: what a run used,
+/// for the bag's metadata and a campaign's stored inputs.
+std::string toText(const MapParamSource& config);
   const Value& find(const std::string& key, const char* expected) const;
   std::map<std::string, Value> values_;
   std::string base_;
@@ -55,5 +59,9 @@ const char* configSideName(ConfigSide side);  ///< "plant" | "onboard"
 /// side's own overrides leaf by leaf (a leaf "plant/a/b" replaces "a/b"). Error messages name
 /// an overridden key as written ("plant/a/b").
 MapParamSource sideView(const MapParamSource& all, ConfigSide side);
+
+/// Every leaf as a "key: value" line (YAML flow values), sorted by key: what a run used,
+/// for the bag's metadata and a campaign's stored inputs.
+std::string toText(const MapParamSource& config);
 
 }  // namespace adcs

@@ -1,4 +1,4 @@
-// Elementary rotations and DCM helpers. Convention (DECISIONS "Frames"): a DCM A_XY maps
+// Elementary rotations and DCM helpers. Convention (docs/model.md "Frames"): a DCM A_XY maps
 // components in frame Y to components in frame X; R1, R2, R3 are the report's frame
 // rotations with R1's sign typo fixed: R1(a) = [[1,0,0],[0,c,s],[0,-s,c]].
 #pragma once

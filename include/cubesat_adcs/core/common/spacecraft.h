@@ -1,4 +1,4 @@
-// Rigid spacecraft model (report section 4, table 3; DECISIONS "Spacecraft").
+// Rigid spacecraft model (report section 4, table 3; docs/model.md "Spacecraft").
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// The Sun (DECISIONS "Sun"): the ERFA ephemeris or the report's circular model, and the
+// The Sun (docs/model.md "Epoch, time, Earth rotation, Sun"): the ERFA ephemeris or the report's circular model, and the
 // Earth's shadow (cylindrical, or conical with the lit fraction in the penumbra).
 // ECI in this project is the mean equator and equinox of the epoch: the frame GMST is
 // measured in (ECEF = R3(GMST) ECI), so the ephemeris is precessed from ICRS to it once.

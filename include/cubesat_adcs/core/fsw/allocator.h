@@ -1,10 +1,10 @@
 // Flight-software torque allocation: turns the commanded control torque T_c into jet
 // on/off states and reaction-wheel momentum rates (report sections 6.1-6.2, eqs. 13-16,
-// DECISIONS "Actuators"), and reports the torque actually delivered for the observer.
+// docs/model.md "Actuators"), and reports the torque actually delivered for the observer.
 //
-// Delivered torque T_p. The truth dynamics (DECISIONS "Actuators") is
+// Delivered torque T_p. The truth dynamics (docs/model.md "Actuators") is
 //   I w_dot = T_ext + T_jets - w x (I w + A h) - A h_dot,
-// and the extended state observer (DECISIONS "Extended state observer") models it as
+// and the extended state observer (docs/model.md "Attitude determination") models it as
 //   I w_dot = -w x I w + T_p + T_ext.
 // T_p is therefore defined as T_p = T_jets - A h_dot - w x A h, with A = A_RW, h the
 // measured wheel momenta, h_dot the commanded (clamped) wheel momentum rates and w the
@@ -59,7 +59,7 @@ class JetSelector {
 /// Convenience: JetSelector(jets).select(T_c_B).
 JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B);
 
-/// Desaturation law parameters (DECISIONS "Actuators", config/allocation.yaml). When and for
+/// Desaturation law parameters (docs/model.md "Actuators", config/allocation.yaml). When and for
 /// how long to desaturate is the mode machine's decision (ModeParams, config/control.yaml).
 struct AllocationParams {
   double desaturation_tau_s = 0.0;  ///< tau_d in h_dot = -h / tau_d [s]
@@ -71,7 +71,7 @@ void validate(const AllocationParams& params);
 /// Load "allocation/..." (reader positioned at `allocation`); ConfigError names the key.
 AllocationParams loadAllocationParams(const ParamReader& r);
 
-/// True when any |h_i| > fraction * max_momentum_Nms (DECISIONS: fraction 0.8).
+/// True when any |h_i| > fraction * max_momentum_Nms (docs/model.md: fraction 0.8).
 bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction);
 
 /// Inputs of one allocation step (flight-software knowledge only).

@@ -1,4 +1,4 @@
-// Attitude control laws of the flight software (report section 9, DECISIONS "Control").
+// Attitude control laws of the flight software (report section 9, docs/model.md "Control").
 // Every law returns the commanded control torque T_c_B [N m] in BODY axes; turning it into
 // jet openings or wheel torques is the allocator's job.
 #pragma once
@@ -84,7 +84,7 @@ struct PointingResult {
   Vec3 omega_ref_B = Vec3::Zero();  ///< target angular velocity in BODY axes [rad/s]
 };
 
-/// Pointing / slew PD law (eqs. 37-38, DECISIONS fixes). A_e = A_BN_est A_TN^T;
+/// Pointing / slew PD law (eqs. 37-38, docs/model.md fixes). A_e = A_BN_est A_TN^T;
 /// T_c,i = -kp_i alpha_i - kd_i (w_i - w_ref_i), with w_ref_B = A_e omega_TN_T: the target
 /// frame's angular velocity w.r.t. inertial, given in TARGET axes, rotated into BODY (equal
 /// to the report's w_bar when BODY and TARGET are aligned). Each component is clamped to

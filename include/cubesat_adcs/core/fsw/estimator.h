@@ -1,5 +1,5 @@
-// Flight-side attitude determination (report section 8, DECISIONS "Attitude
-// determination"): Wahba solution from a valid star-tracker sample, gyro propagation of
+// Flight-side attitude determination (report section 8, docs/model.md
+// "Attitude determination"): Wahba solution from a valid star-tracker sample, gyro propagation of
 // the last solution otherwise, and the extended state observer of report eq. (35) for the
 // body rate and the disturbance torque.
 #pragma once

@@ -1,5 +1,5 @@
 // On-board guidance of the flight software: what it knows about the orbit and the Sun
-// without looking at the truth (ARCHITECTURE "node graph"): the configured orbit and Sun
+// without looking at the truth (docs/architecture.md "Node graph"): the configured orbit and Sun
 // models propagated on board, the eclipse state, pericenter passages and the LVLH and SUN
 // target frames with their angular velocities.
 #pragma once
@@ -21,7 +21,7 @@ struct GuidanceSample {
   Mat3 A_LN = Mat3::Identity();      ///< ECI -> LVLH (Earth-pointing target)
   Vec3 omega_LN_L = Vec3::Zero();    ///< LVLH rate, LVLH axes [rad/s]
   Mat3 A_SN = Mat3::Identity();      ///< ECI -> SUN (Sun-pointing target)
-  Vec3 omega_SN_S = Vec3::Zero();    ///< SUN frame rate, SUN axes [rad/s] (DECISIONS)
+  Vec3 omega_SN_S = Vec3::Zero();    ///< SUN frame rate, SUN axes [rad/s] (docs/model.md)
 };
 
 class OnboardGuidance {

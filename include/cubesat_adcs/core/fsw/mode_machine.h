@@ -1,4 +1,4 @@
-// Mode machine of the flight software's mode manager (ARCHITECTURE "Modes", DECISIONS
+// Mode machine of the flight software's mode manager (docs/architecture.md "Modes", docs/model.md
 // "Control"). ROS-free: time and inputs are passed in, transitions are returned for the
 // caller to log and publish.
 //

@@ -1,5 +1,5 @@
-// Wahba's problem by SVD (report eqs. 32-33 as fixed by DECISIONS "Attitude
-// determination"): the DCM A_BN minimising sum_i w_i |s_i - A v_i|^2.
+// Wahba's problem by SVD (report eqs. 32-33 as fixed by docs/model.md
+// "Attitude determination"): the DCM A_BN minimising sum_i w_i |s_i - A v_i|^2.
 #pragma once
 
 #include <vector>

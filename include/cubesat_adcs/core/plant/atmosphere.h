@@ -1,4 +1,4 @@
-// Exponential atmosphere of the report's table 9 / eq. (18) with DECISIONS's row rule.
+// Exponential atmosphere of the report's table 9 / eq. (18) with docs/model.md's row rule.
 #pragma once
 
 #include <vector>

@@ -1,4 +1,4 @@
-// Three-axis rate gyro model (STIM300), report section 5.1 eq. (7), DECISIONS "Sensors":
+// Three-axis rate gyro model (STIM300), report section 5.1 eq. (7), docs/model.md "Sensors":
 // w_gyro = w + n + b, n white with sigma = ARW / sqrt(t_s) per axis, b a random walk
 // b_{k+1} = b_k + RRW sqrt(t_s) eta started from b(0).
 #pragma once

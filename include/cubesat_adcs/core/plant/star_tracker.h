@@ -1,4 +1,4 @@
-// Star tracker model (Terma T1), report section 5.2 eqs. (8)-(11), DECISIONS "Sensors".
+// Star tracker model (Terma T1), report section 5.2 eqs. (8)-(11), docs/model.md "Sensors".
 // No catalogue: each sample draws random stars inside the field of view, returns their
 // exact inertial directions v_N (the "catalogue") and their noisy BODY directions s_B.
 #pragma once

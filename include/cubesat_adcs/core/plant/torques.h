@@ -1,4 +1,4 @@
-// Perturbation torques (report section 7, DECISIONS "Perturbation torques"), each
+// Perturbation torques (report section 7, docs/model.md "Perturbation torques"), each
 // available separately for logging and for the report's figures 2-3.
 #pragma once
 

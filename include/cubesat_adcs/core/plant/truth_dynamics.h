@@ -1,4 +1,4 @@
-// Truth rigid-body dynamics with four reaction wheels and four jets (DECISIONS
+// Truth rigid-body dynamics with four reaction wheels and four jets (docs/model.md
 // "Actuators": the full coupled form), fixed-step RK4 with the DCM re-orthonormalised
 // after every step. The actuator command is held over the step.
 #pragma once

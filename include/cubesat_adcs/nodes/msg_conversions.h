@@ -1,0 +1,84 @@
+// The only place where ROS messages meet core types. fromMsg() validates every field it
+// reads and throws BadMessage naming the field (so a malformed message is rejected before
+// it reaches a stage, and validated once); toMsg() fills every field of the message.
+// Stamps: toMsg() takes the tick's stamp; fromMsg() of a message whose core struct carries a
+// time takes the TickClock and derives t_s from header.stamp (BadMessage when off the grid).
+#pragma once
+
+#include <cubesat_adcs/ActuatorCommand.h>
+#include <cubesat_adcs/AttitudeEstimate.h>
+#include <cubesat_adcs/Disturbances.h>
+#include <cubesat_adcs/InjectFault.h>
+#include <cubesat_adcs/ModeStatus.h>
+#include <cubesat_adcs/StarTrackerMeasurement.h>
+#include <cubesat_adcs/TorqueCommand.h>
+#include <cubesat_adcs/TruthState.h>
+#include <cubesat_adcs/WheelMeasurement.h>
+#include <geometry_msgs/Quaternion.h>
+#include <geometry_msgs/Vector3.h>
+#include <sensor_msgs/Imu.h>
+
+#include <boost/array.hpp>
+#include <string>
+
+#include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/fsw/estimator.h"
+#include "cubesat_adcs/core/fsw/mode_manager.h"
+#include "cubesat_adcs/core/plant/faults.h"
+#include "cubesat_adcs/core/plant/stages.h"
+#include "cubesat_adcs/nodes/tick_clock.h"
+
+namespace adcs::nodes {
+
+// ---- fields
+geometry_msgs::Vector3 toMsg(const Vec3& v);
+/// Throws BadMessage "<field>: non-finite component".
+Vec3 fromMsg(const geometry_msgs::Vector3& v, const std::string& field);
+/// Also a unit vector (to 1e-6).
+Vec3 unitFromMsg(const geometry_msgs::Vector3& v, const std::string& field);
+/// Row-major 9 numbers.
+boost::array<double, 9> toArray(const Mat3& A);
+/// Row-major 9 numbers -> DCM; throws BadMessage naming `field` when not a rotation.
+Mat3 dcmFromArray(const boost::array<double, 9>& a, const std::string& field);
+/// Orientation of the frame whose DCM from ECI is A_BN, as tf and geometry_msgs want it
+/// (Hamilton, the quaternion of A_BN^T).
+geometry_msgs::Quaternion orientationMsg(const Mat3& A_BN);
+
+// ---- plant side (sim/*)
+cubesat_adcs::TruthState toMsg(const TruthSample& truth, const ros::Time& stamp);
+/// Every field; tick must agree with header.stamp.
+TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock);
+cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& truth, const ros::Time& stamp);
+
+// ---- sensors and actuators (the hardware-in-the-loop interface)
+/// sensor_msgs/Imu as REP 145 wants it: no orientation (covariance[0] = -1), no
+/// acceleration, the rate with its noise variance sigma^2 on the diagonal.
+sensor_msgs::Imu toMsg(const GyroMeasurement& g, const ros::Time& stamp, double sigma_rad_s);
+GyroMeasurement fromMsg(const sensor_msgs::Imu& m);
+cubesat_adcs::StarTrackerMeasurement toMsg(const StarTrackerMeasurement& s, const ros::Time& stamp);
+StarTrackerMeasurement fromMsg(const cubesat_adcs::StarTrackerMeasurement& m);
+cubesat_adcs::WheelMeasurement toMsg(const WheelMeasurement& w, const ros::Time& stamp);
+WheelMeasurement fromMsg(const cubesat_adcs::WheelMeasurement& m);
+cubesat_adcs::ActuatorCommand toMsg(const ActuatorCommand& c, const ros::Time& stamp);
+ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m);
+
+// ---- flight software (fsw/*)
+cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time& stamp);
+AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickClock& clock);
+cubesat_adcs::TorqueCommand toMsg(const TorqueCommand& c, const ros::Time& stamp);
+/// The transition is not carried (fsw/mode carries it).
+TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clock);
+cubesat_adcs::ModeStatus toMsg(const Transition& t, const ros::Time& stamp, bool commanded);
+
+// ---- enums (tied to the message constants by static_assert in the .cpp)
+Mode modeFromMsg(std::uint8_t value, const std::string& field);
+PointingTarget targetFromMsg(std::uint8_t value, const std::string& field);
+ActuatorConfig actuatorsFromMsg(std::uint8_t value, const std::string& field);
+std::uint8_t toMsg(ActuatorConfig a);
+
+// ---- fault injection
+/// Throws std::invalid_argument naming the field (kind, unit, start, duration, gyro_bias).
+Fault fromMsg(const cubesat_adcs::InjectFault::Request& req);
+cubesat_adcs::InjectFault::Request toMsg(const Fault& f);
+
+}  // namespace adcs::nodes

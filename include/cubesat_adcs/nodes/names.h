@@ -1,0 +1,74 @@
+// Every ROS name of the graph in one place: node, topic, service and frame names, the
+// parameters every node reads and the configuration namespaces of each side. The launch
+// files use the same strings (test_names checks them against launch/*.launch).
+#pragma once
+
+#include <array>
+
+namespace adcs::names {
+
+// ---- nodes
+inline constexpr const char* kTruthDynamics = "truth_dynamics";
+inline constexpr const char* kGyro = "gyro";
+inline constexpr const char* kStarTracker = "star_tracker";
+inline constexpr const char* kEstimator = "estimator";
+inline constexpr const char* kModeManager = "mode_manager";
+inline constexpr const char* kAllocator = "allocator";
+inline constexpr const char* kMissionMonitor = "mission_monitor";
+inline constexpr const char* kMissionRecorder = "mission_recorder";
+/// The nodes the truth waits for (adcs/ready) before the first tick, unless the launch
+/// names others (~required_nodes).
+inline constexpr std::array<const char*, 5> kRequiredNodes = {kGyro, kStarTracker, kEstimator,
+                                                              kModeManager, kAllocator};
+
+// ---- topics (relative: a launch may push the whole graph into a namespace)
+inline constexpr const char* kClock = "/clock";
+inline constexpr const char* kTruthState = "sim/state";
+inline constexpr const char* kDisturbances = "sim/disturbances";
+inline constexpr const char* kAppliedCommand = "sim/applied_command";
+inline constexpr const char* kMissionStatus = "sim/mission_status";
+inline constexpr const char* kGyroTopic = "sensors/gyro";
+inline constexpr const char* kStarTrackerTopic = "sensors/star_tracker";
+inline constexpr const char* kWheels = "sensors/wheels";
+inline constexpr const char* kAttitude = "fsw/attitude";
+inline constexpr const char* kTorqueCommand = "fsw/torque_command";
+inline constexpr const char* kMode = "fsw/mode";
+inline constexpr const char* kActuatorCommand = "actuators/command";
+inline constexpr const char* kReady = "adcs/ready";
+inline constexpr const char* kMetadata = "adcs/metadata";
+
+// ---- services
+inline constexpr const char* kInjectFault = "sim/inject_fault";
+inline constexpr const char* kSetMode = "fsw/set_mode";
+inline constexpr const char* kGetStatus = "fsw/get_status";
+
+// ---- tf frames
+inline constexpr const char* kFrameEci = "eci";
+inline constexpr const char* kFrameEcef = "ecef";
+inline constexpr const char* kFrameLvlh = "lvlh";
+inline constexpr const char* kFrameSun = "sun";
+inline constexpr const char* kFrameBody = "body";
+inline constexpr const char* kFrameBodyEstimate = "body_est";
+inline constexpr const char* kFrameStarTracker = "star_tracker";
+inline constexpr const char* kFrameJetPrefix = "jet_";  ///< jet_1 .. jet_4
+inline constexpr const char* kFrameWheelPrefix = "rw_";  ///< rw_1 .. rw_4
+
+// ---- parameters
+/// Directory of config/*.yaml (relative file names such as the IGRF file resolve there).
+inline constexpr const char* kConfigDirParam = "/adcs/config_dir";
+/// Set by launch/mission.launch in_process:=true: the nodelet manager every publisher of the
+/// graph lives in (all messages then carry its caller id).
+inline constexpr const char* kManagerParam = "/adcs/manager";
+/// Private: accept inputs only from this publisher (e.g. /player for a replayed bag).
+inline constexpr const char* kTrustedPublisherParam = "trusted_publisher";
+
+/// Configuration namespaces each side loads from the parameter server (config/*.yaml), and
+/// the side's override tree ("plant" / "onboard", optional). The flight software never
+/// loads "plant".
+inline constexpr std::array<const char*, 6> kPlantNamespaces = {
+    "mission", "orbit", "environment", "spacecraft", "actuators", "sensors"};
+inline constexpr std::array<const char*, 9> kOnboardNamespaces = {
+    "mission", "orbit", "environment", "spacecraft", "actuators",
+    "sensors", "estimator", "control", "allocation"};
+
+}  // namespace adcs::names

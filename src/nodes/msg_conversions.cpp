@@ -1,0 +1,413 @@
+#include "cubesat_adcs/nodes/msg_conversions.h"
+
+#include <cmath>
+#include <limits>
+
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/nodes/names.h"
+
+namespace adcs::nodes {
+
+// The core enums and the message constants are one definition: a change on either side
+// that breaks the correspondence does not compile.
+using ModeMsg = cubesat_adcs::ModeStatus;
+static_assert(static_cast<int>(Mode::DETUMBLE_COARSE) == ModeMsg::MODE_DETUMBLE_COARSE);
+static_assert(static_cast<int>(Mode::DETUMBLE_FINE) == ModeMsg::MODE_DETUMBLE_FINE);
+static_assert(static_cast<int>(Mode::SLEW) == ModeMsg::MODE_SLEW);
+static_assert(static_cast<int>(Mode::SUN_POINTING) == ModeMsg::MODE_SUN_POINTING);
+static_assert(static_cast<int>(Mode::EARTH_POINTING) == ModeMsg::MODE_EARTH_POINTING);
+static_assert(static_cast<int>(Mode::DESATURATION) == ModeMsg::MODE_DESATURATION);
+static_assert(static_cast<int>(Mode::SAFE) == ModeMsg::MODE_SAFE);
+static_assert(kModeCount == ModeMsg::MODE_SAFE + 1);
+using TorqueMsg = cubesat_adcs::TorqueCommand;
+static_assert(static_cast<int>(PointingTarget::NONE) == TorqueMsg::TARGET_NONE);
+static_assert(static_cast<int>(PointingTarget::SUN) == TorqueMsg::TARGET_SUN);
+static_assert(static_cast<int>(PointingTarget::LVLH) == TorqueMsg::TARGET_LVLH);
+using FaultMsg = cubesat_adcs::InjectFault::Request;
+static_assert(static_cast<int>(FaultKind::JET_STUCK_OFF) == FaultMsg::JET_STUCK_OFF);
+static_assert(static_cast<int>(FaultKind::JET_STUCK_ON) == FaultMsg::JET_STUCK_ON);
+static_assert(static_cast<int>(FaultKind::WHEEL_FAILED) == FaultMsg::WHEEL_FAILED);
+static_assert(static_cast<int>(FaultKind::STAR_TRACKER_BLACKOUT) == FaultMsg::STAR_TRACKER_BLACKOUT);
+static_assert(static_cast<int>(FaultKind::GYRO_BIAS_STEP) == FaultMsg::GYRO_BIAS_STEP);
+using EstimateMsg = cubesat_adcs::AttitudeEstimate;
+static_assert(static_cast<int>(AttitudeSource::NONE) == EstimateMsg::SOURCE_NONE);
+static_assert(static_cast<int>(AttitudeSource::STAR_TRACKER) == EstimateMsg::SOURCE_STAR_TRACKER);
+static_assert(static_cast<int>(AttitudeSource::GYRO_PROPAGATION) ==
+              EstimateMsg::SOURCE_GYRO_PROPAGATION);
+
+namespace {
+double finite(double x, const std::string& field) {
+  if (!std::isfinite(x)) throw BadMessage(field + ": not finite");
+  return x;
+}
+Vec4 fromArray4(const boost::array<double, 4>& a, const std::string& field) {
+  const Vec4 v(a[0], a[1], a[2], a[3]);
+  if (!v.allFinite()) throw BadMessage(field + ": non-finite element");
+  return v;
+}
+boost::array<double, 4> toArray4(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
+geometry_msgs::Point toPoint(const Vec3& v) {
+  geometry_msgs::Point p;
+  p.x = v.x();
+  p.y = v.y();
+  p.z = v.z();
+  return p;
+}
+/// The tick of header.stamp and its time; BadMessage when off the grid.
+double timeOf(const std_msgs::Header& h, const TickClock& clock, long* tick = nullptr) {
+  const long k = clock.tickOf(h.stamp);
+  if (tick != nullptr) *tick = k;
+  return clock.time_s(k);
+}
+std_msgs::Header header(const ros::Time& stamp, const char* frame) {
+  std_msgs::Header h;
+  h.stamp = stamp;
+  h.frame_id = frame;
+  return h;
+}
+}  // namespace
+
+geometry_msgs::Vector3 toMsg(const Vec3& v) {
+  geometry_msgs::Vector3 m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+
+Vec3 fromMsg(const geometry_msgs::Vector3& m, const std::string& field) {
+  const Vec3 v(m.x, m.y, m.z);
+  if (!v.allFinite()) throw BadMessage(field + ": non-finite component");
+  return v;
+}
+
+Vec3 unitFromMsg(const geometry_msgs::Vector3& m, const std::string& field) {
+  const Vec3 v = fromMsg(m, field);
+  if (std::abs(v.norm() - 1.0) > 1e-6) throw BadMessage(field + ": not a unit vector");
+  return v;
+}
+
+boost::array<double, 9> toArray(const Mat3& A) {
+  boost::array<double, 9> a{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a[static_cast<std::size_t>(3 * i + j)] = A(i, j);
+  }
+  return a;
+}
+
+Mat3 dcmFromArray(const boost::array<double, 9>& a, const std::string& field) {
+  Mat3 A;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) A(i, j) = a[static_cast<std::size_t>(3 * i + j)];
+  }
+  if (!A.allFinite()) throw BadMessage(field + ": non-finite element");
+  if (!isRotation(A, 1e-6)) throw BadMessage(field + ": not a rotation matrix");
+  return A;
+}
+
+geometry_msgs::Quaternion orientationMsg(const Mat3& A_BN) {
+  const Eigen::Quaterniond q = orientationQuaternion(A_BN);
+  geometry_msgs::Quaternion m;
+  m.x = q.x();
+  m.y = q.y();
+  m.z = q.z();
+  m.w = q.w();
+  return m;
+}
+
+// ------------------------------------------------------------------ plant side
+cubesat_adcs::TruthState toMsg(const TruthSample& t, const ros::Time& stamp) {
+  cubesat_adcs::TruthState s;
+  s.header = header(stamp, names::kFrameEci);
+  s.tick = static_cast<std::uint64_t>(t.tick);
+  s.A_BN = toArray(t.state.A_BN);
+  s.omega_BN_B = toMsg(t.state.omega_BN_B);
+  s.h_rw = toArray4(t.state.h_rw_Nms);
+  s.propellant_used = t.state.propellant_used_kg;
+  const EnvironmentSample& e = t.environment;
+  s.r_N = toPoint(e.orbit.r_N);
+  s.v_N = toMsg(e.orbit.v_N);
+  s.true_anomaly = e.orbit.true_anomaly_rad;
+  s.sun_dir_N = toMsg(e.sun_dir_N);
+  s.lit_fraction = e.lit_fraction;
+  s.b_N = toMsg(e.b_N_T);
+  s.gmst = e.gmst_rad;
+  s.H_N = toMsg(t.H_N_Nms);
+  s.star_tracker_blackout = t.sensor_faults.star_tracker_blackout;
+  s.gyro_bias_fault_B = toMsg(t.sensor_faults.gyro_bias_rad_s);
+  return s;
+}
+
+TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock) {
+  TruthSample t;
+  t.t_s = timeOf(m.header, clock, &t.tick);
+  if (m.tick != static_cast<std::uint64_t>(t.tick)) {
+    throw BadMessage("tick: " + std::to_string(m.tick) + " disagrees with header.stamp (tick " +
+                     std::to_string(t.tick) + ")");
+  }
+  t.state.t_s = t.t_s;
+  t.state.A_BN = dcmFromArray(m.A_BN, "A_BN");
+  t.state.omega_BN_B = fromMsg(m.omega_BN_B, "omega_BN_B");
+  t.state.h_rw_Nms = fromArray4(m.h_rw, "h_rw");
+  if (!(std::isfinite(m.propellant_used) && m.propellant_used >= 0.0)) {
+    throw BadMessage("propellant_used: must be finite and non-negative");
+  }
+  t.state.propellant_used_kg = m.propellant_used;
+  EnvironmentSample& e = t.environment;
+  e.t_s = t.t_s;
+  e.orbit.r_N = Vec3(m.r_N.x, m.r_N.y, m.r_N.z);
+  if (!e.orbit.r_N.allFinite()) throw BadMessage("r_N: non-finite component");
+  if (e.orbit.r_N.norm() < 6.0e6) throw BadMessage("r_N: inside the Earth");
+  e.orbit.radius_m = e.orbit.r_N.norm();
+  e.orbit.v_N = fromMsg(m.v_N, "v_N");
+  e.orbit.true_anomaly_rad = finite(m.true_anomaly, "true_anomaly");
+  e.sun_dir_N = unitFromMsg(m.sun_dir_N, "sun_dir_N");
+  if (!(m.lit_fraction >= 0.0 && m.lit_fraction <= 1.0)) {
+    throw BadMessage("lit_fraction: outside [0, 1]");
+  }
+  e.lit_fraction = m.lit_fraction;
+  e.b_N_T = fromMsg(m.b_N, "b_N");
+  e.gmst_rad = finite(m.gmst, "gmst");
+  t.H_N_Nms = fromMsg(m.H_N, "H_N");
+  t.sensor_faults.star_tracker_blackout = m.star_tracker_blackout;
+  t.sensor_faults.gyro_bias_rad_s = fromMsg(m.gyro_bias_fault_B, "gyro_bias_fault_B");
+  return t;
+}
+
+cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& t, const ros::Time& stamp) {
+  cubesat_adcs::Disturbances d;
+  d.header = header(stamp, names::kFrameBody);
+  d.gravity_gradient = toMsg(t.disturbances.gg_B);
+  d.drag = toMsg(t.disturbances.ad_B);
+  d.magnetic = toMsg(t.disturbances.mf_B);
+  d.srp = toMsg(t.disturbances.srp_B);
+  d.total = toMsg(t.disturbances.total_B());
+  d.density = t.environment.density_kg_m3;
+  d.gust_N = toMsg(t.environment.gust_N);
+  return d;
+}
+
+// ------------------------------------------------------------------ sensors, actuators
+sensor_msgs::Imu toMsg(const GyroMeasurement& g, const ros::Time& stamp, double sigma_rad_s) {
+  sensor_msgs::Imu imu;
+  imu.header = header(stamp, names::kFrameBody);
+  imu.orientation_covariance[0] = -1.0;          // REP 145: no orientation
+  imu.linear_acceleration_covariance[0] = -1.0;  // no accelerometer
+  imu.angular_velocity = toMsg(g.omega_B_rad_s);
+  for (std::size_t i = 0; i < 3; ++i) imu.angular_velocity_covariance[4 * i] = sigma_rad_s * sigma_rad_s;
+  return imu;
+}
+
+GyroMeasurement fromMsg(const sensor_msgs::Imu& m) {
+  GyroMeasurement g;
+  g.omega_B_rad_s = fromMsg(m.angular_velocity, "angular_velocity");
+  fromMsg(m.linear_acceleration, "linear_acceleration");
+  const Eigen::Vector4d q(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w);
+  if (!q.allFinite()) throw BadMessage("orientation: non-finite component");
+  const std::pair<const boost::array<double, 9>*, const char*> covariances[] = {
+      {&m.orientation_covariance, "orientation_covariance"},
+      {&m.angular_velocity_covariance, "angular_velocity_covariance"},
+      {&m.linear_acceleration_covariance, "linear_acceleration_covariance"}};
+  for (const auto& [cov, name] : covariances) {
+    for (double c : *cov) finite(c, name);
+  }
+  return g;
+}
+
+cubesat_adcs::StarTrackerMeasurement toMsg(const StarTrackerMeasurement& s, const ros::Time& stamp) {
+  cubesat_adcs::StarTrackerMeasurement m;
+  m.header = header(stamp, names::kFrameStarTracker);
+  m.valid = s.valid;
+  m.sun_in_fov = s.sun_in_fov;
+  m.earth_in_fov = s.earth_in_fov;
+  for (std::size_t i = 0; i < kStarsPerSample; ++i) {
+    m.v_N[i] = toMsg(s.v_N[i]);
+    m.s_B[i] = toMsg(s.s_B[i]);
+  }
+  return m;
+}
+
+StarTrackerMeasurement fromMsg(const cubesat_adcs::StarTrackerMeasurement& m) {
+  StarTrackerMeasurement s;
+  s.valid = m.valid;
+  s.sun_in_fov = m.sun_in_fov;
+  s.earth_in_fov = m.earth_in_fov;
+  for (std::size_t i = 0; i < kStarsPerSample; ++i) {
+    // A valid sample carries unit vectors; an invalid one zeros (checked finite only).
+    s.v_N[i] = m.valid ? unitFromMsg(m.v_N[i], "v_N") : fromMsg(m.v_N[i], "v_N");
+    s.s_B[i] = m.valid ? unitFromMsg(m.s_B[i], "s_B") : fromMsg(m.s_B[i], "s_B");
+  }
+  return s;
+}
+
+cubesat_adcs::WheelMeasurement toMsg(const WheelMeasurement& w, const ros::Time& stamp) {
+  cubesat_adcs::WheelMeasurement m;
+  m.header = header(stamp, names::kFrameBody);
+  m.h_rw = toArray4(w.h_rw_Nms);
+  return m;
+}
+
+WheelMeasurement fromMsg(const cubesat_adcs::WheelMeasurement& m) {
+  WheelMeasurement w;
+  w.h_rw_Nms = fromArray4(m.h_rw, "h_rw");
+  return w;
+}
+
+cubesat_adcs::ActuatorCommand toMsg(const ActuatorCommand& c, const ros::Time& stamp) {
+  cubesat_adcs::ActuatorCommand m;
+  m.header = header(stamp, names::kFrameBody);
+  for (std::size_t j = 0; j < 4; ++j) m.jet_on[j] = c.jet_on[j];
+  m.h_dot_rw = toArray4(c.h_dot_rw_Nm);
+  m.jet_torque_B = toMsg(c.T_jets_B);
+  m.delivered_torque_B = toMsg(c.T_p_B);
+  m.propellant_rate = c.propellant_rate_kg_s;
+  return m;
+}
+
+ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m) {
+  ActuatorCommand c;
+  for (std::size_t j = 0; j < 4; ++j) c.jet_on[j] = m.jet_on[j];
+  c.h_dot_rw_Nm = fromArray4(m.h_dot_rw, "h_dot_rw");
+  c.T_jets_B = fromMsg(m.jet_torque_B, "jet_torque_B");
+  c.T_p_B = fromMsg(m.delivered_torque_B, "delivered_torque_B");
+  if (!(std::isfinite(m.propellant_rate) && m.propellant_rate >= 0.0)) {
+    throw BadMessage("propellant_rate: must be finite and non-negative");
+  }
+  c.propellant_rate_kg_s = m.propellant_rate;
+  return c;
+}
+
+// ------------------------------------------------------------------ flight software
+cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time& stamp) {
+  cubesat_adcs::AttitudeEstimate m;
+  m.header = header(stamp, names::kFrameEci);
+  m.attitude_valid = e.attitude_valid;
+  m.source = static_cast<std::uint8_t>(e.attitude_source);
+  m.A_BN = toArray(e.A_BN);
+  m.orientation = orientationMsg(e.A_BN);
+  m.omega_BN_B = toMsg(e.omega_BN_B);
+  m.omega_gyro_B = toMsg(e.omega_gyro_B);
+  m.disturbance_B = toMsg(e.d_est_B);
+  m.time_since_fix = std::isfinite(e.time_since_fix_s) ? e.time_since_fix_s : -1.0;
+  return m;
+}
+
+AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickClock& clock) {
+  AttitudeEstimate e;
+  e.t_s = timeOf(m.header, clock);
+  e.attitude_valid = m.attitude_valid;
+  if (m.source > EstimateMsg::SOURCE_GYRO_PROPAGATION) {
+    throw BadMessage("source: unknown value " + std::to_string(m.source));
+  }
+  e.attitude_source = static_cast<AttitudeSource>(m.source);
+  // An invalid estimate carries the identity; either way A_BN must be a rotation.
+  e.A_BN = dcmFromArray(m.A_BN, "A_BN");
+  if (!m.attitude_valid) e.A_BN = Mat3::Identity();
+  const Eigen::Vector4d q(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w);
+  if (!q.allFinite() || std::abs(q.norm() - 1.0) > 1e-6) {
+    throw BadMessage("orientation: not a unit quaternion");
+  }
+  e.omega_BN_B = fromMsg(m.omega_BN_B, "omega_BN_B");
+  e.omega_gyro_B = fromMsg(m.omega_gyro_B, "omega_gyro_B");
+  e.d_est_B = fromMsg(m.disturbance_B, "disturbance_B");
+  finite(m.time_since_fix, "time_since_fix");
+  e.time_since_fix_s =
+      m.time_since_fix < 0.0 ? std::numeric_limits<double>::infinity() : m.time_since_fix;
+  return e;
+}
+
+cubesat_adcs::TorqueCommand toMsg(const TorqueCommand& c, const ros::Time& stamp) {
+  cubesat_adcs::TorqueCommand m;
+  m.header = header(stamp, names::kFrameBody);
+  m.mode = static_cast<std::uint8_t>(c.mode);
+  m.torque_B = toMsg(c.T_c_B);
+  m.actuators = toMsg(c.actuators);
+  m.desaturate = c.desaturate;
+  m.target = static_cast<std::uint8_t>(c.target);
+  m.A_TN = toArray(c.A_TN);
+  m.error_angle = c.error_angle_rad;
+  m.sunlit = c.sunlit;
+  m.pericenter_crossed = c.pericenter_crossed;
+  return m;
+}
+
+TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clock) {
+  TorqueCommand c;
+  c.t_s = timeOf(m.header, clock);
+  c.mode = modeFromMsg(m.mode, "mode");
+  c.T_c_B = fromMsg(m.torque_B, "torque_B");
+  c.actuators = actuatorsFromMsg(m.actuators, "actuators");
+  c.desaturate = m.desaturate;
+  c.target = targetFromMsg(m.target, "target");
+  c.A_TN = dcmFromArray(m.A_TN, "A_TN");
+  // NaN means "no error known" (no target, or no attitude yet); else an angle in [0, pi].
+  if (!std::isnan(m.error_angle) && !(m.error_angle >= 0.0 && m.error_angle <= kPi + 1e-9)) {
+    throw BadMessage("error_angle: must be in [0, pi] rad or NaN");
+  }
+  c.error_angle_rad = m.error_angle;
+  c.sunlit = m.sunlit;
+  c.pericenter_crossed = m.pericenter_crossed;
+  return c;
+}
+
+cubesat_adcs::ModeStatus toMsg(const Transition& t, const ros::Time& stamp, bool commanded) {
+  cubesat_adcs::ModeStatus m;
+  m.header.stamp = stamp;
+  m.previous_mode = static_cast<std::uint8_t>(t.from);
+  m.mode = static_cast<std::uint8_t>(t.to);
+  m.mode_name = modeName(t.to);
+  m.reason = t.reason;
+  m.commanded = commanded;
+  return m;
+}
+
+// ------------------------------------------------------------------ enums
+Mode modeFromMsg(std::uint8_t value, const std::string& field) {
+  if (value >= kModeCount) throw BadMessage(field + ": unknown mode " + std::to_string(value));
+  return static_cast<Mode>(value);
+}
+
+PointingTarget targetFromMsg(std::uint8_t value, const std::string& field) {
+  if (value > TorqueMsg::TARGET_LVLH) {
+    throw BadMessage(field + ": unknown target " + std::to_string(value));
+  }
+  return static_cast<PointingTarget>(value);
+}
+
+ActuatorConfig actuatorsFromMsg(std::uint8_t value, const std::string& field) {
+  if (value == TorqueMsg::ACTUATORS_JETS) return ActuatorConfig::kJets;
+  if (value == TorqueMsg::ACTUATORS_WHEELS_AND_JETS) return ActuatorConfig::kWheelsAndJets;
+  throw BadMessage(field + ": unknown actuator set " + std::to_string(value));
+}
+
+std::uint8_t toMsg(ActuatorConfig a) {
+  return a == ActuatorConfig::kJets ? TorqueMsg::ACTUATORS_JETS
+                                    : TorqueMsg::ACTUATORS_WHEELS_AND_JETS;
+}
+
+// ------------------------------------------------------------------ faults
+Fault fromMsg(const cubesat_adcs::InjectFault::Request& req) {
+  if (req.kind > FaultMsg::GYRO_BIAS_STEP) {
+    throw std::invalid_argument("kind: unknown fault kind " + std::to_string(req.kind));
+  }
+  Fault f;
+  f.kind = static_cast<FaultKind>(req.kind);
+  f.unit = req.unit;
+  f.start_s = req.start;
+  f.duration_s = req.duration == 0.0 ? std::numeric_limits<double>::infinity() : req.duration;
+  f.bias_rad_s = Vec3(req.gyro_bias.x, req.gyro_bias.y, req.gyro_bias.z);
+  validate(f);
+  return f;
+}
+
+cubesat_adcs::InjectFault::Request toMsg(const Fault& f) {
+  cubesat_adcs::InjectFault::Request req;
+  req.kind = static_cast<std::uint8_t>(f.kind);
+  req.unit = static_cast<std::uint8_t>(f.unit);
+  req.start = f.start_s;
+  req.duration = std::isfinite(f.duration_s) ? f.duration_s : 0.0;
+  req.gyro_bias = toMsg(f.bias_rad_s);
+  return req;
+}
+
+}  // namespace adcs::nodes

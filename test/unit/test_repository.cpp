@@ -1,0 +1,136 @@
+// Properties of the source tree itself:
+//  - The hardware-in-the-loop split holds in the code: no flight-software or common file
+//    includes a plant header, no common file includes a flight-software header, and adcs_fsw
+//    links adcs_common only (CMakeLists.txt). Flight software that could see the plant's
+//    headers could use its truth.
+//  - The repository stands alone: every document a file refers to exists in the tree, and
+//    a reference to a section of docs/*.md names a heading that exists.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kRoot = ADCS_SOURCE_DIR;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// Source, config, launch, script and doc files of the tree (not build output).
+std::vector<fs::path> treeFiles() {
+  std::vector<fs::path> out;
+  const std::set<std::string> skip = {".git", "catkin_ws", "runs", "__pycache__"};
+  for (auto it = fs::recursive_directory_iterator(kRoot); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->is_directory() && skip.count(it->path().filename().string()) != 0) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (!it->is_regular_file()) continue;
+    const std::string ext = it->path().extension().string();
+    if (ext == ".png" || ext == ".bag" || ext == ".pyc") continue;
+    out.push_back(it->path());
+  }
+  return out;
+}
+
+std::vector<std::string> includesOf(const fs::path& p) {
+  static const std::regex include(R"re(#include\s+"(cubesat_adcs/[^"]+)")re");
+  std::vector<std::string> out;
+  const std::string text = readFile(p);
+  for (std::sregex_iterator m(text.begin(), text.end(), include), end; m != end; ++m) {
+    out.push_back((*m)[1]);
+  }
+  return out;
+}
+
+void expectNoInclude(const std::vector<fs::path>& dirs, const std::string& forbidden) {
+  int checked = 0;
+  for (const fs::path& dir : dirs) {
+    for (const auto& entry : fs::recursive_directory_iterator(kRoot / dir)) {
+      if (!entry.is_regular_file()) continue;
+      ++checked;
+      for (const std::string& inc : includesOf(entry.path())) {
+        EXPECT_EQ(inc.rfind(forbidden, 0), std::string::npos)
+            << fs::relative(entry.path(), kRoot) << " includes " << inc;
+      }
+    }
+  }
+  EXPECT_GT(checked, 5) << "no files found under the checked directories";
+}
+
+TEST(Layering, FlightSoftwareIncludesNoPlantHeader) {
+  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"},
+                  "cubesat_adcs/core/plant/");
+  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"},
+                  "cubesat_adcs/core/mission/");
+}
+
+TEST(Layering, CommonIncludesNeitherSide) {
+  for (const char* side : {"cubesat_adcs/core/plant/", "cubesat_adcs/core/fsw/",
+                           "cubesat_adcs/core/mission/"}) {
+    expectNoInclude({"src/core/common", "include/cubesat_adcs/core/common"}, side);
+  }
+}
+
+TEST(Layering, PlantIncludesNoFlightSoftwareHeader) {
+  expectNoInclude({"src/core/plant", "include/cubesat_adcs/core/plant"}, "cubesat_adcs/core/fsw/");
+}
+
+TEST(Layering, FlightSoftwareLibraryLinksCommonOnly) {
+  const std::string cmake = readFile(kRoot / "CMakeLists.txt");
+  const std::regex link(R"re(target_link_libraries\(adcs_fsw([^)]*)\))re");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(cmake, m, link)) << "no target_link_libraries(adcs_fsw ...)";
+  std::istringstream words(m[1].str());
+  std::string w;
+  while (words >> w) {
+    if (w == "PUBLIC" || w == "PRIVATE" || w == "INTERFACE") continue;
+    EXPECT_EQ(w, "adcs_common") << "adcs_fsw links " << w;
+  }
+}
+
+TEST(Repository, EveryReferencedDocumentExists) {
+  // Documents outside the tree that earlier versions referred to must not come back.
+  const std::regex outside(R"re(\.\./shared|DECISIONS|ARCHITECTURE\.md|reference-report)re");
+  const std::regex doc(R"re((docs/[A-Za-z0-9_./-]+\.(md|dot|png)))re");
+  const std::regex section(R"re(docs/([a-z_]+)\.md[\s/#]*"([^"]+)")re");
+  int references = 0;
+  for (const fs::path& p : treeFiles()) {
+    if (p.filename() == "test_repository.cpp") continue;
+    const std::string text = readFile(p);
+    const std::string where = fs::relative(p, kRoot).string();
+    std::smatch m;
+    if (std::regex_search(text, m, outside)) {
+      ADD_FAILURE() << where << " refers to a document outside the repository: " << m[0];
+    }
+    for (std::sregex_iterator it(text.begin(), text.end(), doc), end; it != end; ++it) {
+      ++references;
+      EXPECT_TRUE(fs::exists(kRoot / (*it)[1].str())) << where << " refers to " << (*it)[1];
+    }
+    for (std::sregex_iterator it(text.begin(), text.end(), section), end; it != end; ++it) {
+      const fs::path target = kRoot / "docs" / ((*it)[1].str() + ".md");
+      if (!fs::exists(target)) continue;  // reported above
+      // The section name may continue on the next comment line ("... \n// rest").
+      std::string name = std::regex_replace((*it)[2].str(), std::regex(R"(\s*\n\s*(///|//|#)\s*)"), " ");
+      const std::string heading = "\n## " + name + "\n";
+      EXPECT_NE(readFile(target).find(heading), std::string::npos)
+          << where << " refers to section \"" << name << "\" of docs/" << (*it)[1]
+          << ".md, which has no such heading";
+    }
+  }
+  EXPECT_GT(references, 20);
+}
+
+}  // namespace
