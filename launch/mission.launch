@@ -13,6 +13,7 @@
   <arg name="rviz" default="false" doc="rviz with the mission markers (launch/rviz.launch)"/>
   <arg name="record" default="false" doc="record the mission into a bag (mission_recorder)"/>
   <arg name="bag" default="$(env HOME)/mission.bag" doc="bag file written when record:=true"/>
+  <arg name="end_on_completion" default="true" doc="truth_dynamics ends the ROS graph when the mission ends (adcs_launch sets false and ends the launch itself)"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines, transitions and the end-of-mission summary"/>
   <arg name="faults" default="[]" doc="injected faults as in config mission/faults, e.g. &quot;[star_tracker_blackout start=3000 duration=600]&quot;"/>
@@ -40,6 +41,7 @@
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="required_nodes" value="$(arg required_nodes)"/>
+    <arg name="end_on_completion" value="$(arg end_on_completion)"/>
     <arg name="monitor" value="$(arg monitor)"/>
     <arg name="title" value="ROS graph, actuators $(arg actuators), seed $(arg seed)"/>
     <arg name="summary_file" value="$(arg summary_file)"/>

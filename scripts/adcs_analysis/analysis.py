@@ -86,8 +86,14 @@ def analyze(data, cfg):
     m['messages'] = dict(data.counts)
     m['missing_topics'] = list(data.missing) + sorted(data.unusable)
 
-    # Actuator configuration.
-    if torque is not None:
+    # Actuator configuration: what the run was launched with (adcs/metadata), else derived
+    # from the commands (bags recorded before the metadata existed).
+    if data.metadata is not None:
+        a.config_name = data.metadata['actuators']
+        a.prefix = a.config_name + '_'
+        m['seed'] = data.metadata['seed']
+        m['software_version'] = data.metadata['software_version']
+    elif torque is not None:
         a.config_name = mx.actuator_config(torque.mode, torque.actuators)
         if not np.any(np.isin(torque.mode, mx.POINTING_MODES)):
             a.notes.append('no torque command in a pointing mode: configuration taken as "jets"')
@@ -173,10 +179,12 @@ def analyze(data, cfg):
         valid = att.attitude_valid[i_a] != 0
         err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
         a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
-        m['estimation_error_deg'] = mx.stats(err[valid])
+        m['estimation_error_all_deg'] = mx.stats(err[valid])
+        # The headline number is defined as the monitor and adcs_sim define it: from the
+        # first SLEW tick on (MissionStatistics), so the detumbling transients do not count.
         if a.t_first_slew is not None:
-            late = state.t[i_s][valid] >= a.t_first_slew
-            m['estimation_error_after_detumble_deg'] = mx.stats(err[valid][late])
+            late = state.t[i_s][valid] >= a.t_first_slew - 0.5 * dt
+            m['estimation_error_deg'] = mx.stats(err[valid][late])
     if att is not None:
         gyro = att.source == mx.SOURCE_GYRO_PROPAGATION
         a.series['gyro_propagation'] = mx.intervals(att.t, gyro, dt)

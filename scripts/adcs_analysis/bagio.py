@@ -101,6 +101,24 @@ class BagData(object):
         self.read_time_s = 0.0
         self.bag_start_s = float('nan')
         self.bag_end_s = float('nan')
+        self.metadata = None  # dict of the adcs/metadata message, if the bag has one
+
+
+METADATA_TOPIC = '/adcs/metadata'
+METADATA_FIELDS = ('software_version', 'epoch_utc', 'control_period', 'duration',
+                   'orbit_period', 'seed', 'actuators', 'wheel_max_momentum', 'jet_thrust',
+                   'plant_config_yaml', 'onboard_config_yaml')
+
+
+def read_metadata(path):
+    """The bag's adcs/metadata message as a dict (None for bags recorded without one)."""
+    bag = open_bag(path)
+    try:
+        for _, msg, _ in bag.read_messages(topics=[METADATA_TOPIC]):
+            return dict((f, getattr(msg, f)) for f in METADATA_FIELDS)
+    finally:
+        bag.close()
+    return None
 
 
 def _vec(v):
@@ -206,10 +224,11 @@ def open_bag(path):
                        % (path, type(e).__name__, str(e).strip() or 'no detail', advice))
 
 
-def read_bag(path, control_period_s, epoch_unix_s):
+def read_bag(path, control_period_s, epoch_unix_s, metadata=None):
     """Reads the TOPICS of the bag at path in one pass; raises BagError if unreadable."""
     start = time.time()
     data = BagData(path)
+    data.metadata = metadata
     data.size_bytes = os.path.getsize(path) if os.path.exists(path) else 0
     bag = open_bag(path)
     try:

@@ -63,8 +63,12 @@ def main(argv=None, log=None):
         size = os.path.getsize(path) / 1e6 if os.path.exists(path) else 0.0
         log('reading %s (%.1f MB) ...' % (path, size))
         try:
-            d = bagio.read_bag(path, cfg.control_period_s, cfg.epoch_unix_s)
-        except bagio.BagError as e:
+            # A bag with adcs/metadata says what its run used; older ones need config/.
+            meta = bagio.read_metadata(path) if os.path.exists(path) else None
+            run_cfg = config.from_metadata(meta) if meta else cfg
+            d = bagio.read_bag(path, run_cfg.control_period_s, run_cfg.epoch_unix_s, meta)
+            d.cfg = run_cfg
+        except (bagio.BagError, config.ConfigError) as e:
             errors.append(str(e))
             log('error: %s' % e)
             continue
@@ -86,7 +90,7 @@ def main(argv=None, log=None):
         log('error: cannot create the output directory %s: %s' % (out, e))
         return 1
     started = time.time()
-    runs = [analysis.analyze(d, cfg) for d in datas]
+    runs = [analysis.analyze(d, d.cfg) for d in datas]
     _unique_prefixes(runs)
     failed = False
     for a in runs:

@@ -93,3 +93,25 @@ def load_config(config_dir=DEFAULT_CONFIG_DIR):
                             _get(or_path, orbit, 'pericenter_altitude_km'),
                             _get(or_path, orbit, 'apocenter_altitude_km'))
     return AnalysisConfig(inertia, h_max, epoch, dt, period)
+
+
+def _parse_flat(text):
+    """The "key: value" lines of MissionMetadata.*_config_yaml -> {key: value}."""
+    values = {}
+    for line in text.splitlines():
+        if ': ' in line:
+            key, value = line.split(': ', 1)
+            values[key] = yaml.safe_load(value)
+    return values
+
+
+def from_metadata(meta):
+    """The AnalysisConfig of a recorded run, from its adcs/metadata message (a dict with the
+    MissionMetadata fields): the values the run actually used, not today's config/."""
+    plant = _parse_flat(meta['plant_config_yaml'])
+    try:
+        inertia = plant['spacecraft/inertia_kgm2']
+    except KeyError:
+        raise ConfigError('adcs/metadata: plant_config_yaml has no spacecraft/inertia_kgm2')
+    return AnalysisConfig(inertia, meta['wheel_max_momentum'], epoch_unix_s(meta['epoch_utc']),
+                          meta['control_period'], meta['orbit_period'])

@@ -106,8 +106,10 @@ def _rows(runs):
         '%s / %d' % (_num(100 * m['gyro_propagation_fraction'], '%.2f %%'),
                      m['gyro_propagation_intervals'])
         if m.get('gyro_propagation_fraction') is not None else 'n/a'))
-    row('estimation error mean / p95 / max [deg]',
+    row('estimation error from the first SLEW on (as the monitor) mean / p95 / max [deg]',
         lambda m: _stats(m.get('estimation_error_deg'), '%.4g'))
+    row('estimation error, every valid estimate, mean / p95 / max [deg]',
+        lambda m: _stats(m.get('estimation_error_all_deg'), '%.4g'))
     row('late / rejected commands', lambda m: (
         '%s / %s' % (m['lockstep']['late_commands'], m['lockstep']['rejected_commands'])
         if m.get('lockstep') else 'no lockstep diagnostics in the bag'))

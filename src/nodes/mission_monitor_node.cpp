@@ -100,7 +100,7 @@ class MissionMonitorNode : public NodeBase {
   }
 
   void finish() {
-    if (finished_) return;
+    if (finished_ || seen_ == 0) return;  // nothing to summarise (e.g. the graph never started)
     finished_ = true;
     const double wall = wallNow_s() - wall_start_s_;
     std::string text = formatSummary(stats_.summary(), title_);

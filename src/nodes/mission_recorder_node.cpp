@@ -56,7 +56,8 @@ class MissionRecorderNode : public NodeBase {
   }
 
  private:
-  ros::Subscriber& subscribe(const std::string& topic) {
+  ros::Subscriber& subscribe(const std::string& name) {
+    const std::string topic = ros::names::resolve(name);  // bags hold full names
     boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> cb =
         [this, topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
           onMessage(e, topic);

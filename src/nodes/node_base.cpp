@@ -14,6 +14,13 @@ double wallNow_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+void reportStartupFailure(const std::string& node, const std::string& reason) {
+  ROS_FATAL("%s: cannot start: %s", node.c_str(), reason.c_str());
+  if (ros::isInitialized() && ros::master::check()) {
+    ros::param::set(std::string("/adcs/failures/") + node, reason);
+  }
+}
+
 void InputHealth::report(diagnostic_updater::DiagnosticStatusWrapper& stat) const {
   if (stale) {
     std::ostringstream os;

@@ -203,6 +203,10 @@ class NodeBase {
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 
+/// A node that cannot start: log it (FATAL, naming the node) and leave the reason on the
+/// parameter server as /adcs/failures/<node>, where adcs_launch reads it for its last line.
+void reportStartupFailure(const std::string& node, const std::string& reason);
+
 /// Each node is a nodelet (all in one manager with in_process:=true) and a standalone
 /// executable (<name>_node, standalone_main.cpp); ADCS_NODE(Class) makes both.
 template <class Node>
@@ -212,7 +216,8 @@ class NodeletOf : public nodelet::Nodelet {
     try {
       node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle());
     } catch (const std::exception& e) {
-      NODELET_FATAL("%s: cannot start: %s", getName().c_str(), e.what());
+      std::string name = getName();
+      reportStartupFailure(name.substr(name.rfind('/') + 1), e.what());
       throw;
     }
   }

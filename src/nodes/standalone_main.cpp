@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   try {
     node = adcs::nodes::ADCS_NODE_FACTORY(nh, pnh);
   } catch (const std::exception& e) {
-    ROS_FATAL("%s: cannot start: %s", ADCS_NODE_NAME, e.what());
+    adcs::nodes::reportStartupFailure(ADCS_NODE_NAME, e.what());
     return 1;
   }
   ros::spin();

@@ -57,6 +57,7 @@ class TruthDynamicsNode : public NodeBase {
         jitter_us_(1e-3, 1e7, 2000) {
     std::vector<std::string> required(names::kRequiredNodes.begin(), names::kRequiredNodes.end());
     pnh_.param("required_nodes", required, required);
+    pnh_.param("end_on_completion", end_on_completion_, end_on_completion_);
     required_.insert(required.begin(), required.end());
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(names::kClock, 10);
     state_pub_ = nh_.advertise<cubesat_adcs::TruthState>(names::kTruthState, 10);
@@ -228,9 +229,12 @@ class TruthDynamicsNode : public NodeBase {
           reason.c_str(), stage_.time_s(), held_commands_, paced_late_, health_.rejected,
           health_.untrusted);
     }
-    // Let the latched status reach its subscribers, then end the node.
-    end_timer_ = nh_.createWallTimer(
-        ros::WallDuration(0.5), [](const ros::WallTimerEvent&) { ros::shutdown(); }, true);
+    // Let the latched status reach its subscribers, then end the graph (unless the launch
+    // front end, adcs_launch, ends it on the status).
+    if (end_on_completion_) {
+      end_timer_ = nh_.createWallTimer(
+          ros::WallDuration(0.5), [](const ros::WallTimerEvent&) { ros::shutdown(); }, true);
+    }
   }
 
   void publishStatus(std::uint8_t state, const std::string& reason) {
@@ -329,7 +333,7 @@ class TruthDynamicsNode : public NodeBase {
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::WallTimer start_timer_, timeout_timer_, pace_timer_, end_timer_;
   ActuatorCommand held_;
-  bool running_ = false, finished_ = false, aborted_ = false;
+  bool running_ = false, finished_ = false, aborted_ = false, end_on_completion_ = true;
   long held_commands_ = 0, paced_late_ = 0;
   double start_wall_s_ = 0.0, wall_start_s_ = 0.0, last_wait_log_s_ = 0.0;
   double tick_published_wall_s_ = 0.0;

@@ -1,5 +1,5 @@
 // The node graph reproduces the headless runner: the same configuration and seed give the
-// same truth trajectory, tick by tick, to 1e-9 in every state component, over the whole
+// same truth trajectory, tick by tick, bit for bit in every state component, over the whole
 // mission the launch file was given (default: detumbling plus two orbits). With ~other_seed
 // the same graph is also compared with a headless run of another seed, which must differ.
 //
@@ -232,7 +232,8 @@ TEST_F(GraphMatchesSim, TruthTrajectoryIsTheHeadlessOne) {
   EXPECT_TRUE(done_) << "saw " << next_tick_ << " of " << ticks_ << " ticks";
   EXPECT_EQ(gaps_, 0) << "ticks missing or out of order";
   EXPECT_EQ(next_tick_, ticks_);
-  EXPECT_LT(max_dev_, 1e-9) << "worst at tick " << worst_tick_;
+  // Bit for bit: the graph runs the same stages on the same doubles as adcs_sim.
+  EXPECT_EQ(max_dev_, 0.0) << "worst at tick " << worst_tick_;
   ROS_INFO("graph_check: %ld ticks compared, max deviation %.3e", next_tick_, max_dev_);
   if (other_) {
     // Another seed draws other sensor noise and gusts: the closed loop departs from the

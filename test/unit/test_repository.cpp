@@ -31,8 +31,10 @@ std::string readFile(const fs::path& p) {
 std::vector<fs::path> treeFiles() {
   std::vector<fs::path> out;
   const std::set<std::string> skip = {".git", "catkin_ws", "runs", "__pycache__"};
-  for (auto it = fs::recursive_directory_iterator(kRoot); it != fs::recursive_directory_iterator();
-       ++it) {
+  // The catkin package directory is a farm of symlinks to the top-level entries.
+  for (auto it = fs::recursive_directory_iterator(
+           kRoot, fs::directory_options::follow_directory_symlink);
+       it != fs::recursive_directory_iterator(); ++it) {
     if (it->is_directory() && skip.count(it->path().filename().string()) != 0) {
       it.disable_recursion_pending();
       continue;

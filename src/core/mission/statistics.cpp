@@ -75,6 +75,7 @@ void MissionStatistics::add(const TickRecord& r) {
   s_.peak_wheel_momentum_Nms = std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
   s_.propellant_total_kg =
       r.truth.propellant_used_kg + r.actuators.propellant_rate_kg_s * dt_;  // after this tick
+  if (slew_start_s_ < 0.0) s_.propellant_detumble_kg = s_.propellant_total_kg;
 }
 
 MissionSummary MissionStatistics::summary() const {
@@ -126,21 +127,41 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
   for (Mode m : allModes()) {
     const std::size_t i = static_cast<std::size_t>(m);
     if (s.mode_ticks[i] == 0) continue;
-    add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.error_mean_deg[i], s.error_p95_deg[i],
-        s.error_max_deg[i], s.mode_ticks[i] * s.control_period_s);
+    const double time_s = s.mode_ticks[i] * s.control_period_s;
+    // Detumbling and SAFE have no attitude target: no error angle.
+    if (m == Mode::DETUMBLE_COARSE || m == Mode::DETUMBLE_FINE || m == Mode::SAFE) {
+      add("    %-16s %9s %9s %9s %10.1f\n", modeName(m), "n/a", "n/a", "n/a", time_s);
+    } else {
+      add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.error_mean_deg[i],
+          s.error_p95_deg[i], s.error_max_deg[i], time_s);
+    }
   }
-  add("    %-16s %9.4f %9.4f %9.4f\n", "pointing (all)", s.pointing_error_mean_deg,
-      s.pointing_error_p95_deg, s.pointing_error_max_deg);
+  if (s.pointing_duration_s > 0.0) {
+    add("    %-16s %9.4f %9.4f %9.4f\n", "pointing (all)", s.pointing_error_mean_deg,
+        s.pointing_error_p95_deg, s.pointing_error_max_deg);
+  }
   add("  propellant total           %10.4f g\n", s.propellant_total_kg * 1e3);
-  add("    detumbling               %10.4f g\n", s.propellant_detumble_kg * 1e3);
-  add("    per orbit of pointing    %10.4f g        (report: 12.9 g jets only, 0.035 g wheels)\n",
-      s.propellant_per_orbit_kg * 1e3);
+  add("    detumbling               %10.4f g%s\n", s.propellant_detumble_kg * 1e3,
+      s.pointing_duration_s > 0.0 ? "" : "        (still detumbling)");
+  if (s.pointing_duration_s > 0.0) {
+    add("    per orbit of pointing    %10.4f g        (report: 12.9 g jets only, 0.035 g "
+        "wheels)\n",
+        s.propellant_per_orbit_kg * 1e3);
+  } else {
+    add("    per orbit of pointing           n/a        (no pointing yet: the run ends before "
+        "the first SLEW)\n");
+  }
   add("  peak wheel momentum        %10.6f N m s  (limit 0.020)\n", s.peak_wheel_momentum_Nms);
   add("  desaturations              %10ld\n", s.desaturations);
-  add("  star tracker availability  %10.2f %%      (after detumbling)\n",
-      100.0 * s.star_tracker_availability);
-  add("  estimation error [deg]     mean %.5f  p95 %.5f  max %.5f\n", s.estimation_error_mean_deg,
-      s.estimation_error_p95_deg, s.estimation_error_max_deg);
+  if (s.pointing_duration_s > 0.0) {
+    add("  star tracker availability  %10.2f %%      (from the first SLEW on)\n",
+        100.0 * s.star_tracker_availability);
+    add("  estimation error [deg]     mean %.5f  p95 %.5f  max %.5f (from the first SLEW on)\n",
+        s.estimation_error_mean_deg, s.estimation_error_p95_deg, s.estimation_error_max_deg);
+  } else {
+    add("  star tracker availability         n/a      (counted from the first SLEW on)\n");
+    add("  estimation error                  n/a      (counted from the first SLEW on)\n");
+  }
   return out;
 }
 

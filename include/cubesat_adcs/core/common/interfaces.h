@@ -26,8 +26,8 @@ struct StarTrackerMeasurement {
   bool valid = false;         ///< usable: not blinded by the Sun, the Earth or a blackout
   bool sun_in_fov = false;    ///< Sun-boresight angle below the Sun exclusion half-angle
   bool earth_in_fov = false;  ///< boresight-to-Earth-centre angle below asin(R_E/r) + margin
-  std::array<Vec3, kStarsPerSample> v_N{};  ///< catalogue star directions, ECI (unit)
-  std::array<Vec3, kStarsPerSample> s_B{};  ///< measured star directions, BODY (unit)
+  std::array<Vec3, kStarsPerSample> v_N{{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< catalogue star directions, ECI (unit)
+  std::array<Vec3, kStarsPerSample> s_B{{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< measured star directions, BODY (unit)
 };
 
 /// Wheel tachometers (sensors/wheels).

@@ -1,0 +1,279 @@
+// The conversion layer (msg_conversions): every converter round-trips a core struct through
+// its message unchanged, and rejects a message with a bad field with a BadMessage that names
+// the field. No ROS master is needed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/nodes/msg_conversions.h"
+
+namespace adcs::nodes {
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The mission epoch (2024-09-22T12:44:00Z, UNIX 1727009040 s) and the 0.1 s tick.
+const TickClock kClock(1727009040.0, 0.1);
+const long kTick = 12345;
+
+Mat3 someRotation() { return R3(0.3) * R1(-0.7) * R2(1.1); }
+
+template <class F>
+void expectBadField(F&& f, const std::string& field) {
+  try {
+    f();
+    ADD_FAILURE() << "no BadMessage for " << field;
+  } catch (const BadMessage& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(Conversions, TruthStateRoundTrip) {
+  TruthSample t;
+  t.tick = kTick;
+  t.t_s = kClock.time_s(kTick);
+  t.state.t_s = t.t_s;
+  t.state.A_BN = someRotation();
+  t.state.omega_BN_B = Vec3(1e-3, -2e-3, 3e-3);
+  t.state.h_rw_Nms = Vec4(1e-3, -2e-3, 3e-3, -4e-3);
+  t.state.propellant_used_kg = 3.1e-3;
+  t.environment.orbit.r_N = Vec3(6.8e6, 1e5, -2e5);
+  t.environment.orbit.v_N = Vec3(10.0, 7600.0, 800.0);
+  t.environment.orbit.true_anomaly_rad = 1.25;
+  t.environment.sun_dir_N = Vec3(1.0, 2.0, 2.0) / 3.0;
+  t.environment.lit_fraction = 0.5;
+  t.environment.b_N_T = Vec3(2e-5, -1e-5, 3e-5);
+  t.environment.gmst_rad = 4.0;
+  t.H_N_Nms = Vec3(1e-4, 2e-4, -3e-4);
+  t.sensor_faults.star_tracker_blackout = true;
+  t.sensor_faults.gyro_bias_rad_s = Vec3(1e-3, 0.0, 0.0);
+  const TruthSample back = fromMsg(toMsg(t, kClock.stamp(kTick)), kClock);
+  EXPECT_EQ(back.tick, kTick);
+  EXPECT_EQ(back.t_s, t.t_s);
+  EXPECT_EQ(back.state.A_BN, t.state.A_BN);
+  EXPECT_EQ(back.state.omega_BN_B, t.state.omega_BN_B);
+  EXPECT_EQ(back.state.h_rw_Nms, t.state.h_rw_Nms);
+  EXPECT_EQ(back.state.propellant_used_kg, t.state.propellant_used_kg);
+  EXPECT_EQ(back.environment.orbit.r_N, t.environment.orbit.r_N);
+  EXPECT_EQ(back.environment.orbit.v_N, t.environment.orbit.v_N);
+  EXPECT_EQ(back.environment.sun_dir_N, t.environment.sun_dir_N);
+  EXPECT_EQ(back.environment.b_N_T, t.environment.b_N_T);
+  EXPECT_EQ(back.H_N_Nms, t.H_N_Nms);
+  EXPECT_TRUE(back.sensor_faults.star_tracker_blackout);
+  EXPECT_EQ(back.sensor_faults.gyro_bias_rad_s, t.sensor_faults.gyro_bias_rad_s);
+
+  cubesat_adcs::TruthState m = toMsg(t, kClock.stamp(kTick));
+  m.omega_BN_B.y = kNaN;
+  expectBadField([&] { fromMsg(m, kClock); }, "omega_BN_B");
+  m = toMsg(t, kClock.stamp(kTick));
+  m.A_BN[0] = 2.0;
+  expectBadField([&] { fromMsg(m, kClock); }, "A_BN");
+  m = toMsg(t, kClock.stamp(kTick));
+  m.tick = kTick + 1;
+  expectBadField([&] { fromMsg(m, kClock); }, "tick");
+  m = toMsg(t, kClock.stamp(kTick));
+  m.header.stamp += ros::Duration(0.05);
+  expectBadField([&] { fromMsg(m, kClock); }, "header.stamp");
+  m = toMsg(t, kClock.stamp(kTick));
+  m.sun_dir_N.x = 2.0;
+  expectBadField([&] { fromMsg(m, kClock); }, "sun_dir_N");
+  m = toMsg(t, kClock.stamp(kTick));
+  m.r_N.x = 1000.0;
+  m.r_N.y = m.r_N.z = 0.0;
+  expectBadField([&] { fromMsg(m, kClock); }, "r_N");
+}
+
+TEST(Conversions, GyroRoundTripFollowsRep145) {
+  GyroMeasurement g;
+  g.omega_B_rad_s = Vec3(0.1, -0.2, 0.3);
+  const sensor_msgs::Imu m = toMsg(g, kClock.stamp(kTick), 1e-4);
+  EXPECT_EQ(m.orientation_covariance[0], -1.0);  // REP 145: no orientation
+  EXPECT_DOUBLE_EQ(m.angular_velocity_covariance[4], 1e-8);
+  EXPECT_EQ(fromMsg(m).omega_B_rad_s, g.omega_B_rad_s);
+  sensor_msgs::Imu bad = m;
+  bad.angular_velocity.z = kNaN;
+  expectBadField([&] { fromMsg(bad); }, "angular_velocity");
+  bad = m;
+  bad.angular_velocity_covariance[8] = kNaN;
+  expectBadField([&] { fromMsg(bad); }, "angular_velocity_covariance");
+}
+
+TEST(Conversions, StarTrackerRoundTrip) {
+  StarTrackerMeasurement s;
+  s.valid = true;
+  s.sun_in_fov = false;
+  for (int i = 0; i < kStarsPerSample; ++i) {
+    s.v_N[i] = Vec3(1.0, 0.1 * i, -0.2).normalized();
+    s.s_B[i] = someRotation() * s.v_N[i];
+  }
+  const StarTrackerMeasurement back = fromMsg(toMsg(s, kClock.stamp(kTick)));
+  EXPECT_TRUE(back.valid);
+  for (int i = 0; i < kStarsPerSample; ++i) {
+    EXPECT_EQ(back.v_N[i], s.v_N[i]);
+    EXPECT_EQ(back.s_B[i], s.s_B[i]);
+  }
+  cubesat_adcs::StarTrackerMeasurement m = toMsg(s, kClock.stamp(kTick));
+  m.s_B[1].x = 3.0;
+  expectBadField([&] { fromMsg(m); }, "s_B");
+  m = toMsg(s, kClock.stamp(kTick));
+  m.v_N[2].y = kNaN;
+  expectBadField([&] { fromMsg(m); }, "v_N");
+  // An invalid sample carries zeros, which are finite and not unit: accepted.
+  StarTrackerMeasurement blind;
+  EXPECT_FALSE(fromMsg(toMsg(blind, kClock.stamp(kTick))).valid);
+}
+
+TEST(Conversions, WheelsAndActuatorCommandRoundTrip) {
+  WheelMeasurement w;
+  w.h_rw_Nms = Vec4(1e-3, 2e-3, -3e-3, 4e-3);
+  EXPECT_EQ(fromMsg(toMsg(w, kClock.stamp(kTick))).h_rw_Nms, w.h_rw_Nms);
+  cubesat_adcs::WheelMeasurement wm = toMsg(w, kClock.stamp(kTick));
+  wm.h_rw[3] = kNaN;
+  expectBadField([&] { fromMsg(wm); }, "h_rw");
+
+  ActuatorCommand c;
+  c.jet_on = {true, false, true, false};
+  c.h_dot_rw_Nm = Vec4(1e-4, -1e-4, 2e-4, -2e-4);
+  c.T_jets_B = Vec3(1e-4, 2e-4, 3e-4);
+  c.T_p_B = Vec3(-1e-5, 2e-5, -3e-5);
+  c.propellant_rate_kg_s = 6.8e-6;
+  const ActuatorCommand back = fromMsg(toMsg(c, kClock.stamp(kTick)));
+  EXPECT_EQ(back.jet_on, c.jet_on);
+  EXPECT_EQ(back.h_dot_rw_Nm, c.h_dot_rw_Nm);
+  EXPECT_EQ(back.T_jets_B, c.T_jets_B);
+  EXPECT_EQ(back.T_p_B, c.T_p_B);
+  EXPECT_EQ(back.propellant_rate_kg_s, c.propellant_rate_kg_s);
+  cubesat_adcs::ActuatorCommand m = toMsg(c, kClock.stamp(kTick));
+  m.propellant_rate = -1.0;
+  expectBadField([&] { fromMsg(m); }, "propellant_rate");
+  m = toMsg(c, kClock.stamp(kTick));
+  m.delivered_torque_B.x = kNaN;
+  expectBadField([&] { fromMsg(m); }, "delivered_torque_B");
+  m = toMsg(c, kClock.stamp(kTick));
+  m.h_dot_rw[0] = std::numeric_limits<double>::infinity();
+  expectBadField([&] { fromMsg(m); }, "h_dot_rw");
+}
+
+TEST(Conversions, AttitudeEstimateRoundTrip) {
+  AttitudeEstimate e;
+  e.t_s = kClock.time_s(kTick);
+  e.attitude_valid = true;
+  e.attitude_source = AttitudeSource::GYRO_PROPAGATION;
+  e.A_BN = someRotation();
+  e.omega_BN_B = Vec3(1e-3, 2e-3, 3e-3);
+  e.omega_gyro_B = Vec3(1.1e-3, 2.1e-3, 3.1e-3);
+  e.d_est_B = Vec3(1e-7, -1e-7, 2e-7);
+  e.time_since_fix_s = 4.5;
+  const AttitudeEstimate back = fromMsg(toMsg(e, kClock.stamp(kTick)), kClock);
+  EXPECT_EQ(back.t_s, e.t_s);
+  EXPECT_EQ(back.attitude_source, e.attitude_source);
+  EXPECT_EQ(back.A_BN, e.A_BN);
+  EXPECT_EQ(back.omega_BN_B, e.omega_BN_B);
+  EXPECT_EQ(back.omega_gyro_B, e.omega_gyro_B);
+  EXPECT_EQ(back.d_est_B, e.d_est_B);
+  EXPECT_EQ(back.time_since_fix_s, e.time_since_fix_s);
+  // No fix yet: +infinity travels as -1.
+  AttitudeEstimate none;
+  none.time_since_fix_s = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(std::isinf(fromMsg(toMsg(none, kClock.stamp(0)), kClock).time_since_fix_s));
+  cubesat_adcs::AttitudeEstimate m = toMsg(e, kClock.stamp(kTick));
+  m.source = 7;
+  expectBadField([&] { fromMsg(m, kClock); }, "source");
+  m = toMsg(e, kClock.stamp(kTick));
+  m.orientation.w = 3.0;
+  expectBadField([&] { fromMsg(m, kClock); }, "orientation");
+  m = toMsg(e, kClock.stamp(kTick));
+  m.disturbance_B.z = kNaN;
+  expectBadField([&] { fromMsg(m, kClock); }, "disturbance_B");
+  m = toMsg(e, kClock.stamp(kTick));
+  m.A_BN[4] = kNaN;
+  expectBadField([&] { fromMsg(m, kClock); }, "A_BN");
+}
+
+TEST(Conversions, TorqueCommandRoundTrip) {
+  TorqueCommand c;
+  c.t_s = kClock.time_s(kTick);
+  c.mode = Mode::DESATURATION;
+  c.T_c_B = Vec3(1e-4, -2e-4, 3e-4);
+  c.actuators = ActuatorConfig::kWheelsAndJets;
+  c.desaturate = true;
+  c.target = PointingTarget::LVLH;
+  c.A_TN = someRotation();
+  c.error_angle_rad = 0.01;
+  c.sunlit = false;
+  c.pericenter_crossed = true;
+  const TorqueCommand back = fromMsg(toMsg(c, kClock.stamp(kTick)), kClock);
+  EXPECT_EQ(back.t_s, c.t_s);
+  EXPECT_EQ(back.mode, c.mode);
+  EXPECT_EQ(back.T_c_B, c.T_c_B);
+  EXPECT_EQ(back.actuators, c.actuators);
+  EXPECT_EQ(back.desaturate, c.desaturate);
+  EXPECT_EQ(back.target, c.target);
+  EXPECT_EQ(back.A_TN, c.A_TN);
+  EXPECT_EQ(back.error_angle_rad, c.error_angle_rad);
+  EXPECT_EQ(back.sunlit, c.sunlit);
+  EXPECT_EQ(back.pericenter_crossed, c.pericenter_crossed);
+  c.error_angle_rad = kNaN;  // no target known: NaN travels
+  EXPECT_TRUE(std::isnan(fromMsg(toMsg(c, kClock.stamp(kTick)), kClock).error_angle_rad));
+  cubesat_adcs::TorqueCommand m = toMsg(c, kClock.stamp(kTick));
+  m.mode = 9;
+  expectBadField([&] { fromMsg(m, kClock); }, "mode");
+  m = toMsg(c, kClock.stamp(kTick));
+  m.target = 3;
+  expectBadField([&] { fromMsg(m, kClock); }, "target");
+  m = toMsg(c, kClock.stamp(kTick));
+  m.actuators = 5;
+  expectBadField([&] { fromMsg(m, kClock); }, "actuators");
+  m = toMsg(c, kClock.stamp(kTick));
+  m.error_angle = -0.5;
+  expectBadField([&] { fromMsg(m, kClock); }, "error_angle");
+}
+
+TEST(Conversions, FaultRequestRoundTrip) {
+  Fault f;
+  f.kind = FaultKind::GYRO_BIAS_STEP;
+  f.start_s = 100.0;
+  f.duration_s = 30.0;
+  f.bias_rad_s = Vec3(1e-3, 0.0, -1e-3);
+  const Fault back = fromMsg(toMsg(f));
+  EXPECT_EQ(back.kind, f.kind);
+  EXPECT_EQ(back.start_s, f.start_s);
+  EXPECT_EQ(back.duration_s, f.duration_s);
+  EXPECT_EQ(back.bias_rad_s, f.bias_rad_s);
+  Fault forever;
+  forever.kind = FaultKind::WHEEL_FAILED;
+  forever.unit = 2;
+  EXPECT_TRUE(std::isinf(fromMsg(toMsg(forever)).duration_s));  // duration 0: to the end
+  cubesat_adcs::InjectFault::Request req = toMsg(f);
+  req.kind = 9;
+  try {
+    fromMsg(req);
+    ADD_FAILURE() << "unknown kind accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kind"), std::string::npos);
+  }
+  req = toMsg(forever);
+  req.unit = 7;
+  EXPECT_THROW(fromMsg(req), std::invalid_argument);
+}
+
+TEST(Conversions, ModeStatusCarriesTheTransition) {
+  const Transition t{Mode::SUN_POINTING, Mode::EARTH_POINTING, 4617.2, "entered eclipse"};
+  const cubesat_adcs::ModeStatus m = toMsg(t, kClock.stamp(46172), true);
+  EXPECT_EQ(m.previous_mode, cubesat_adcs::ModeStatus::MODE_SUN_POINTING);
+  EXPECT_EQ(m.mode, cubesat_adcs::ModeStatus::MODE_EARTH_POINTING);
+  EXPECT_EQ(m.mode_name, "EARTH_POINTING");
+  EXPECT_EQ(m.reason, "entered eclipse");
+  EXPECT_TRUE(m.commanded);
+}
+
+TEST(TickClockTest, StampsAreOnTheGrid) {
+  EXPECT_EQ(kClock.tickOf(kClock.stamp(kTick)), kTick);
+  EXPECT_EQ(kClock.stamp(0).toNSec(), 1727009040ULL * 1000000000ULL);
+  expectBadField([&] { kClock.tickOf(kClock.stamp(1) + ros::Duration(1e-3)); }, "header.stamp");
+  expectBadField([&] { kClock.tickOf(ros::Time(1000.0)); }, "header.stamp");
+}
+
+}  // namespace
+}  // namespace adcs::nodes
