@@ -157,6 +157,7 @@ if(CATKIN_ENABLE_TESTING)
   # Fault injection, bad input and dead nodes, through the whole graph.
   add_rostest(test/integration/faults.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/fuzz.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_sim)
+  add_rostest(test/integration/stray_publisher.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_sim)
   add_rostest(test/integration/bad_params.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/dead_nodes.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.

@@ -1,15 +1,20 @@
 <launch>
   <!-- Offline re-estimation: play the recorded sensor and actuator topics of a mission bag
        (rosbag play with the recorded clock) into a fresh estimator that reads the current
-       config/*.yaml, so a user can retune it. The replayed estimate is published on
-       replay/attitude, next to the recorded fsw/attitude in the bag. -->
+       configuration, so a user can retune it. The replayed estimate is published on
+       replay/attitude, next to the recorded fsw/attitude in the bag. At the default rate of
+       10 a full default-mission bag (13,914 sim-s) plays in about 23 minutes. -->
   <arg name="bag" doc="mission bag recorded with record:=true"/>
   <arg name="rate" default="10" doc="playback speed, x real time"/>
-  <arg name="config_dir" default="$(find cubesat_adcs)/config"/>
+  <arg name="config_dir" default="$(eval optenv('ADCS_CONFIG_DIR', find('cubesat_adcs') + '/config'))" doc="configuration directory the fresh estimator reads"/>
+  <arg name="overrides" default="" doc="YAML override file, e.g. onboard: {estimator: {k_a_1_s: 0.1}}"/>
 
   <include file="$(find cubesat_adcs)/launch/config.launch">
     <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="overrides" value="$(arg overrides)"/>
   </include>
+  <!-- The inputs come from the bag player, not from the graph's nodes. -->
+  <param name="adcs/trusted_publisher" value="/player"/>
   <node pkg="cubesat_adcs" type="estimator_node" name="replay_estimator" output="screen">
     <remap from="fsw/attitude" to="replay/attitude"/>
     <param name="command_wait_ticks" value="100000"/>

@@ -106,7 +106,7 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
   const double dt = plant_ ? plant_->mission.control_period_s : onboard_->control_period_s;
   clock_.emplace(MissionClock::fromIso8601(epoch).epochUnixSeconds(), dt);
 
-  pnh_.param<std::string>(names::kTrustedPublisherParam, trusted_override_, "");
+  nh_.param<std::string>(names::kTrustedPublisherParam, trusted_override_, "");
   nh_.param<std::string>(names::kManagerParam, manager_, "");
   pnh_.param("stale_after_s", stale_after_s_, stale_after_s_);
   if (!(std::isfinite(stale_after_s_) && stale_after_s_ > 0.0)) {
@@ -121,6 +121,7 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
 }
 
 std::string NodeBase::trustedPublisher(const std::string& topic) const {
+  if (trusted_override_ == "*") return "";  // any publisher
   if (!trusted_override_.empty()) return ros::names::resolve(trusted_override_);
   if (!manager_.empty()) return ros::names::resolve(manager_);
   const auto it = publisherOfTopic().find(topic);

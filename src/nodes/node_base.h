@@ -150,9 +150,9 @@ class NodeBase {
   const TickClock& clock() const { return *clock_; }
   InputHealth& health() { return health_; }
   std::mutex& mutex() { return mutex_; }
-  /// The caller id a message on `topic` must carry: ~trusted_publisher if set, else the
-  /// nodelet manager (/adcs/manager) when the graph runs in one process, else the node
-  /// that publishes the topic in this graph (names.h).
+  /// The caller id a message on `topic` must carry ("": any): /adcs/trusted_publisher if
+  /// set, else the nodelet manager (/adcs/manager) when the graph runs in one process, else
+  /// the node that publishes the topic in this graph (names.h).
   std::string trustedPublisher(const std::string& topic) const;
   /// Count a rejected message (throttled warning naming the node, the input and why).
   void reject(const std::string& what, const std::exception& e);

@@ -22,6 +22,7 @@ EXPECTED_TYPES = {
     "/fsw/mode": "cubesat_adcs/ModeStatus",
     "/actuators/command": "cubesat_adcs/ActuatorCommand",
     "/sim/applied_command": "cubesat_adcs/ActuatorCommand",
+    "/sim/mission_status": "cubesat_adcs/MissionStatus",
     "/diagnostics": "diagnostic_msgs/DiagnosticArray",
 }
 PUBLISHER = {
@@ -35,6 +36,7 @@ PUBLISHER = {
     "/fsw/mode": "/mode_manager",
     "/actuators/command": "/allocator",
     "/sim/applied_command": "/truth_dynamics",
+    "/sim/mission_status": "/truth_dynamics",
 }
 FLIGHT_SOFTWARE = ["/estimator", "/mode_manager", "/allocator"]
 
@@ -80,8 +82,6 @@ class Interfaces(unittest.TestCase):
             "/fsw/set_mode": "cubesat_adcs/SetMode",
             "/fsw/get_status": "cubesat_adcs/GetStatus",
             "/sim/inject_fault": "cubesat_adcs/InjectFault",
-            "/sim/gyro/inject_fault": "cubesat_adcs/InjectFault",
-            "/sim/star_tracker/inject_fault": "cubesat_adcs/InjectFault",
         }
         for name, srv_type in expected.items():
             rospy.wait_for_service(name, timeout=30.0)

@@ -59,8 +59,9 @@ inline constexpr const char* kConfigDirParam = "/adcs/config_dir";
 /// Set by launch/mission.launch in_process:=true: the nodelet manager every publisher of the
 /// graph lives in (all messages then carry its caller id).
 inline constexpr const char* kManagerParam = "/adcs/manager";
-/// Private: accept inputs only from this publisher (e.g. /player for a replayed bag).
-inline constexpr const char* kTrustedPublisherParam = "trusted_publisher";
+/// If set, every node accepts inputs only from this publisher (e.g. /player for a replayed
+/// bag); "*" accepts any publisher (the fuzz test, to reach the content checks).
+inline constexpr const char* kTrustedPublisherParam = "/adcs/trusted_publisher";
 
 /// Configuration namespaces each side loads from the parameter server (config/*.yaml), and
 /// the side's override tree ("plant" / "onboard", optional). The flight software never
