@@ -128,6 +128,7 @@ if(CATKIN_ENABLE_TESTING)
       ADCS_TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
   endforeach()
   add_dependencies(test_tools adcs_env adcs_propagate adcs_sim)
+  add_dependencies(test_plant_stages adcs_sim)
   # The conversion layer needs the generated messages but no master.
   target_link_libraries(test_msg_conversions adcs_nodes)
 endif()
