@@ -102,7 +102,7 @@ endforeach()
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_env adcs_nodes adcs_propagate adcs_sim
+install(TARGETS adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -110,7 +110,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/bench scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/analyze scripts/viz_markers
+catkin_install_python(PROGRAMS scripts/adcs_launch scripts/analyze scripts/viz_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY scripts/adcs_analysis DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)

@@ -10,7 +10,7 @@ JOBS ?= 2
 CATKIN_MAKE := cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
 DEVEL := $(WS)/devel/lib/cubesat_adcs
 
-.PHONY: all setup build run test test-setup lint bench format clean
+.PHONY: all setup build run test test-setup lint bench docs format clean
 
 all: build
 
@@ -50,6 +50,11 @@ bench: build
 	@$(CATKIN_MAKE) adcs_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
 	@$(WS)/devel/lib/cubesat_adcs/adcs_bench --benchmark_counters_tabular=true
 	@$(ROOT)/scripts/bench
+
+# Regenerate docs/modes.dot from the mode machine's tables (test_mode_machine checks it).
+docs: build
+	@$(DEVEL)/adcs_sim --modes-dot > $(ROOT)/docs/modes.dot
+	@echo "docs: docs/modes.dot regenerated"
 
 format:
 	@cd $(ROOT) && clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -48,16 +48,18 @@ control:
     # above which a restarted mode manager resumes in DETUMBLE_COARSE (report 9.1: 1 deg/s
     # is the end of coarse detumbling).
     slew_max_rate_deg_s: 1.0
-    # Length of the desaturation at each pericenter crossing or on command [s]
-    # (report section 9.3, docs/model.md "Actuators" (desaturation)).
-    desaturation_duration_s: 5.0
-    # Desaturate when max_i |h_i| / h_max exceeds this [-] (docs/model.md "Actuators" (desaturation): 80 %).
+    # Desaturate when max_i |h_i| / h_max exceeds this [-] (docs/model.md "Actuators": 80 %).
     desaturation_momentum_fraction: 0.8
-    # A momentum-triggered desaturation ends when max_i |h_i| / h_max drops below this [-]
-    # (hysteresis, beyond the report; with tau_d = 5 s, 0.8 -> 0.2 takes about 7 s).
-    desaturation_release_fraction: 0.2
-    # ... or after this long at most [s] (beyond the report).
-    desaturation_max_duration_s: 30.0
+    # ... once Sun or Earth pointing has lasted this long [s] (beyond the report), so the
+    # slew or a SUN <-> EARTH re-pointing has settled. Measured (adcs_sim, seed 1): the error
+    # is below 0.1 deg 70 s after the slew ends and 143 s after the 110 deg switch to Earth
+    # pointing at 4617 s.
+    desaturation_momentum_settle_s: 200.0
+    # A desaturation (at each pericenter crossing, on high momentum or on command) lasts until
+    # no one-tick jet pulse would reduce the stored momentum |A h| further, or this long at
+    # most [s] (docs/model.md "Actuators"). The jets give only +-1.53e-5 N m of pure x torque
+    # (pairs 1+3, 2+4): dumping 0.016 N m s stored in one wheel takes 677 s (test_allocation).
+    desaturation_max_duration_s: 1200.0
     # SLEW, pointing or DESATURATION go to SAFE when the estimator reports no valid attitude
     # for longer than this [s] (beyond the report).
     attitude_loss_timeout_s: 60.0

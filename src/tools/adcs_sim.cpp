@@ -26,6 +26,7 @@ const std::vector<cli::FlagSpec> kFlags = {
     {"out", true, "CSV file, '-' for stdout (default: none)"},
     {"out-every", true, "CSV row interval [s] (default: every tick)"},
     {"quiet", false, "no progress lines"},
+    {"modes-dot", false, "print the mode machine as Graphviz (docs/modes.dot) and exit"},
     {"help", false, "print this help"},
 };
 
@@ -36,7 +37,8 @@ void writeHeader(std::FILE* f) {
                "est_a32,est_a33,est_wx,est_wy,est_wz,d_est_x,d_est_y,d_est_z,"
                "error_deg,est_error_deg,tc_x,tc_y,tc_z,tp_x,tp_y,tp_z,u1,u2,u3,u4,"
                "h1,h2,h3,h4,propellant_g,lit_fraction,st_valid,sun_in_fov,"
-               "gg_x,gg_y,gg_z,ad_x,ad_y,ad_z,mf_x,mf_y,mf_z,srp_x,srp_y,srp_z\n");
+               "gg_x,gg_y,gg_z,ad_x,ad_y,ad_z,mf_x,mf_y,mf_z,srp_x,srp_y,srp_z,"
+               "H_N_x,H_N_y,H_N_z\n");
 }
 
 void writeRow(std::FILE* f, const TickRecord& r) {
@@ -66,10 +68,15 @@ void writeRow(std::FILE* f, const TickRecord& r) {
   v3(r.disturbances.ad_B);
   v3(r.disturbances.mf_B);
   v3(r.disturbances.srp_B);
+  v3(r.H_N_Nms);
   std::fputc('\n', f);
 }
 
 int run(const cli::Args& args) {
+  if (args.has("modes-dot")) {
+    std::fputs(ModeMachine::toDot().c_str(), stdout);
+    return 0;
+  }
   const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
   PlantConfig plant = loadPlantConfig(config);
   const OnboardConfig onboard = loadOnboardConfig(config);

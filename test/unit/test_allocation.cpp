@@ -188,7 +188,7 @@ TEST(JetSelection, TieToleranceIsSmall) {
 }
 
 TEST(Allocator, JetsConfigDeliversTthrUAndNeverCommandsWheels) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   const JetSet& jets = alloc.jets();
   const WheelSet& wheels = alloc.wheels();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/jets_config"));
@@ -220,7 +220,7 @@ TEST(Allocator, JetsConfigDeliversTthrUAndNeverCommandsWheels) {
 }
 
 TEST(Allocator, PropellantForAnOnTime) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   // Request exactly the torque of jets 1 and 2: two jets open every tick.
   AllocatorInput in;
   in.config = ActuatorConfig::kJets;
@@ -236,7 +236,7 @@ TEST(Allocator, PropellantForAnOnTime) {
 }
 
 TEST(Allocator, WheelRatesRespectTorqueLimitForHugeRequests) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/huge"));
   int at_limit = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -254,7 +254,7 @@ TEST(Allocator, WheelRatesRespectTorqueLimitForHugeRequests) {
 }
 
 TEST(Allocator, MomentumLimitRespected) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   const WheelSet& wheels = alloc.wheels();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/momentum"));
   int reduced = 0;
@@ -296,7 +296,7 @@ TEST(Allocator, MomentumLimitRespected) {
 TEST(Allocator, Eq14CancelsGyroscopicTerms) {
   // Without saturation, substituting h_dot of eq. (14) into the truth dynamics gives
   // I w_dot = T_c + T_ext (docs/model.md "Actuators"), and T_p = T_c + w x I w.
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   const WheelSet& wheels = alloc.wheels();
   const Mat3 I = reportInertia();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/eq14"));
@@ -330,7 +330,7 @@ TEST(Allocator, Eq14CancelsGyroscopicTerms) {
 
 TEST(Allocator, DeliveredTorqueMatchesTruthInEveryMode) {
   // Definition of T_p: truth I w_dot = -w x I w + T_p + T_ext for the same w, h.
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   const Mat3 I = reportInertia();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/tp"));
   double worst = 0.0;
@@ -358,8 +358,8 @@ TEST(Allocator, DeliveredTorqueMatchesTruthInEveryMode) {
   RecordProperty("worst_relative_error", scientific(worst));
 }
 
-TEST(Allocator, Desaturation) {
-  const Allocator alloc = reportAllocator();
+TEST(Allocator, DesaturationChoosesTheJetsThenTheWheelsAbsorbThem) {
+  Allocator alloc = reportAllocator();
   const WheelSet& wheels = alloc.wheels();
   const JetSet& jets = alloc.jets();
   AllocatorInput in;
@@ -368,46 +368,116 @@ TEST(Allocator, Desaturation) {
   in.T_c_B = Vec3(2e-5, -1e-5, 3e-5);
   in.omega_BN_B = Vec3(1e-3, -2e-3, 5e-4);
   in.dt_s = kDt_s;
-
-  // |h_i| / tau_d < 3.2 mN m: h_dot = -h / tau_d exactly (docs/model.md, tau_d = 5 s).
   in.h_rw_Nms = Vec4(0.01, -0.005, 0.002, -0.008);
-  AllocatorOutput out = alloc.allocate(in);
-  EXPECT_EQ(out.h_dot_rw_Nm, -in.h_rw_Nms / 5.0);
-  const Vec3 T_d = in.T_c_B + wheels.A_rw * out.h_dot_rw_Nm;  // eq. (15) per unit time
-  EXPECT_LE((out.T_jets_request_B - T_d).norm(), 1e-18);
-  // T_t is the best jet combination for T_d (brute force) ...
+  const AllocatorOutput out = alloc.allocate(in);
+  // docs/model.md "Actuators": the jets are chosen for T_c - A h / tau_d (tau_d = 5 s; no
+  // impulse carried over yet on the first tick), the best of the 16 combinations ...
+  const Vec3 Ah = wheels.A_rw * in.h_rw_Nms;
+  const Vec3 T_req = in.T_c_B - Ah / 5.0;
+  EXPECT_LE((out.T_jets_request_B - T_req).norm(), 1e-18);
   double best = INFINITY;
   for (unsigned m = 0; m < 16; ++m)
-    best = std::min(best, (T_d - jets.torque_B * maskVector(m)).norm());
-  EXPECT_NEAR((T_d - out.T_jets_B).norm(), best, 1e-18);
+    best = std::min(best, (T_req - jets.torque_B * maskVector(m)).norm());
+  EXPECT_NEAR((T_req - out.T_jets_B).norm(), best, 1e-18);
   EXPECT_GT(out.jets_open, 0);
-  // ... so the body sees T_t - A h_dot = T_c up to the jet quantisation |T_d - T_t|, which
-  // is below |T_d| (all jets off) and here below the request itself.
-  const Vec3 body = out.T_jets_B - wheels.A_rw * out.h_dot_rw_Nm;
-  EXPECT_NEAR((body - in.T_c_B).norm(), best, 1e-18);
-  EXPECT_LT(best, T_d.norm());
-  // Eq. (16) with the gyroscopic coupling of the stored momentum.
-  const Vec3 T_p =
-      out.T_jets_B - wheels.A_rw * out.h_dot_rw_Nm - in.omega_BN_B.cross(wheels.A_rw * in.h_rw_Nms);
+  // ... then the wheels absorb exactly what they deliver: A h_dot = T_jets - T_c - w x I w
+  // - w x A h (the null-space bleed adds nothing to A h_dot), so the body sees T_c exactly
+  // (here no wheel is at a limit).
+  const Vec3& w = in.omega_BN_B;
+  const Vec3 Ahdot = wheels.A_rw * out.h_dot_rw_Nm;
+  const Vec3 expected = out.T_jets_B - in.T_c_B - w.cross(reportInertia() * w) - w.cross(Ah);
+  EXPECT_LE((Ahdot - expected).norm(), 1e-17);
+  const Vec3 body = out.T_jets_B - Ahdot - w.cross(Ah) - w.cross(reportInertia() * w);
+  EXPECT_LE((body - in.T_c_B).norm(), 1e-17);
+  // Eq. (16) with the gyroscopic coupling of the stored momentum: T_p = T_c + w x I w.
+  const Vec3 T_p = out.T_jets_B - Ahdot - w.cross(Ah);
   EXPECT_LE((out.T_p_B - T_p).norm(), 1e-18);
   EXPECT_NEAR(out.propellant_rate_kg_s, out.jets_open * jets.massFlowPerJet_kg_s(), 1e-20);
+}
 
-  // Large momenta: -h / tau_d = [-4, 3.8, 0, -3.4] mN m, clamped to 3.2 mN m.
-  in.h_rw_Nms = Vec4(0.02, -0.019, 0.0, 0.017);
-  out = alloc.allocate(in);
-  EXPECT_EQ(out.h_dot_rw_Nm, Vec4(-kMaxTorque_Nm, kMaxTorque_Nm, 0.0, -kMaxTorque_Nm));
-
-  // Five seconds of unclamped desaturation: h_k = h_0 (1 - dt / tau_d)^k (closed form).
-  Vec4 h(0.004, -0.003, 0.002, -0.001);
-  in.h_rw_Nms = h;
-  for (int k = 0; k < 50; ++k) {
-    in.h_rw_Nms += alloc.allocate(in).h_dot_rw_Nm * in.dt_s;
+// Closed loop over the wheels alone (body held, w = 0): the stored momentum A h leaves
+// through the jets down to the pulse quantum (momentumAtPulseQuantum), the four wheels'
+// null-space momentum bleeds away too, and momenta far below what one jet pair delivers in
+// a tick are still removed, by pulses.
+TEST(Allocator, DesaturationRemovesTheStoredMomentum) {
+  const Vec4 n = Vec4(1.0, -1.0, 1.0, -1.0) / 2.0;  // null vector of the pyramid: A n = 0
+  const std::vector<Vec4> starts = {Vec4(0.01, -0.008, 0.006, -0.004),
+                                    Vec4(0.016, 0.0, 0.0, 0.0), Vec4(2e-5, 0.0, -2e-5, 0.0),
+                                    Vec4(0.004, 0.0, 0.0, 0.0) + 3e-3 * n};
+  for (const Vec4& h0 : starts) {
+    Allocator alloc = reportAllocator();
+    const WheelSet& wheels = alloc.wheels();
+    AllocatorInput in;
+    in.config = ActuatorConfig::kWheelsAndJets;
+    in.desaturating = true;
+    in.dt_s = kDt_s;
+    in.h_rw_Nms = h0;
+    const double start = (wheels.A_rw * h0).norm();
+    int pulses = 0, ticks = 0;
+    while (!momentumAtPulseQuantum(wheels.A_rw * in.h_rw_Nms, alloc.jetSelector(), kDt_s) &&
+           ticks < 12000) {
+      const AllocatorOutput out = alloc.allocate(in);
+      // The body sees T_c = 0: every jet torque goes into the wheels.
+      ASSERT_LE((out.T_jets_B - wheels.A_rw * out.h_dot_rw_Nm).norm(), 1e-15) << ticks;
+      pulses += out.jets_open > 0 ? 1 : 0;
+      in.h_rw_Nms += out.h_dot_rw_Nm * in.dt_s;
+      ++ticks;
+    }
+    const double left = (wheels.A_rw * in.h_rw_Nms).norm();
+    // What the jets cannot reduce any more: less than the smallest single-jet tick impulse
+    // min_j |T_thr_j| dt (8.25e-5 N m s for the report's jets), the quantum of the tick.
+    double quantum = INFINITY;
+    for (int j = 0; j < 4; ++j) quantum = std::min(quantum, alloc.jets().torque_B.col(j).norm());
+    quantum *= kDt_s;
+    EXPECT_LT(ticks, 12000) << "not removed within 1200 s from " << h0.transpose();
+    EXPECT_TRUE(left <= 0.1 * start || left < quantum)
+        << h0.transpose() << ": " << start << " -> " << left << " N m s";
+    if (start > 1e-4) {
+      EXPECT_GT(pulses, 0);
+    }
+    RecordProperty("ticks_" + std::to_string(static_cast<int>(1e6 * start)), ticks);
   }
-  EXPECT_LE((in.h_rw_Nms - h * std::pow(1.0 - 0.1 / 5.0, 50)).norm(), 1e-17);
+  // The null-space momentum alone never reaches the body: it bleeds with tau_d = 5 s and
+  // fires no jet (its A h is zero).
+  Allocator alloc = reportAllocator();
+  AllocatorInput in;
+  in.config = ActuatorConfig::kWheelsAndJets;
+  in.desaturating = true;
+  in.dt_s = kDt_s;
+  in.h_rw_Nms = 3e-3 * n;
+  for (int k = 0; k < 100; ++k) {
+    const AllocatorOutput out = alloc.allocate(in);
+    ASSERT_EQ(out.jets_open, 0);
+    in.h_rw_Nms += out.h_dot_rw_Nm * in.dt_s;
+  }
+  // 10 s = 2 tau_d: (1 - dt / tau_d)^100 = 0.98^100 = 0.1326.
+  EXPECT_NEAR(in.h_rw_Nms.norm() / (3e-3 * n).norm(), std::pow(0.98, 100), 1e-9);
+}
+
+// A momentum a tick's request cannot reach (|T_req| far below half a jet pair's torque:
+// 1e-5 N m s about x gives 2e-6 N m against the +-1.53e-5 N m of pairs {1,3}/{2,4}) is still
+// removed: the undelivered impulse accumulates until a pulse fires.
+TEST(Allocator, SmallMomentaArePulsedAway) {
+  Allocator alloc = reportAllocator();
+  const WheelSet& wheels = alloc.wheels();
+  AllocatorInput in;
+  in.config = ActuatorConfig::kWheelsAndJets;
+  in.desaturating = true;
+  in.dt_s = kDt_s;
+  in.h_rw_Nms = wheels.A_rw_pinv * Vec3(1e-5, 0.0, 0.0);
+  int pulses = 0;
+  for (int k = 0; k < 200; ++k) {
+    const AllocatorOutput out = alloc.allocate(in);
+    pulses += out.jets_open > 0 ? 1 : 0;
+    in.h_rw_Nms += out.h_dot_rw_Nm * in.dt_s;
+  }
+  EXPECT_GT(pulses, 0);
+  // Pairs give 1.53e-6 N m s about x per tick: within one such pulse of zero.
+  EXPECT_LT(std::abs((wheels.A_rw * in.h_rw_Nms).x()), 1.6e-6);
 }
 
 TEST(Allocator, WheelsConfigFiresJetsOnlyWhileDesaturating) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   NormalSource rng(makeGenerator(kSeed, "test_allocation/wheels_config"));
   int fired_desat = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -449,7 +519,7 @@ TEST(Allocator, ActuatorConfigNames) {
 }
 
 TEST(Allocator, InvalidInputsThrow) {
-  const Allocator alloc = reportAllocator();
+  Allocator alloc = reportAllocator();
   AllocatorInput in;
   in.dt_s = 0.0;
   EXPECT_THROW(alloc.allocate(in), std::invalid_argument);

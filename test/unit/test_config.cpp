@@ -239,8 +239,10 @@ TEST(ShippedConfig, ControlModesAndAllocationAreTheDecisionsDefaults) {
   EXPECT_DOUBLE_EQ(f.modes.detumble_fine_duration_s, 60.0);
   EXPECT_NEAR(f.modes.slew_done_rad, 2.0 * kDeg, 1e-16);
   EXPECT_DOUBLE_EQ(f.modes.slew_settle_s, 20.0);
-  // docs/model.md "Actuators": desaturate for 5 s, or above 80 % of h_max, with tau_d = 5 s.
-  EXPECT_DOUBLE_EQ(f.modes.desaturation_duration_s, 5.0);
+  // docs/model.md "Actuators": desaturate at each pericenter, or above 80 % of h_max, until
+  // the momentum is removed (1200 s at most: 0.016 N m s in one wheel takes 677 s with the
+  // jets' +-1.53e-5 N m of pure x torque, test_allocation), with tau_d = 5 s.
+  EXPECT_DOUBLE_EQ(f.modes.desaturation_max_duration_s, 1200.0);
   EXPECT_DOUBLE_EQ(f.modes.desaturation_momentum_fraction, 0.8);
   EXPECT_DOUBLE_EQ(f.allocation.desaturation_tau_s, 5.0);
 }
@@ -321,7 +323,7 @@ TEST(BrokenConfig, EveryRequiredKeyIsNamedWhenMissing) {
       "control/pointing/jets/kp_nm",
       "control/pointing/wheels/max_torque_nm",
       "control/modes/slew_done_deg",
-      "control/modes/desaturation_duration_s",
+      "control/modes/desaturation_max_duration_s",
       "allocation/desaturation_tau_s",
   };
   const MapParamSource shipped = shippedConfig();

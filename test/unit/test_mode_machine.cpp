@@ -38,10 +38,9 @@ MapParamSource modeSource() {
   s.set("control/modes/slew_done_deg", 2.0);
   s.set("control/modes/slew_settle_s", 20.0);
   s.set("control/modes/slew_max_rate_deg_s", 1.0);
-  s.set("control/modes/desaturation_duration_s", 5.0);
   s.set("control/modes/desaturation_momentum_fraction", 0.8);
-  s.set("control/modes/desaturation_release_fraction", 0.2);
-  s.set("control/modes/desaturation_max_duration_s", 30.0);
+  s.set("control/modes/desaturation_max_duration_s", 300.0);
+  s.set("control/modes/desaturation_momentum_settle_s", 0.0);
   s.set("control/modes/attitude_loss_timeout_s", 60.0);
   return s;
 }
@@ -161,10 +160,9 @@ TEST(ModeParams, ConfigFileValues) {
   EXPECT_DOUBLE_EQ(p.slew_done_rad, 2.0 * kPi / 180.0);     // docs/model.md "Control"
   EXPECT_DOUBLE_EQ(p.slew_settle_s, 20.0);                  // docs/model.md "Control"
   EXPECT_DOUBLE_EQ(p.slew_max_rate_rad_s, kPi / 180.0);     // 1 deg/s, brief
-  EXPECT_DOUBLE_EQ(p.desaturation_duration_s, 5.0);         // report 9.3
   EXPECT_DOUBLE_EQ(p.desaturation_momentum_fraction, 0.8);  // docs/model.md "Actuators"
-  EXPECT_DOUBLE_EQ(p.desaturation_release_fraction, 0.2);   // brief
-  EXPECT_DOUBLE_EQ(p.desaturation_max_duration_s, 30.0);    // config choice
+  EXPECT_DOUBLE_EQ(p.desaturation_max_duration_s, 1200.0);  // config choice
+  EXPECT_DOUBLE_EQ(p.desaturation_momentum_settle_s, 200.0);  // config choice
   EXPECT_DOUBLE_EQ(p.attitude_loss_timeout_s, 60.0);        // config choice
 }
 
@@ -176,9 +174,8 @@ TEST(ModeParams, InvalidValuesThrowNamingTheKey) {
       {"slew_done_deg", 181.0},
       {"slew_settle_s", -20.0},
       {"slew_max_rate_deg_s", 0.0},
-      {"desaturation_duration_s", 0.0},
       {"desaturation_momentum_fraction", 1.2},
-      {"desaturation_release_fraction", 0.8},  // not below the trigger fraction
+      {"desaturation_momentum_fraction", 0.0},
       {"desaturation_max_duration_s", -30.0},
       {"attitude_loss_timeout_s", kNaN},
   };
@@ -199,12 +196,12 @@ TEST(ModeParams, InvalidValuesThrowNamingTheKey) {
 
 TEST(ModeParams, ConstructorValidates) {
   ModeParams p = params();
-  p.desaturation_release_fraction = 0.9;
+  p.desaturation_max_duration_s = 0.0;
   try {
     ModeMachine m(p, DC, 0.0);
     ADD_FAILURE() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("desaturation_release_fraction"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("desaturation_max_duration_s"), std::string::npos);
   }
   p = params();
   p.slew_done_rad = -0.1;
@@ -268,9 +265,9 @@ std::vector<RowCase> rowCases() {
       return m;
     };
   };
-  auto fracAt = [](double t, bool sunlit, double f) {
+  auto removedAt = [](double t, bool sunlit, bool removed) {
     ModeInputs in = tick(t, sunlit);
-    in.wheel_momentum_fraction = f;
+    in.momentum_removed = removed;
     return in;
   };
   std::vector<RowCase> c;
@@ -309,20 +306,27 @@ std::vector<RowCase> rowCases() {
                  fresh(from),
                  {tick(0, sunlit), with(tick(1, sunlit), frac(0.81, kWJ))},
                  {with(tick(0, sunlit), frac(0.81, kJ)), with(tick(1, sunlit), frac(0.8, kWJ))}});
-    // Report 9.3: 5 s desaturation (initial DESATURATION counts as timed).
-    c.push_back({"timed desaturation done",
+    // docs/model.md "Actuators": a desaturation ends when the momentum is removed (no jet
+    // pulse reduces it), however it was entered, and not before.
+    c.push_back({"desaturation done",
                  DESAT,
                  from,
                  fresh(DESAT),
-                 {tick(0, sunlit), tick(5.0, sunlit)},
-                 {tick(0, sunlit), tick(4.9, sunlit)}});
-    // Hysteresis: ends below 0.2, not at 0.5 before the 30 s maximum.
+                 {removedAt(0, sunlit, false), removedAt(0.1, sunlit, true)},
+                 {removedAt(0, sunlit, false), removedAt(299.9, sunlit, false)}});
     c.push_back({"momentum desaturation done",
                  DESAT,
                  from,
                  momentumDesat(sunlit),
-                 {fracAt(1.0, sunlit, 0.5), fracAt(2.0, sunlit, 0.19)},
-                 {fracAt(1.0, sunlit, 0.5), fracAt(29.9, sunlit, 0.5)}});
+                 {removedAt(1.0, sunlit, false), removedAt(2.0, sunlit, true)},
+                 {removedAt(1.0, sunlit, false), removedAt(299.9, sunlit, false)}});
+    // ... or after desaturation_max_duration_s (300 s) at most.
+    c.push_back({"desaturation at its maximum length",
+                 DESAT,
+                 from,
+                 fresh(DESAT),
+                 {removedAt(0, sunlit, false), removedAt(300.0, sunlit, false)},
+                 {removedAt(0, sunlit, false), removedAt(299.9, sunlit, false)}});
   }
   // Actuator fault (a jet stuck open, found by the fault detection): SAFE from every mode
   // at once, ahead of every other row.
@@ -421,7 +425,7 @@ std::optional<Mode> expectedAutomatic(Mode m, const ModeInputs& in, double tm) {
       if (in.sunlit) return SUN;
       break;
     case DESAT:
-      if (tm >= 5.0) return in.sunlit ? SUN : EARTH;
+      if (in.momentum_removed || tm >= 300.0) return in.sunlit ? SUN : EARTH;
       break;
     case SAFE:
       break;
@@ -439,9 +443,10 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
           for (bool sunlit : {true, false})
             for (bool peri : {true, false})
               for (double frac : {0.1, 0.9})
+               for (bool removed : {false, true})
                 for (ActuatorConfig act : {kJ, kWJ})
                   for (bool fault : {false, true})
-                    for (double T : {1.0, 25.0, 100.0, 3000.0}) {
+                    for (double T : {1.0, 25.0, 100.0, 299.0, 3000.0}) {
                       ModeInputs in = tick(0.0, sunlit);
                       in.actuator_fault = fault;
                       in.omega_norm_rad_s = omega;
@@ -449,6 +454,7 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
                       in.error_angle_rad = err_deg * kDegToRad;
                       in.pericenter_crossed = peri;
                       in.wheel_momentum_fraction = frac;
+                      in.momentum_removed = removed;
                       in.actuators = act;
                       ModeMachine m(P, mode, 0.0);
                       ++cases;
@@ -464,7 +470,8 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
                           std::string(modeName(mode)) + " T=" + std::to_string(T) +
                           " valid=" + std::to_string(valid) + " err=" + std::to_string(err_deg) +
                           " sunlit=" + std::to_string(sunlit) + " peri=" + std::to_string(peri) +
-                          " frac=" + std::to_string(frac) + " wj=" + std::to_string(act == kWJ) +
+                          " frac=" + std::to_string(frac) + " removed=" + std::to_string(removed) +
+                          " wj=" + std::to_string(act == kWJ) +
                           " fault=" + std::to_string(fault);
                       ASSERT_EQ(tr.has_value(), expected.has_value()) << what;
                       if (tr) {
@@ -477,7 +484,7 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
                         EXPECT_EQ(m.mode(), mode) << what;
                       }
                     }
-  EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 4);
+  EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 2 * 5);
   EXPECT_GT(transitions, 0);
 }
 
@@ -552,46 +559,76 @@ TEST(ModeTable, DesaturationOnlyWithWheelsAndJets) {
       } else {
         ASSERT_TRUE(tr.has_value());
         EXPECT_EQ(tr->to, DESAT);
-        // Pericenter row comes first: a timed (5 s) desaturation.
+        // Pericenter row comes first (its reason names the trigger).
         EXPECT_TRUE(startsWith(tr->reason, "pericenter crossed")) << tr->reason;
       }
     }
   }
 }
 
-TEST(ModeTable, MomentumDesaturationHysteresisAndMaximum) {
-  // Enters at 0.81 > 0.8, stays at 0.5 (above the 0.2 release), leaves after 30 s at most.
+TEST(ModeTable, DesaturationLastsUntilTheMomentumIsRemovedAtMostTheMaximum) {
+  // Entered on high momentum: stays while the momentum is not removed, leaves after 300 s.
   ModeMachine m(params(), EARTH, 0.0);
   ModeInputs in = tick(0.0, false);
   in.wheel_momentum_fraction = 0.81;
   ASSERT_TRUE(m.update(in).has_value());
   ASSERT_EQ(m.mode(), DESAT);
   in.wheel_momentum_fraction = 0.5;
-  const auto tr = runTicks(m, ramp(in, 0.1, 30.0, 0.1), "max duration");
+  const auto tr = runTicks(m, ramp(in, 0.5, 300.0, 0.5), "max duration");
   ASSERT_TRUE(tr.has_value());
-  EXPECT_NEAR(tr->t_s, 30.0, 1e-9);
+  EXPECT_NEAR(tr->t_s, 300.0, 1e-9);
   EXPECT_EQ(tr->to, EARTH);
-  EXPECT_TRUE(startsWith(tr->reason, "momentum desaturation done")) << tr->reason;
+  EXPECT_TRUE(startsWith(tr->reason, "desaturation done")) << tr->reason;
 }
 
-TEST(ModeTable, PericenterDesaturationIsTimedEvenWithHighMomentum) {
+TEST(ModeTable, HighMomentumWaitsForThePointingToSettle) {
+  // config/control.yaml: desaturation_momentum_settle_s = 200 s of Sun or Earth pointing.
+  ModeParams p = params();
+  p.desaturation_momentum_settle_s = 200.0;
+  ModeMachine m(p, SUN, 0.0);
+  ModeInputs in = tick(0.0);
+  in.wheel_momentum_fraction = 0.9;
+  EXPECT_FALSE(runTicks(m, ramp(in, 0.0, 199.5, 0.5), "settling").has_value());
+  in.t_s = 200.0;
+  const auto tr = m.update(in);
+  ASSERT_TRUE(tr.has_value());
+  EXPECT_EQ(tr->to, DESAT);
+  // A pericenter does not wait.
+  ModeMachine peri(p, SUN, 0.0);
+  in = tick(1.0);
+  in.pericenter_crossed = true;
+  ASSERT_TRUE(peri.update(in).has_value());
+  EXPECT_EQ(peri.mode(), DESAT);
+}
+
+TEST(ModeTable, PericenterDesaturationEndsWhenTheMomentumIsRemoved) {
   ModeMachine m(params(), SUN, 0.0);
   ModeInputs in = tick(0.0);
   in.pericenter_crossed = true;
   in.wheel_momentum_fraction = 0.9;
   ASSERT_TRUE(m.update(in).has_value());
   in.pericenter_crossed = false;
-  // Report 9.3: 5 s, regardless of the momentum left.
-  const auto tr = runTicks(m, ramp(in, 0.5, 5.0, 0.5), "timed");
+  in.wheel_momentum_fraction = 0.3;
+  EXPECT_FALSE(runTicks(m, ramp(in, 0.5, 40.0, 0.5), "dumping").has_value());
+  in.t_s = 40.5;
+  in.momentum_removed = true;
+  const auto tr = m.update(in);
   ASSERT_TRUE(tr.has_value());
-  EXPECT_EQ(tr->t_s, 5.0);
   EXPECT_EQ(tr->to, SUN);
-  // Still above 0.8 afterwards: a momentum desaturation follows on the next tick.
-  in.t_s = 5.5;
-  const auto again = m.update(in);
-  ASSERT_TRUE(again.has_value());
-  EXPECT_EQ(again->to, DESAT);
-  EXPECT_TRUE(startsWith(again->reason, "wheel momentum above")) << again->reason;
+  EXPECT_TRUE(startsWith(tr->reason, "desaturation done (momentum removed")) << tr->reason;
+  // Ended at the maximum with the momentum still above 0.8: a momentum desaturation follows.
+  ModeMachine again(params(), SUN, 0.0);
+  in = tick(0.0);
+  in.pericenter_crossed = true;
+  ASSERT_TRUE(again.update(in).has_value());
+  in.pericenter_crossed = false;
+  in.wheel_momentum_fraction = 0.9;
+  ASSERT_TRUE(runTicks(again, ramp(in, 0.5, 300.0, 0.5), "max").has_value());
+  in.t_s = 300.5;
+  const auto next = again.update(in);
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->to, DESAT);
+  EXPECT_TRUE(startsWith(next->reason, "wheel momentum above")) << next->reason;
 }
 
 TEST(ModeTable, AttitudeLossTimerRestartsAfterDetumbling) {
@@ -747,14 +784,16 @@ TEST(ModeCommands, AppliedImmediatelyThenAutomaticRulesResume) {
   EXPECT_EQ(tr->to, DF);
 }
 
-TEST(ModeCommands, CommandedDesaturationIsTimed) {
+TEST(ModeCommands, CommandedDesaturationEndsLikeTheOthers) {
+  // The same rule as at a pericenter: until the momentum is removed.
   ModeMachine m(params(), EARTH, 0.0);
   ModeInputs in = tick(10.0, false);
   in.wheel_momentum_fraction = 0.5;
   ASSERT_TRUE(m.command(DESAT, in).accepted);
-  in.t_s = 14.9;
+  in.t_s = 60.0;
   EXPECT_FALSE(m.update(in).has_value());
-  in.t_s = 15.0;
+  in.t_s = 60.1;
+  in.momentum_removed = true;
   const auto tr = m.update(in);
   ASSERT_TRUE(tr.has_value());
   EXPECT_EQ(tr->to, EARTH);
@@ -831,6 +870,8 @@ TEST(ModeSequence, NominalMission) {
     in.sunlit = tau < 1736.0 || tau >= 3944.0;
     in.pericenter_crossed = k > 0 && std::floor((t + phase) / P) > std::floor((t - dt + phase) / P);
     in.wheel_momentum_fraction = frac;
+    // Scripted stand-in for "no jet pulse reduces the momentum": below 1 % of h_max.
+    in.momentum_removed = frac < 0.01;
     in.actuators = kWJ;
     if (auto tr = m.update(in)) {
       log.push_back(*tr);
@@ -847,21 +888,24 @@ TEST(ModeSequence, NominalMission) {
     const char* reason;
   };
   // Slew: 90 exp(-s/30) < 2 deg after s = 30 ln 45 = 114.2 s, plus 20 s settle -> 2694.2 s.
-  // Momentum: 0.1 + 2e-4 (4177 - 2694.2) = 0.397 at the pericenter, x e^-1 over 5 s = 0.146,
-  // back to 0.8 at 4182 + (0.8 - 0.146) / 2e-4 = 7452.6 s, then 0.8 -> 0.2 takes 5 ln 4 =
-  // 6.9 s -> 7459.5 s (in eclipse: orbit time 3282 s).
+  // Momentum: 0.1 + 2e-4 (4177 - 2694.2) = 0.3966 at the pericenter, removed (< 0.01) after
+  // 5 ln(39.66) = 18.4 s -> 4195.4 s; back to 0.8 at 4195.4 + 0.79 / 2e-4 = 8145.4 s (sunlit
+  // again since 8121 s), removed after 5 ln 80 = 21.9 s -> 8167.3 s; at the next pericenter
+  // 0.01 + 2e-4 (9854 - 8167.3) = 0.347, removed after 5 ln 34.7 = 17.7 s -> 9871.7 s. The
+  // fraction left by a desaturation is anywhere in [0.0098, 0.01) and each end is seen one
+  // tick late, so the later times carry up to ~1 s of tick arithmetic.
   const std::vector<Expected> expected = {
       {DC, DF, 2500.0, 1e-6, "coarse detumbling done"},
       {DF, SLEW, 2560.0, 1e-6, "fine detumbling done"},
       {SLEW, SUN, 2694.2, 0.15, "slew done"},
       {SUN, DESAT, 4177.0, 1e-6, "pericenter crossed"},
-      {DESAT, SUN, 4182.0, 1e-6, "desaturation done"},
+      {DESAT, SUN, 4195.4, 0.3, "desaturation done"},
       {SUN, EARTH, 5913.0, 1e-6, "entered eclipse"},
-      {EARTH, DESAT, 7452.6, 0.3, "wheel momentum above"},
-      {DESAT, EARTH, 7459.5, 0.3, "momentum desaturation done"},
       {EARTH, SUN, 8121.0, 1e-6, "left eclipse"},
+      {SUN, DESAT, 8145.4, 1.2, "wheel momentum above"},
+      {DESAT, SUN, 8167.3, 1.2, "desaturation done"},
       {SUN, DESAT, 9854.0, 1e-6, "pericenter crossed"},
-      {DESAT, SUN, 9859.0, 1e-6, "desaturation done"},
+      {DESAT, SUN, 9871.7, 0.3, "desaturation done"},
   };
   ASSERT_EQ(log.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {

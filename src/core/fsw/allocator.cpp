@@ -105,6 +105,7 @@ Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, Alloca
     throw std::invalid_argument("jets: thrust and Isp must be positive (build with makeJetSet)");
   }
   A_rw_pinv_ = wheels_.A_rw_pinv;
+  null_projector_ = Mat4::Identity() - A_rw_pinv_ * wheels_.A_rw;
 }
 
 void Allocator::setJetStuckOn(int unit) {
@@ -129,9 +130,13 @@ void Allocator::setWheelFailed(int unit) {
   const double smallest = lambda(0), largest = lambda(2);
   wheels_usable_ = smallest > 1e-6 * largest;
   A_rw_pinv_ = wheels_usable_ ? Mat43(A_m.transpose() * AAt.inverse()) : Mat43::Zero();
+  // Null-space motion over the healthy wheels only (none is left with three).
+  Mat4 healthy = Mat4::Zero();
+  for (int i = 0; i < 4; ++i) healthy(i, i) = wheel_failed_[static_cast<std::size_t>(i)] ? 0.0 : 1.0;
+  null_projector_ = wheels_usable_ ? Mat4(healthy - A_rw_pinv_ * A_m) : Mat4::Zero();
 }
 
-AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
+AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
   if (!in.T_c_B.allFinite()) throw std::invalid_argument("T_c_B: must be finite");
   if (!in.omega_BN_B.allFinite()) throw std::invalid_argument("omega_BN_B: must be finite");
   if (!in.h_rw_Nms.allFinite()) throw std::invalid_argument("h_rw_Nms: must be finite");
@@ -140,34 +145,71 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) const {
   const Vec3& w = in.omega_BN_B;
   const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
   AllocatorOutput out;
-  bool use_jets = false;
   if (in.config == ActuatorConfig::kJets || !wheels_usable_) {
-    out.h_dot_rw_Nm.setZero();
+    // Jets only: they deliver T_c; the wheels hold.
     out.T_jets_request_B = in.T_c_B;
-    use_jets = true;
-  } else if (!in.desaturating) {
-    // Eq. (14): h_dot = -A+ (T_c + w x I w + w x A h).
-    const Vec4 cmd = -A_rw_pinv_ * (in.T_c_B + w.cross(inertia_B_ * w) + w.cross(Ah));
-    out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
+    selectJets(out, out.T_jets_request_B);
+    momentum_error_Nms_.setZero();
   } else {
-    // Desaturation (docs/model.md): h_dot = -h / tau_d; the jets take T_d = T_c + A h_dot.
-    Vec4 dump = -in.h_rw_Nms / params_.desaturation_tau_s;
-    for (int i = 0; i < 4; ++i) {
-      if (wheel_failed_[static_cast<std::size_t>(i)]) dump(i) = 0.0;
+    const bool dump = in.desaturating;
+    if (dump) {
+      // Desaturation (docs/model.md "Actuators"): the jets are chosen to remove the stored
+      // momentum A h at the rate 1 / tau_d, on top of T_c. A request below what any jet
+      // combination gives would never fire, so the impulse not delivered is carried to the
+      // next tick (first-order sigma-delta modulation): the jets pulse for whole ticks and
+      // deliver the requested impulse on average, however small.
+      out.T_jets_request_B = in.T_c_B - Ah / params_.desaturation_tau_s;
+      selectJets(out, out.T_jets_request_B + momentum_error_Nms_ / in.dt_s);
+      momentum_error_Nms_ += (out.T_jets_request_B - out.T_jets_B) * in.dt_s;
+      // Anti-windup: never carry more than one tick of the largest combination.
+      const double bound = selector_.maxTorqueNorm_Nm() * in.dt_s;
+      momentum_error_Nms_ = momentum_error_Nms_.cwiseMax(-bound).cwiseMin(bound);
+    } else {
+      momentum_error_Nms_.setZero();
+      // Jets only when one is stuck open: the others balance it as well as they can.
+      if (required_jets_mask_ != 0U) selectJets(out, Vec3::Zero());
     }
-    out.h_dot_rw_Nm = limitWheelRates(dump, in.h_rw_Nms, wheels_, in.dt_s);
-    out.T_jets_request_B = in.T_c_B + wheels_.A_rw * out.h_dot_rw_Nm;
-    use_jets = true;
-  }
-  if (use_jets || required_jets_mask_ != 0U) {
-    const JetSelection sel = selector_.select(out.T_jets_request_B, required_jets_mask_);
-    out.jet_on = sel.on;
-    out.jets_open = sel.count;
-    out.T_jets_B = sel.torque_B;
+    // Eq. (14) with the delivered jet torque moved to the wheels' side: the wheels absorb
+    // exactly what the jets deliver, so the body still sees T_c and the jets' momentum goes
+    // out of the system instead of into the body.
+    Vec4 cmd = -A_rw_pinv_ * (in.T_c_B - out.T_jets_B + w.cross(inertia_B_ * w) + w.cross(Ah));
+    // While desaturating, also bleed the momentum the four wheels store in their null
+    // space (A n = 0: it never reaches the body, so the jets cannot remove it).
+    if (dump) {
+      // Scaled so that no wheel goes past its torque limit: a clamped null-space command
+      // would no longer be in the null space and would torque the body.
+      const Vec4 bleed = -null_projector_ * in.h_rw_Nms / params_.desaturation_tau_s;
+      double scale = 1.0;
+      for (int i = 0; i < 4; ++i) {
+        const double room = bleed(i) > 0.0   ? wheels_.max_torque_Nm - cmd(i)
+                            : bleed(i) < 0.0 ? -wheels_.max_torque_Nm - cmd(i)
+                                             : 0.0;
+        if (bleed(i) != 0.0) scale = std::min(scale, std::max(0.0, room / bleed(i)));
+      }
+      cmd += scale * bleed;
+    }
+    out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
   }
   out.T_p_B = out.T_jets_B - wheels_.A_rw * out.h_dot_rw_Nm - w.cross(Ah);
   out.propellant_rate_kg_s = out.jets_open * jets_.massFlowPerJet_kg_s();
   return out;
+}
+
+void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B) const {
+  const JetSelection sel = selector_.select(T_select_B, required_jets_mask_);
+  out.jet_on = sel.on;
+  out.jets_open = sel.count;
+  out.T_jets_B = sel.torque_B;
+}
+
+bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s) {
+  const double now = H_w_B.norm();
+  for (unsigned mask = 1; mask < 16; ++mask) {
+    if ((H_w_B + jets.combinationTorque_B(mask) * dt_s).norm() < now * (1.0 - 1e-12)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace adcs

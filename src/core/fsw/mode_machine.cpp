@@ -42,30 +42,23 @@ bool slewSettledEclipse(const GuardContext& c) { return slewSettled(c) && !c.in.
 bool pericenterDesaturation(const GuardContext& c) {
   return c.in.pericenter_crossed && wheelsFitted(c);
 }
+// On high momentum, once the pointing has settled (the slew or a SUN <-> EARTH re-pointing
+// would otherwise still be under way during the desaturation).
 bool momentumDesaturation(const GuardContext& c) {
-  return c.in.wheel_momentum_fraction > c.params.desaturation_momentum_fraction && wheelsFitted(c);
+  return c.in.wheel_momentum_fraction > c.params.desaturation_momentum_fraction &&
+         c.time_in_mode_s >= c.params.desaturation_momentum_settle_s && wheelsFitted(c);
 }
 bool inEclipseUnforced(const GuardContext& c) { return !c.in.sunlit && !c.forced_target; }
 bool sunlitUnforced(const GuardContext& c) { return c.in.sunlit && !c.forced_target; }
-bool timedDesaturationDone(const GuardContext& c) {
-  return !c.momentum_desaturation && c.time_in_mode_s >= c.params.desaturation_duration_s;
+// Every desaturation (pericentre, high momentum, commanded) lasts until the jets cannot
+// reduce the stored momentum any further (ModeInputs::momentum_removed), or at most
+// desaturation_max_duration_s.
+bool desaturationDone(const GuardContext& c) {
+  return c.in.momentum_removed || c.time_in_mode_s >= c.params.desaturation_max_duration_s;
 }
-bool timedDesaturationDoneSunlit(const GuardContext& c) {
-  return timedDesaturationDone(c) && c.in.sunlit;
-}
-bool timedDesaturationDoneEclipse(const GuardContext& c) {
-  return timedDesaturationDone(c) && !c.in.sunlit;
-}
-bool momentumDesaturationDone(const GuardContext& c) {
-  return c.momentum_desaturation &&
-         (c.in.wheel_momentum_fraction < c.params.desaturation_release_fraction ||
-          c.time_in_mode_s >= c.params.desaturation_max_duration_s);
-}
-bool momentumDesaturationDoneSunlit(const GuardContext& c) {
-  return momentumDesaturationDone(c) && c.in.sunlit;
-}
-bool momentumDesaturationDoneEclipse(const GuardContext& c) {
-  return momentumDesaturationDone(c) && !c.in.sunlit;
+bool desaturationDoneSunlit(const GuardContext& c) { return desaturationDone(c) && c.in.sunlit; }
+bool desaturationDoneEclipse(const GuardContext& c) {
+  return desaturationDone(c) && !c.in.sunlit;
 }
 
 // ---- command guards ----
@@ -105,32 +98,28 @@ const std::vector<TransitionRow> kTable = {
     {Mode::SUN_POINTING, Mode::DESATURATION, pericenterDesaturation,
      "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
     {Mode::SUN_POINTING, Mode::DESATURATION, momentumDesaturation,
-     "max|h|/h_max > desaturation_momentum_fraction, wheels_and_jets",
+     "max|h|/h_max > desaturation_momentum_fraction, time in mode >= "
+     "desaturation_momentum_settle_s, wheels_and_jets",
      "wheel momentum above desaturation_momentum_fraction"},
     {Mode::EARTH_POINTING, Mode::DESATURATION, pericenterDesaturation,
      "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
     {Mode::EARTH_POINTING, Mode::DESATURATION, momentumDesaturation,
-     "max|h|/h_max > desaturation_momentum_fraction, wheels_and_jets",
+     "max|h|/h_max > desaturation_momentum_fraction, time in mode >= "
+     "desaturation_momentum_settle_s, wheels_and_jets",
      "wheel momentum above desaturation_momentum_fraction"},
     {Mode::SUN_POINTING, Mode::EARTH_POINTING, inEclipseUnforced, "eclipse (target not forced)",
      "entered eclipse: Earth pointing"},
     {Mode::EARTH_POINTING, Mode::SUN_POINTING, sunlitUnforced, "sunlit (target not forced)",
      "left eclipse: Sun pointing"},
-    {Mode::DESATURATION, Mode::SUN_POINTING, timedDesaturationDoneSunlit,
-     "timed: time in mode >= desaturation_duration_s, sunlit",
-     "desaturation done (desaturation_duration_s elapsed), sunlit: Sun pointing"},
-    {Mode::DESATURATION, Mode::EARTH_POINTING, timedDesaturationDoneEclipse,
-     "timed: time in mode >= desaturation_duration_s, eclipse",
-     "desaturation done (desaturation_duration_s elapsed), in eclipse: Earth pointing"},
-    {Mode::DESATURATION, Mode::SUN_POINTING, momentumDesaturationDoneSunlit,
-     "momentum: max|h|/h_max < desaturation_release_fraction or time in mode >= "
+    {Mode::DESATURATION, Mode::SUN_POINTING, desaturationDoneSunlit,
+     "momentum removed (no jet pulse reduces |A h|) or time in mode >= "
      "desaturation_max_duration_s, sunlit",
-     "momentum desaturation done (below desaturation_release_fraction or "
+     "desaturation done (momentum removed down to the jet pulse quantum, or "
      "desaturation_max_duration_s elapsed), sunlit: Sun pointing"},
-    {Mode::DESATURATION, Mode::EARTH_POINTING, momentumDesaturationDoneEclipse,
-     "momentum: max|h|/h_max < desaturation_release_fraction or time in mode >= "
+    {Mode::DESATURATION, Mode::EARTH_POINTING, desaturationDoneEclipse,
+     "momentum removed (no jet pulse reduces |A h|) or time in mode >= "
      "desaturation_max_duration_s, eclipse",
-     "momentum desaturation done (below desaturation_release_fraction or "
+     "desaturation done (momentum removed down to the jet pulse quantum, or "
      "desaturation_max_duration_s elapsed), in eclipse: Earth pointing"},
 };
 
@@ -169,7 +158,9 @@ std::string describe(const GuardContext& c) {
      << (c.in.attitude_valid ? "valid" : "invalid") << ", error "
      << c.in.error_angle_rad * kRadToDeg << " deg, " << (c.in.sunlit ? "sunlit" : "eclipse")
      << ", pericenter " << (c.in.pericenter_crossed ? "crossed" : "not crossed")
-     << ", wheel momentum fraction " << c.in.wheel_momentum_fraction << ", actuators "
+     << ", wheel momentum fraction " << c.in.wheel_momentum_fraction << ", stored momentum "
+     << std::setprecision(6) << c.in.stored_momentum_Nms << " N m s"
+     << (c.in.momentum_removed ? " (at the pulse quantum)" : "") << ", actuators "
      << toString(c.in.actuators);
   return os.str();
 }
@@ -196,17 +187,12 @@ void validate(const ModeParams& p) {
   }
   requireNonNegative(p.slew_settle_s, "slew_settle_s");
   requirePositive(p.slew_max_rate_rad_s, "slew_max_rate_rad_s");
-  requirePositive(p.desaturation_duration_s, "desaturation_duration_s");
   requirePositive(p.desaturation_momentum_fraction, "desaturation_momentum_fraction");
-  requireNonNegative(p.desaturation_release_fraction, "desaturation_release_fraction");
   if (p.desaturation_momentum_fraction > 1.0) {
     throw std::invalid_argument("ModeParams.desaturation_momentum_fraction must not exceed 1");
   }
-  if (!(p.desaturation_release_fraction < p.desaturation_momentum_fraction)) {
-    throw std::invalid_argument(
-        "ModeParams.desaturation_release_fraction must be below desaturation_momentum_fraction");
-  }
   requirePositive(p.desaturation_max_duration_s, "desaturation_max_duration_s");
+  requireNonNegative(p.desaturation_momentum_settle_s, "desaturation_momentum_settle_s");
   requireNonNegative(p.attitude_loss_timeout_s, "attitude_loss_timeout_s");
 }
 
@@ -284,16 +270,12 @@ ModeParams loadModeParams(const ParamReader& control) {
   p.slew_done_rad = done_deg * kDegToRad;
   p.slew_settle_s = r.nonNegative("slew_settle_s");
   p.slew_max_rate_rad_s = r.positive("slew_max_rate_deg_s") * kDegToRad;
-  p.desaturation_duration_s = r.positive("desaturation_duration_s");
   p.desaturation_momentum_fraction = r.inRange("desaturation_momentum_fraction", 0.0, 1.0);
   if (!(p.desaturation_momentum_fraction > 0.0)) {
     r.fail("desaturation_momentum_fraction", "must be positive");
   }
-  p.desaturation_release_fraction = r.inRange("desaturation_release_fraction", 0.0, 1.0);
-  if (!(p.desaturation_release_fraction < p.desaturation_momentum_fraction)) {
-    r.fail("desaturation_release_fraction", "must be below desaturation_momentum_fraction");
-  }
   p.desaturation_max_duration_s = r.positive("desaturation_max_duration_s");
+  p.desaturation_momentum_settle_s = r.nonNegative("desaturation_momentum_settle_s");
   p.attitude_loss_timeout_s = r.nonNegative("attitude_loss_timeout_s");
   return p;
 }
@@ -322,7 +304,6 @@ void ModeMachine::enter(Mode to, double t_s) {
   mode_ = to;
   t_entry_s_ = t_s;
   settle_start_s_ = kNaN;
-  momentum_desaturation_ = false;
   if (!needsAttitude(to)) attitude_lost_since_s_ = kNaN;
 }
 
@@ -332,8 +313,7 @@ GuardContext ModeMachine::context(const ModeInputs& in) const {
                       in.t_s - t_entry_s_,
                       in.t_s - settle_start_s_,
                       in.t_s - attitude_lost_since_s_,
-                      forced_target_,
-                      momentum_desaturation_};
+                      forced_target_};
 }
 
 std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
@@ -362,7 +342,6 @@ std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
     Transition tr{mode_, row.to, in.t_s, std::string(row.reason) + " [" + describe(ctx) + "]"};
     enter(row.to, in.t_s);
     forced_target_ = false;
-    momentum_desaturation_ = row.guard == momentumDesaturation;
     return tr;
   }
   return std::nullopt;

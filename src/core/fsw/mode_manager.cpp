@@ -24,7 +24,9 @@ ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
       wheels_(wheels),
       actuators_(actuators),
       guidance_(std::move(guidance)),
-      stuck_jet_(jets, faults, dt_s) {
+      stuck_jet_(jets, faults, dt_s),
+      jets_(jets),
+      dt_s_(dt_s) {
   last_inputs_.t_s = t0_s;
   last_inputs_.actuators = actuators;
 }
@@ -42,6 +44,12 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
   in.sunlit = g.sunlit;
   in.pericenter_crossed = g.pericenter_crossed;
   in.wheel_momentum_fraction = h.cwiseAbs().maxCoeff() / wheels_.max_momentum_Nms;
+  const Vec3 H_w_B = wheels_.A_rw * h;
+  in.stored_momentum_Nms = H_w_B.norm();
+  // Done when the jets cannot reduce |A h| any further and the wheels' null-space momentum
+  // (A n = 0) is no longer bleeding away: below 1 % of h_max, or not shrinking (a failed
+  // wheel's share of it cannot move).
+  in.momentum_removed = momentumAtPulseQuantum(H_w_B, jets_, dt_s_) && !null_bleeding_;
   in.actuators = actuators_;
   in.actuator_fault = stuck_jet_.faultDetected();
   return in;
@@ -49,6 +57,13 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
 
 TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {
   const GuidanceSample g = guidance_.at(e.t_s);
+  // The allocator bleeds the null-space momentum by dt / tau_d (2 %) per tick while it
+  // desaturates: shrinking by more than 0.5 % per tick means it is still going.
+  const double null_now =
+      (h_rw_Nms - wheels_.A_rw_pinv * (wheels_.A_rw * h_rw_Nms)).norm();
+  null_bleeding_ = null_now > 0.01 * wheels_.max_momentum_Nms &&
+                   null_previous_Nms_ - null_now > 0.005 * null_previous_Nms_;
+  null_previous_Nms_ = null_now;
   stuck_jet_.update(e.d_est_B);
   last_inputs_ = inputs(e, g, h_rw_Nms);
   TorqueCommand c;

@@ -48,6 +48,8 @@ class JetSelector {
   JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
   /// T_thr u for the combination `mask` (0..15) [N m, BODY].
   const Vec3& combinationTorque_B(unsigned mask) const { return torque_B_.at(mask); }
+  /// Largest |T_thr u| over the 16 combinations [N m].
+  double maxTorqueNorm_Nm() const { return max_torque_norm_Nm_; }
 
  private:
   std::array<Vec3, 16> torque_B_;
@@ -74,6 +76,11 @@ AllocationParams loadAllocationParams(const ParamReader& r);
 /// True when any |h_i| > fraction * max_momentum_Nms (docs/model.md: fraction 0.8).
 bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction);
 
+/// True when no jet combination fired for one tick of dt_s would reduce the stored wheel
+/// momentum |H_w| (H_w = A_RW h, BODY): the jets pulse for whole ticks, so this is as far as
+/// a desaturation can take it. The mode machine ends a desaturation here.
+bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s);
+
 /// Inputs of one allocation step (flight-software knowledge only).
 struct AllocatorInput {
   ActuatorConfig config = ActuatorConfig::kJets;
@@ -99,8 +106,12 @@ struct AllocatorOutput {
 ///  - kJets: jets asked for T_c, h_dot = 0.
 ///  - kWheelsAndJets, not desaturating: h_dot = -A+ (T_c + w x I w + w x A h) (eq. 14),
 ///    limited by limitWheelRates; jets off.
-///  - kWheelsAndJets, desaturating: h_dot = -h / tau_d (limited), jets asked for
-///    T_d = T_c + A h_dot (eq. 15 per unit time); T_p as in the file comment (eq. 16).
+///  - kWheelsAndJets, desaturating: the jets are selected for T_c - A h / tau_d, with the
+///    impulse a tick could not deliver carried to the next (pulsing, so small momenta are
+///    removed too); then the wheels absorb exactly what the jets deliver,
+///    h_dot = -A+ (T_c - T_jets + w x I w + w x A h), plus a null-space bleed of the wheels'
+///    internal momentum. The body still sees T_c while the momentum leaves the system.
+///    T_p as in the file comment (eq. 16).
 /// The fault accommodation below changes the wheels used and the jet combinations allowed.
 class Allocator {
  public:
@@ -108,8 +119,9 @@ class Allocator {
   /// params are invalid.
   Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, AllocationParams params);
 
-  /// One step; throws std::invalid_argument on non-finite inputs or dt_s <= 0.
-  AllocatorOutput allocate(const AllocatorInput& in) const;
+  /// One step; throws std::invalid_argument on non-finite inputs or dt_s <= 0 (state
+  /// unchanged). Not const: a desaturation carries the undelivered jet impulse between ticks.
+  AllocatorOutput allocate(const AllocatorInput& in);
 
   /// Fault accommodation (from the flight software's fault detection). A jet stuck open
   /// (unit 1..4): every later selection includes it, so the others can balance it and the
@@ -133,7 +145,11 @@ class Allocator {
   Mat3 inertia_B_;
   AllocationParams params_;
   JetSelector selector_;
+  void selectJets(AllocatorOutput& out, const Vec3& T_select_B) const;
+
   Mat43 A_rw_pinv_ = Mat43::Zero();  ///< pseudo-inverse over the healthy wheels
+  Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW
+  Vec3 momentum_error_Nms_ = Vec3::Zero();  ///< jet impulse requested, not yet delivered
   std::array<bool, 4> jet_stuck_on_{};
   std::array<bool, 4> wheel_failed_{};
   unsigned required_jets_mask_ = 0U;

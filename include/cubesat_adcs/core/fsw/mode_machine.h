@@ -18,12 +18,12 @@
 // - Eclipse rows are level-triggered (SUN_POINTING while in eclipse goes to EARTH_POINTING),
 //   except after a commanded SUN <-> EARTH change: that forced target holds until the sunlit
 //   state next changes, then the level rule applies again.
-// - DESATURATION entered at a pericenter crossing (or by command) lasts
-//   desaturation_duration_s. Entered on high wheel momentum (fraction >
-//   desaturation_momentum_fraction, no pericenter crossing on that update) it lasts until the
-//   fraction drops below desaturation_release_fraction (hysteresis) or
-//   desaturation_max_duration_s elapses. Either way it leaves to SUN_POINTING when sunlit,
-//   else EARTH_POINTING. A fraction still above the trigger afterwards re-enters it.
+// - DESATURATION is entered at a pericenter crossing, on high wheel momentum (fraction >
+//   desaturation_momentum_fraction) or by command. Every one lasts until the stored momentum
+//   is removed down to the jet pulse quantum (ModeInputs::momentum_removed: no one-tick jet
+//   pulse would reduce |A h|), or desaturation_max_duration_s at most, then leaves to
+//   SUN_POINTING when sunlit, else EARTH_POINTING. A fraction still above the trigger
+//   afterwards re-enters it.
 #pragma once
 
 #include <optional>
@@ -70,10 +70,9 @@ struct ModeParams {
   double slew_done_rad = 0.0;                   ///< slew done below this error angle [rad]
   double slew_settle_s = 0.0;                   ///< ... held continuously this long [s]
   double slew_max_rate_rad_s = 0.0;             ///< commanded SLEW needs |w| below [rad/s]
-  double desaturation_duration_s = 0.0;         ///< pericenter/commanded desaturation [s]
   double desaturation_momentum_fraction = 0.0;  ///< desaturate above max|h_i|/h_max
-  double desaturation_release_fraction = 0.0;   ///< momentum desaturation ends below
-  double desaturation_max_duration_s = 0.0;     ///< momentum desaturation ends after [s]
+  double desaturation_max_duration_s = 0.0;     ///< a desaturation ends after this at most [s]
+  double desaturation_momentum_settle_s = 0.0;  ///< high momentum waits this long in pointing [s]
   double attitude_loss_timeout_s = 0.0;         ///< SAFE after attitude lost longer [s]
 };
 
@@ -92,6 +91,10 @@ struct ModeInputs {
   double wheel_momentum_fraction = 0.0;  ///< max_i |h_i| / h_max
   ActuatorConfig actuators = ActuatorConfig::kJets;  ///< jets or wheels_and_jets
   bool actuator_fault = false;  ///< fault detection found a jet stuck open (SAFE from any mode)
+  /// No one-tick jet pulse would reduce the stored wheel momentum |A h| any more and the
+  /// wheels' null-space momentum is small (desaturationComplete): a desaturation is done.
+  bool momentum_removed = false;
+  double stored_momentum_Nms = 0.0;  ///< |A h|, the wheels' momentum in BODY [N m s]
 };
 
 /// One mode change, to be logged by the caller.
@@ -110,7 +113,6 @@ struct GuardContext {
   double slew_settled_s;       ///< error below slew_done continuously for [s] (NaN: not below)
   double attitude_lost_s;      ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
   bool forced_target;          ///< a commanded SUN <-> EARTH choice is holding
-  bool momentum_desaturation;  ///< the current DESATURATION was entered on high momentum
 };
 
 /// Guard of a table row.
@@ -188,7 +190,6 @@ class ModeMachine {
   double attitude_lost_since_s_;  // NaN while the attitude is valid (or not needed)
   std::optional<bool> last_sunlit_;
   bool forced_target_ = false;
-  bool momentum_desaturation_ = false;
 };
 
 }  // namespace adcs

@@ -68,6 +68,10 @@ class ModeManager {
   OnboardGuidance guidance_;
   ModeInputs last_inputs_;
   StuckJetDetector stuck_jet_;
+  JetSelector jets_;
+  double dt_s_;
+  double null_previous_Nms_ = 0.0;  ///< |null-space part of h| at the previous tick
+  bool null_bleeding_ = false;      ///< it shrank since then (a desaturation bleeds it)
 };
 
 }  // namespace adcs
