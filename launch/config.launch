@@ -9,6 +9,7 @@
   <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits (mission/default_duration)"/>
   <arg name="seed" default="1" doc="run seed (every random source of the plant derives from it)"/>
   <arg name="realtime_factor" default="0" doc="0: lockstep as fast as possible; r > 0: paced to r x wall clock"/>
+  <arg name="estimator" default="" doc="mekf | wahba (empty: estimator/type of the configuration)"/>
   <arg name="faults" default="[]" doc="injected faults, a YAML list as in mission/faults, e.g. &quot;[wheel_failed unit=2 start=4000]&quot;"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -27,4 +28,5 @@
   <param name="mission/seed" type="int" value="$(arg seed)"/>
   <param name="mission/realtime_factor" type="double" value="$(arg realtime_factor)"/>
   <rosparam param="mission/faults" subst_value="true">$(arg faults)</rosparam>
+  <param if="$(eval arg('estimator') != '')" name="estimator/type" value="$(arg estimator)"/>
 </launch>

@@ -16,6 +16,7 @@
   <arg name="end_on_completion" default="true" doc="truth_dynamics ends the ROS graph when the mission ends (adcs_launch sets false and ends the launch itself)"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines, transitions and the end-of-mission summary"/>
+  <arg name="estimator" default="" doc="mekf | wahba (empty: estimator/type of the configuration, mekf)"/>
   <arg name="faults" default="[]" doc="injected faults as in config mission/faults, e.g. &quot;[star_tracker_blackout start=3000 duration=600]&quot;"/>
   <arg name="respawn" default="false" doc="restart flight-software processes that die (standalone only)"/>
   <arg name="summary_file" default="" doc="the monitor also writes its summary to this file"/>
@@ -29,6 +30,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="faults" value="$(arg faults)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
   </include>
 
   <!-- One process: every message stays in memory; every node's inputs come from it. -->

@@ -13,6 +13,7 @@
   <arg name="seed" default="1" doc="run seed"/>
   <arg name="realtime_factor" default="0" doc="0: lockstep; r > 0: paced to r x wall clock"/>
   <arg name="faults" default="[]" doc="injected faults (config.launch)"/>
+  <arg name="estimator" default="" doc="mekf | wahba for the flight software (config.launch)"/>
   <arg name="monitor" default="true" doc="progress lines, transitions and the summary (mission_monitor)"/>
   <arg name="title" default="simulator, seed $(arg seed)" doc="title of the monitor's lines"/>
   <arg name="summary_file" default="" doc="the monitor also writes its summary here"/>
@@ -26,6 +27,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="faults" value="$(arg faults)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
   </include>
 
   <group unless="$(arg in_process)">

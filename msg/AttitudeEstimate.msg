@@ -12,3 +12,5 @@ geometry_msgs/Vector3 omega_BN_B       # observer rate estimate, BODY [rad/s]
 geometry_msgs/Vector3 omega_gyro_B     # raw gyro sample of this tick, BODY [rad/s]
 geometry_msgs/Vector3 disturbance_B    # observer disturbance-torque estimate, BODY [N m]
 float64 time_since_fix      # since the last valid star fix [s] (-1 before any)
+geometry_msgs/Vector3 gyro_bias_B      # estimated gyro bias, BODY [rad/s] (mekf; zero for wahba)
+float64[9] attitude_covariance         # attitude-error covariance, BODY, row-major [rad^2] (mekf; zeros for wahba)

@@ -289,6 +289,8 @@ cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time&
   m.omega_gyro_B = toMsg(e.omega_gyro_B);
   m.disturbance_B = toMsg(e.d_est_B);
   m.time_since_fix = std::isfinite(e.time_since_fix_s) ? e.time_since_fix_s : -1.0;
+  m.gyro_bias_B = toMsg(e.gyro_bias_B);
+  m.attitude_covariance = toArray(e.attitude_covariance_rad2);
   return m;
 }
 
@@ -313,6 +315,18 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickCloc
   finite(m.time_since_fix, "time_since_fix");
   e.time_since_fix_s =
       m.time_since_fix < 0.0 ? std::numeric_limits<double>::infinity() : m.time_since_fix;
+  e.gyro_bias_B = fromMsg(m.gyro_bias_B, "gyro_bias_B");
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      e.attitude_covariance_rad2(i, j) =
+          finite(m.attitude_covariance[static_cast<std::size_t>(3 * i + j)], "attitude_covariance");
+    }
+  }
+  if ((e.attitude_covariance_rad2 - e.attitude_covariance_rad2.transpose()).cwiseAbs().maxCoeff() >
+          1e-12 * (1.0 + e.attitude_covariance_rad2.cwiseAbs().maxCoeff()) ||
+      e.attitude_covariance_rad2.diagonal().minCoeff() < 0.0) {
+    throw BadMessage("attitude_covariance: not symmetric with a non-negative diagonal");
+  }
   return e;
 }
 

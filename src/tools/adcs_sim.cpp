@@ -18,6 +18,7 @@ using namespace adcs;
 const std::vector<cli::FlagSpec> kFlags = {
     {"config", true, "configuration directory (default: $ADCS_CONFIG_DIR or the package's)"},
     {"actuators", true, "jets | wheels_and_jets (default wheels_and_jets)"},
+    {"estimator", true, "mekf | wahba (default: config estimator/type)"},
     {"duration", true, "simulated time [s] (default: config, 0 = detumble + two orbits)"},
     {"seed", true, "run seed (default: config mission/seed)"},
     {"fault", true,
@@ -25,6 +26,7 @@ const std::vector<cli::FlagSpec> kFlags = {
      "start=4000\" (added to the config's)"},
     {"out", true, "CSV file, '-' for stdout (default: none)"},
     {"out-every", true, "CSV row interval [s] (default: every tick)"},
+    {"summary-json", true, "write the mission summary (metrics, daily momentum) as JSON here"},
     {"quiet", false, "no progress lines"},
     {"modes-dot", false, "print the mode machine as Graphviz (docs/modes.dot) and exit"},
     {"help", false, "print this help"},
@@ -38,7 +40,8 @@ void writeHeader(std::FILE* f) {
                "error_deg,est_error_deg,tc_x,tc_y,tc_z,tp_x,tp_y,tp_z,u1,u2,u3,u4,"
                "h1,h2,h3,h4,propellant_g,lit_fraction,st_valid,sun_in_fov,"
                "gg_x,gg_y,gg_z,ad_x,ad_y,ad_z,mf_x,mf_y,mf_z,srp_x,srp_y,srp_z,"
-               "H_N_x,H_N_y,H_N_z\n");
+               "H_N_x,H_N_y,H_N_z,bias_x,bias_y,bias_z,est_bias_x,est_bias_y,est_bias_z,"
+               "sigma_x_deg,sigma_y_deg,sigma_z_deg\n");
 }
 
 void writeRow(std::FILE* f, const TickRecord& r) {
@@ -69,6 +72,10 @@ void writeRow(std::FILE* f, const TickRecord& r) {
   v3(r.disturbances.mf_B);
   v3(r.disturbances.srp_B);
   v3(r.H_N_Nms);
+  v3(r.gyro_bias_true_B);
+  v3(r.estimate.gyro_bias_B);
+  const Vec3 sigma_deg = r.estimate.attitude_covariance_rad2.diagonal().cwiseSqrt() * kRadToDeg;
+  std::fprintf(f, ",%.6e,%.6e,%.6e", sigma_deg.x(), sigma_deg.y(), sigma_deg.z());
   std::fputc('\n', f);
 }
 
@@ -79,7 +86,14 @@ int run(const cli::Args& args) {
   }
   const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
   PlantConfig plant = loadPlantConfig(config);
-  const OnboardConfig onboard = loadOnboardConfig(config);
+  OnboardConfig onboard = loadOnboardConfig(config);
+  if (args.has("estimator")) {
+    try {
+      onboard.estimator.type = parseEstimatorType(args.text("estimator", ""));
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(std::string("--estimator: ") + e.what());
+    }
+  }
   if (args.has("fault")) {
     std::istringstream specs(args.text("fault", ""));
     std::string spec;
@@ -150,6 +164,13 @@ int run(const cli::Args& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (out != nullptr && out != stdout) std::fclose(out);
   const MissionSummary summary = stats.summary();
+  if (args.has("summary-json")) {
+    const std::string json_path = args.text("summary-json", "");
+    std::FILE* j = std::fopen(json_path.c_str(), "w");
+    if (j == nullptr) throw cli::UsageError("--summary-json: cannot open '" + json_path + "'");
+    std::fprintf(j, "%s\n", toJson(summary).c_str());
+    std::fclose(j);
+  }
   std::fprintf(stderr, "%s",
                formatSummary(summary, "adcs_sim, actuators " + toString(actuators) + ", seed " +
                                           std::to_string(seed))

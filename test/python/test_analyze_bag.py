@@ -299,8 +299,11 @@ class AnalyzeBagTest(unittest.TestCase):
         for key in ('mean', 'p95', 'max'):
             self.assertAlmostEqual(w['estimation_error_deg'][key], Mission.EST_ERR_DEG,
                                    places=9)
-        # valid from 10 s: ticks 100..1000 minus the 10 missing ones
-        self.assertEqual(w['estimation_error_deg']['n'], 901 - 10)
+        # from the first SLEW tick (50 s) on, as the monitor and adcs_sim count it: ticks
+        # 500..1000 (none of the 10 missing ones is there); every valid one (from 10 s):
+        # ticks 100..1000 minus the 10 missing ones
+        self.assertEqual(w['estimation_error_deg']['n'], 501)
+        self.assertEqual(w['estimation_error_all_deg']['n'], 901 - 10)
         self.assertEqual(w['lockstep']['late_commands'], 2)
         self.assertEqual(w['lockstep']['rejected_commands'], 0)
         self.assertAlmostEqual(w['lockstep']['real_time_factor_mean'], 25.0)

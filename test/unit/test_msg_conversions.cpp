@@ -165,7 +165,11 @@ TEST(Conversions, AttitudeEstimateRoundTrip) {
   e.omega_gyro_B = Vec3(1.1e-3, 2.1e-3, 3.1e-3);
   e.d_est_B = Vec3(1e-7, -1e-7, 2e-7);
   e.time_since_fix_s = 4.5;
+  e.gyro_bias_B = Vec3(1e-6, -2e-6, 3e-6);
+  e.attitude_covariance_rad2 << 4e-10, 1e-11, 0.0, 1e-11, 9e-10, 0.0, 0.0, 0.0, 7e-9;
   const AttitudeEstimate back = fromMsg(toMsg(e, kClock.stamp(kTick)), kClock);
+  EXPECT_EQ(back.gyro_bias_B, e.gyro_bias_B);
+  EXPECT_EQ(back.attitude_covariance_rad2, e.attitude_covariance_rad2);
   EXPECT_EQ(back.t_s, e.t_s);
   EXPECT_EQ(back.attitude_source, e.attitude_source);
   EXPECT_EQ(back.A_BN, e.A_BN);
@@ -189,6 +193,12 @@ TEST(Conversions, AttitudeEstimateRoundTrip) {
   m = toMsg(e, kClock.stamp(kTick));
   m.A_BN[4] = kNaN;
   expectBadField([&] { fromMsg(m, kClock); }, "A_BN");
+  m = toMsg(e, kClock.stamp(kTick));
+  m.attitude_covariance[1] = 5e-10;  // not symmetric
+  expectBadField([&] { fromMsg(m, kClock); }, "attitude_covariance");
+  m = toMsg(e, kClock.stamp(kTick));
+  m.gyro_bias_B.y = kNaN;
+  expectBadField([&] { fromMsg(m, kClock); }, "gyro_bias_B");
 }
 
 TEST(Conversions, TorqueCommandRoundTrip) {

@@ -35,8 +35,18 @@ void requireFinite(const Vec3& x, const std::string& name) {
 
 }  // namespace
 
+EstimatorType parseEstimatorType(const std::string& name) {
+  if (name == "wahba") return EstimatorType::kWahba;
+  if (name == "mekf") return EstimatorType::kMekf;
+  throw std::invalid_argument("estimator type: must be 'wahba' or 'mekf', got '" + name + "'");
+}
+
+const char* toString(EstimatorType type) {
+  return type == EstimatorType::kMekf ? "mekf" : "wahba";
+}
+
 AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& inertia_B_kgm2)
-    : params_(params), inertia_B_(inertia_B_kgm2) {
+    : params_(params), inertia_B_(inertia_B_kgm2), mekf_(params.mekf) {
   if (!std::isfinite(params.k_a_1_s) || !(params.k_a_1_s > 0.0)) fail("k_a_1_s must be positive");
   if (!std::isfinite(params.k_b_Nm_rad) || !(params.k_b_Nm_rad > 0.0)) {
     fail("k_b_Nm_rad must be positive");
@@ -54,6 +64,7 @@ AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& 
 }
 
 void AttitudeEstimator::reset() {
+  mekf_.reset();
   initialized_ = false;
   last_fix_t_s_ = 0.0;
   rejected_fixes_ = 0;
@@ -109,7 +120,8 @@ AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& 
 
   Mat3 A_fix = Mat3::Identity();
   bool have_fix = false;
-  if (star_valid) {
+  // Wahba solves every sample; the MEKF needs it only for its first fix.
+  if (star_valid && (params_.type == EstimatorType::kWahba || !mekf_.initialized())) {
     try {
       A_fix = solveWahba(
           std::vector<Vec3>(st->s_B.begin(), st->s_B.end()),
@@ -122,23 +134,37 @@ AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& 
   }
 
   const Vec3 omega_gyro_prev_B = estimate_.omega_gyro_B;
-  if (!initialized_) {
-    estimate_.omega_BN_B = omega_gyro_B;
-    estimate_.d_est_B = Vec3::Zero();
-  } else {
-    propagateObserver(dt_s, omega_gyro_B, T_p_B);
-  }
-
-  if (have_fix) {
+  // Trapezoidal rate over the tick: mean of the previous and the current sample.
+  const Vec3 omega_mean_B = 0.5 * (omega_gyro_prev_B + omega_gyro_B);
+  bool fix_taken = have_fix;
+  if (params_.type == EstimatorType::kMekf) {
+    fix_taken = mekfTick(initialized_ ? dt_s : 0.0, omega_mean_B, star_valid ? st : nullptr,
+                         have_fix ? &A_fix : nullptr);
+    if (mekf_.initialized()) {
+      estimate_.A_BN = mekf_.A_BN();
+      estimate_.attitude_valid = true;
+      estimate_.attitude_source =
+          fix_taken ? AttitudeSource::STAR_TRACKER : AttitudeSource::GYRO_PROPAGATION;
+      estimate_.gyro_bias_B = mekf_.bias_B();
+      estimate_.attitude_covariance_rad2 = mekf_.attitudeCovariance();
+    }
+  } else if (have_fix) {
     estimate_.A_BN = A_fix;
     estimate_.attitude_valid = true;
     estimate_.attitude_source = AttitudeSource::STAR_TRACKER;
-    last_fix_t_s_ = t_s;
   } else if (estimate_.attitude_valid) {
-    // Trapezoidal rate over the tick: mean of the previous and the current sample.
-    const Vec3 omega_mean_B = 0.5 * (omega_gyro_prev_B + omega_gyro_B);
     estimate_.A_BN = orthonormalize(propagateDcm(estimate_.A_BN, omega_mean_B, dt_s));
     estimate_.attitude_source = AttitudeSource::GYRO_PROPAGATION;
+  }
+  if (fix_taken) last_fix_t_s_ = t_s;
+
+  // The observer runs on the gyro corrected by the bias estimate (zero for Wahba).
+  const Vec3 omega_corrected_B = omega_gyro_B - estimate_.gyro_bias_B;
+  if (!initialized_) {
+    estimate_.omega_BN_B = omega_corrected_B;
+    estimate_.d_est_B = Vec3::Zero();
+  } else {
+    propagateObserver(dt_s, omega_corrected_B, T_p_B);
   }
 
   estimate_.t_s = t_s;
@@ -149,8 +175,38 @@ AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& 
   return estimate_;
 }
 
+bool AttitudeEstimator::mekfTick(double dt_s, const Vec3& omega_mean_B,
+                                 const StarTrackerMeasurement* st, const Mat3* A_fix) {
+  if (!mekf_.initialized()) {
+    // The first star fix initialises the filter: Wahba attitude, zero bias (the datasheet's
+    // bias is a range, not a value), the configured initial covariance.
+    if (A_fix == nullptr) return false;
+    mekf_.initialize(*A_fix, Vec3::Zero());
+    return true;
+  }
+  mekf_.propagate(omega_mean_B, dt_s);
+  if (st == nullptr) return false;
+  const StarSet s_B(st->s_B), v_N(st->v_N);
+  return mekf_.update(s_B, v_N);
+}
+
 EstimatorParams loadEstimatorParams(const ParamReader& estimator) {
   EstimatorParams p;
+  try {
+    p.type = parseEstimatorType(estimator.choice("type", {"wahba", "mekf"}));
+  } catch (const std::invalid_argument& e) {
+    estimator.fail("type", e.what());
+  }
+  const ParamReader m = estimator.sub("mekf");
+  p.mekf.initial_attitude_sigma_rad = m.positive("initial_attitude_sigma_deg") * kDegToRad;
+  p.mekf.initial_bias_sigma_rad_s =
+      m.positive("initial_bias_sigma_deg_h") * kDegToRad / kSecondsPerHour;
+  p.mekf.gate_probability = m.inRange("gate_probability", 1e-9, 1.0 - 1e-12);
+  p.mekf.change_consecutive_rejections = m.integer("change_consecutive_rejections", 2, 1000);
+  p.mekf.change_window_samples = m.integer("change_window_samples", 1, 10000);
+  p.mekf.change_window_probability = m.inRange("change_window_probability", 1e-9, 1.0 - 1e-12);
+  p.mekf.change_bias_sigma_rad_s = m.positive("change_bias_sigma_deg_s") * kDegToRad;
+  p.mekf.change_attitude_sigma_rad = m.nonNegative("change_attitude_sigma_deg") * kDegToRad;
   p.k_a_1_s = estimator.positive("k_a_1_s");
   p.k_b_Nm_rad = estimator.positive("k_b_nm_rad");
   const std::vector<double> w = estimator.numbers("wahba_weights", kStarsPerSample);

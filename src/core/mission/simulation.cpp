@@ -27,6 +27,8 @@ TickRecord MissionSimulation::tick() {
   r.environment = truth.environment;
   r.disturbances = truth.disturbances;
   r.H_N_Nms = truth.H_N_Nms;
+  // The bias the tick's samples carry (the random walk steps after each sample).
+  r.gyro_bias_true_B = gyro_.model().bias_rad_s() + truth.sensor_faults.gyro_bias_rad_s;
   const GyroMeasurement gyro = gyro_.measure(truth);
   r.omega_gyro_B = gyro.omega_B_rad_s;
   r.star_tracker = star_tracker_.measure(truth);

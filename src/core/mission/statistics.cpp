@@ -45,6 +45,28 @@ void MissionStatistics::add(const TickRecord& r) {
   const Mode mode = r.command.mode;
   const int m = static_cast<int>(mode);
   s_.duration_s = r.t_s + dt_;
+  // Daily momentum and propellant.
+  const std::size_t day = static_cast<std::size_t>(r.t_s / kSecondsPerDay);
+  if (s_.days.size() <= day) {
+    s_.days.resize(day + 1);
+    day_H_sum_ = 0.0;
+    day_ticks_ = 0;
+  }
+  const double H = r.H_N_Nms.norm();
+  const double h_peak = r.truth.h_rw_Nms.cwiseAbs().maxCoeff();
+  MissionSummary::Day& d = s_.days[day];
+  d.peak_wheel_momentum_Nms = std::max(d.peak_wheel_momentum_Nms, h_peak);
+  d.H_N_max_Nms = std::max(d.H_N_max_Nms, H);
+  day_H_sum_ += H;
+  d.H_N_mean_Nms = day_H_sum_ / static_cast<double>(++day_ticks_);
+  d.propellant_used_kg = r.truth.propellant_used_kg;
+  if (day > 0) {
+    s_.peak_wheel_momentum_after_first_day_Nms =
+        std::max(s_.peak_wheel_momentum_after_first_day_Nms, h_peak);
+  }
+  if (r.t_s == 0.0) s_.H_N_start_Nms = H;
+  s_.H_N_end_Nms = H;
+  if (r.command.transition) last_transition_s_ = r.t_s;
   ++s_.mode_ticks[static_cast<std::size_t>(m)];
   const double w = r.truth.omega_BN_B.norm() * kRadToDeg;
   if (s_.detumble_time_to_1deg_s < 0.0 && w < 1.0) s_.detumble_time_to_1deg_s = r.t_s;
@@ -63,6 +85,9 @@ void MissionStatistics::add(const TickRecord& r) {
   if (std::isfinite(r.true_error_angle_rad)) {
     const double e = r.true_error_angle_rad * kRadToDeg;
     error_by_mode_[static_cast<std::size_t>(m)].add(e);
+    if (r.t_s - last_transition_s_ > s_.steady_after_s) {
+      steady_error_by_mode_[static_cast<std::size_t>(m)].add(e);
+    }
     if (mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING || mode == Mode::DESATURATION) {
       pointing_error_.add(e);
     }
@@ -85,6 +110,11 @@ MissionSummary MissionStatistics::summary() const {
     s.error_mean_deg[static_cast<std::size_t>(m)] = e.mean();
     s.error_p95_deg[static_cast<std::size_t>(m)] = e.quantile(0.95);
     s.error_max_deg[static_cast<std::size_t>(m)] = e.max();
+    const StreamingStats& st = steady_error_by_mode_[static_cast<std::size_t>(m)];
+    s.steady_error_mean_deg[static_cast<std::size_t>(m)] = st.mean();
+    s.steady_error_p95_deg[static_cast<std::size_t>(m)] = st.quantile(0.95);
+    s.steady_error_max_deg[static_cast<std::size_t>(m)] = st.max();
+    s.steady_ticks[static_cast<std::size_t>(m)] = st.count();
   }
   s.pointing_error_mean_deg = pointing_error_.mean();
   s.pointing_error_p95_deg = pointing_error_.quantile(0.95);
@@ -151,7 +181,23 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
     add("    per orbit of pointing           n/a        (no pointing yet: the run ends before "
         "the first SLEW)\n");
   }
+  if (s.steady_ticks[static_cast<std::size_t>(Mode::SUN_POINTING)] +
+          s.steady_ticks[static_cast<std::size_t>(Mode::EARTH_POINTING)] >
+      0) {
+    add("  steady state (> %.0f s after a mode change)\n", s.steady_after_s);
+    for (Mode m : {Mode::SUN_POINTING, Mode::EARTH_POINTING}) {
+      const std::size_t i = static_cast<std::size_t>(m);
+      if (s.steady_ticks[i] == 0) continue;
+      add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.steady_error_mean_deg[i],
+          s.steady_error_p95_deg[i], s.steady_error_max_deg[i],
+          s.steady_ticks[i] * s.control_period_s);
+    }
+  }
   add("  peak wheel momentum        %10.6f N m s  (limit 0.020)\n", s.peak_wheel_momentum_Nms);
+  if (s.days.size() > 1) {
+    add("    after the first day      %10.6f N m s\n", s.peak_wheel_momentum_after_first_day_Nms);
+  }
+  add("  |H_N| first / last tick    %10.3e / %.3e N m s\n", s.H_N_start_Nms, s.H_N_end_Nms);
   add("  desaturations              %10ld\n", s.desaturations);
   if (s.pointing_duration_s > 0.0) {
     add("  star tracker availability  %10.2f %%      (from the first SLEW on)\n",
@@ -162,6 +208,71 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
     add("  star tracker availability         n/a      (counted from the first SLEW on)\n");
     add("  estimation error                  n/a      (counted from the first SLEW on)\n");
   }
+  return out;
+}
+
+}  // namespace adcs
+
+namespace adcs {
+
+std::string toJson(const MissionSummary& s) {
+  std::string out = "{";
+  char buf[128];
+  auto num = [&](const char* key, double v, bool comma = true) {
+    if (std::isfinite(v)) {
+      std::snprintf(buf, sizeof(buf), "\"%s\": %.9g%s", key, v, comma ? ", " : "");
+    } else {
+      std::snprintf(buf, sizeof(buf), "\"%s\": null%s", key, comma ? ", " : "");
+    }
+    out += buf;
+  };
+  num("duration_s", s.duration_s);
+  num("orbit_period_s", s.orbit_period_s);
+  num("detumble_time_s", s.detumble_time_to_1deg_s);
+  num("rate_after_fine_deg_s", s.rate_after_fine_deg_s);
+  for (Mode m : allModes()) {
+    const std::size_t i = static_cast<std::size_t>(m);
+    if (s.mode_ticks[i] == 0) continue;
+    const std::string name = modeName(m);
+    num((name + "_time_s").c_str(), s.mode_ticks[i] * s.control_period_s);
+    if (m == Mode::DETUMBLE_COARSE || m == Mode::DETUMBLE_FINE || m == Mode::SAFE) continue;
+    num((name + "_error_mean_deg").c_str(), s.error_mean_deg[i]);
+    num((name + "_error_p95_deg").c_str(), s.error_p95_deg[i]);
+    num((name + "_error_max_deg").c_str(), s.error_max_deg[i]);
+    if (s.steady_ticks[i] > 0) {
+      num((name + "_steady_error_mean_deg").c_str(), s.steady_error_mean_deg[i]);
+      num((name + "_steady_error_p95_deg").c_str(), s.steady_error_p95_deg[i]);
+      num((name + "_steady_error_max_deg").c_str(), s.steady_error_max_deg[i]);
+    }
+  }
+  num("pointing_error_mean_deg", s.pointing_error_mean_deg);
+  num("pointing_error_p95_deg", s.pointing_error_p95_deg);
+  num("pointing_error_max_deg", s.pointing_error_max_deg);
+  num("propellant_total_g", s.propellant_total_kg * 1e3);
+  num("propellant_detumble_g", s.propellant_detumble_kg * 1e3);
+  num("propellant_per_orbit_g", s.pointing_duration_s > 0.0 ? s.propellant_per_orbit_kg * 1e3 : NAN);
+  num("peak_wheel_momentum_nms", s.peak_wheel_momentum_Nms);
+  num("peak_wheel_momentum_after_first_day_nms", s.peak_wheel_momentum_after_first_day_Nms);
+  num("star_tracker_availability", s.star_tracker_availability);
+  num("estimation_error_mean_deg", s.estimation_error_mean_deg);
+  num("estimation_error_p95_deg", s.estimation_error_p95_deg);
+  num("estimation_error_max_deg", s.estimation_error_max_deg);
+  num("H_N_start_nms", s.H_N_start_Nms);
+  num("H_N_end_nms", s.H_N_end_Nms);
+  num("desaturations", static_cast<double>(s.desaturations));
+  num("transitions", static_cast<double>(s.transitions), false);
+  out += ", \"days\": [";
+  for (std::size_t i = 0; i < s.days.size(); ++i) {
+    const MissionSummary::Day& d = s.days[i];
+    std::snprintf(buf, sizeof(buf),
+                  "%s{\"peak_wheel_momentum_nms\": %.6g, \"H_N_mean_nms\": %.6g, ", i ? ", " : "",
+                  d.peak_wheel_momentum_Nms, d.H_N_mean_Nms);
+    out += buf;
+    std::snprintf(buf, sizeof(buf), "\"H_N_max_nms\": %.6g, \"propellant_g\": %.6g}",
+                  d.H_N_max_Nms, d.propellant_used_kg * 1e3);
+    out += buf;
+  }
+  out += "]}";
   return out;
 }
 

@@ -10,11 +10,24 @@
 #include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/interfaces.h"
 #include "cubesat_adcs/core/common/types.h"
+#include "cubesat_adcs/core/fsw/mekf.h"
 
 namespace adcs {
 
+/// Which attitude determination runs: the report's Wahba solution per star sample with gyro
+/// propagation in between, or the multiplicative EKF with gyro-bias estimation (mekf.h).
+enum class EstimatorType { kWahba, kMekf };
+
+/// "wahba" | "mekf"; throws std::invalid_argument otherwise.
+EstimatorType parseEstimatorType(const std::string& name);
+const char* toString(EstimatorType type);
+
 /// Estimator tuning (config/estimator.yaml).
 struct EstimatorParams {
+  EstimatorType type = EstimatorType::kWahba;
+  /// MEKF: noise densities from the on-board sensor datasheets (OnboardConfig), tuning from
+  /// estimator/mekf in config/estimator.yaml.
+  MekfParams mekf;
   double k_a_1_s = 0.0;                                 ///< ESO rate-innovation gain k_a [1/s], > 0
   double k_b_Nm_rad = 0.0;                              ///< ESO disturbance gain k_b [N m/rad], > 0
   std::array<double, kStarsPerSample> wahba_weights{};  ///< w_i of B = sum w_i s_i v_i^T, > 0
@@ -33,6 +46,9 @@ struct AttitudeEstimate {
   Vec3 d_est_B = Vec3::Zero();       ///< ESO disturbance estimate, BODY [N m]
   AttitudeSource attitude_source = AttitudeSource::NONE;
   double time_since_fix_s = 0.0;  ///< t_s minus the last star fix; +infinity before any fix
+  Vec3 gyro_bias_B = Vec3::Zero();  ///< estimated gyro bias, BODY [rad/s] (MEKF; 0 for Wahba)
+  /// Attitude-error covariance, BODY [rad^2] (MEKF); zero when the estimator has none.
+  Mat3 attitude_covariance_rad2 = Mat3::Zero();
 };
 
 class AttitudeEstimator {
@@ -59,6 +75,9 @@ class AttitudeEstimator {
   bool initialized() const { return initialized_; }
   /// Valid star samples whose geometry Wahba rejected since construction or reset().
   std::uint64_t rejectedFixCount() const { return rejected_fixes_; }
+  EstimatorType type() const { return params_.type; }
+  /// The MEKF (its counters: gated samples, bias-change events); meaningful for kMekf.
+  const Mekf& mekf() const { return mekf_; }
 
  private:
   /// RK4 of the ESO over dt with omega_gyro and T_p held.
@@ -70,6 +89,12 @@ class AttitudeEstimator {
   double rate_scale_1_s_;  ///< fastest linear ESO rate, sets the RK4 sub-step
   double inertia_ratio_;   ///< largest over smallest principal inertia
 
+  /// The MEKF's share of a tick: propagate, update with the valid sample; true if a star
+  /// fix was taken (initialisation or an accepted update).
+  bool mekfTick(double dt_s, const Vec3& omega_mean_B, const StarTrackerMeasurement* st,
+                const Mat3* A_fix);
+
+  Mekf mekf_;
   bool initialized_ = false;
   double last_fix_t_s_ = 0.0;
   std::uint64_t rejected_fixes_ = 0;

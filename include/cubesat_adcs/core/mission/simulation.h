@@ -24,6 +24,7 @@ struct TickRecord {
   DisturbanceTorques disturbances;  ///< at t
   Vec3 H_N_Nms = Vec3::Zero();      ///< total angular momentum at t, ECI [N m s]
   Vec3 omega_gyro_B = Vec3::Zero();
+  Vec3 gyro_bias_true_B = Vec3::Zero();  ///< the gyro's true bias this tick (incl. faults) [rad/s]
   StarTrackerMeasurement star_tracker;
   AttitudeEstimate estimate;
   TorqueCommand command;

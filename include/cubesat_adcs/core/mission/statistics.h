@@ -54,7 +54,26 @@ struct MissionSummary {
          estimation_error_max_deg = 0.0;   ///< estimate vs truth, pointing phase
   long desaturations = 0;
   long transitions = 0;
+  /// Error angle per mode in steady state: ticks more than steady_after_s after the last
+  /// mode change (the switch transients dominate the means otherwise).
+  double steady_after_s = 400.0;
+  std::array<double, kModeCount> steady_error_mean_deg{}, steady_error_p95_deg{},
+      steady_error_max_deg{};
+  std::array<long, kModeCount> steady_ticks{};
+  /// One entry per simulated day (86400 s; the last one may be partial).
+  struct Day {
+    double peak_wheel_momentum_Nms = 0.0;  ///< max_i |h_i| over the day
+    double H_N_mean_Nms = 0.0;             ///< mean |H_N| (body + wheels, ECI) over the day
+    double H_N_max_Nms = 0.0;
+    double propellant_used_kg = 0.0;  ///< at the end of the day (cumulative)
+  };
+  std::vector<Day> days;
+  double peak_wheel_momentum_after_first_day_Nms = 0.0;  ///< 0 for runs of a day or less
+  double H_N_start_Nms = 0.0, H_N_end_Nms = 0.0;  ///< |H_N| at the first and last tick
 };
+
+/// The summary as one JSON object (adcs_sim --summary-json, the campaign's metrics).
+std::string toJson(const MissionSummary& s);
 
 class MissionStatistics {
  public:
@@ -67,6 +86,10 @@ class MissionStatistics {
   MissionSummary s_;
   std::array<StreamingStats, kModeCount> error_by_mode_;
   StreamingStats pointing_error_, estimation_error_;
+  std::array<StreamingStats, kModeCount> steady_error_by_mode_;
+  double last_transition_s_ = 0.0;
+  double day_H_sum_ = 0.0;
+  long day_ticks_ = 0;
   double propellant_at_slew_kg_ = -1.0;
   double slew_start_s_ = -1.0;
   long st_samples_ = 0, st_valid_ = 0;
