@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
+catkin_python_setup()
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
 add_message_files(FILES
@@ -112,8 +113,6 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 install(PROGRAMS scripts/bench scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/adcs_launch scripts/analyze scripts/viz_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/adcs_analysis DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
-  PATTERN __pycache__ EXCLUDE)
 
 # ---- tests ----
 if(CATKIN_ENABLE_TESTING)

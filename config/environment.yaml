@@ -21,3 +21,4 @@ environment:
                      1.454e-4, 3.614e-5, 1.170e-5, 5.245e-6, 3.019e-6]                     # rho(k) [kg/km^3]
     scale_height_km: [45.546, 53.628, 53.298, 58.515, 60.828, 63.822,
                       71.835, 88.667, 124.64, 181.05, 268.00]                               # H(k) [km]
+    density_scale: 1.0             # [-] every rho(k) is multiplied by this (beyond the report: solar activity, Monte Carlo)

@@ -27,6 +27,9 @@ const std::vector<cli::FlagSpec> kFlags = {
     {"out", true, "CSV file, '-' for stdout (default: none)"},
     {"out-every", true, "CSV row interval [s] (default: every tick)"},
     {"summary-json", true, "write the mission summary (metrics, daily momentum) as JSON here"},
+    {"config-out", true,
+     "write the configuration each side used (after overrides and flags) as JSON here: "
+     "{\"plant\": {key: value}, \"onboard\": {...}}"},
     {"quiet", false, "no progress lines"},
     {"modes-dot", false, "print the mode machine as Graphviz (docs/modes.dot) and exit"},
     {"help", false, "print this help"},
@@ -115,6 +118,21 @@ int run(const cli::Args& args) {
       args.integer("seed", static_cast<int>(plant.mission.seed), 0, 2147483647));
   plant.mission.seed = seed;
   if (args.has("duration")) plant.mission.duration_s = args.positiveNumber("duration", 1.0);
+  if (args.has("config-out")) {
+    // What each side read (the views of the configuration), with the flags applied on top.
+    MapParamSource plant_view = sideView(config, ConfigSide::kPlant);
+    plant_view.set("mission/seed", static_cast<double>(plant.mission.seed));
+    plant_view.set("mission/duration_s", plant.duration_s());
+    MapParamSource onboard_view = sideView(config, ConfigSide::kOnboard);
+    onboard_view.set("estimator/type", std::string(toString(onboard.estimator.type)));
+    const std::string path = args.text("config-out", "");
+    std::FILE* c = std::fopen(path.c_str(), "w");
+    if (c == nullptr) throw cli::UsageError("--config-out: cannot open '" + path + "'");
+    std::fprintf(c, "{\"plant\": %s, \"onboard\": %s, \"actuators\": \"%s\"}\n",
+                 toJson(plant_view).c_str(), toJson(onboard_view).c_str(),
+                 toString(actuators).c_str());
+    std::fclose(c);
+  }
   MissionSimulation sim(plant, onboard, actuators);
   const double duration = plant.duration_s();
   const double dt = sim.controlPeriod_s();

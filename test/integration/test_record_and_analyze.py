@@ -15,8 +15,7 @@ import unittest
 import rosbag
 
 # catkin runs nosetests from elsewhere: the shared helper sits next to this file.
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from launch_helpers import ROOT, record_mission
+from adcs_analysis.launching import ROOT, record_mission
 
 DT_S = 0.1
 DEFAULT_TICKS = 139140  # detumbling (2500 + 60 s) plus two orbits of 5676.98 s, in 0.1 s ticks

@@ -12,8 +12,7 @@ import unittest
 import rosbag
 
 # catkin runs nosetests from elsewhere: the shared helper sits next to this file.
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from launch_helpers import ROOT, free_port, record_mission, ros_env
+from adcs_analysis.launching import ROOT, free_port, record_mission, ros_env
 
 DURATION_S = 200.0
 

@@ -1,4 +1,4 @@
-"""Unit tests of scripts/adcs_analysis/metrics.py (and the pure parts of bagio and config).
+"""Unit tests of src/adcs_analysis/metrics.py (and the pure parts of bagio and config).
 
 Run: /usr/bin/python3 -m unittest discover -s test/python   or   nosetests3 test/python
 Every expected value is a closed form or a hand computation, stated next to it.
@@ -11,8 +11,6 @@ import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..',
-                                'scripts'))
 
 from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import config  # noqa: E402

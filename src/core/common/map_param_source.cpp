@@ -138,4 +138,44 @@ std::string toText(const MapParamSource& config) {
   return os.str();
 }
 
+std::string toJson(const MapParamSource& config) {
+  std::ostringstream os;
+  os << std::setprecision(17) << "{";
+  auto text = [&os](const std::string& t) {
+    os << '"';
+    for (char c : t) {
+      if (c == '"' || c == '\\') os << '\\';
+      os << c;
+    }
+    os << '"';
+  };
+  bool first = true;
+  for (const auto& [key, value] : config.values()) {
+    os << (first ? "" : ", ");
+    first = false;
+    text(key);
+    os << ": ";
+    if (const double* d = std::get_if<double>(&value)) {
+      os << *d;
+    } else if (const bool* b = std::get_if<bool>(&value)) {
+      os << (*b ? "true" : "false");
+    } else if (const std::string* t = std::get_if<std::string>(&value)) {
+      text(*t);
+    } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+      os << "[";
+      for (std::size_t i = 0; i < v->size(); ++i) os << (i ? ", " : "") << (*v)[i];
+      os << "]";
+    } else if (const auto* l = std::get_if<std::vector<std::string>>(&value)) {
+      os << "[";
+      for (std::size_t i = 0; i < l->size(); ++i) {
+        os << (i ? ", " : "");
+        text((*l)[i]);
+      }
+      os << "]";
+    }
+  }
+  os << "}";
+  return os.str();
+}
+
 }  // namespace adcs

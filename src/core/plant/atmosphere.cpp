@@ -33,9 +33,12 @@ ExponentialAtmosphere loadAtmosphere(const ParamReader& a) {
   const auto h = a.numbers("altitude_km");
   const auto rho = a.numbers("density_kg_km3", static_cast<int>(h.size()));
   const auto H = a.numbers("scale_height_km", static_cast<int>(h.size()));
+  // A scale on every tabulated density (solar activity, model error; a Monte Carlo
+  // dispersion of the truth), 1 for the table as the report gives it.
+  const double scale = a.has("density_scale") ? a.inRange("density_scale", 0.0, 100.0) : 1.0;
   std::vector<AtmosphereRow> rows;
   for (std::size_t i = 0; i < h.size(); ++i) {
-    rows.push_back({h[i] * 1e3, rho[i] * 1e-9, H[i] * 1e3});
+    rows.push_back({h[i] * 1e3, rho[i] * 1e-9 * scale, H[i] * 1e3});
   }
   try {
     return ExponentialAtmosphere(std::move(rows));

@@ -44,9 +44,6 @@ class MapParamSource : public ParamSource {
  private:
   friend MapParamSource sideView(const MapParamSource& all, ConfigSide side);
 
-/// Every leaf as a "key: value" line (YAML flow values), sorted by key: what a run used,
-/// for the bag's metadata and a campaign's stored inputs.
-std::string toText(const MapParamSource& config);
   const Value& find(const std::string& key, const char* expected) const;
   std::map<std::string, Value> values_;
   std::string base_;
@@ -63,5 +60,8 @@ MapParamSource sideView(const MapParamSource& all, ConfigSide side);
 /// Every leaf as a "key: value" line (YAML flow values), sorted by key: what a run used,
 /// for the bag's metadata and a campaign's stored inputs.
 std::string toText(const MapParamSource& config);
+
+/// Every leaf as one flat JSON object {"a/b": value, ...} (numbers, booleans, strings, lists).
+std::string toJson(const MapParamSource& config);
 
 }  // namespace adcs
