@@ -119,6 +119,13 @@ class GraphObserver:
         raise AssertionError("timed out (%.0f s wall) waiting for %s; sim time %.1f s"
                              % (wall_timeout_s, what, self.now()))
 
+    def wait_ticks(self, table, ticks, wall_timeout_s=300.0):
+        """Wait until the dict attribute `table` (e.g. "applied") holds every tick of `ticks`:
+        each topic has its own connection, so one may arrive behind the truth's states."""
+        ticks = list(ticks)
+        self.wait_until(lambda: all(k in getattr(self, table) for k in ticks),
+                        "%s of ticks %d..%d" % (table, ticks[0], ticks[-1]), wall_timeout_s)
+
     def wait_sim(self, t_s, wall_timeout_s=300.0):
         self.wait_until(lambda: self.states and max(self.states) * DT_S >= t_s,
                         "sim time %.1f s" % t_s, wall_timeout_s)

@@ -5,10 +5,13 @@ Each case copies the configuration loaded by config.launch into a namespace of i
 breaks one parameter (missing, non-finite, negative, out of range, wrong type) and starts
 one of the six node executables in that namespace. The node must exit non-zero within a few
 seconds and name the parameter. Every leaf key of the configuration is tested missing and,
-when numeric, non-finite, each with one of the nodes in turn (every node reads the whole
-configuration); the curated cases add signs, ranges and types. A control case starts each
-node with the intact copy and expects it to keep running, so the harness cannot pass
-vacuously."""
+when numeric, non-finite, each with one of the nodes that read it in turn: the simulator
+nodes read the plant's view (mission ... sensors), the flight-software nodes the on-board
+view (the epoch and tick of mission, orbit, the Sun keys of environment, spacecraft,
+actuators, sensors, estimator, control, allocation). The curated cases add signs, ranges and
+types. Control cases start each node with the intact copy, and simulator nodes with a broken
+flight-software key they never read, and expect them to keep running, so the harness cannot
+pass vacuously."""
 import copy
 import math
 import os
@@ -24,7 +27,27 @@ import rostest
 
 SECTIONS = ["mission", "orbit", "environment", "spacecraft", "actuators", "sensors",
             "estimator", "control", "allocation"]
-NODES = ["truth_dynamics", "gyro", "star_tracker", "estimator", "mode_manager", "allocator"]
+PLANT_NODES = ["truth_dynamics", "gyro", "star_tracker"]
+FSW_NODES = ["estimator", "mode_manager", "allocator"]
+NODES = PLANT_NODES + FSW_NODES
+# What the flight software reads (OnboardConfig): its own sections, and of the others only
+# these keys of mission and environment (the whole orbit, spacecraft, actuators, sensors).
+ONBOARD_ONLY = ("estimator/", "control/", "allocation/")
+ONBOARD_MISSION = {"mission/epoch_utc", "mission/control_period_s"}
+ONBOARD_ENVIRONMENT = {"environment/sun_model", "environment/report_sun_lambda0_deg",
+                       "environment/year_length_days", "environment/sun_ephemeris_knot_s",
+                       "environment/eclipse_model", "environment/sun_radius_km"}
+
+
+def readers(key):
+    """The nodes that read (and so must refuse) a configuration key."""
+    if key.startswith(ONBOARD_ONLY):
+        return FSW_NODES
+    if key.startswith("mission/"):
+        return PLANT_NODES + (FSW_NODES if key in ONBOARD_MISSION else [])
+    if key.startswith("environment/"):
+        return PLANT_NODES + (FSW_NODES if key in ONBOARD_ENVIRONMENT else [])
+    return NODES
 # Keys the loaders treat as optional, with their documented default.
 OPTIONAL = {"mission/faults"}
 EXIT_WITHIN_S = 20.0
@@ -97,7 +120,8 @@ class BadParameters(unittest.TestCase):
             # loader then names the map's parent ("actuators/wheels: must contain exactly 4").
             parent = key.rsplit("/", 1)[0]
             expect = key if siblings[parent] > 1 else parent.rsplit("/", 1)[0]
-            out.append(Case("missing " + key, NODES[i % len(NODES)], ("del", key), expect))
+            nodes = readers(key)
+            out.append(Case("missing " + key, nodes[i % len(nodes)], ("del", key), expect))
             i += 1
             if isinstance(value, bool) or isinstance(value, str):
                 continue
@@ -107,7 +131,7 @@ class BadParameters(unittest.TestCase):
                 bad = [float("nan")] + list(value[1:])
             else:
                 continue
-            out.append(Case("non-finite " + key, NODES[i % len(NODES)], ("set", key, bad), key))
+            out.append(Case("non-finite " + key, nodes[i % len(nodes)], ("set", key, bad), key))
             i += 1
         curated = [
             ("negative", "mission/control_period_s", -0.1),
@@ -132,7 +156,8 @@ class BadParameters(unittest.TestCase):
         ]
         for j, (what, key, value) in enumerate(curated):
             expect = "mission/faults" if key == "mission/faults" else key
-            out.append(Case("%s %s" % (what, key), NODES[j % len(NODES)], ("set", key, value),
+            nodes = readers(key)
+            out.append(Case("%s %s" % (what, key), nodes[j % len(nodes)], ("set", key, value),
                             expect))
         out += [
             Case("bad ~actuators", "mode_manager", None, "actuators", {"actuators": "rockets"}),
@@ -197,6 +222,12 @@ class BadParameters(unittest.TestCase):
     def test_control_intact_configuration_keeps_each_node_running(self):
         procs = [(n, self.start(1000 + i, Case("control", n, None, ""))) for i, n in
                  enumerate(NODES)]
+        # The simulator never reads the flight software's tuning: a broken one leaves it be.
+        for i, (n, key) in enumerate([("truth_dynamics", "control/modes/slew_done_deg"),
+                                      ("gyro", "estimator/k_a_1_s"),
+                                      ("star_tracker", "allocation/desaturation_tau_s")]):
+            procs.append((n + " with a broken " + key,
+                          self.start(1100 + i, Case("ignored", n, ("set", key, float("nan")), ""))))
         time.sleep(5.0)
         try:
             for n, p in procs:

@@ -48,6 +48,7 @@ class FaultsThroughTheGraph(unittest.TestCase):
         T = 100.0
         t0 = self.schedule(F.STAR_TRACKER_BLACKOUT, max(obs.now(), self.t_pointing) + 20.0, T)
         obs.wait_sim(t0 + T + 30.0)
+        obs.wait_ticks("attitudes", self.ticks(t0, t0 + T + 30.0))
         worst = 0.0
         for k in self.ticks(t0, t0 + T):
             a = obs.attitudes[k]
@@ -57,7 +58,9 @@ class FaultsThroughTheGraph(unittest.TestCase):
         self.assertLess(worst, bound)
         for k in self.ticks(t0 + T + 0.1, t0 + T + 30.0):
             self.assertEqual(obs.attitudes[k].source, AttitudeEstimate.SOURCE_STAR_TRACKER, k)
-        self.assertTrue(obs.statuses("star_tracker: faults", DiagnosticStatus.WARN),
+        # The truth owns the fault schedule (sensor faults travel with sim/state).
+        self.assertTrue([s for s in obs.statuses("truth_dynamics: faults", DiagnosticStatus.WARN)
+                         if "star_tracker_blackout" in s.message],
                         "no star tracker fault in /diagnostics")
         self.assertTrue([s for s in obs.statuses("estimator: attitude")
                          if s.message == "gyro propagation"], "estimator never reported it")
@@ -75,7 +78,8 @@ class FaultsThroughTheGraph(unittest.TestCase):
         diffs = [obs.attitudes[k].omega_gyro_B.x - obs.states[k].omega_BN_B.x
                  for k in self.ticks(t0, t0 + 60.0)]
         self.assertAlmostEqual(math.degrees(sum(diffs) / len(diffs)), 0.05, delta=0.005)
-        self.assertTrue(obs.statuses("gyro: faults", DiagnosticStatus.WARN))
+        self.assertTrue([s for s in obs.statuses("truth_dynamics: faults", DiagnosticStatus.WARN)
+                         if "gyro_bias_step" in s.message])
 
     def test_c_failed_wheel_is_found_and_the_others_take_over(self):
         obs = self.obs
@@ -125,6 +129,8 @@ class FaultsThroughTheGraph(unittest.TestCase):
         obs = self.obs
         t0 = self.schedule(F.JET_STUCK_OFF, obs.now() + 20.0, 30.0, unit=2)
         obs.wait_sim(t0 + 31.0)
+        obs.wait_ticks("applied", self.ticks(t0, t0 + 30.0))
+        obs.wait_ticks("commands", self.ticks(t0, t0 + 30.0))
         refused = 0
         for k in self.ticks(t0, t0 + 30.0):
             self.assertFalse(obs.applied[k].jet_on[1], "jet_2 opened at tick %d" % k)

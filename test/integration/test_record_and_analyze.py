@@ -117,7 +117,9 @@ class RecordFaults(unittest.TestCase):
         self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
 
     def test_blackout_and_gyro_propagation_are_in_the_bag(self):
-        self.assertTrue(any("star_tracker_blackout" in m for m in self.messages("star_tracker: faults")))
+        # The truth owns the fault schedule; the sensor faults travel with sim/state.
+        self.assertTrue(any("star_tracker_blackout" in m
+                            for m in self.messages("truth_dynamics: faults")))
         self.assertIn("gyro propagation", self.messages("estimator: attitude"))
         for k in range(500, 900):
             self.assertEqual(self.attitude[k].source, 2, k)  # SOURCE_GYRO_PROPAGATION
