@@ -13,8 +13,22 @@
     <rosparam param="panel_size_m">[0.4, 0.25]</rosparam>
     <!-- [m] drawn panel thickness: blue cells on +z, grey back -->
     <param name="panel_thickness_m" type="double" value="0.006"/>
-    <!-- [m] Sun direction arrow; short enough to stay in the default view -->
+    <!-- [m] Sun direction arrow, the SUN frame's z axis, labelled at its tip; short enough to
+         stay in the default view -->
     <param name="sun_arrow_length_m" type="double" value="0.5"/>
+    <!-- [m] axes at the spacecraft, each labelled at its tip: BODY (the panel reaches 0.2 m
+         along x from the CoM), LVLH x, y, z and SUN x and y (z is the Sun arrow above). Of
+         different lengths, so that labels stay apart where axes align: Sun pointing turns
+         BODY onto SUN, SUN y is always within the Sun's beta angle of LVLH y, and LVLH z is
+         shorter than the Sun arrow for a Sun overhead -->
+    <param name="body_axis_length_m" type="double" value="0.22"/>
+    <rosparam param="lvlh_axis_length_m">[0.45, 0.45, 0.3]</rosparam>
+    <param name="sun_axis_length_m" type="double" value="0.36"/>
+    <!-- [-] the bus outline at the estimated attitude (body_est), this many times the bus,
+         so that it shows around the true outline -->
+    <param name="body_est_outline_scale" type="double" value="1.08"/>
+    <!-- [-] ECI axes in the inset, from the Earth's centre, in (inset) Earth radii -->
+    <param name="eci_axis_length_earth_radii" type="double" value="1.9"/>
     <!-- [m] wheel momentum arrow at |h| = actuators/wheels/max_momentum_nms -->
     <param name="wheel_arrow_length_at_limit_m" type="double" value="0.5"/>
     <!-- [-] the wheel arrow turns red above this fraction of the momentum limit -->
@@ -36,5 +50,14 @@
     <!-- [m] status text, LVLH from the spacecraft: upper left in the default view -->
     <rosparam param="text_offset_m">[-0.2, 0.29, 0.2]</rosparam>
   </node>
-  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config) $(arg rviz_args)"/>
+  <!-- rviz 1.14 looks for the optional package media_export (extra Ogre media paths) at every
+       start, unconditionally (RenderSystem::setupResources), through librospack without its
+       quiet flag: without such a package (Debian ships none) that prints
+         [rospack] Error: no such package media_export
+         [librospack]: error while executing command
+       on stderr. No parameter or environment variable skips the lookup, so rviz's stderr
+       passes through sed, which drops exactly that pair of lines (exec: the node's process is
+       still rviz itself, roslaunch signals it directly). -->
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config) $(arg rviz_args)"
+        launch-prefix="bash -c 'exec &quot;$0&quot; &quot;$@&quot; 2&gt; &gt;(exec sed -u -e &quot;/^\[rospack\] Error: no such package media_export$/{N;/\n\[librospack\]: error while executing command$/d}&quot; &gt;&amp;2)'"/>
 </launch>

@@ -8,12 +8,30 @@
 #   - rviz and viz_markers are still running when the screenshot is taken,
 #   - rviz logged no ERROR (an unknown display class, a plugin that fails to load, ...) and
 #     viz_markers no ERROR/FATAL or Python traceback,
+#   - the launch output has no "no such package media_export" (launch/rviz.launch filters
+#     that message of rviz's; it is harmless, but every start printed it),
 #   - the PNG is not blank (standard deviation) and its 3D view shows the markers: the blue
-#     inset Earth and solar panel, and something that is not the dark background.
+#     inset Earth and solar panel, and something that is not the dark background,
+#   - the mission frames are drawn: the 3D view has pixels of each frame's own colour (no
+#     other marker has it, see viz_markers): the LVLH axes (cyan) and the SUN x and y axes
+#     (yellow) at the spacecraft, the ECI axes (violet) of the Earth inset. A colour is
+#     matched by its chromaticity (the ratios of r, g, b), which rviz's shading of a surface
+#     keeps, so the floors hold with margin: lvlh is the fixed frame, the LVLH triad has the
+#     same place on screen in every run; SUN and ECI turn, but of three orthogonal axes at
+#     least one is seen broadside. The SUN z arrow has the same yellow while sunlit; the
+#     test's mission (t <= 300 s) lies in the eclipse that ends at t ~ 1060 s, where that
+#     arrow is dimmed, so only SUN x and y count. (The screenshot of the previous view,
+#     without the triads: LVLH 0.00003, ECI 0, SUN 0.005 from its sunlit Sun arrow.)
 # Exit status 0 on success, 1 with a message "test_rviz_screenshot: FAIL: ..." otherwise. With
 # RESULT.xml it also writes a JUnit result (for catkin_run_tests_target). Every process it
 # starts (Xvfb, roslaunch and the nodes) is stopped on exit, also on INT/TERM. Wall time
-# about 45 s, at most ~2 min on a loaded 2-core machine.
+# about 45 s, at most ~2.5 min on a loaded 2-core machine.
+#
+# The shot of the README (docs/images/rviz.png, Sun pointing of the default mission) is
+# taken with the same checks by
+#   RVIZ_SHOT_SIM_TIME_S=3000 RVIZ_SHOT_DURATION_S=3600 RVIZ_SHOT_REALTIME_FACTOR=20 \
+#     test/integration/test_rviz_screenshot.sh docs/images/rviz.png
+# (the environment variables default to the test's values below).
 set -u
 
 OUT=${1:?usage: test_rviz_screenshot.sh OUT.png [RESULT.xml]}
@@ -21,14 +39,33 @@ XML=${2:-}
 ROOT="$(cd "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/../.." && pwd)"
 CONFIG="$ROOT/rviz/mission.rviz"
 SCREEN=1280x800x24
-SIM_DURATION_S=300       # simulated mission; long enough that it is still running at the shot
-REALTIME_FACTOR=10
-MIN_SIM_TIME_S=90        # the shot is taken once the monitor reports at least this sim time
+# simulated mission [s]; long enough that it is still running at the shot
+SIM_DURATION_S=${RVIZ_SHOT_DURATION_S:-300}
+REALTIME_FACTOR=${RVIZ_SHOT_REALTIME_FACTOR:-10}
+# the shot is taken once the monitor reports at least this sim time [s] ...
+MIN_SIM_TIME_S=${RVIZ_SHOT_SIM_TIME_S:-90}
 MIN_RVIZ_UP_S=15         # ... and rviz has been running at least this long [wall s]
-STARTUP_TIMEOUT_S=90     # wall-clock limit for the two conditions above
+for v in "$SIM_DURATION_S" "$REALTIME_FACTOR" "$MIN_SIM_TIME_S"; do
+  [[ "$v" =~ ^[0-9]+$ ]] || { echo "test_rviz_screenshot: RVIZ_SHOT_*: '$v' is not a" \
+                                   "whole number" >&2; exit 2; }
+done
+# wall-clock limit for the two conditions above [s]: 150 s, and more for a later shot (the
+# graph with rviz ran 12..20x real time on a loaded 2-core machine; allow 5x)
+STARTUP_TIMEOUT_S=$(( 150 + MIN_SIM_TIME_S / 5 ))
 MIN_STDDEV=0.08          # whole screenshot, ImageMagick standard deviation [0..1]
 MIN_BLUE_FRACTION=0.002  # 3D-view pixels near the inset Earth / panel blue
 MIN_CONTENT_FRACTION=0.02  # 3D-view pixels that are not the background colour
+# Each mission frame's colour as an ImageMagick -fx test of a pixel's r, g, b (0..1): the
+# ratios of scripts/viz_markers' LVLH_CYAN (0, 0.85, 0.95), SUN_YELLOW (1, 0.88, 0.05) and
+# ECI_VIOLET (0.7, 0.45, 1), at any brightness above 0.3; and the least share of the 3D view
+# [-] each must cover (measured 0.0013..0.0025 in the test's shot, one broadside axis with
+# its label ~0.0008)
+declare -A FRAME_FX=(
+  [LVLH]='b > 0.3 ? (r < 0.25 * b && abs(g / b - 0.895) < 0.08) : 0'
+  [SUN]='r > 0.3 ? (abs(g / r - 0.88) < 0.04 && b < 0.12 * r) : 0'
+  [ECI]='b > 0.3 ? (abs(r / b - 0.7) < 0.06 && abs(g / b - 0.45) < 0.06) : 0'
+)
+MIN_FRAME_FRACTION=0.0003
 
 T0=$(date +%s)
 TMP="$(mktemp -d -t rviz_screenshot.XXXXXX)"
@@ -128,7 +165,7 @@ export DISPLAY XAUTHORITY
 XVFB_PID=$(tr -dc '0-9' < "/tmp/.X${DISPLAY#:}-lock" 2>/dev/null)
 
 roslaunch -p "$ADCS_PORT" cubesat_adcs mission.launch rviz:=true \
-  duration:=$SIM_DURATION_S realtime_factor:=$REALTIME_FACTOR > "$TMP/launch.log" 2>&1 &
+  duration:="$SIM_DURATION_S" realtime_factor:="$REALTIME_FACTOR" > "$TMP/launch.log" 2>&1 &
 LAUNCH_PID=$!
 
 rviz_pid() { pgrep -P "$LAUNCH_PID" -x rviz; }
@@ -167,6 +204,9 @@ rviz_errors=$(cat "$ROS_LOG_DIR"/*/rviz*.log 2>/dev/null | grep -E 'ERROR|FATAL'
 stderr_errors=$(grep -E '\[ERROR\]|\[FATAL\]' "$TMP/launch.log" |
                 grep -i -E 'rviz|plugin|display|config' | head -n 3)
 [ -z "$stderr_errors" ] || fail "errors on the launch output: $stderr_errors"
+media_export=$(grep -m 1 'no such package media_export' "$TMP/launch.log")
+[ -z "$media_export" ] || fail "rviz's media_export message is back on the launch output" \
+                               "(launch/rviz.launch filters it): $media_export"
 viz_errors=$(cat "$ROS_LOG_DIR"/*/viz_markers*.log 2>/dev/null |
              grep -E 'ERROR|FATAL|Traceback' | head -n 3)
 [ -z "$viz_errors" ] || fail "viz_markers logged errors: $viz_errors"
@@ -179,8 +219,9 @@ awk -v s="$stddev" -v m="$MIN_STDDEV" 'BEGIN {exit !(s >= m)}' ||
 # The 3D view is right of the Displays panel, between the tool bar and the Time panel.
 convert "$OUT" -crop 860x600+380+80 +repage "$TMP/view.png" || fail "cannot crop $OUT"
 fraction() {  # fraction COLOUR FUZZ: share of the 3D-view pixels within FUZZ of COLOUR
-  convert "$TMP/view.png" -fuzz "$2" -fill white -opaque "$1" -fill black +opaque white \
-    -colorspace Gray -format '%[fx:mean]' info:
+  # (those turn transparent; painting them white instead would count white text as a match)
+  convert "$TMP/view.png" -alpha off -fuzz "$2" -transparent "$1" -alpha extract -negate \
+    -format '%[fx:mean]' info:
 }
 blue=$(fraction 'rgb(40,110,235)' 22%)
 background=$(fraction 'rgb(8,10,24)' 6%)
@@ -189,7 +230,16 @@ awk -v b="$blue" -v m="$MIN_BLUE_FRACTION" 'BEGIN {exit !(b >= m)}' ||
        "do the markers on viz/markers arrive?"
 awk -v f="$background" -v m="$MIN_CONTENT_FRACTION" 'BEGIN {exit !(1 - f >= m)}' ||
   fail "the 3D view is empty (background fraction $background)"
+frames=""
+for name in LVLH SUN ECI; do
+  f=$(convert "$TMP/view.png" -alpha off -fx "${FRAME_FX[$name]}" -format '%[fx:mean]' info: \
+        2> "$TMP/fx.err") || fail "cannot measure the $name colour: $(cat "$TMP/fx.err")"
+  awk -v f="$f" -v m="$MIN_FRAME_FRACTION" 'BEGIN {exit !(f >= m)}' ||
+    fail "no $name axes in the 3D view (their colour covers $f < $MIN_FRAME_FRACTION):" \
+         "does viz_markers draw the frame triads?"
+  frames="$frames, $name $f"
+done
 
 write_junit ""
-echo "test_rviz_screenshot: OK: $OUT (stddev $stddev, blue $blue, background $background," \
+echo "test_rviz_screenshot: OK: $OUT (stddev $stddev, blue $blue, background $background$frames," \
      "sim t ${t_sim} s, $(( $(date +%s) - T0 )) s wall)"
