@@ -12,7 +12,8 @@
   <arg name="worker_threads" default="1" doc="worker threads of the nodelet manager (in_process)"/>
   <arg name="rviz" default="false" doc="rviz with the mission markers (launch/rviz.launch)"/>
   <arg name="record" default="false" doc="record the mission into a bag (mission_recorder)"/>
-  <arg name="bag" default="$(env HOME)/mission.bag" doc="bag file written when record:=true"/>
+  <arg name="bag" default="$(env HOME)/mission.bag" doc="bag file written when record:=true (default: ~/mission.bag)"/>
+  <arg name="record_profile" default="default" doc="full (every topic, every tick: replay.launch needs it) | default (truth and applied commands every tick, the rest at 1 Hz, diagnostics on change) | minimal (truth, applied commands, modes)"/>
   <arg name="end_on_completion" default="true" doc="truth_dynamics ends the ROS graph when the mission ends (adcs_launch sets false and ends the launch itself)"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines, transitions and the end-of-mission summary"/>
@@ -57,6 +58,7 @@
 
   <node if="$(arg record)" pkg="cubesat_adcs" type="mission_recorder_node" name="mission_recorder" output="log">
     <param name="bag" value="$(arg bag)"/>
+    <param name="profile" value="$(arg record_profile)"/>
     <param name="actuators" value="$(arg actuators)"/>
   </node>
   <include if="$(arg rviz)" file="$(find cubesat_adcs)/launch/rviz.launch"/>

@@ -15,7 +15,7 @@ NEEDED_FOR = {
     '/sensors/star_tracker': 'star-tracker availability',
     '/fsw/attitude': 'estimation error figure and metric, gyro-propagation intervals',
     '/fsw/torque_command': 'actuator configuration, true error angle (figs 8/10), per-tick modes',
-    '/actuators/command': 'fig 7 (jet commands u_i)',
+    '/sim/applied_command': 'fig 7 (jet commands u_i)',
     '/fsw/mode': 'mode transitions list',
     '/diagnostics': 'lockstep statistics (late commands, real-time factor)',
 }

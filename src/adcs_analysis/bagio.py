@@ -19,7 +19,9 @@ TOPICS = {
     'star_tracker': '/sensors/star_tracker',
     'attitude': '/fsw/attitude',
     'torque': '/fsw/torque_command',
-    'actuators': '/actuators/command',
+    # What the hardware did, every tick in every recording profile (the allocator's own
+    # /actuators/command is at 1 Hz in the default profile).
+    'actuators': '/sim/applied_command',
     'mode': '/fsw/mode',
     'diagnostics': '/diagnostics',
 }

@@ -43,7 +43,7 @@ def _need(a, series=(), tables=()):
     topics = {'state': '/sim/state', 'error': '/sim/state and /fsw/torque_command',
               'disturbances': '/sim/disturbances',
               'estimation': '/sim/state and /fsw/attitude',
-              'actuators': '/actuators/command',
+              'actuators': '/sim/applied_command',
               'lockstep': '/diagnostics (truth lockstep status)'}
     for s in series:
         if s not in a.series:

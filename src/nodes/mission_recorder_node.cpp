@@ -1,13 +1,24 @@
-// mission_recorder: writes the graph's topics into one bag with nothing dropped. It takes
-// part in the start-up handshake (the truth does not tick before it is subscribed) and
-// subscribes with queues deep enough for the lockstep speed, unlike `rosbag record -a`,
-// which discovers topics by polling and drops under load. The bag starts with a latched
-// adcs/metadata message (MissionMetadata) describing the run.
+// mission_recorder: writes the graph's topics into one LZ4-compressed bag with nothing
+// dropped. It takes part in the start-up handshake (the truth does not tick before it is
+// subscribed) and subscribes with queues deep enough for the lockstep speed, unlike
+// `rosbag record -a`, which discovers topics by polling and drops under load. The bag starts
+// with a latched adcs/metadata message (MissionMetadata) describing the run.
+//
+// ~profile chooses what goes in (README "Bags"):
+//   full     every topic of the graph at every tick (replay.launch needs it: the sensors);
+//   default  every truth state and applied command, the mode changes and the mission status;
+//            the estimate, torque and actuator commands, star tracker and disturbances at 1 Hz
+//            of sim time; a diagnostic status when its level or message changes, else once a
+//            minute; no /tf or /clock (both follow from sim/state and the stamps);
+//   minimal  the truth states, the applied commands, the mode changes and the mission status.
 #include <cubesat_adcs/MissionMetadata.h>
 #include <rosbag/bag.h>
 #include <topic_tools/shape_shifter.h>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
+
 #include <boost/function.hpp>
+#include <cstring>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "node_base.h"
@@ -19,14 +30,48 @@
 namespace adcs::nodes {
 
 namespace {
-// Topics whose publisher exists before the first tick (the handshake waits for them). The
-// others (diagnostics, rosout) are recorded too but not waited for.
-const std::vector<std::string> kGraphTopics = {
-    names::kClock,          names::kTruthState, names::kDisturbances,     names::kAppliedCommand,
-    names::kMissionStatus,  names::kGyroTopic,  names::kStarTrackerTopic, names::kWheels,
-    names::kAttitude,       names::kTorqueCommand, names::kMode,          names::kActuatorCommand,
-    "/tf",                  "/tf_static"};
-const std::vector<std::string> kExtraTopics = {"/diagnostics", "/rosout_agg"};
+
+/// How a topic is recorded in a profile.
+enum class Rate { kEvery, kOneHertz, kOnChange, kNever };
+
+struct TopicPlan {
+  const char* name;
+  bool waited;  ///< has a publisher before the first tick (the handshake waits for it)
+  Rate full, normal, minimal;
+};
+
+const std::vector<TopicPlan> kTopics = {
+    {names::kTruthState, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
+    {names::kAppliedCommand, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
+    {names::kMode, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
+    {names::kMissionStatus, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
+    {names::kAttitude, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
+    {names::kTorqueCommand, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
+    {names::kActuatorCommand, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
+    {names::kStarTrackerTopic, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
+    {names::kDisturbances, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
+    {names::kGyroTopic, true, Rate::kEvery, Rate::kNever, Rate::kNever},
+    {names::kWheels, true, Rate::kEvery, Rate::kNever, Rate::kNever},
+    {names::kClock, true, Rate::kEvery, Rate::kNever, Rate::kNever},
+    {"/tf", true, Rate::kEvery, Rate::kNever, Rate::kNever},
+    {"/tf_static", true, Rate::kEvery, Rate::kEvery, Rate::kNever},
+    {"/diagnostics", false, Rate::kEvery, Rate::kOnChange, Rate::kNever},
+    {"/rosout_agg", false, Rate::kEvery, Rate::kNever, Rate::kNever},
+};
+
+/// header.stamp of a serialized message whose first field is a std_msgs/Header (seq,
+/// stamp.secs, stamp.nsecs, ...).
+ros::Time headerStamp(const topic_tools::ShapeShifter& m) {
+  std::vector<std::uint8_t> buf(m.size());
+  ros::serialization::OStream out(buf.data(), static_cast<std::uint32_t>(buf.size()));
+  m.write(out);
+  if (buf.size() < 12) return ros::Time();
+  std::uint32_t secs = 0, nsecs = 0;
+  std::memcpy(&secs, buf.data() + 4, 4);
+  std::memcpy(&nsecs, buf.data() + 8, 4);
+  return ros::Time(secs, nsecs);
+}
+
 }  // namespace
 
 class MissionRecorderNode : public NodeBase {
@@ -39,11 +84,21 @@ class MissionRecorderNode : public NodeBase {
     }
     std::string actuators = "wheels_and_jets";
     pnh_.param<std::string>("actuators", actuators, actuators);
+    pnh_.param<std::string>("profile", profile_, "default");
+    if (profile_ != "full" && profile_ != "default" && profile_ != "minimal") {
+      throw ConfigError(pnh_.resolveName("profile") + ": must be full, default or minimal, got '" +
+                        profile_ + "'");
+    }
     start_ = clock().stamp(0);
     bag_.open(path, rosbag::bagmode::Write);
+    bag_.setCompression(rosbag::compression::LZ4);
     writeMetadata(actuators);
-    for (const auto& t : kGraphTopics) watchConnection(&subscribe(t));
-    for (const auto& t : kExtraTopics) subscribe(t);
+    for (const TopicPlan& t : kTopics) {
+      const Rate rate = profile_ == "full" ? t.full : profile_ == "default" ? t.normal : t.minimal;
+      if (rate == Rate::kNever) continue;
+      ros::Subscriber& s = subscribe(t.name, rate);
+      if (t.waited) watchConnection(&s);
+    }
     announceWhenConnected();
     ROS_INFO("mission_recorder: writing %s", path.c_str());
   }
@@ -56,11 +111,11 @@ class MissionRecorderNode : public NodeBase {
   }
 
  private:
-  ros::Subscriber& subscribe(const std::string& name) {
+  ros::Subscriber& subscribe(const std::string& name, Rate rate) {
     const std::string topic = ros::names::resolve(name);  // bags hold full names
     boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> cb =
-        [this, topic](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
-          onMessage(e, topic);
+        [this, topic, rate](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
+          if (keep(*e.getConstMessage(), rate)) onMessage(e, topic);
         };
     subs_.push_back(std::make_unique<ros::Subscriber>(nh_.subscribe<topic_tools::ShapeShifter>(
         topic, 100000, cb, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay())));
@@ -92,6 +147,35 @@ class MissionRecorderNode : public NodeBase {
     bag_.write(ros::names::resolve(names::kMetadata), start_, m, header);
   }
 
+  bool keep(const topic_tools::ShapeShifter& m, Rate rate) {
+    if (rate == Rate::kEvery) return true;
+    if (rate == Rate::kOneHertz) {
+      try {
+        const long k = clock().tickOf(headerStamp(m));
+        const long per_second = std::max(1L, std::lround(1.0 / clock().dt_s()));
+        return k % per_second == 0;
+      } catch (const std::invalid_argument&) {
+        return true;  // not on the grid: keep it, the analysis will say so
+      }
+    }
+    // kOnChange (diagnostics): a status when its level or message changed, else once a
+    // minute of sim time.
+    const auto array = m.instantiate<diagnostic_msgs::DiagnosticArray>();
+    const std::lock_guard<std::mutex> lock(mutex());
+    bool changed = false;
+    for (const auto& st : array->status) {
+      auto& last = diagnostics_[st.name];
+      const double t = array->header.stamp.toSec();
+      if (last.level != st.level || last.message != st.message || t - last.t_s >= 60.0) {
+        changed = true;
+        last.level = st.level;
+        last.message = st.message;
+        last.t_s = t;
+      }
+    }
+    return changed;
+  }
+
   void onMessage(const ros::MessageEvent<topic_tools::ShapeShifter const>& event,
                  const std::string& topic) {
     const std::lock_guard<std::mutex> lock(mutex());
@@ -113,7 +197,14 @@ class MissionRecorderNode : public NodeBase {
     }
   }
 
+  struct LastStatus {
+    std::int8_t level = -1;
+    std::string message;
+    double t_s = -1e300;
+  };
   rosbag::Bag bag_;
+  std::string profile_;
+  std::map<std::string, LastStatus> diagnostics_;
   ros::Time start_;
   std::vector<std::unique_ptr<ros::Subscriber>> subs_;
   std::map<std::string, long> counts_;

@@ -29,7 +29,7 @@ class RecordAndAnalyze(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_")
-        cls.bag, cls.launch = record_mission(cls.dir, "monitor:=false")
+        cls.bag, cls.launch = record_mission(cls.dir, "monitor:=false", "record_profile:=full")
         cls.analysis = subprocess.run(
             ["/usr/bin/python3", os.path.join(ROOT, "scripts", "analyze"), cls.bag, "--out",
              os.path.join(cls.dir, "analysis")],
@@ -82,6 +82,41 @@ class RecordAndAnalyze(unittest.TestCase):
         self.assertTrue(os.path.getsize(os.path.join(out, "summary.md")) > 0)
 
 
+class RecordDefaultProfile(unittest.TestCase):
+    """The default profile (make run): every truth state and applied command, the flight
+    software's outputs at 1 Hz, no /tf or /clock, and what the analysis needs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="adcs_record_default_")
+        cls.bag, cls.launch = record_mission(cls.dir, "duration:=300", "monitor:=false")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def test_every_truth_tick_and_applied_command_the_rest_at_1_hz(self):
+        self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
+        with rosbag.Bag(self.bag) as bag:
+            topics = bag.get_type_and_topic_info().topics
+            states = [m.tick for _, m, _ in bag.read_messages(topics=["/sim/state"])]
+            applied = [tick_of(m) for _, m, _ in bag.read_messages(topics=["/sim/applied_command"])]
+            attitude = [tick_of(m) for _, m, _ in bag.read_messages(topics=["/fsw/attitude"])]
+            meta = [m for _, m, _ in bag.read_messages(topics=["/adcs/metadata"])]
+        self.assertEqual(states, list(range(3001)))
+        self.assertEqual(applied, list(range(3000)))
+        self.assertEqual(attitude, list(range(0, 3001, 10)))
+        for absent in ("/tf", "/clock", "/sensors/gyro", "/rosout_agg"):
+            self.assertNotIn(absent, topics)
+        self.assertEqual(len(meta), 1)
+        self.assertEqual(meta[0].actuators, "wheels_and_jets")
+        analysis = subprocess.run(
+            ["/usr/bin/python3", os.path.join(ROOT, "scripts", "analyze"), self.bag, "--out",
+             os.path.join(self.dir, "analysis")],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=300)
+        self.assertEqual(analysis.returncode, 0, analysis.stdout.decode()[-3000:])
+
+
 class RecordFaults(unittest.TestCase):
     """Faults from the configuration during detumbling: a star tracker blackout and then a
     jet stuck open. The bag must hold the faults as applied and the reactions."""
@@ -90,7 +125,7 @@ class RecordFaults(unittest.TestCase):
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_faults_")
         cls.bag, cls.launch = record_mission(
-            cls.dir, "duration:=300", "monitor:=false",
+            cls.dir, "duration:=300", "monitor:=false", "record_profile:=full",
             "faults:=[star_tracker_blackout start=50 duration=40, jet_stuck_on unit=1 start=150]")
         cls.diag = []
         cls.modes, cls.attitude, cls.applied = [], {}, {}

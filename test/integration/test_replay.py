@@ -23,6 +23,7 @@ class Replay(unittest.TestCase):
         cls.dir = tempfile.mkdtemp(prefix="adcs_replay_")
         log = os.path.join(cls.dir, "log")
         cls.bag, cls.record = record_mission(cls.dir, "duration:=%g" % DURATION_S, "monitor:=false",
+                                             "record_profile:=full",
                                              timeout_s=600)
         # Replay on a fresh master; this test process listens to replay/attitude there.
         port = free_port()

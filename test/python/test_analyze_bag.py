@@ -174,7 +174,7 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
             ac = c['cubesat_adcs/ActuatorCommand'](jet_on=[k % 2 == 0, k % 3 == 0, False,
                                                            mode == 0])
             ac.header.stamp = stamp(k)
-            bag.write('/actuators/command', ac, stamp(k))
+            bag.write('/sim/applied_command', ac, stamp(k))
             if with_diagnostics and k % 10 == 0:
                 KV = c['diagnostic_msgs/KeyValue']
                 status = c['diagnostic_msgs/DiagnosticStatus'](
@@ -335,7 +335,7 @@ class AnalyzeBagTest(unittest.TestCase):
                 'one_fig6_dcm_detumbling.png', 'one_mode_timeline.png', 'one_propellant.png',
                 'one_wheel_momenta.png'])
             self.assertIn('/fsw/torque_command', b['figures_not_drawn']['one_error_angle'])
-            self.assertIn('/actuators/command',
+            self.assertIn('/sim/applied_command',
                           b['figures_not_drawn']['one_fig7_jet_commands_detumbling'])
             # the modes come from /fsw/mode alone: first SLEW at 50 s, 0.05 g in pointing
             self.assertAlmostEqual(b['first_slew_t_s'], 50.0, places=6)
