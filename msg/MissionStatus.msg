@@ -16,3 +16,9 @@ uint64 commands_rejected    # malformed, off-grid, stale or repeated commands re
 uint64 commands_untrusted   # commands from a publisher other than the allocator, ignored
 uint64 commands_late        # realtime_factor > 0: commands that came after their paced tick
 float64 realtime_factor     # sim seconds per wall second over the run
+float64 jitter_p50_us       # realtime_factor > 0: tick start delay after its paced wall time, median [us]
+float64 jitter_p99_us       # ... 99th percentile [us]
+float64 jitter_max_us       # ... largest [us]
+uint64 ticks_started_late   # ticks that started more than mission/pacing_jitter_limit_us late
+bool degraded               # paced run outside its limits (jitter p99 or late commands)
+string degraded_reason      # why, one line ("" when not degraded)

@@ -129,8 +129,10 @@ class TruthDynamicsNode : public NodeBase {
   void publishTick() {
     const TruthSample& t = stage_.sample();
     const ros::Time stamp = clock().stamp(t.tick);
-    if (plant().mission.realtime_factor > 0.0) {
-      jitter_us_.add(std::max(0.0, (wallNow_s() - pacedWall_s(t.tick)) * 1e6));
+    if (plant().mission.realtime_factor > 0.0 && t.tick > 0) {
+      const double late_s = std::max(0.0, wallNow_s() - pacedWall_s(t.tick));
+      jitter_us_.add(late_s * 1e6);
+      if (late_s > plant().mission.pacing_jitter_limit_s) ++late_ticks_;
     }
     rosgraph_msgs::Clock c;
     c.clock = stamp;
@@ -252,6 +254,23 @@ class TruthDynamicsNode : public NodeBase {
     m.realtime_factor = running_ || state != cubesat_adcs::MissionStatus::WAITING
                             ? (wall > 0.0 ? stage_.time_s() / wall : 0.0)
                             : 0.0;
+    const MissionParams& mp = plant().mission;
+    if (mp.realtime_factor > 0.0 && jitter_us_.count() > 0) {
+      m.jitter_p50_us = jitter_us_.quantile(0.5);
+      m.jitter_p99_us = jitter_us_.quantile(0.99);
+      m.jitter_max_us = jitter_us_.max();
+      m.ticks_started_late = static_cast<std::uint64_t>(late_ticks_);
+      char why[200] = "";
+      if (m.jitter_p99_us > mp.pacing_jitter_limit_s * 1e6) {
+        std::snprintf(why, sizeof(why), "tick start jitter p99 %.0f us above %.0f us",
+                      m.jitter_p99_us, mp.pacing_jitter_limit_s * 1e6);
+      } else if (paced_late_ > mp.pacing_late_command_limit) {
+        std::snprintf(why, sizeof(why), "%ld commands after their paced tick (limit %ld)",
+                      paced_late_, mp.pacing_late_command_limit);
+      }
+      m.degraded = why[0] != '\0';
+      m.degraded_reason = why;
+    }
     status_pub_.publish(m);
   }
 
@@ -306,6 +325,7 @@ class TruthDynamicsNode : public NodeBase {
       stat.add("tick start jitter p50 [us]", jitter_us_.quantile(0.5));
       stat.add("tick start jitter p99 [us]", jitter_us_.quantile(0.99));
       stat.add("tick start jitter max [us]", jitter_us_.max());
+      stat.add("ticks started late", late_ticks_);
     }
   }
 
@@ -334,7 +354,7 @@ class TruthDynamicsNode : public NodeBase {
   ros::WallTimer start_timer_, timeout_timer_, pace_timer_, end_timer_;
   ActuatorCommand held_;
   bool running_ = false, finished_ = false, aborted_ = false, end_on_completion_ = true;
-  long held_commands_ = 0, paced_late_ = 0;
+  long held_commands_ = 0, paced_late_ = 0, late_ticks_ = 0;
   double start_wall_s_ = 0.0, wall_start_s_ = 0.0, last_wait_log_s_ = 0.0;
   double tick_published_wall_s_ = 0.0;
   StreamingStats jitter_us_;

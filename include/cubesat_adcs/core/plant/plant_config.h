@@ -32,6 +32,11 @@ struct MissionParams {
   Vec4 initial_h_rw_Nms = Vec4::Zero();
   double realtime_factor = 0.0;    ///< 0: lockstep, as fast as possible; r > 0: r x wall clock
   double command_timeout_s = 5.0;  ///< wall-clock wait for a tick's command [s]
+  /// realtime_factor > 0: a tick starting later than this after its paced time is late, and
+  /// a p99 start delay above it marks the run degraded [s]
+  double pacing_jitter_limit_s = 0.0;
+  /// ... as do more than this many commands arriving after their paced tick
+  long pacing_late_command_limit = 0;
   FaultSchedule faults;            ///< injected faults (optional key mission/faults)
 };
 
