@@ -179,6 +179,20 @@ def analyze(data, cfg):
         valid = att.attitude_valid[i_a] != 0
         err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
         a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
+        # Per BODY axis, as the MEKF defines its error (A_true = exp(-[e x]) A_est), with the
+        # filter's own 1-sigma from its covariance (zero for the Wahba estimator).
+        M = np.einsum('nij,nkj->nik', state.A_BN[i_s], att.A_BN[i_a])
+        axis = -0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
+                                M[:, 1, 0] - M[:, 0, 1]], axis=1)
+        cov = att.attitude_covariance[i_a]
+        sigma = np.sqrt(np.maximum(np.stack([cov[:, 0, 0], cov[:, 1, 1], cov[:, 2, 2]], axis=1),
+                                   0.0))
+        a.series['estimation_axes'] = {'t': state.t[i_s][valid],
+                                       'err_deg': np.degrees(axis[valid]),
+                                       'sigma_deg': np.degrees(sigma[valid])}
+        if np.any(sigma[valid] > 0.0):
+            inside = np.abs(axis[valid]) <= 3.0 * sigma[valid]
+            m['estimation_inside_3sigma_fraction'] = float(np.mean(inside))
         m['estimation_error_all_deg'] = mx.stats(err[valid])
         # The headline number is defined as the monitor and adcs_sim define it: from the
         # first SLEW tick on (MissionStatistics), so the detumbling transients do not count.

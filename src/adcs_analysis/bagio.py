@@ -34,7 +34,8 @@ COLUMNS = {
                      ('srp', 3), ('total', 3)],
     'star_tracker': [('t', 1), ('valid', 1), ('sun_in_fov', 1), ('earth_in_fov', 1)],
     'attitude': [('t', 1), ('attitude_valid', 1), ('source', 1), ('A_BN', 9),
-                 ('omega_BN_B', 3), ('time_since_fix', 1)],
+                 ('omega_BN_B', 3), ('time_since_fix', 1), ('gyro_bias_B', 3),
+                 ('attitude_covariance', 9)],
     'torque': [('t', 1), ('mode', 1), ('actuators', 1), ('desaturate', 1), ('target', 1),
                ('A_TN', 9), ('error_angle', 1), ('sunlit', 1), ('torque_B', 3)],
     'actuators': [('t', 1), ('jet_on', 4), ('h_dot_rw', 4), ('propellant_rate', 1)],
@@ -142,8 +143,11 @@ def _row_star_tracker(m, t):
 
 
 def _row_attitude(m, t):
+    # Bags recorded before the MEKF carry neither the bias nor the covariance: zeros.
+    bias = _vec(m.gyro_bias_B) if hasattr(m, 'gyro_bias_B') else (0.0, 0.0, 0.0)
+    cov = tuple(m.attitude_covariance) if hasattr(m, 'attitude_covariance') else (0.0,) * 9
     return (t, m.attitude_valid, m.source) + tuple(m.A_BN) + _vec(m.omega_BN_B) + (
-        m.time_since_fix,)
+        m.time_since_fix,) + bias + cov
 
 
 def _row_torque(m, t):
@@ -204,7 +208,7 @@ def build_table(name, rows, control_period_s):
         table[field] = data[:, col] if w == 1 else data[:, col:col + w]
         col += w
     table['k'] = ticks
-    for field in ('A_BN', 'A_TN'):
+    for field in ('A_BN', 'A_TN', 'attitude_covariance'):
         if field in table:
             table[field] = table[field].reshape(-1, 3, 3)
     return table

@@ -519,6 +519,33 @@ def compare_propellant(runs, path):
     return _save(fig, path)
 
 
+def estimation_sigma(a, path):
+    """Estimation error per BODY axis against the filter's +-3 sigma (MEKF)."""
+    _need(a, series=('estimation_axes',))
+    e = a.series['estimation_axes']
+    if not len(e['t']) or not np.any(e['sigma_deg'] > 0.0):
+        raise Skip('no attitude covariance in the bag (the Wahba estimator has none)')
+    fig, axes = _new(3, 1, figsize=(11, 8), sharex=True)
+    arcsec = 3600.0
+    for i, name in enumerate(('x', 'y (boresight -y)', 'z')):
+        ax = axes[i, 0]
+        ax.plot(e['t'], e['err_deg'][:, i] * arcsec, color='tab:blue', lw=0.3, label='error')
+        ax.plot(e['t'], 3.0 * e['sigma_deg'][:, i] * arcsec, color='tab:red', lw=0.8,
+                label='+-3 sigma (filter)')
+        ax.plot(e['t'], -3.0 * e['sigma_deg'][:, i] * arcsec, color='tab:red', lw=0.8)
+        top = np.percentile(3.5 * e['sigma_deg'][:, i] * arcsec, 99)
+        ax.set_ylim(-top, top)
+        ax.set_ylabel('axis %s [arcsec]' % name)
+        if i == 0:
+            ax.legend(loc='upper right', fontsize=8)
+    frac = a.metrics.get('estimation_inside_3sigma_fraction')
+    axes[0, 0].set_title('Attitude estimation error per BODY axis and the filter\'s 3 sigma '
+                         '(%s)%s' % (_label(a), '' if frac is None else
+                                     ': %.2f %% inside' % (100 * frac)))
+    axes[2, 0].set_xlabel('t [s]')
+    return _save(fig, path)
+
+
 def figure_plan(a):
     """[(file stem, function)] for one bag; report figure numbers depend on the config."""
     wheels = a.config_name == 'wheels_and_jets'
@@ -536,7 +563,8 @@ def figure_plan(a):
     ]
     if not jets:
         plan.append(('fig11_wheel_momenta' if wheels else 'wheel_momenta', wheel_momenta))
-    plan += [('estimation_error', estimation_error), ('mode_timeline', mode_timeline),
+    plan += [('estimation_error', estimation_error), ('estimation_sigma', estimation_sigma),
+             ('mode_timeline', mode_timeline),
              ('lockstep', lockstep)]
     return plan
 

@@ -49,7 +49,7 @@ def readers(key):
         return PLANT_NODES + (FSW_NODES if key in ONBOARD_ENVIRONMENT else [])
     return NODES
 # Keys the loaders treat as optional, with their documented default.
-OPTIONAL = {"mission/faults"}
+OPTIONAL = {"mission/faults", "environment/atmosphere/density_scale"}
 EXIT_WITHIN_S = 20.0
 PARALLEL = 4
 

@@ -36,6 +36,17 @@ MapParamSource configSource() {
   s.set("estimator/k_a_1_s", kKa);
   s.set("estimator/k_b_nm_rad", kKb);
   s.set("estimator/wahba_weights", std::vector<double>(3, 1.0 / 3.0));
+  // These tests are of the report's estimator (Wahba + gyro propagation); the MEKF has its
+  // own (test_mekf, test_mekf_mission). The MEKF keys are config/estimator.yaml's.
+  s.set("estimator/type", std::string("wahba"));
+  s.set("estimator/mekf/initial_attitude_sigma_deg", 1.0);
+  s.set("estimator/mekf/initial_bias_sigma_deg_h", 20.0);
+  s.set("estimator/mekf/gate_probability", 0.9999);
+  s.set("estimator/mekf/change_consecutive_rejections", 3.0);
+  s.set("estimator/mekf/change_window_samples", 50.0);
+  s.set("estimator/mekf/change_window_probability", 0.999999);
+  s.set("estimator/mekf/change_bias_sigma_deg_s", 0.1);
+  s.set("estimator/mekf/change_attitude_sigma_deg", 0.1146);
   s.set("sensors/gyro/sample_rate_hz", 10.0);
   s.set("sensors/gyro/arw_deg_sqrt_h", 0.15);
   s.set("sensors/gyro/rrw_deg_h_sqrt_h", 0.3);

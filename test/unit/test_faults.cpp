@@ -355,8 +355,10 @@ TEST(MissionFaults, StarTrackerBlackoutPropagatesOnTheGyroAndRecovers) {
     }
     ASSERT_NE(r.command.mode, Mode::SAFE);  // 300 s is inside attitude_loss_timeout_s
   }
-  EXPECT_LT(worst, bound);  // measured 0.145 deg
-  EXPECT_GT(worst, 0.1);    // the blackout is really there: the error grows past star-fix noise
+  EXPECT_LT(worst, bound);  // measured 0.082 deg with the MEKF (0.145 with Wahba)
+  // The blackout is really there: the error grows far past the star-fix level (MEKF nominal
+  // p95 0.0073 deg, test_mekf_mission).
+  EXPECT_GT(worst, 0.03);
   ASSERT_GT(after_n, 0);
   EXPECT_LT(after_sum / after_n,
             0.05);  // the blackout is really there: the error grows past star-fix noise
