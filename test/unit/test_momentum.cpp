@@ -23,6 +23,7 @@
 #include "cubesat_adcs/core/common/epoch.h"
 #include "cubesat_adcs/core/fsw/guidance.h"
 #include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/mission/statistics.h"
 
 using namespace adcs;
 
@@ -158,6 +159,30 @@ TEST(Momentum, ThreeWheelsDesaturate) {
   cfg.set("mission/faults", std::vector<std::string>{"wheel_failed unit=3 start=2600"});
   const MissionRun r = runMission(cfg, 5677.0 + 700.0);
   expectRemoved(r, "three wheels");
+}
+
+// Ten days of the default mission with wheels and jets, headless (the 90-day version is a
+// benchmark: README "Tools"). A desaturation at every pericentre keeps the wheels far from
+// their limit and the total momentum from growing: the peak wheel momentum after the first
+// day below 50 % of h_max, and the daily mean |H_N| of the last day within 1.5x that of the
+// second (the first holds the detumbling).
+TEST(Momentum, TenDaysStayBounded) {
+  MapParamSource cfg = loadConfigDirectory(ADCS_CONFIG_DIR);
+  PlantConfig plant = loadPlantConfig(cfg);
+  plant.mission.duration_s = 10.0 * kSecondsPerDay;
+  MissionSimulation sim(plant, loadOnboardConfig(cfg), ActuatorConfig::kWheelsAndJets);
+  MissionStatistics stats(sim.orbitPeriod_s(), sim.controlPeriod_s());
+  for (long k = 0; k < sim.ticks(); ++k) stats.add(sim.tick());
+  const MissionSummary s = stats.summary();
+  ASSERT_EQ(s.days.size(), 10u);
+  EXPECT_LT(s.peak_wheel_momentum_after_first_day_Nms, 0.5 * plant.wheels.max_momentum_Nms);
+  EXPECT_LT(s.days.back().H_N_mean_Nms, 1.5 * s.days[1].H_N_mean_Nms);
+  // One desaturation per orbit at least: 10 days are 152.2 orbits.
+  EXPECT_GE(s.desaturations, 152);
+  RecordProperty("peak_after_day_1_nms", std::to_string(s.peak_wheel_momentum_after_first_day_Nms));
+  RecordProperty("H_N_mean_day2_day10_nms", std::to_string(s.days[1].H_N_mean_Nms) + " / " +
+                                                std::to_string(s.days.back().H_N_mean_Nms));
+  RecordProperty("propellant_g", std::to_string(s.propellant_total_kg * 1e3));
 }
 
 }  // namespace
