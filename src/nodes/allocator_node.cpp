@@ -45,7 +45,7 @@ class AllocatorNode : public NodeBase {
         fault_events_.push_back("t=" + std::to_string(clock().time_s(k)) + " s: " + event);
         diagnostics_.force_update();
       }
-      pub_.publish(toMsg(out.command, clock().stamp(k)));
+      publishShared(pub_, toMsg(out.command, clock().stamp(k)));
       ++health_.accepted;
     } catch (const std::invalid_argument& ex) {
       reject("tick " + std::to_string(k), ex);

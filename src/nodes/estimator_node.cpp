@@ -84,7 +84,7 @@ class EstimatorNode : public NodeBase {
       const AttitudeEstimate e = stage_.update(k, gyro, star, T_p_B);
       last_T_p_B_ = T_p_B;
       const ros::Time stamp = clock().stamp(k);
-      pub_.publish(toMsg(e, stamp));
+      publishShared(pub_, toMsg(e, stamp));
       if (e.attitude_valid) {
         geometry_msgs::TransformStamped tf;
         tf.header.stamp = stamp;

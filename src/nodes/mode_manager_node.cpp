@@ -74,7 +74,7 @@ class ModeManagerNode : public NodeBase {
       last_t_s_ = e.t_s;
       last_error_rad_ = c.error_angle_rad;
       if (c.transition) publishTransition(*c.transition, false);
-      command_pub_.publish(toMsg(c, clock().stamp(k)));
+      publishShared(command_pub_, toMsg(c, clock().stamp(k)));
       ++ticks_;
       ++health_.accepted;
     } catch (const std::invalid_argument& ex) {

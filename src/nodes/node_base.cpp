@@ -98,7 +98,8 @@ void ReadyAnnouncer::check(const ros::WallTimerEvent&) {
 }
 
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
-    : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh) {
+    // Statuses are named "<node>: <task>" even when several nodes share a process.
+    : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh, "/" + name_) {
   params_ = loadRosParams(nh_, side);
   if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
   if (side != NodeSide::kPlant) onboard_ = loadOnboardConfig(params_);

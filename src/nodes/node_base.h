@@ -203,6 +203,13 @@ class NodeBase {
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 
+/// Publish by shared pointer: a subscriber in the same process (nodelets, adcs_graph) gets
+/// the message itself, neither serialised nor copied.
+template <class M>
+void publishShared(const ros::Publisher& pub, M&& msg) {
+  pub.publish(boost::make_shared<std::decay_t<M>>(std::forward<M>(msg)));
+}
+
 /// A node that cannot start: log it (FATAL, naming the node) and leave the reason on the
 /// parameter server as /adcs/failures/<node>, where adcs_launch reads it for its last line.
 void reportStartupFailure(const std::string& node, const std::string& reason);

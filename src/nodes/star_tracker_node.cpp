@@ -18,7 +18,7 @@ class StarTrackerNode : public NodeBase {
         [this](long k, TruthSample&& truth) {
           const StarTrackerMeasurement m = stage_.measure(truth);
           (m.valid ? valid_ : blinded_)++;
-          pub_.publish(toMsg(m, clock().stamp(k)));
+          publishShared(pub_, toMsg(m, clock().stamp(k)));
           ++health_.accepted;
           tickDone();
         });

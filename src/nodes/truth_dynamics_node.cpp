@@ -75,9 +75,11 @@ class TruthDynamicsNode : public NodeBase {
     diagnostics_.add("faults", this, &TruthDynamicsNode::diagnoseFaults);
     publishStaticFrames();
     publishStatus(cubesat_adcs::MissionStatus::WAITING, "waiting for the graph");
+    // The command timeout is checked by a periodic timer rather than re-armed every tick:
+    // arming a timer wakes the timer thread, one more thread hand-off per tick.
     const double timeout = plant().mission.command_timeout_s;
-    timeout_timer_ = nh_.createWallTimer(ros::WallDuration(timeout), &TruthDynamicsNode::onTimeout,
-                                         this, true, false);
+    timeout_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(0.1, timeout / 10.0)),
+                                         &TruthDynamicsNode::onTimeoutCheck, this);
     pace_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TruthDynamicsNode::onPace, this,
                                       true, false);
     start_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TruthDynamicsNode::onStartCheck,
@@ -148,12 +150,11 @@ class TruthDynamicsNode : public NodeBase {
          frame(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)});
     WheelMeasurement w;
     w.h_rw_Nms = t.state.h_rw_Nms;
-    wheels_pub_.publish(toMsg(w, stamp));
-    disturbance_pub_.publish(disturbancesMsg(t, stamp));
-    state_pub_.publish(toMsg(t, stamp));
+    publishShared(wheels_pub_, toMsg(w, stamp));
+    publishShared(disturbance_pub_, disturbancesMsg(t, stamp));
+    publishShared(state_pub_, toMsg(t, stamp));
     tick_published_wall_s_ = wallNow_s();
-    timeout_timer_.stop();
-    if (stage_.tick() < stage_.ticks()) timeout_timer_.start();
+    awaiting_ = stage_.tick() < stage_.ticks();
   }
 
   void onCommand(long k, const ActuatorCommand& u) {
@@ -169,9 +170,12 @@ class TruthDynamicsNode : public NodeBase {
     advance(u);
   }
 
-  void onTimeout(const ros::WallTimerEvent&) {
+  void onTimeoutCheck(const ros::WallTimerEvent&) {
     const std::lock_guard<std::mutex> lock(mutex());
-    if (!running_) return;
+    if (!running_ || !awaiting_ ||
+        wallNow_s() - tick_published_wall_s_ < plant().mission.command_timeout_s) {
+      return;
+    }
     ++held_commands_;
     ROS_WARN_THROTTLE(5.0,
                       "truth_dynamics: no actuator command for tick %ld within %.1f s: holding the "
@@ -186,11 +190,11 @@ class TruthDynamicsNode : public NodeBase {
   }
 
   void advance(const ActuatorCommand& u) {
-    timeout_timer_.stop();
+    awaiting_ = false;
     held_ = u;
     const long k = stage_.tick();
     const ActuatorCommand applied = stage_.step(u);
-    applied_pub_.publish(toMsg(applied, clock().stamp(k)));
+    publishShared(applied_pub_, toMsg(applied, clock().stamp(k)));
     const TruthState& s = stage_.sample().state;
     if (!(s.omega_BN_B.allFinite() && s.A_BN.allFinite())) {
       // Nothing sensible can follow: stop without publishing the bad state.
@@ -219,6 +223,7 @@ class TruthDynamicsNode : public NodeBase {
     running_ = false;
     finished_ = true;
     aborted_ = state == cubesat_adcs::MissionStatus::ABORTED;
+    awaiting_ = false;
     timeout_timer_.stop();
     publishStatus(state, reason);
     diagnostics_.force_update();
@@ -354,6 +359,7 @@ class TruthDynamicsNode : public NodeBase {
   ros::WallTimer start_timer_, timeout_timer_, pace_timer_, end_timer_;
   ActuatorCommand held_;
   bool running_ = false, finished_ = false, aborted_ = false, end_on_completion_ = true;
+  bool awaiting_ = false;  ///< a tick is published and its command not yet in
   long held_commands_ = 0, paced_late_ = 0, late_ticks_ = 0;
   double start_wall_s_ = 0.0, wall_start_s_ = 0.0, last_wait_log_s_ = 0.0;
   double tick_published_wall_s_ = 0.0;
