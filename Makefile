@@ -10,7 +10,7 @@ JOBS ?= 2
 CATKIN_MAKE := cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
 DEVEL := $(WS)/devel/lib/cubesat_adcs
 
-.PHONY: all setup build run test test-setup lint bench docs format clean
+.PHONY: all setup build run campaign test test-setup lint bench docs format clean
 
 all: build
 
@@ -29,6 +29,18 @@ build: setup
 
 run: build
 	@$(ROOT)/scripts/run_default
+
+# The default Monte Carlo campaign (config/campaigns/default.yaml): RUNS dispersed missions in
+# CAMPAIGN_DIR on a local process pool (WORKERS), then its report. A new run of the target
+# continues the campaign in CAMPAIGN_DIR up to RUNS (--resume; refused after a rebuild of
+# adcs_sim, so runs never mix builds); delete the directory to start again.
+RUNS ?= 100
+WORKERS ?= $(JOBS)
+CAMPAIGN_DIR ?= $(ROOT)/runs/campaign_default
+campaign: build
+	@source $(WS)/devel/setup.bash && $(PY) $(ROOT)/scripts/adcs_campaign run \
+	  --spec $(ROOT)/config/campaigns/default.yaml --runs $(RUNS) --workers $(WORKERS) \
+	  --out $(CAMPAIGN_DIR) $$([ -e $(CAMPAIGN_DIR)/campaign.sqlite ] && echo --resume)
 
 lint: setup
 	@cd $(WS)/src/cubesat_adcs && catkin_lint --strict -W2 . 2>&1 | grep -v -e 'rosdep database' -e 'unknown dependencies will be ignored'

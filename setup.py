@@ -4,4 +4,4 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=['adcs_analysis'], package_dir={'': 'src'}))
+setup(**generate_distutils_setup(packages=['adcs_analysis', 'adcs_campaign'], package_dir={'': 'src'}))
