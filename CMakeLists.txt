@@ -77,6 +77,8 @@ target_link_libraries(adcs_nodes adcs_mission ${catkin_LIBRARIES})
 target_compile_definitions(adcs_nodes PRIVATE
   ADCS_SOFTWARE_VERSION="${PROJECT_NAME} 0.2.0 ${ADCS_GIT_VERSION}")
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+# The middleware floor (scripts/bench_floor): FloorHop / FloorDriver nodelets and executables.
+include(test/bench/floor.cmake)
 
 set(ADCS_NODE_EXECUTABLES)
 foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
@@ -93,6 +95,11 @@ foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
   target_link_libraries(${node_name}_node adcs_nodes)
   list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
 endforeach()
+# The six nodes of the tick in one process on one thread (mission.launch one_process:=true).
+add_executable(adcs_graph src/nodes/graph_main.cpp)
+target_include_directories(adcs_graph PRIVATE src/nodes)
+target_link_libraries(adcs_graph adcs_nodes)
+list(APPEND ADCS_NODE_EXECUTABLES adcs_graph)
 
 # ---- command-line tools ----
 foreach(tool adcs_env adcs_propagate adcs_sim)
@@ -153,6 +160,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)
   add_rostest(test/integration/graph_jets.test DEPENDENCIES test_graph_matches_sim)
+  add_rostest(test/integration/graph_one_process.test DEPENDENCIES test_graph_matches_sim adcs_graph)
   add_rostest(test/integration/interfaces.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # Fault injection, bad input and dead nodes, through the whole graph.
   add_rostest(test/integration/faults.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})

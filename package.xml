@@ -53,5 +53,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <nodelet plugin="${prefix}/test/bench/floor_plugins.xml"/>
   </export>
 </package>

@@ -10,6 +10,7 @@
   <arg name="realtime_factor" default="0" doc="0: lockstep, as fast as the graph allows; r > 0: paced to r x wall clock"/>
   <arg name="in_process" default="false" doc="all nodes as nodelets in one manager"/>
   <arg name="worker_threads" default="1" doc="worker threads of the nodelet manager (in_process)"/>
+  <arg name="one_process" default="false" doc="the six nodes of the tick in one process on one thread (adcs_graph), no nodelet manager"/>
   <arg name="rviz" default="false" doc="rviz with the mission markers (launch/rviz.launch)"/>
   <arg name="record" default="false" doc="record the mission into a bag (mission_recorder)"/>
   <arg name="bag" default="$(env HOME)/mission.bag" doc="bag file written when record:=true (default: ~/mission.bag)"/>
@@ -39,8 +40,15 @@
   <node if="$(arg in_process)" pkg="nodelet" type="nodelet" name="adcs_manager" args="manager" required="$(arg required)" output="log">
     <param name="num_worker_threads" value="$(arg worker_threads)"/>
   </node>
+  <param if="$(arg one_process)" name="adcs/manager" value="/adcs_graph"/>
+  <!-- The monitor runs in adcs_graph too (its per-tick inputs then cost no serialization),
+       so that process's output goes to the screen when the monitor is on. -->
+  <node if="$(arg one_process)" pkg="cubesat_adcs" type="adcs_graph" name="adcs_graph" required="$(arg required)" output="$(eval 'screen' if monitor else 'log')">
+    <rosparam param="nodes" subst_value="true">$(eval '[truth_dynamics, gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + ']')</rosparam>
+  </node>
   <include file="$(find cubesat_adcs)/launch/sim.launch">
     <arg name="load_config" value="false"/>
+    <arg name="start_nodes" value="$(eval not one_process)"/>
     <arg name="in_process" value="$(arg in_process)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="required_nodes" value="$(arg required_nodes)"/>
@@ -52,6 +60,7 @@
   <include file="$(find cubesat_adcs)/launch/fsw.launch">
     <arg name="actuators" value="$(arg actuators)"/>
     <arg name="in_process" value="$(arg in_process)"/>
+    <arg name="start_nodes" value="$(eval not one_process)"/>
     <arg name="required" value="$(arg required)"/>
     <arg name="respawn" value="$(arg respawn)"/>
   </include>

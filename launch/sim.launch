@@ -4,6 +4,7 @@
        configuration and waits for the flight software (fsw.launch) on the same master. -->
   <arg name="in_process" default="false" doc="load the nodes as nodelets into the manager"/>
   <arg name="manager" default="adcs_manager" doc="nodelet manager name (in_process)"/>
+  <arg name="start_nodes" default="true" doc="false: only the parameters (mission.launch one_process:=true runs the nodes in adcs_graph)"/>
   <arg name="end_on_completion" default="true" doc="truth_dynamics ends the ROS graph when the mission ends (adcs_launch sets false and ends the launch itself)"/>
   <arg name="required" default="true" doc="end the launch when a node of this side dies"/>
   <arg name="load_config" default="true" doc="load the configuration (false when an including launch already did)"/>
@@ -30,24 +31,19 @@
     <arg name="estimator" value="$(arg estimator)"/>
   </include>
 
-  <group unless="$(arg in_process)">
-    <node pkg="cubesat_adcs" type="truth_dynamics_node" name="truth_dynamics" required="$(arg required)" output="log">
-      <rosparam param="required_nodes" subst_value="true">$(arg required_nodes)</rosparam>
-      <param name="end_on_completion" value="$(arg end_on_completion)"/>
-    </node>
+  <rosparam param="truth_dynamics/required_nodes" subst_value="true">$(arg required_nodes)</rosparam>
+  <param name="truth_dynamics/end_on_completion" value="$(arg end_on_completion)"/>
+  <group if="$(eval start_nodes and not in_process)">
+    <node pkg="cubesat_adcs" type="truth_dynamics_node" name="truth_dynamics" required="$(arg required)" output="log"/>
     <node pkg="cubesat_adcs" type="gyro_node" name="gyro" required="$(arg required)" output="log"/>
     <node pkg="cubesat_adcs" type="star_tracker_node" name="star_tracker" required="$(arg required)" output="log"/>
   </group>
-  <group if="$(arg in_process)">
-    <node pkg="nodelet" type="nodelet" name="truth_dynamics" args="load cubesat_adcs/TruthDynamics $(arg manager)" required="$(arg required)" output="log">
-      <rosparam param="required_nodes" subst_value="true">$(arg required_nodes)</rosparam>
-      <param name="end_on_completion" value="$(arg end_on_completion)"/>
-    </node>
+  <group if="$(eval start_nodes and in_process)">
+    <node pkg="nodelet" type="nodelet" name="truth_dynamics" args="load cubesat_adcs/TruthDynamics $(arg manager)" required="$(arg required)" output="log"/>
     <node pkg="nodelet" type="nodelet" name="gyro" args="load cubesat_adcs/Gyro $(arg manager)" required="$(arg required)" output="log"/>
     <node pkg="nodelet" type="nodelet" name="star_tracker" args="load cubesat_adcs/StarTracker $(arg manager)" required="$(arg required)" output="log"/>
   </group>
-  <node if="$(arg monitor)" pkg="cubesat_adcs" type="mission_monitor_node" name="mission_monitor" output="screen">
-    <param name="title" value="$(arg title)"/>
-    <param name="summary_file" value="$(arg summary_file)"/>
-  </node>
+  <param name="mission_monitor/title" value="$(arg title)"/>
+  <param name="mission_monitor/summary_file" value="$(arg summary_file)"/>
+  <node if="$(eval monitor and start_nodes)" pkg="cubesat_adcs" type="mission_monitor_node" name="mission_monitor" output="screen"/>
 </launch>

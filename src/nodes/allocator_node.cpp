@@ -15,7 +15,7 @@ class AllocatorNode : public NodeBase {
         stage_(onboard()),
         join_([this](long k, const TorqueCommand& c, const AttitudeEstimate& e,
                      const WheelMeasurement& w) { onTick(k, c, e, w); }) {
-    pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand, 1000);
+    pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand, names::kTickQueue);
     command_ = input<cubesat_adcs::TorqueCommand, TorqueCommand>(
         names::kTorqueCommand, 1000,
         [this](const cubesat_adcs::TorqueCommand& m) { return fromMsg(m, clock()); },

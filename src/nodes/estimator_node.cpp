@@ -29,7 +29,7 @@ class EstimatorNode : public NodeBase {
     if (command_wait_ticks_ < 0) {
       throw ConfigError(pnh_.resolveName("command_wait_ticks") + ": must not be negative");
     }
-    pub_ = nh_.advertise<cubesat_adcs::AttitudeEstimate>(names::kAttitude, 1000);
+    pub_ = nh_.advertise<cubesat_adcs::AttitudeEstimate>(names::kAttitude, names::kTickQueue);
     gyro_ = input<sensor_msgs::Imu, GyroMeasurement>(
         names::kGyroTopic, 1000, [](const sensor_msgs::Imu& m) { return fromMsg(m); },
         [this](long k, GyroMeasurement&& g) { join_.add<0>(k, std::move(g)); });

@@ -11,7 +11,7 @@ class GyroNode : public NodeBase {
  public:
   GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kGyro, NodeSide::kPlant), stage_(plant()) {
-    pub_ = nh_.advertise<sensor_msgs::Imu>(names::kGyroTopic, 10);
+    pub_ = nh_.advertise<sensor_msgs::Imu>(names::kGyroTopic, names::kTickQueue);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
         names::kTruthState, 100,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },

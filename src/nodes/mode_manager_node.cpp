@@ -32,7 +32,7 @@ class ModeManagerNode : public NodeBase {
         join_([this](long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
           onTick(k, e, w);
         }) {
-    command_pub_ = nh_.advertise<cubesat_adcs::TorqueCommand>(names::kTorqueCommand, 1000);
+    command_pub_ = nh_.advertise<cubesat_adcs::TorqueCommand>(names::kTorqueCommand, names::kTickQueue);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);
     attitude_ = input<cubesat_adcs::AttitudeEstimate, AttitudeEstimate>(
         names::kAttitude, 1000,

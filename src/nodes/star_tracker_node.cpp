@@ -11,7 +11,7 @@ class StarTrackerNode : public NodeBase {
  public:
   StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kStarTracker, NodeSide::kPlant), stage_(plant()) {
-    pub_ = nh_.advertise<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic, 10);
+    pub_ = nh_.advertise<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic, names::kTickQueue);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
         names::kTruthState, 100,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },

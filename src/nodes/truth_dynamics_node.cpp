@@ -59,11 +59,11 @@ class TruthDynamicsNode : public NodeBase {
     pnh_.param("required_nodes", required, required);
     pnh_.param("end_on_completion", end_on_completion_, end_on_completion_);
     required_.insert(required.begin(), required.end());
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(names::kClock, 10);
-    state_pub_ = nh_.advertise<cubesat_adcs::TruthState>(names::kTruthState, 10);
-    disturbance_pub_ = nh_.advertise<cubesat_adcs::Disturbances>(names::kDisturbances, 10);
-    wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>(names::kWheels, 10);
-    applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, 10);
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(names::kClock, names::kTickQueue);
+    state_pub_ = nh_.advertise<cubesat_adcs::TruthState>(names::kTruthState, names::kTickQueue);
+    disturbance_pub_ = nh_.advertise<cubesat_adcs::Disturbances>(names::kDisturbances, names::kTickQueue);
+    wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>(names::kWheels, names::kTickQueue);
+    applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, names::kTickQueue);
     status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::kMissionStatus, 1, true);
     command_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
         names::kActuatorCommand, 1000,
