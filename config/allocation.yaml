@@ -21,3 +21,9 @@ allocation:
     wheel_min_torque_nm: 1.0e-6
     # [s] a symptom must last this long before it is declared (10 ticks)
     persistence_s: 1.0
+    # [kg m^2] bound on the on-board inertia's error ||J_true - J_onboard||_2: both stuck-jet
+    # tests widen by this times |w|^2 (the gyroscopic torque of the error, which the observer
+    # takes for a disturbance). 0.008 = 9 % of the largest principal moment, about 3 sigma of
+    # config/campaigns/default.yaml (+-5 % moments, 2 deg axes); a stuck jet (>= 4.9e-4 N m)
+    # is then isolated only below |w| of about 0.2 rad/s (11 deg/s).
+    inertia_uncertainty_kgm2: 0.008

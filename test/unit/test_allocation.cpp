@@ -370,15 +370,22 @@ TEST(Allocator, DesaturationChoosesTheJetsThenTheWheelsAbsorbThem) {
   in.dt_s = kDt_s;
   in.h_rw_Nms = Vec4(0.01, -0.005, 0.002, -0.008);
   const AllocatorOutput out = alloc.allocate(in);
-  // docs/model.md "Actuators": the jets are chosen for T_c - A h / tau_d (tau_d = 5 s; no
-  // impulse carried over yet on the first tick), the best of the 16 combinations ...
+  // docs/model.md "Actuators": the jets fire the combination that leaves the least stored
+  // momentum |A h + T dt| while removing at least half of its impulse (desaturationPulse);
+  // checked here against a brute-force search over the 16 combinations ...
   const Vec3 Ah = wheels.A_rw * in.h_rw_Nms;
-  const Vec3 T_req = in.T_c_B - Ah / 5.0;
-  EXPECT_LE((out.T_jets_request_B - T_req).norm(), 1e-18);
-  double best = INFINITY;
-  for (unsigned m = 0; m < 16; ++m)
-    best = std::min(best, (T_req - jets.torque_B * maskVector(m)).norm());
-  EXPECT_NEAR((T_req - out.T_jets_B).norm(), best, 1e-18);
+  double best = Ah.norm();
+  Vec3 best_T = Vec3::Zero();
+  for (unsigned m = 1; m < 16; ++m) {
+    const Vec3 T = jets.torque_B * maskVector(m);
+    const double left = (Ah + T * kDt_s).norm();
+    if (Ah.norm() - left >= 0.5 * (T * kDt_s).norm() && left < best) {
+      best = left;
+      best_T = T;
+    }
+  }
+  EXPECT_LE((out.T_jets_B - best_T).norm(), 1e-18);
+  EXPECT_LT((Ah + out.T_jets_B * kDt_s).norm(), Ah.norm());
   EXPECT_GT(out.jets_open, 0);
   // ... then the wheels absorb exactly what they deliver: A h_dot = T_jets - T_c - w x I w
   // - w x A h (the null-space bleed adds nothing to A h_dot), so the body sees T_c exactly

@@ -186,16 +186,18 @@ TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallDisturba
   // Nominal missions peak at |d_est| = 3.5e-5 N m (adcs_sim seed 1, jets-only slews): 4x
   // below the threshold, so the detector must stay quiet there.
   EXPECT_GT(d.threshold_Nm(), 4.0 * 3.5e-5);
-  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5)).has_value());
+  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5), Vec3::Zero()).has_value());
   EXPECT_FALSE(d.faultDetected());
   const Vec3 T4 = c.plant.jets.torque_B.col(3);
-  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9).has_value()) << k;
-  const auto isolated = d.update(T4 * 0.9);
+  const Vec3 w_slow(1e-3, -1e-3, 5e-4);  // pointing rates: the inertia margin is ~1e-8 N m
+  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9, w_slow).has_value()) << k;
+  const auto isolated = d.update(T4 * 0.9, w_slow);
   ASSERT_TRUE(isolated.has_value());
   EXPECT_EQ(*isolated, 4);
   EXPECT_TRUE(d.faultDetected());
-  EXPECT_FALSE(d.update(T4).has_value());  // reported once
-  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0)), std::invalid_argument);
+  EXPECT_FALSE(d.update(T4, w_slow).has_value());  // reported once
+  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), w_slow), std::invalid_argument);
+  EXPECT_THROW(d.update(T4, Vec3(0, std::nan(""), 0)), std::invalid_argument);
 }
 
 TEST(StuckJetDetector, AnUnmatchedLargeDisturbanceIsAFaultWithoutIsolation) {
@@ -203,9 +205,35 @@ TEST(StuckJetDetector, AnUnmatchedLargeDisturbanceIsAFaultWithoutIsolation) {
   StuckJetDetector d(c.plant.jets, c.flight.fault_detection, 0.1);
   const Vec3 big = c.plant.jets.torque_B.col(0).cross(c.plant.jets.torque_B.col(1)).normalized() *
                    2.0 * d.threshold_Nm();
-  for (int k = 0; k < 100; ++k) d.update(big);
+  for (int k = 0; k < 100; ++k) d.update(big, Vec3::Zero());
   EXPECT_TRUE(d.faultDetected());
   EXPECT_EQ(d.stuckJet(), 0);
+}
+
+// The observer of a spacecraft whose true inertia differs from the on-board one by dJ sees
+// w x dJ w as a disturbance (Euler's equation with the wrong J; closed form). With the
+// principal axes misknown by 4 deg about y (dJ = R J R^T - J, J of the report) at the
+// 20 deg/s of a tumble this is 2.4e-4 N m, above the bare threshold (1.47e-4 N m) and below
+// the widened one; the same torque at pointing rates is far above the widened threshold.
+TEST(StuckJetDetector, InertiaUncertaintyWidensTheThresholdWithTheRate) {
+  const Configured& c = config();
+  const FaultDetectionParams& p = c.flight.fault_detection;
+  ASSERT_GT(p.inertia_uncertainty_kgm2, 0.0);
+  const Mat3 J = c.plant.spacecraft.inertia_B;
+  const double a = 4.0 * M_PI / 180.0;
+  Mat3 R;
+  R << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
+  const Mat3 dJ = R * J * R.transpose() - J;
+  ASSERT_LE(dJ.norm(), p.inertia_uncertainty_kgm2);  // Frobenius >= spectral norm
+  const Vec3 w_tumble(20.0 * M_PI / 180.0, 0.0, 0.0);
+  const Vec3 d_seen = w_tumble.cross(dJ * w_tumble);
+  StuckJetDetector d(c.plant.jets, p, 0.1);
+  EXPECT_GT(d_seen.norm(), d.threshold_Nm());
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(d.update(d_seen, w_tumble).has_value());
+  EXPECT_FALSE(d.faultDetected()) << "|d| " << d_seen.norm();
+  StuckJetDetector slow(c.plant.jets, p, 0.1);
+  for (int k = 0; k < 100; ++k) slow.update(d_seen, Vec3(1e-3, 0.0, 1e-3));
+  EXPECT_TRUE(slow.faultDetected());
 }
 
 TEST(WheelFailureDetector, FollowsTheCommandOrDeclaresTheWheelFailed) {

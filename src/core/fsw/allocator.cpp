@@ -149,25 +149,21 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
     // Jets only: they deliver T_c; the wheels hold.
     out.T_jets_request_B = in.T_c_B;
     selectJets(out, out.T_jets_request_B);
-    momentum_error_Nms_.setZero();
   } else {
     const bool dump = in.desaturating;
     if (dump) {
-      // Desaturation (docs/model.md "Actuators"): the jets are chosen to remove the stored
-      // momentum A h at the rate 1 / tau_d, on top of T_c. A request below what any jet
-      // combination gives would never fire, so the impulse not delivered is carried to the
-      // next tick (first-order sigma-delta modulation): the jets pulse for whole ticks and
-      // deliver the requested impulse on average, however small.
-      out.T_jets_request_B = in.T_c_B - Ah / params_.desaturation_tau_s;
-      selectJets(out, out.T_jets_request_B + momentum_error_Nms_ / in.dt_s);
-      momentum_error_Nms_ += (out.T_jets_request_B - out.T_jets_B) * in.dt_s;
-      // Anti-windup: never carry more than one tick of the largest combination.
-      const double bound = selector_.maxTorqueNorm_Nm() * in.dt_s;
-      momentum_error_Nms_ = momentum_error_Nms_.cwiseMax(-bound).cwiseMin(bound);
-    } else {
-      momentum_error_Nms_.setZero();
+      // Desaturation (docs/model.md "Actuators"): each tick the jets fire the combination
+      // that removes the most stored momentum A h for the impulse it spends
+      // (desaturationPulse), whole ticks at a time; the wheels absorb its torque below.
+      const unsigned mask = desaturationPulse(Ah, selector_, in.dt_s, required_jets_mask_);
+      out.T_jets_request_B = -Ah / in.dt_s;
+      const JetSelection sel = selector_.select(selector_.combinationTorque_B(mask), mask);
+      out.jet_on = sel.on;
+      out.jets_open = sel.count;
+      out.T_jets_B = sel.torque_B;
+    } else if (required_jets_mask_ != 0U) {
       // Jets only when one is stuck open: the others balance it as well as they can.
-      if (required_jets_mask_ != 0U) selectJets(out, Vec3::Zero());
+      selectJets(out, Vec3::Zero());
     }
     // Eq. (14) with the delivered jet torque moved to the wheels' side: the wheels absorb
     // exactly what the jets deliver, so the body still sees T_c and the jets' momentum goes
@@ -202,14 +198,31 @@ void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B) const {
   out.T_jets_B = sel.torque_B;
 }
 
-bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s) {
-  const double now = H_w_B.norm();
-  for (unsigned mask = 1; mask < 16; ++mask) {
-    if ((H_w_B + jets.combinationTorque_B(mask) * dt_s).norm() < now * (1.0 - 1e-12)) {
-      return false;
+unsigned desaturationPulse(const Vec3& H_w_B, const JetSelector& jets, double dt_s,
+                           unsigned required_mask) {
+  if (!H_w_B.allFinite()) throw std::invalid_argument("H_w_B: must be finite");
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) invalid("dt_s", "must be positive", dt_s);
+  if (required_mask > 15U) invalid("required_mask", "must be 0..15", required_mask);
+  const Vec3 base = H_w_B + jets.combinationTorque_B(required_mask) * dt_s;
+  const double now = base.norm();
+  unsigned best = required_mask;
+  double best_left = now;
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    if ((mask & required_mask) != required_mask || mask == required_mask) continue;
+    const Vec3 pulse = (jets.combinationTorque_B(mask) - jets.combinationTorque_B(required_mask)) *
+                       dt_s;
+    const double left = (base + pulse).norm();
+    if (now - left >= kDesaturationPulseEfficiency * pulse.norm() && left < best_left) {
+      best = mask;
+      best_left = left;
     }
   }
-  return true;
+  return best;
+}
+
+bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s,
+                            unsigned required_mask) {
+  return desaturationPulse(H_w_B, jets, dt_s, required_mask) == required_mask;
 }
 
 }  // namespace adcs

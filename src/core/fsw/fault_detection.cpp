@@ -29,6 +29,8 @@ void validate(const FaultDetectionParams& p) {
         "must be positive");
   check(std::isfinite(p.persistence_s) && p.persistence_s > 0.0, "persistence_s",
         "must be positive");
+  check(std::isfinite(p.inertia_uncertainty_kgm2) && p.inertia_uncertainty_kgm2 >= 0.0,
+        "inertia_uncertainty_kgm2", "must be non-negative");
 }
 
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation) {
@@ -38,6 +40,7 @@ FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation) {
   p.wheel_residual_fraction = r.inRange("wheel_residual_fraction", 1e-3, 0.99);
   p.wheel_min_torque_Nm = r.positive("wheel_min_torque_nm");
   p.persistence_s = r.positive("persistence_s");
+  p.inertia_uncertainty_kgm2 = r.inRange("inertia_uncertainty_kgm2", 0.0, 1.0);
   return p;
 }
 
@@ -45,6 +48,7 @@ StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParam
                                    double dt_s)
     : torque_B_(jets.torque_B),
       fraction_(params.stuck_jet_torque_fraction),
+      inertia_uncertainty_kgm2_(params.inertia_uncertainty_kgm2),
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {
   validate(params);
   double smallest = std::numeric_limits<double>::infinity();
@@ -53,15 +57,19 @@ StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParam
   threshold_Nm_ = fraction_ * smallest;
 }
 
-std::optional<int> StuckJetDetector::update(const Vec3& d_est_B) {
+std::optional<int> StuckJetDetector::update(const Vec3& d_est_B, const Vec3& omega_BN_B) {
   if (!d_est_B.allFinite()) throw std::invalid_argument("d_est_B: must be finite");
-  high_ticks_ = d_est_B.norm() > threshold_Nm_ ? high_ticks_ + 1 : 0;
+  if (!omega_BN_B.allFinite()) throw std::invalid_argument("omega_BN_B: must be finite");
+  // What the observer may see from the on-board inertia's error at this rate.
+  const double margin_Nm = inertia_uncertainty_kgm2_ * omega_BN_B.squaredNorm();
+  const bool high = d_est_B.norm() > threshold_Nm_ + margin_Nm;
+  high_ticks_ = high ? high_ticks_ + 1 : 0;
   if (high_ticks_ >= needed_ticks_) detected_ = true;
   if (stuck_jet_ != 0) return std::nullopt;
   for (int j = 0; j < 4; ++j) {
     const Vec3 t = torque_B_.col(j);
     auto& n = match_ticks_[static_cast<std::size_t>(j)];
-    n = (d_est_B - t).norm() < fraction_ * t.norm() ? n + 1 : 0;
+    n = high && (d_est_B - t).norm() < fraction_ * t.norm() + margin_Nm ? n + 1 : 0;
     if (n >= needed_ticks_) {
       stuck_jet_ = j + 1;
       detected_ = true;
@@ -106,10 +114,12 @@ void WheelFailureDetector::commanded(const Vec4& h_dot_cmd_Nm) {
 AllocatorFdir::AllocatorFdir(const JetSet& jets, const FaultDetectionParams& params, double dt_s)
     : jets_(jets, params, dt_s), wheels_(params, dt_s) {}
 
-std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& d_est_B, const Vec4& h_rw_Nms,
+std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& d_est_B,
+                                                         const Vec3& omega_BN_B,
+                                                         const Vec4& h_rw_Nms,
                                                          Allocator& allocator) {
   std::vector<std::string> events;
-  if (const auto j = jets_.update(d_est_B)) {
+  if (const auto j = jets_.update(d_est_B, omega_BN_B)) {
     allocator.setJetStuckOn(*j);
     events.push_back("jet_" + std::to_string(*j) + " isolated as stuck open (|d_est| " +
                      std::to_string(d_est_B.norm()) +

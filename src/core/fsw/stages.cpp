@@ -60,7 +60,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   in.h_rw_Nms = wheels.h_rw_Nms;
   in.dt_s = dt_;
   AllocatorStageOutput out;
-  out.fault_events = fdir_.beforeAllocation(estimate.d_est_B, wheels.h_rw_Nms, allocator_);
+  out.fault_events = fdir_.beforeAllocation(estimate.d_est_B, estimate.omega_BN_B,
+                                             wheels.h_rw_Nms, allocator_);
   out.detail = allocator_.allocate(in);
   fdir_.afterAllocation(out.detail);
   out.command.jet_on = out.detail.jet_on;

@@ -76,10 +76,25 @@ AllocationParams loadAllocationParams(const ParamReader& r);
 /// True when any |h_i| > fraction * max_momentum_Nms (docs/model.md: fraction 0.8).
 bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction);
 
-/// True when no jet combination fired for one tick of dt_s would reduce the stored wheel
-/// momentum |H_w| (H_w = A_RW h, BODY): the jets pulse for whole ticks, so this is as far as
-/// a desaturation can take it. The mode machine ends a desaturation here.
-bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s);
+/// Fraction of a pulse's impulse that must go into removing stored momentum for the pulse
+/// to fire: |H| - |H + T dt| >= kDesaturationPulseEfficiency |T dt|. Below it a pulse mostly
+/// moves the momentum to another axis (or back and forth) and spends propellant for little.
+inline constexpr double kDesaturationPulseEfficiency = 0.5;
+
+/// The desaturation pulse for one tick of dt_s: among the jet combinations that open every
+/// jet of required_mask, the one that leaves the least stored wheel momentum |H_w + T dt|
+/// (H_w = A_RW h [N m s, BODY]; the wheels absorb the jet torque T, so their momentum moves
+/// by T dt), provided it removes at least kDesaturationPulseEfficiency of its impulse;
+/// otherwise required_mask (no extra jet). Greedy and monotone: |H_w| never grows by a
+/// pulse, so the jets cannot limit-cycle; what is left is below about 3/4 of the smallest
+/// pulse along its direction.
+unsigned desaturationPulse(const Vec3& H_w_B, const JetSelector& jets, double dt_s,
+                           unsigned required_mask = 0U);
+
+/// True when no pulse would fire (desaturationPulse gives required_mask): as far as a
+/// desaturation can take the stored momentum. The mode machine ends a desaturation here.
+bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s,
+                            unsigned required_mask = 0U);
 
 /// Inputs of one allocation step (flight-software knowledge only).
 struct AllocatorInput {
@@ -106,9 +121,10 @@ struct AllocatorOutput {
 ///  - kJets: jets asked for T_c, h_dot = 0.
 ///  - kWheelsAndJets, not desaturating: h_dot = -A+ (T_c + w x I w + w x A h) (eq. 14),
 ///    limited by limitWheelRates; jets off.
-///  - kWheelsAndJets, desaturating: the jets are selected for T_c - A h / tau_d, with the
-///    impulse a tick could not deliver carried to the next (pulsing, so small momenta are
-///    removed too); then the wheels absorb exactly what the jets deliver,
+///  - kWheelsAndJets, desaturating: each tick the jets fire desaturationPulse(A h) (the
+///    combination that removes the most stored momentum for the impulse it spends, whole
+///    ticks, so small momenta are removed too); then the wheels absorb exactly what the jets
+///    deliver,
 ///    h_dot = -A+ (T_c - T_jets + w x I w + w x A h), plus a null-space bleed of the wheels'
 ///    internal momentum. The body still sees T_c while the momentum leaves the system.
 ///    T_p as in the file comment (eq. 16).
@@ -149,7 +165,6 @@ class Allocator {
 
   Mat43 A_rw_pinv_ = Mat43::Zero();  ///< pseudo-inverse over the healthy wheels
   Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW
-  Vec3 momentum_error_Nms_ = Vec3::Zero();  ///< jet impulse requested, not yet delivered
   std::array<bool, 4> jet_stuck_on_{};
   std::array<bool, 4> wheel_failed_{};
   unsigned required_jets_mask_ = 0U;

@@ -31,6 +31,10 @@ struct FaultDetectionParams {
   double wheel_residual_fraction = 0.0;    ///< momentum residual tolerance, of |h_dot dt| [-]
   double wheel_min_torque_Nm = 0.0;        ///< smaller wheel commands are not tested [N m]
   double persistence_s = 0.0;              ///< a symptom must last this long [s]
+  /// Bound on the error of the on-board inertia, ||J_true - J_onboard||_2 [kg m^2]. The
+  /// observer sees the gyroscopic torque of that error, |w x dJ w| <= ||dJ|| |w|^2, as a
+  /// disturbance, so the stuck-jet threshold and match tolerance widen by ||dJ|| |w|^2.
+  double inertia_uncertainty_kgm2 = 0.0;
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -43,9 +47,10 @@ class StuckJetDetector {
   /// Throws std::invalid_argument on invalid params, dt_s <= 0 or a jet without torque.
   StuckJetDetector(const JetSet& jets, const FaultDetectionParams& params, double dt_s);
 
-  /// One tick with the observer's disturbance estimate (BODY, N m). Returns the jet number
-  /// 1..4 on the tick it is isolated.
-  std::optional<int> update(const Vec3& d_est_B);
+  /// One tick with the observer's disturbance estimate (BODY, N m) and the estimated body
+  /// rate (BODY, rad/s, for the inertia-uncertainty margin). Returns the jet number 1..4 on
+  /// the tick it is isolated.
+  std::optional<int> update(const Vec3& d_est_B, const Vec3& omega_BN_B);
 
   /// |d_est| has been above the threshold for persistence_s (latched).
   bool faultDetected() const { return detected_; }
@@ -56,6 +61,7 @@ class StuckJetDetector {
  private:
   Mat34 torque_B_;
   double fraction_;
+  double inertia_uncertainty_kgm2_;
   double threshold_Nm_;
   long needed_ticks_;
   long high_ticks_ = 0;
@@ -94,7 +100,8 @@ class AllocatorFdir {
   /// Before allocating a tick: the estimate's d_est and the measured momenta. A newly
   /// isolated fault is applied to `allocator` (setJetStuckOn / setWheelFailed) and
   /// described in the returned lines (empty when nothing new).
-  std::vector<std::string> beforeAllocation(const Vec3& d_est_B, const Vec4& h_rw_Nms,
+  std::vector<std::string> beforeAllocation(const Vec3& d_est_B, const Vec3& omega_BN_B,
+                                            const Vec4& h_rw_Nms,
                                             Allocator& allocator);
   /// After allocating: the wheel command now in force.
   void afterAllocation(const AllocatorOutput& out) { wheels_.commanded(out.h_dot_rw_Nm); }
