@@ -16,7 +16,8 @@ class GyroNode : public NodeBase {
         names::kTruthState, 100,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
         [this](long k, TruthSample&& truth) {
-          publishShared(pub_, toMsg(stage_.measure(truth), clock().stamp(k), stage_.outputSigma_rad_s()));
+          publishShared(pub_,
+                        toMsg(stage_.measure(truth), clock().stamp(k), stage_.outputSigma_rad_s()));
           ++health_.accepted;
           tickDone();
         });

@@ -70,7 +70,8 @@ class MissionMonitorNode : public NodeBase {
     r.truth = s.state;
     r.H_N_Nms = s.H_N_Nms;
     r.command = c;
-    if (last_mode_ && *last_mode_ != c.mode) r.command.transition = Transition{*last_mode_, c.mode, r.t_s, ""};
+    if (last_mode_ && *last_mode_ != c.mode)
+      r.command.transition = Transition{*last_mode_, c.mode, r.t_s, ""};
     last_mode_ = c.mode;
     r.estimate = e;
     r.star_tracker = st;

@@ -12,10 +12,9 @@
 //            minute; no /tf or /clock (both follow from sim/state and the stamps);
 //   minimal  the truth states, the applied commands, the mode changes and the mission status.
 #include <cubesat_adcs/MissionMetadata.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <rosbag/bag.h>
 #include <topic_tools/shape_shifter.h>
-
-#include <diagnostic_msgs/DiagnosticArray.h>
 
 #include <boost/function.hpp>
 #include <cstring>

@@ -32,7 +32,8 @@ class ModeManagerNode : public NodeBase {
         join_([this](long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
           onTick(k, e, w);
         }) {
-    command_pub_ = nh_.advertise<cubesat_adcs::TorqueCommand>(names::kTorqueCommand, names::kTickQueue);
+    command_pub_ =
+        nh_.advertise<cubesat_adcs::TorqueCommand>(names::kTorqueCommand, names::kTickQueue);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);
     attitude_ = input<cubesat_adcs::AttitudeEstimate, AttitudeEstimate>(
         names::kAttitude, 1000,
@@ -44,7 +45,8 @@ class ModeManagerNode : public NodeBase {
     set_mode_srv_ = nh_.advertiseService(names::kSetMode, &ModeManagerNode::onSetMode, this);
     status_srv_ = nh_.advertiseService(names::kGetStatus, &ModeManagerNode::onGetStatus, this);
     const Mode initial = stage_.manager().mode();
-    last_status_ = toMsg(Transition{initial, initial, 0.0, "initial mode"}, clock().stamp(0), false);
+    last_status_ =
+        toMsg(Transition{initial, initial, 0.0, "initial mode"}, clock().stamp(0), false);
     diagnostics_.add("mode", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
       const ModeManager& m = stage_.manager();
       s.summary(m.mode() == Mode::SAFE ? diagnostic_msgs::DiagnosticStatus::WARN

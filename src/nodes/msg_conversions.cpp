@@ -27,7 +27,8 @@ using FaultMsg = cubesat_adcs::InjectFault::Request;
 static_assert(static_cast<int>(FaultKind::JET_STUCK_OFF) == FaultMsg::JET_STUCK_OFF);
 static_assert(static_cast<int>(FaultKind::JET_STUCK_ON) == FaultMsg::JET_STUCK_ON);
 static_assert(static_cast<int>(FaultKind::WHEEL_FAILED) == FaultMsg::WHEEL_FAILED);
-static_assert(static_cast<int>(FaultKind::STAR_TRACKER_BLACKOUT) == FaultMsg::STAR_TRACKER_BLACKOUT);
+static_assert(static_cast<int>(FaultKind::STAR_TRACKER_BLACKOUT) ==
+              FaultMsg::STAR_TRACKER_BLACKOUT);
 static_assert(static_cast<int>(FaultKind::GYRO_BIAS_STEP) == FaultMsg::GYRO_BIAS_STEP);
 using EstimateMsg = cubesat_adcs::AttitudeEstimate;
 static_assert(static_cast<int>(AttitudeSource::NONE) == EstimateMsg::SOURCE_NONE);
@@ -194,7 +195,8 @@ sensor_msgs::Imu toMsg(const GyroMeasurement& g, const ros::Time& stamp, double 
   imu.orientation_covariance[0] = -1.0;          // REP 145: no orientation
   imu.linear_acceleration_covariance[0] = -1.0;  // no accelerometer
   imu.angular_velocity = toMsg(g.omega_B_rad_s);
-  for (std::size_t i = 0; i < 3; ++i) imu.angular_velocity_covariance[4 * i] = sigma_rad_s * sigma_rad_s;
+  for (std::size_t i = 0; i < 3; ++i)
+    imu.angular_velocity_covariance[4 * i] = sigma_rad_s * sigma_rad_s;
   return imu;
 }
 
@@ -214,7 +216,8 @@ GyroMeasurement fromMsg(const sensor_msgs::Imu& m) {
   return g;
 }
 
-cubesat_adcs::StarTrackerMeasurement toMsg(const StarTrackerMeasurement& s, const ros::Time& stamp) {
+cubesat_adcs::StarTrackerMeasurement toMsg(const StarTrackerMeasurement& s,
+                                           const ros::Time& stamp) {
   cubesat_adcs::StarTrackerMeasurement m;
   m.header = header(stamp, names::kFrameStarTracker);
   m.valid = s.valid;

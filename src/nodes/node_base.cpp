@@ -59,10 +59,14 @@ std::vector<std::string> namespacesOf(NodeSide side) {
 /// Which node publishes each input topic of the graph.
 const std::map<std::string, const char*>& publisherOfTopic() {
   static const std::map<std::string, const char*> m = {
-      {names::kTruthState, names::kTruthDynamics}, {names::kWheels, names::kTruthDynamics},
-      {names::kAppliedCommand, names::kTruthDynamics}, {names::kGyroTopic, names::kGyro},
-      {names::kStarTrackerTopic, names::kStarTracker}, {names::kAttitude, names::kEstimator},
-      {names::kTorqueCommand, names::kModeManager}, {names::kActuatorCommand, names::kAllocator}};
+      {names::kTruthState, names::kTruthDynamics},
+      {names::kWheels, names::kTruthDynamics},
+      {names::kAppliedCommand, names::kTruthDynamics},
+      {names::kGyroTopic, names::kGyro},
+      {names::kStarTrackerTopic, names::kStarTracker},
+      {names::kAttitude, names::kEstimator},
+      {names::kTorqueCommand, names::kModeManager},
+      {names::kActuatorCommand, names::kAllocator}};
   return m;
 }
 
@@ -156,7 +160,8 @@ void NodeBase::checkStale(const ros::WallTimerEvent&) {
   health_.stale = quiet > stale_after_s_;
   health_.stale_for_s = quiet;
   if (health_.stale) {
-    if (!was_stale) ROS_ERROR("%s: inputs stale: nothing received for %.1f s", name_.c_str(), quiet);
+    if (!was_stale)
+      ROS_ERROR("%s: inputs stale: nothing received for %.1f s", name_.c_str(), quiet);
     // Sim time stops with the truth, so the sim-time diagnostics would fall silent.
     diagnostics_.force_update();
   } else if (was_stale) {

@@ -283,11 +283,11 @@ void Input<Msg, Core>::onMessage(const ros::MessageEvent<const Msg>& event) {
 
 /// Defines the nodelet class <Class>Nodelet (exported to pluginlib) and the factory
 /// make<Class> used by the standalone executable.
-#define ADCS_NODE(Class)                                                                     \
-  namespace adcs::nodes {                                                                    \
-  std::unique_ptr<NodeBase> make##Class(ros::NodeHandle nh, ros::NodeHandle pnh) {           \
-    return std::make_unique<Class>(nh, pnh);                                                 \
-  }                                                                                          \
-  class Class##let : public NodeletOf<Class> {};                                             \
-  }                                                                                          \
+#define ADCS_NODE(Class)                                                           \
+  namespace adcs::nodes {                                                          \
+  std::unique_ptr<NodeBase> make##Class(ros::NodeHandle nh, ros::NodeHandle pnh) { \
+    return std::make_unique<Class>(nh, pnh);                                       \
+  }                                                                                \
+  class Class##let : public NodeletOf<Class> {};                                   \
+  }                                                                                \
   PLUGINLIB_EXPORT_CLASS(adcs::nodes::Class##let, nodelet::Nodelet)

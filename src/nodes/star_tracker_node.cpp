@@ -11,7 +11,8 @@ class StarTrackerNode : public NodeBase {
  public:
   StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kStarTracker, NodeSide::kPlant), stage_(plant()) {
-    pub_ = nh_.advertise<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic, names::kTickQueue);
+    pub_ = nh_.advertise<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic,
+                                                               names::kTickQueue);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
         names::kTruthState, 100,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
@@ -26,7 +27,7 @@ class StarTrackerNode : public NodeBase {
       const bool blackout = stage_.model().blackout();
       s.summary(blackout ? diagnostic_msgs::DiagnosticStatus::WARN
                          : diagnostic_msgs::DiagnosticStatus::OK,
-                blackout ? "blackout (injected fault)"
+                blackout        ? "blackout (injected fault)"
                 : blinded_ == 0 ? "tracking"
                                 : "blinded at times");
       s.add("valid samples", valid_);

@@ -61,16 +61,19 @@ class TruthDynamicsNode : public NodeBase {
     required_.insert(required.begin(), required.end());
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>(names::kClock, names::kTickQueue);
     state_pub_ = nh_.advertise<cubesat_adcs::TruthState>(names::kTruthState, names::kTickQueue);
-    disturbance_pub_ = nh_.advertise<cubesat_adcs::Disturbances>(names::kDisturbances, names::kTickQueue);
+    disturbance_pub_ =
+        nh_.advertise<cubesat_adcs::Disturbances>(names::kDisturbances, names::kTickQueue);
     wheels_pub_ = nh_.advertise<cubesat_adcs::WheelMeasurement>(names::kWheels, names::kTickQueue);
-    applied_pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, names::kTickQueue);
+    applied_pub_ =
+        nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, names::kTickQueue);
     status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::kMissionStatus, 1, true);
     command_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
         names::kActuatorCommand, 1000,
         [](const cubesat_adcs::ActuatorCommand& m) { return fromMsg(m); },
         [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
     ready_sub_ = nh_.subscribe(names::kReady, 20, &TruthDynamicsNode::onReady, this);
-    inject_srv_ = nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
+    inject_srv_ =
+        nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
     diagnostics_.add("lockstep", this, &TruthDynamicsNode::diagnoseLockstep);
     diagnostics_.add("faults", this, &TruthDynamicsNode::diagnoseFaults);
     publishStaticFrames();
@@ -80,10 +83,10 @@ class TruthDynamicsNode : public NodeBase {
     const double timeout = plant().mission.command_timeout_s;
     timeout_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(0.1, timeout / 10.0)),
                                          &TruthDynamicsNode::onTimeoutCheck, this);
-    pace_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TruthDynamicsNode::onPace, this,
-                                      true, false);
-    start_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TruthDynamicsNode::onStartCheck,
-                                       this);
+    pace_timer_ =
+        nh_.createWallTimer(ros::WallDuration(1.0), &TruthDynamicsNode::onPace, this, true, false);
+    start_timer_ =
+        nh_.createWallTimer(ros::WallDuration(0.05), &TruthDynamicsNode::onStartCheck, this);
     start_wall_s_ = wallNow_s();
   }
 
@@ -124,8 +127,8 @@ class TruthDynamicsNode : public NodeBase {
 
   // ---- one tick
   double pacedWall_s(long k) const {
-    return wall_start_s_ + stage_.controlPeriod_s() * static_cast<double>(k) /
-                               plant().mission.realtime_factor;
+    return wall_start_s_ +
+           stage_.controlPeriod_s() * static_cast<double>(k) / plant().mission.realtime_factor;
   }
 
   void publishTick() {
@@ -141,13 +144,12 @@ class TruthDynamicsNode : public NodeBase {
     clock_pub_.publish(c);
     const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
     const Vec3& r_N = t.environment.orbit.r_N;
-    tf_.sendTransform(
-        {frame(stamp, names::kFrameEci, names::kFrameEcef, A_EN(t.environment.gmst_rad),
-               Vec3::Zero()),
-         frame(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
-         frame(stamp, names::kFrameEci, names::kFrameSun,
-               A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
-         frame(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)});
+    tf_.sendTransform({frame(stamp, names::kFrameEci, names::kFrameEcef,
+                             A_EN(t.environment.gmst_rad), Vec3::Zero()),
+                       frame(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
+                       frame(stamp, names::kFrameEci, names::kFrameSun,
+                             A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
+                       frame(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)});
     WheelMeasurement w;
     w.h_rw_Nms = t.state.h_rw_Nms;
     publishShared(wheels_pub_, toMsg(w, stamp));
@@ -160,9 +162,9 @@ class TruthDynamicsNode : public NodeBase {
   void onCommand(long k, const ActuatorCommand& u) {
     if (finished_) return;  // the answer to the final state: nothing left to step
     if (!running_ || k != stage_.tick()) {
-      reject("actuator command", BadMessage("tick " + std::to_string(k) + " while at tick " +
-                                            std::to_string(stage_.tick()) +
-                                            " (stale, future or repeated)"));
+      reject("actuator command",
+             BadMessage("tick " + std::to_string(k) + " while at tick " +
+                        std::to_string(stage_.tick()) + " (stale, future or repeated)"));
       return;
     }
     ++health_.accepted;
@@ -315,10 +317,11 @@ class TruthDynamicsNode : public NodeBase {
 
   void diagnoseLockstep(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const double wall = wallNow_s() - wall_start_s_;
-    const bool ok = held_commands_ == 0 && health_.rejected == 0 && paced_late_ == 0 &&
-                    health_.untrusted == 0;
-    stat.summary(ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
-                 held_commands_ == 0 ? "lockstep" : "late actuator commands held");
+    const bool ok =
+        held_commands_ == 0 && health_.rejected == 0 && paced_late_ == 0 && health_.untrusted == 0;
+    stat.summary(
+        ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
+        held_commands_ == 0 ? "lockstep" : "late actuator commands held");
     stat.add("tick", stage_.tick());
     stat.add("sim time [s]", stage_.time_s());
     stat.add("late commands", held_commands_);

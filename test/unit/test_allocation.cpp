@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "cubesat_adcs/core/fsw/allocator.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/common/random.h"
+#include "cubesat_adcs/core/fsw/allocator.h"
 
 namespace adcs {
 namespace {
@@ -408,8 +408,8 @@ TEST(Allocator, DesaturationChoosesTheJetsThenTheWheelsAbsorbThem) {
 // a tick are still removed, by pulses.
 TEST(Allocator, DesaturationRemovesTheStoredMomentum) {
   const Vec4 n = Vec4(1.0, -1.0, 1.0, -1.0) / 2.0;  // null vector of the pyramid: A n = 0
-  const std::vector<Vec4> starts = {Vec4(0.01, -0.008, 0.006, -0.004),
-                                    Vec4(0.016, 0.0, 0.0, 0.0), Vec4(2e-5, 0.0, -2e-5, 0.0),
+  const std::vector<Vec4> starts = {Vec4(0.01, -0.008, 0.006, -0.004), Vec4(0.016, 0.0, 0.0, 0.0),
+                                    Vec4(2e-5, 0.0, -2e-5, 0.0),
                                     Vec4(0.004, 0.0, 0.0, 0.0) + 3e-3 * n};
   for (const Vec4& h0 : starts) {
     Allocator alloc = reportAllocator();

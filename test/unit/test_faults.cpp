@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/fsw/fault_detection.h"
-#include "cubesat_adcs/core/plant/faults.h"
-#include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
+#include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/plant/faults.h"
 
 using namespace adcs;
 
@@ -186,7 +186,8 @@ TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallDisturba
   // Nominal missions peak at |d_est| = 3.5e-5 N m (adcs_sim seed 1, jets-only slews): 4x
   // below the threshold, so the detector must stay quiet there.
   EXPECT_GT(d.threshold_Nm(), 4.0 * 3.5e-5);
-  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5), Vec3::Zero()).has_value());
+  for (int k = 0; k < 1000; ++k)
+    EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5), Vec3::Zero()).has_value());
   EXPECT_FALSE(d.faultDetected());
   const Vec3 T4 = c.plant.jets.torque_B.col(3);
   const Vec3 w_slow(1e-3, -1e-3, 5e-4);  // pointing rates: the inertia margin is ~1e-8 N m

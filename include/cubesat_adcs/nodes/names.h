@@ -1,6 +1,6 @@
 // Every ROS name of the graph in one place: node, topic, service and frame names, the
 // parameters every node reads and the configuration namespaces of each side. The launch
-// files use the same strings (test_names checks them against launch/*.launch).
+// files use the same strings (kept equal by hand; no test compares them yet).
 #pragma once
 
 #include <array>
@@ -55,7 +55,7 @@ inline constexpr const char* kFrameSun = "sun";
 inline constexpr const char* kFrameBody = "body";
 inline constexpr const char* kFrameBodyEstimate = "body_est";
 inline constexpr const char* kFrameStarTracker = "star_tracker";
-inline constexpr const char* kFrameJetPrefix = "jet_";  ///< jet_1 .. jet_4
+inline constexpr const char* kFrameJetPrefix = "jet_";   ///< jet_1 .. jet_4
 inline constexpr const char* kFrameWheelPrefix = "rw_";  ///< rw_1 .. rw_4
 
 // ---- parameters
@@ -74,7 +74,7 @@ inline constexpr const char* kTrustedPublisherParam = "/adcs/trusted_publisher";
 inline constexpr std::array<const char*, 6> kPlantNamespaces = {
     "mission", "orbit", "environment", "spacecraft", "actuators", "sensors"};
 inline constexpr std::array<const char*, 9> kOnboardNamespaces = {
-    "mission", "orbit", "environment", "spacecraft", "actuators",
-    "sensors", "estimator", "control", "allocation"};
+    "mission", "orbit",     "environment", "spacecraft", "actuators",
+    "sensors", "estimator", "control",     "allocation"};
 
 }  // namespace adcs::names

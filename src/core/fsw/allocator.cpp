@@ -132,7 +132,8 @@ void Allocator::setWheelFailed(int unit) {
   A_rw_pinv_ = wheels_usable_ ? Mat43(A_m.transpose() * AAt.inverse()) : Mat43::Zero();
   // Null-space motion over the healthy wheels only (none is left with three).
   Mat4 healthy = Mat4::Zero();
-  for (int i = 0; i < 4; ++i) healthy(i, i) = wheel_failed_[static_cast<std::size_t>(i)] ? 0.0 : 1.0;
+  for (int i = 0; i < 4; ++i)
+    healthy(i, i) = wheel_failed_[static_cast<std::size_t>(i)] ? 0.0 : 1.0;
   null_projector_ = wheels_usable_ ? Mat4(healthy - A_rw_pinv_ * A_m) : Mat4::Zero();
 }
 
@@ -209,8 +210,8 @@ unsigned desaturationPulse(const Vec3& H_w_B, const JetSelector& jets, double dt
   double best_left = now;
   for (unsigned mask = 0; mask < 16; ++mask) {
     if ((mask & required_mask) != required_mask || mask == required_mask) continue;
-    const Vec3 pulse = (jets.combinationTorque_B(mask) - jets.combinationTorque_B(required_mask)) *
-                       dt_s;
+    const Vec3 pulse =
+        (jets.combinationTorque_B(mask) - jets.combinationTorque_B(required_mask)) * dt_s;
     const double left = (base + pulse).norm();
     if (now - left >= kDesaturationPulseEfficiency * pulse.norm() && left < best_left) {
       best = mask;

@@ -59,8 +59,7 @@ TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nm
   const GuidanceSample g = guidance_.at(e.t_s);
   // The allocator bleeds the null-space momentum by dt / tau_d (2 %) per tick while it
   // desaturates: shrinking by more than 0.5 % per tick means it is still going.
-  const double null_now =
-      (h_rw_Nms - wheels_.A_rw_pinv * (wheels_.A_rw * h_rw_Nms)).norm();
+  const double null_now = (h_rw_Nms - wheels_.A_rw_pinv * (wheels_.A_rw * h_rw_Nms)).norm();
   null_bleeding_ = null_now > 0.01 * wheels_.max_momentum_Nms &&
                    null_previous_Nms_ - null_now > 0.005 * null_previous_Nms_;
   null_previous_Nms_ = null_now;

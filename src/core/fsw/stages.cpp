@@ -22,7 +22,8 @@ AttitudeEstimate EstimatorStage::update(long k, const GyroMeasurement& gyro,
                                         const Vec3& T_p_previous_B) {
   requireAdvance(k, last_tick_, "estimator");
   const double dt = last_tick_ < 0 ? 0.0 : (k - last_tick_) * dt_;
-  const AttitudeEstimate e = estimator_.update(k * dt_, dt, gyro.omega_B_rad_s, &star, T_p_previous_B);
+  const AttitudeEstimate e =
+      estimator_.update(k * dt_, dt, gyro.omega_B_rad_s, &star, T_p_previous_B);
   last_tick_ = k;
   return e;
 }
@@ -60,8 +61,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   in.h_rw_Nms = wheels.h_rw_Nms;
   in.dt_s = dt_;
   AllocatorStageOutput out;
-  out.fault_events = fdir_.beforeAllocation(estimate.d_est_B, estimate.omega_BN_B,
-                                             wheels.h_rw_Nms, allocator_);
+  out.fault_events =
+      fdir_.beforeAllocation(estimate.d_est_B, estimate.omega_BN_B, wheels.h_rw_Nms, allocator_);
   out.detail = allocator_.allocate(in);
   fdir_.afterAllocation(out.detail);
   out.command.jet_on = out.detail.jet_on;

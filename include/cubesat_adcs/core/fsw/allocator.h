@@ -15,8 +15,8 @@
 #include <array>
 
 #include "cubesat_adcs/core/common/actuator_config.h"
-#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -163,7 +163,7 @@ class Allocator {
   JetSelector selector_;
   void selectJets(AllocatorOutput& out, const Vec3& T_select_B) const;
 
-  Mat43 A_rw_pinv_ = Mat43::Zero();  ///< pseudo-inverse over the healthy wheels
+  Mat43 A_rw_pinv_ = Mat43::Zero();     ///< pseudo-inverse over the healthy wheels
   Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW
   std::array<bool, 4> jet_stuck_on_{};
   std::array<bool, 4> wheel_failed_{};

@@ -7,8 +7,8 @@
 #include <array>
 #include <cstdint>
 
-#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/types.h"
 #include "cubesat_adcs/core/fsw/mekf.h"
 
@@ -45,7 +45,7 @@ struct AttitudeEstimate {
   Vec3 omega_gyro_B = Vec3::Zero();  ///< last raw gyro sample, BODY [rad/s]
   Vec3 d_est_B = Vec3::Zero();       ///< ESO disturbance estimate, BODY [N m]
   AttitudeSource attitude_source = AttitudeSource::NONE;
-  double time_since_fix_s = 0.0;  ///< t_s minus the last star fix; +infinity before any fix
+  double time_since_fix_s = 0.0;    ///< t_s minus the last star fix; +infinity before any fix
   Vec3 gyro_bias_B = Vec3::Zero();  ///< estimated gyro bias, BODY [rad/s] (MEKF; 0 for Wahba)
   /// Attitude-error covariance, BODY [rad^2] (MEKF); zero when the estimator has none.
   Mat3 attitude_covariance_rad2 = Mat3::Zero();

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/fsw/allocator.h"
-#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/types.h"
+#include "cubesat_adcs/core/fsw/allocator.h"
 
 namespace adcs {
 
@@ -101,8 +101,7 @@ class AllocatorFdir {
   /// isolated fault is applied to `allocator` (setJetStuckOn / setWheelFailed) and
   /// described in the returned lines (empty when nothing new).
   std::vector<std::string> beforeAllocation(const Vec3& d_est_B, const Vec3& omega_BN_B,
-                                            const Vec4& h_rw_Nms,
-                                            Allocator& allocator);
+                                            const Vec4& h_rw_Nms, Allocator& allocator);
   /// After allocating: the wheel command now in force.
   void afterAllocation(const AllocatorOutput& out) { wheels_.commanded(out.h_dot_rw_Nm); }
 

@@ -4,24 +4,24 @@
 // target frames with their angular velocities.
 #pragma once
 
-#include "cubesat_adcs/core/common/sun.h"
-#include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/kepler.h"
+#include "cubesat_adcs/core/common/sun.h"
 
 namespace adcs {
 
 struct GuidanceSample {
   double t_s = 0.0;
-  Vec3 r_N = Vec3::Zero();           ///< on-board position, ECI [m]
-  Vec3 v_N = Vec3::Zero();           ///< on-board velocity, ECI [m/s]
+  Vec3 r_N = Vec3::Zero();  ///< on-board position, ECI [m]
+  Vec3 v_N = Vec3::Zero();  ///< on-board velocity, ECI [m/s]
   double true_anomaly_rad = 0.0;
-  Vec3 sun_dir_N = Vec3::UnitX();    ///< unit vector to the Sun, ECI
-  bool sunlit = true;                ///< lit fraction above one half
-  bool pericenter_crossed = false;   ///< a pericenter passage in (previous call, t]
-  Mat3 A_LN = Mat3::Identity();      ///< ECI -> LVLH (Earth-pointing target)
-  Vec3 omega_LN_L = Vec3::Zero();    ///< LVLH rate, LVLH axes [rad/s]
-  Mat3 A_SN = Mat3::Identity();      ///< ECI -> SUN (Sun-pointing target)
-  Vec3 omega_SN_S = Vec3::Zero();    ///< SUN frame rate, SUN axes [rad/s] (docs/model.md)
+  Vec3 sun_dir_N = Vec3::UnitX();   ///< unit vector to the Sun, ECI
+  bool sunlit = true;               ///< lit fraction above one half
+  bool pericenter_crossed = false;  ///< a pericenter passage in (previous call, t]
+  Mat3 A_LN = Mat3::Identity();     ///< ECI -> LVLH (Earth-pointing target)
+  Vec3 omega_LN_L = Vec3::Zero();   ///< LVLH rate, LVLH axes [rad/s]
+  Mat3 A_SN = Mat3::Identity();     ///< ECI -> SUN (Sun-pointing target)
+  Vec3 omega_SN_S = Vec3::Zero();   ///< SUN frame rate, SUN axes [rad/s] (docs/model.md)
 };
 
 class OnboardGuidance {

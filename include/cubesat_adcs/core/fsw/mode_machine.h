@@ -109,10 +109,10 @@ struct Transition {
 struct GuardContext {
   const ModeInputs& in;
   const ModeParams& params;
-  double time_in_mode_s;       ///< since the current mode was entered [s]
-  double slew_settled_s;       ///< error below slew_done continuously for [s] (NaN: not below)
-  double attitude_lost_s;      ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
-  bool forced_target;          ///< a commanded SUN <-> EARTH choice is holding
+  double time_in_mode_s;   ///< since the current mode was entered [s]
+  double slew_settled_s;   ///< error below slew_done continuously for [s] (NaN: not below)
+  double attitude_lost_s;  ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
+  bool forced_target;      ///< a commanded SUN <-> EARTH choice is holding
 };
 
 /// Guard of a table row.

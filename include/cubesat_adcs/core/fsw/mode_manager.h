@@ -5,13 +5,13 @@
 
 #include <optional>
 
+#include "cubesat_adcs/core/common/actuators.h"
 #include "cubesat_adcs/core/fsw/allocator.h"
-#include "cubesat_adcs/core/fsw/fault_detection.h"
 #include "cubesat_adcs/core/fsw/control_laws.h"
 #include "cubesat_adcs/core/fsw/estimator.h"
+#include "cubesat_adcs/core/fsw/fault_detection.h"
 #include "cubesat_adcs/core/fsw/guidance.h"
 #include "cubesat_adcs/core/fsw/mode_machine.h"
-#include "cubesat_adcs/core/common/actuators.h"
 
 namespace adcs {
 

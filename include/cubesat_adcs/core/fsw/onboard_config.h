@@ -21,15 +21,15 @@
 namespace adcs {
 
 struct OnboardConfig {
-  std::string epoch_utc;          ///< mission/epoch_utc: the on-board clock's epoch (UTC)
-  double control_period_s = 0.1;  ///< mission/control_period_s [s]
-  Spacecraft spacecraft;          ///< on-board mass properties (inertia, CoM) and surfaces
-  JetSet jets;                    ///< on-board jet geometry (torques about the believed CoM)
-  WheelSet wheels;                ///< on-board wheel geometry and limits
-  OrbitParams orbit;              ///< on-board orbit elements (the guidance propagates them)
-  SunParams sun;                  ///< on-board Sun and shadow model
-  GyroParams gyro;                ///< gyro datasheet (noise densities, rate)
-  StarTrackerParams star_tracker; ///< star-tracker datasheet (accuracy, alignment)
+  std::string epoch_utc;           ///< mission/epoch_utc: the on-board clock's epoch (UTC)
+  double control_period_s = 0.1;   ///< mission/control_period_s [s]
+  Spacecraft spacecraft;           ///< on-board mass properties (inertia, CoM) and surfaces
+  JetSet jets;                     ///< on-board jet geometry (torques about the believed CoM)
+  WheelSet wheels;                 ///< on-board wheel geometry and limits
+  OrbitParams orbit;               ///< on-board orbit elements (the guidance propagates them)
+  SunParams sun;                   ///< on-board Sun and shadow model
+  GyroParams gyro;                 ///< gyro datasheet (noise densities, rate)
+  StarTrackerParams star_tracker;  ///< star-tracker datasheet (accuracy, alignment)
   EstimatorParams estimator;
   ControlParams control;
   ModeParams modes;
