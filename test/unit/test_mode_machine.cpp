@@ -416,13 +416,13 @@ std::optional<Mode> expectedAutomatic(Mode m, const ModeInputs& in, double tm) {
     case SLEW:
       if (below && tm >= 20.0) return in.sunlit ? SUN : EARTH;
       break;
-    case SUN:
-      if (desat) return DESAT;
+    case SUN:  // the eclipse rule first: a desaturation waits until the re-pointing is over
       if (!in.sunlit) return EARTH;
+      if (desat) return DESAT;
       break;
     case EARTH:
-      if (desat) return DESAT;
       if (in.sunlit) return SUN;
+      if (desat) return DESAT;
       break;
     case DESAT:
       if (in.momentum_removed || tm >= 300.0) return in.sunlit ? SUN : EARTH;
@@ -593,12 +593,51 @@ TEST(ModeTable, HighMomentumWaitsForThePointingToSettle) {
   const auto tr = m.update(in);
   ASSERT_TRUE(tr.has_value());
   EXPECT_EQ(tr->to, DESAT);
-  // A pericenter does not wait.
+  // A pericentre crossing waits the same, and is remembered until then.
   ModeMachine peri(p, SUN, 0.0);
   in = tick(1.0);
   in.pericenter_crossed = true;
+  EXPECT_FALSE(peri.update(in).has_value());
+  in.pericenter_crossed = false;
+  EXPECT_FALSE(runTicks(peri, ramp(in, 1.5, 199.5, 0.5), "pending").has_value());
+  in.t_s = 200.0;
+  const auto late = peri.update(in);
+  ASSERT_TRUE(late.has_value());
+  EXPECT_EQ(late->to, DESAT);
+  EXPECT_TRUE(startsWith(late->reason, "pericenter crossed")) << late->reason;
+  EXPECT_NE(late->reason.find("desaturation pending"), std::string::npos) << late->reason;
+  // Done once: back in pointing, no second desaturation without a new crossing.
+  in.t_s = 200.5;
+  in.momentum_removed = true;
   ASSERT_TRUE(peri.update(in).has_value());
-  EXPECT_EQ(peri.mode(), DESAT);
+  in.momentum_removed = false;
+  EXPECT_FALSE(runTicks(peri, ramp(in, 201.0, 800.0, 0.5), "after").has_value());
+}
+
+// Measured over 90 days (adcs_sim --duration 7776000): from day 62 the pericentre falls on
+// the tick the eclipse begins. The eclipse rule goes first (Earth pointing), and the
+// desaturation waits until that re-pointing has had desaturation_momentum_settle_s.
+TEST(ModeTable, PericentreAtTheEclipseEntryWaitsForTheRepointing) {
+  ModeParams p = params();
+  p.desaturation_momentum_settle_s = 200.0;
+  ModeMachine m(p, SUN, 0.0);
+  ModeInputs in = tick(1000.0, /*sunlit=*/false);
+  in.pericenter_crossed = true;
+  const auto first = m.update(in);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->to, EARTH);
+  in.pericenter_crossed = false;
+  EXPECT_FALSE(runTicks(m, ramp(in, 1000.5, 1199.5, 0.5), "re-pointing").has_value());
+  in.t_s = 1200.0;
+  const auto desat = m.update(in);
+  ASSERT_TRUE(desat.has_value());
+  EXPECT_EQ(desat->to, DESAT);
+  // Already settled in pointing (300 s in mode): at once.
+  ModeMachine s(p, EARTH, 0.0);
+  in = tick(300.0, false);
+  in.pericenter_crossed = true;
+  ASSERT_TRUE(s.update(in).has_value());
+  EXPECT_EQ(s.mode(), DESAT);
 }
 
 TEST(ModeTable, PericenterDesaturationEndsWhenTheMomentumIsRemoved) {

@@ -39,11 +39,14 @@ bool fineDone(const GuardContext& c) {
 bool slewSettled(const GuardContext& c) { return c.slew_settled_s >= c.params.slew_settle_s; }
 bool slewSettledSunlit(const GuardContext& c) { return slewSettled(c) && c.in.sunlit; }
 bool slewSettledEclipse(const GuardContext& c) { return slewSettled(c) && !c.in.sunlit; }
+// After a pericentre crossing (remembered until done), and on high momentum, once the
+// pointing has settled: the slew or a SUN <-> EARTH re-pointing would otherwise still be
+// under way during the desaturation (measured over 90 days: from day 62 on the pericentre
+// falls on the eclipse entry, and a desaturation started there re-points by 95 deg).
 bool pericenterDesaturation(const GuardContext& c) {
-  return c.in.pericenter_crossed && wheelsFitted(c);
+  return c.desaturation_pending && c.time_in_mode_s >= c.params.desaturation_momentum_settle_s &&
+         wheelsFitted(c);
 }
-// On high momentum, once the pointing has settled (the slew or a SUN <-> EARTH re-pointing
-// would otherwise still be under way during the desaturation).
 bool momentumDesaturation(const GuardContext& c) {
   return c.in.wheel_momentum_fraction > c.params.desaturation_momentum_fraction &&
          c.time_in_mode_s >= c.params.desaturation_momentum_settle_s && wheelsFitted(c);
@@ -95,22 +98,26 @@ const std::vector<TransitionRow> kTable = {
     {Mode::SLEW, Mode::EARTH_POINTING, slewSettledEclipse,
      "error < slew_done_deg for slew_settle_s, eclipse",
      "slew done (error below slew_done_deg for slew_settle_s), in eclipse: Earth pointing"},
+    {Mode::SUN_POINTING, Mode::EARTH_POINTING, inEclipseUnforced, "eclipse (target not forced)",
+     "entered eclipse: Earth pointing"},
+    {Mode::EARTH_POINTING, Mode::SUN_POINTING, sunlitUnforced, "sunlit (target not forced)",
+     "left eclipse: Sun pointing"},
     {Mode::SUN_POINTING, Mode::DESATURATION, pericenterDesaturation,
-     "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
+     "pericenter crossed (remembered), time in mode >= desaturation_momentum_settle_s, "
+     "wheels_and_jets",
+     "pericenter crossed: periodic wheel desaturation"},
     {Mode::SUN_POINTING, Mode::DESATURATION, momentumDesaturation,
      "max|h|/h_max > desaturation_momentum_fraction, time in mode >= "
      "desaturation_momentum_settle_s, wheels_and_jets",
      "wheel momentum above desaturation_momentum_fraction"},
     {Mode::EARTH_POINTING, Mode::DESATURATION, pericenterDesaturation,
-     "pericenter crossed, wheels_and_jets", "pericenter crossed: periodic wheel desaturation"},
+     "pericenter crossed (remembered), time in mode >= desaturation_momentum_settle_s, "
+     "wheels_and_jets",
+     "pericenter crossed: periodic wheel desaturation"},
     {Mode::EARTH_POINTING, Mode::DESATURATION, momentumDesaturation,
      "max|h|/h_max > desaturation_momentum_fraction, time in mode >= "
      "desaturation_momentum_settle_s, wheels_and_jets",
      "wheel momentum above desaturation_momentum_fraction"},
-    {Mode::SUN_POINTING, Mode::EARTH_POINTING, inEclipseUnforced, "eclipse (target not forced)",
-     "entered eclipse: Earth pointing"},
-    {Mode::EARTH_POINTING, Mode::SUN_POINTING, sunlitUnforced, "sunlit (target not forced)",
-     "left eclipse: Sun pointing"},
     {Mode::DESATURATION, Mode::SUN_POINTING, desaturationDoneSunlit,
      "momentum removed (no jet pulse reduces |A h|) or time in mode >= "
      "desaturation_max_duration_s, sunlit",
@@ -158,6 +165,7 @@ std::string describe(const GuardContext& c) {
      << (c.in.attitude_valid ? "valid" : "invalid") << ", error "
      << c.in.error_angle_rad * kRadToDeg << " deg, " << (c.in.sunlit ? "sunlit" : "eclipse")
      << ", pericenter " << (c.in.pericenter_crossed ? "crossed" : "not crossed")
+     << (c.desaturation_pending ? " (desaturation pending)" : "")
      << ", wheel momentum fraction " << c.in.wheel_momentum_fraction << ", stored momentum "
      << std::setprecision(6) << c.in.stored_momentum_Nms << " N m s"
      << (c.in.momentum_removed ? " (at the pulse quantum)" : "") << ", actuators "
@@ -302,6 +310,7 @@ const std::vector<CommandRow>& ModeMachine::commandTable() { return kCommandTabl
 
 void ModeMachine::enter(Mode to, double t_s) {
   mode_ = to;
+  if (to != Mode::SUN_POINTING && to != Mode::EARTH_POINTING) desaturation_pending_ = false;
   t_entry_s_ = t_s;
   settle_start_s_ = kNaN;
   if (!needsAttitude(to)) attitude_lost_since_s_ = kNaN;
@@ -313,7 +322,8 @@ GuardContext ModeMachine::context(const ModeInputs& in) const {
                       in.t_s - t_entry_s_,
                       in.t_s - settle_start_s_,
                       in.t_s - attitude_lost_since_s_,
-                      forced_target_};
+                      forced_target_,
+                      desaturation_pending_};
 }
 
 std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
@@ -334,6 +344,10 @@ std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
     if (std::isnan(settle_start_s_)) settle_start_s_ = in.t_s;
   } else {
     settle_start_s_ = kNaN;
+  }
+
+  if (in.pericenter_crossed && (mode_ == Mode::SUN_POINTING || mode_ == Mode::EARTH_POINTING)) {
+    desaturation_pending_ = true;
   }
 
   const GuardContext ctx = context(in);

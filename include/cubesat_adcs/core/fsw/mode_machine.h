@@ -72,7 +72,9 @@ struct ModeParams {
   double slew_max_rate_rad_s = 0.0;             ///< commanded SLEW needs |w| below [rad/s]
   double desaturation_momentum_fraction = 0.0;  ///< desaturate above max|h_i|/h_max
   double desaturation_max_duration_s = 0.0;     ///< a desaturation ends after this at most [s]
-  double desaturation_momentum_settle_s = 0.0;  ///< high momentum waits this long in pointing [s]
+  /// A desaturation (pericentre or high momentum) waits until the spacecraft has been this
+  /// long in Sun or Earth pointing, so that no re-pointing is under way [s].
+  double desaturation_momentum_settle_s = 0.0;
   double attitude_loss_timeout_s = 0.0;         ///< SAFE after attitude lost longer [s]
 };
 
@@ -113,6 +115,7 @@ struct GuardContext {
   double slew_settled_s;   ///< error below slew_done continuously for [s] (NaN: not below)
   double attitude_lost_s;  ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
   bool forced_target;      ///< a commanded SUN <-> EARTH choice is holding
+  bool desaturation_pending;  ///< a pericentre was crossed in pointing, not yet desaturated
 };
 
 /// Guard of a table row.
@@ -190,6 +193,7 @@ class ModeMachine {
   double attitude_lost_since_s_;  // NaN while the attitude is valid (or not needed)
   std::optional<bool> last_sunlit_;
   bool forced_target_ = false;
+  bool desaturation_pending_ = false;  // pericentre crossed in SUN/EARTH pointing, not yet done
 };
 
 }  // namespace adcs
