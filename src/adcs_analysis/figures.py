@@ -370,10 +370,17 @@ def estimation_error(a, path):
                 % width)
     ax.semilogy(centre, mean, color='tab:blue', lw=1.5, label='mean per %.0f s' % width)
     _log_limits(ax, e['err_deg'])
-    s = a.metrics['estimation_error_deg']
+    # From the first SLEW on (as the monitor), or every valid estimate in a mission that
+    # ends before its slew (the estimator runs from the first star-tracker fix).
+    s, since = a.metrics['estimation_error_deg'], 'from the first SLEW'
+    if s.get('mean') is None:
+        s, since = a.metrics.get('estimation_error_all_deg') or s, 'every valid estimate'
     ax.set_ylabel('rotation angle of A_est A_true^T [deg]')
-    ax.set_title('Attitude estimation error (%s): mean %.4f, p95 %.4f, max %.3f deg'
-                 % (_label(a), s['mean'], s['p95'], s['max']))
+    if s.get('mean') is None:
+        ax.set_title('Attitude estimation error (%s)' % _label(a))
+    else:
+        ax.set_title('Attitude estimation error (%s, %s): mean %.4f, p95 %.4f, max %.3f deg'
+                     % (_label(a), since, s['mean'], s['p95'], s['max']))
     ax.legend(loc='lower right', fontsize=8, ncol=3, framealpha=0.9)
     ax = axes[1, 0]
     st = a.table('star_tracker')

@@ -17,15 +17,16 @@ class AllocatorNode : public NodeBase {
                      const WheelMeasurement& w) { onTick(k, c, e, w); }) {
     pub_ = nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand, names::kTickQueue);
     command_ = input<cubesat_adcs::TorqueCommand, TorqueCommand>(
-        names::kTorqueCommand, 1000,
+        names::kTorqueCommand, names::kTickQueue,
         [this](const cubesat_adcs::TorqueCommand& m) { return fromMsg(m, clock()); },
         [this](long k, TorqueCommand&& c) { join_.add<0>(k, std::move(c)); });
     attitude_ = input<cubesat_adcs::AttitudeEstimate, AttitudeEstimate>(
-        names::kAttitude, 1000,
+        names::kAttitude, names::kTickQueue,
         [this](const cubesat_adcs::AttitudeEstimate& m) { return fromMsg(m, clock()); },
         [this](long k, AttitudeEstimate&& e) { join_.add<1>(k, std::move(e)); });
     wheels_ = input<cubesat_adcs::WheelMeasurement, WheelMeasurement>(
-        names::kWheels, 1000, [](const cubesat_adcs::WheelMeasurement& m) { return fromMsg(m); },
+        names::kWheels, names::kTickQueue,
+        [](const cubesat_adcs::WheelMeasurement& m) { return fromMsg(m); },
         [this](long k, WheelMeasurement&& w) { join_.add<2>(k, std::move(w)); });
     diagnostics_.add("propellant", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
       s.summary(diagnostic_msgs::DiagnosticStatus::OK, "commanded propellant");

@@ -31,14 +31,14 @@ class EstimatorNode : public NodeBase {
     }
     pub_ = nh_.advertise<cubesat_adcs::AttitudeEstimate>(names::kAttitude, names::kTickQueue);
     gyro_ = input<sensor_msgs::Imu, GyroMeasurement>(
-        names::kGyroTopic, 1000, [](const sensor_msgs::Imu& m) { return fromMsg(m); },
+        names::kGyroTopic, names::kTickQueue, [](const sensor_msgs::Imu& m) { return fromMsg(m); },
         [this](long k, GyroMeasurement&& g) { join_.add<0>(k, std::move(g)); });
     star_ = input<cubesat_adcs::StarTrackerMeasurement, StarTrackerMeasurement>(
-        names::kStarTrackerTopic, 1000,
+        names::kStarTrackerTopic, names::kTickQueue,
         [](const cubesat_adcs::StarTrackerMeasurement& m) { return fromMsg(m); },
         [this](long k, StarTrackerMeasurement&& s) { join_.add<1>(k, std::move(s)); });
     command_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
-        names::kActuatorCommand, 1000,
+        names::kActuatorCommand, names::kTickQueue,
         [](const cubesat_adcs::ActuatorCommand& m) { return fromMsg(m); },
         [this](long k, ActuatorCommand&& c) {
           delivered_[k] = c.T_p_B;

@@ -13,7 +13,7 @@ class GyroNode : public NodeBase {
       : NodeBase(nh, pnh, names::kGyro, NodeSide::kPlant), stage_(plant()) {
     pub_ = nh_.advertise<sensor_msgs::Imu>(names::kGyroTopic, names::kTickQueue);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
-        names::kTruthState, 100,
+        names::kTruthState, names::kTickQueue,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
         [this](long k, TruthSample&& truth) {
           publishShared(pub_,

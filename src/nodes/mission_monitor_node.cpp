@@ -27,23 +27,23 @@ class MissionMonitorNode : public NodeBase {
     pnh_.param<std::string>("summary_file", summary_file_, "");
     pnh_.param("progress_period_s", progress_period_s_, progress_period_s_);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
-        names::kTruthState, 1000,
+        names::kTruthState, names::kTickQueue,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
         [this](long k, TruthSample&& s) { join_.add<0>(k, std::move(s)); });
     command_ = input<cubesat_adcs::TorqueCommand, TorqueCommand>(
-        names::kTorqueCommand, 1000,
+        names::kTorqueCommand, names::kTickQueue,
         [this](const cubesat_adcs::TorqueCommand& m) { return fromMsg(m, clock()); },
         [this](long k, TorqueCommand&& c) { join_.add<1>(k, std::move(c)); });
     estimate_ = input<cubesat_adcs::AttitudeEstimate, AttitudeEstimate>(
-        names::kAttitude, 1000,
+        names::kAttitude, names::kTickQueue,
         [this](const cubesat_adcs::AttitudeEstimate& m) { return fromMsg(m, clock()); },
         [this](long k, AttitudeEstimate&& e) { join_.add<2>(k, std::move(e)); });
     star_ = input<cubesat_adcs::StarTrackerMeasurement, StarTrackerMeasurement>(
-        names::kStarTrackerTopic, 1000,
+        names::kStarTrackerTopic, names::kTickQueue,
         [](const cubesat_adcs::StarTrackerMeasurement& m) { return fromMsg(m); },
         [this](long k, StarTrackerMeasurement&& s) { join_.add<3>(k, std::move(s)); });
     actuators_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
-        names::kActuatorCommand, 1000,
+        names::kActuatorCommand, names::kTickQueue,
         [](const cubesat_adcs::ActuatorCommand& m) { return fromMsg(m); },
         [this](long k, ActuatorCommand&& u) { join_.add<4>(k, std::move(u)); });
     mode_sub_ = nh_.subscribe(names::kMode, 100, &MissionMonitorNode::onMode, this);

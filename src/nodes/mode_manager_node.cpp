@@ -36,11 +36,12 @@ class ModeManagerNode : public NodeBase {
         nh_.advertise<cubesat_adcs::TorqueCommand>(names::kTorqueCommand, names::kTickQueue);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);
     attitude_ = input<cubesat_adcs::AttitudeEstimate, AttitudeEstimate>(
-        names::kAttitude, 1000,
+        names::kAttitude, names::kTickQueue,
         [this](const cubesat_adcs::AttitudeEstimate& m) { return fromMsg(m, clock()); },
         [this](long k, AttitudeEstimate&& e) { join_.add<0>(k, std::move(e)); });
     wheels_ = input<cubesat_adcs::WheelMeasurement, WheelMeasurement>(
-        names::kWheels, 1000, [](const cubesat_adcs::WheelMeasurement& m) { return fromMsg(m); },
+        names::kWheels, names::kTickQueue,
+        [](const cubesat_adcs::WheelMeasurement& m) { return fromMsg(m); },
         [this](long k, WheelMeasurement&& w) { join_.add<1>(k, std::move(w)); });
     set_mode_srv_ = nh_.advertiseService(names::kSetMode, &ModeManagerNode::onSetMode, this);
     status_srv_ = nh_.advertiseService(names::kGetStatus, &ModeManagerNode::onGetStatus, this);

@@ -14,7 +14,7 @@ class StarTrackerNode : public NodeBase {
     pub_ = nh_.advertise<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic,
                                                                names::kTickQueue);
     state_ = input<cubesat_adcs::TruthState, TruthSample>(
-        names::kTruthState, 100,
+        names::kTruthState, names::kTickQueue,
         [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
         [this](long k, TruthSample&& truth) {
           const StarTrackerMeasurement m = stage_.measure(truth);

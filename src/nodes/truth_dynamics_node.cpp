@@ -68,7 +68,7 @@ class TruthDynamicsNode : public NodeBase {
         nh_.advertise<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand, names::kTickQueue);
     status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::kMissionStatus, 1, true);
     command_ = input<cubesat_adcs::ActuatorCommand, ActuatorCommand>(
-        names::kActuatorCommand, 1000,
+        names::kActuatorCommand, names::kTickQueue,
         [](const cubesat_adcs::ActuatorCommand& m) { return fromMsg(m); },
         [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
     ready_sub_ = nh_.subscribe(names::kReady, 20, &TruthDynamicsNode::onReady, this);

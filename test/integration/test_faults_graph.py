@@ -82,23 +82,36 @@ class FaultsThroughTheGraph(unittest.TestCase):
                          if "gyro_bias_step" in s.message])
 
     def test_c_failed_wheel_is_found_and_the_others_take_over(self):
+        # A failed wheel shows only when it is asked for torque (wheel_min_torque_nm); in
+        # steady pointing the wheel commands are below it (adcs_sim: a failure at 3000 s of
+        # the default mission is not declared within 200 s, one before the eclipse switch at
+        # 4617 s within 1.2 s of it). So the test forces the other target right after the
+        # failure: the re-pointing uses every wheel.
         obs = self.obs
         t0 = self.schedule(F.WHEEL_FAILED, obs.now() + 20.0, unit=3)
-        obs.wait_sim(t0 + 150.0)
+        obs.wait_sim(t0 + 1.0)
+        with obs.lock:
+            now_mode = obs.modes[-1].mode
+        other = (ModeStatus.MODE_EARTH_POINTING if now_mode == ModeStatus.MODE_SUN_POINTING
+                 else ModeStatus.MODE_SUN_POINTING)
+        res = gh.set_mode(other)
+        self.assertTrue(res.accepted, res.reason)
+        obs.wait_sim(t0 + 300.0)
         h3 = obs.states[int(round(t0 / gh.DT_S))].h_rw[2]
-        for k in self.ticks(t0, t0 + 150.0):
+        for k in self.ticks(t0, t0 + 300.0):
             self.assertEqual(obs.states[k].h_rw[2], h3, "wheel 3 moved at tick %d" % k)
             self.assertEqual(obs.applied[k].h_dot_rw[2], 0.0)
         found = [s for s in obs.statuses("allocator: actuator health", DiagnosticStatus.WARN)
                  if "rw_3" in s.message]
         self.assertTrue(found, "allocator never reported rw_3")
         # After the reallocation the allocator no longer commands wheel 3 ...
-        declared = [k for k in self.ticks(t0, t0 + 150.0) if obs.commands[k].h_dot_rw[2] != 0.0]
+        declared = [k for k in self.ticks(t0, t0 + 300.0) if obs.commands[k].h_dot_rw[2] != 0.0]
         last_cmd = max(declared) if declared else int(round(t0 / gh.DT_S))
         self.assertLess(last_cmd * gh.DT_S, t0 + 60.0, "rw_3 still commanded after 60 s")
-        # ... and the three others keep the pointing (adcs_sim: p95 0.056 deg after the
-        # reallocation; bound 0.3 deg from 60 s after the fault).
-        for k in self.ticks(t0 + 60.0, t0 + 150.0):
+        # ... and the three others finish the ~110 deg re-pointing and hold the new target
+        # (adcs_sim: the switch to Earth pointing settles below 0.1 deg within 143 s on four
+        # wheels; bound 0.3 deg from 200 s after the fault).
+        for k in self.ticks(t0 + 200.0, t0 + 300.0):
             e = obs.true_error_deg(k)
             if e is not None:
                 self.assertLess(e, 0.3, "tick %d" % k)

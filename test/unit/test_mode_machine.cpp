@@ -155,15 +155,15 @@ TEST(ModeParams, ConfigFileValues) {
   MapParamSource src;
   loadYamlFile(std::string(ADCS_SOURCE_DIR) + "/config/control.yaml", src);
   const ModeParams p = loadModeParams(ParamReader(src, "control"));
-  EXPECT_DOUBLE_EQ(p.detumble_coarse_duration_s, 2500.0);   // report 9.1
-  EXPECT_DOUBLE_EQ(p.detumble_fine_duration_s, 60.0);       // report 9.1
-  EXPECT_DOUBLE_EQ(p.slew_done_rad, 2.0 * kPi / 180.0);     // docs/model.md "Control"
-  EXPECT_DOUBLE_EQ(p.slew_settle_s, 20.0);                  // docs/model.md "Control"
-  EXPECT_DOUBLE_EQ(p.slew_max_rate_rad_s, kPi / 180.0);     // 1 deg/s, brief
-  EXPECT_DOUBLE_EQ(p.desaturation_momentum_fraction, 0.8);  // docs/model.md "Actuators"
-  EXPECT_DOUBLE_EQ(p.desaturation_max_duration_s, 1200.0);  // config choice
+  EXPECT_DOUBLE_EQ(p.detumble_coarse_duration_s, 2500.0);     // report 9.1
+  EXPECT_DOUBLE_EQ(p.detumble_fine_duration_s, 60.0);         // report 9.1
+  EXPECT_DOUBLE_EQ(p.slew_done_rad, 2.0 * kPi / 180.0);       // docs/model.md "Control"
+  EXPECT_DOUBLE_EQ(p.slew_settle_s, 20.0);                    // docs/model.md "Control"
+  EXPECT_DOUBLE_EQ(p.slew_max_rate_rad_s, kPi / 180.0);       // 1 deg/s, brief
+  EXPECT_DOUBLE_EQ(p.desaturation_momentum_fraction, 0.8);    // docs/model.md "Actuators"
+  EXPECT_DOUBLE_EQ(p.desaturation_max_duration_s, 1200.0);    // config choice
   EXPECT_DOUBLE_EQ(p.desaturation_momentum_settle_s, 200.0);  // config choice
-  EXPECT_DOUBLE_EQ(p.attitude_loss_timeout_s, 60.0);        // config choice
+  EXPECT_DOUBLE_EQ(p.attitude_loss_timeout_s, 60.0);          // config choice
 }
 
 TEST(ModeParams, InvalidValuesThrowNamingTheKey) {
@@ -320,6 +320,15 @@ std::vector<RowCase> rowCases() {
                  momentumDesat(sunlit),
                  {removedAt(1.0, sunlit, false), removedAt(2.0, sunlit, true)},
                  {removedAt(1.0, sunlit, false), removedAt(299.9, sunlit, false)}});
+    // The eclipse boundary stops a desaturation (its target would move); see also
+    // DesaturationInterruptedByTheEclipseResumes.
+    c.push_back({sunlit ? "desaturation interrupted, left eclipse"
+                        : "desaturation interrupted, entered eclipse",
+                 DESAT,
+                 from,
+                 fresh(DESAT),
+                 {removedAt(0, !sunlit, false), removedAt(1.0, sunlit, false)},
+                 {removedAt(0, sunlit, false), removedAt(1.0, sunlit, false)}});
     // ... or after desaturation_max_duration_s (300 s) at most.
     c.push_back({"desaturation at its maximum length",
                  DESAT,
@@ -443,47 +452,47 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
           for (bool sunlit : {true, false})
             for (bool peri : {true, false})
               for (double frac : {0.1, 0.9})
-               for (bool removed : {false, true})
-                for (ActuatorConfig act : {kJ, kWJ})
-                  for (bool fault : {false, true})
-                    for (double T : {1.0, 25.0, 100.0, 299.0, 3000.0}) {
-                      ModeInputs in = tick(0.0, sunlit);
-                      in.actuator_fault = fault;
-                      in.omega_norm_rad_s = omega;
-                      in.attitude_valid = valid;
-                      in.error_angle_rad = err_deg * kDegToRad;
-                      in.pericenter_crossed = peri;
-                      in.wheel_momentum_fraction = frac;
-                      in.momentum_removed = removed;
-                      in.actuators = act;
-                      ModeMachine m(P, mode, 0.0);
-                      ++cases;
-                      std::optional<Mode> expected = expectedAutomatic(mode, in, 0.0);
-                      std::optional<Transition> tr = m.update(in);
-                      if (!expected) {
-                        ASSERT_FALSE(tr.has_value()) << modeName(mode) << " t=0: " << tr->reason;
-                        in.t_s = T;
-                        expected = expectedAutomatic(mode, in, T);
-                        tr = m.update(in);
+                for (bool removed : {false, true})
+                  for (ActuatorConfig act : {kJ, kWJ})
+                    for (bool fault : {false, true})
+                      for (double T : {1.0, 25.0, 100.0, 299.0, 3000.0}) {
+                        ModeInputs in = tick(0.0, sunlit);
+                        in.actuator_fault = fault;
+                        in.omega_norm_rad_s = omega;
+                        in.attitude_valid = valid;
+                        in.error_angle_rad = err_deg * kDegToRad;
+                        in.pericenter_crossed = peri;
+                        in.wheel_momentum_fraction = frac;
+                        in.momentum_removed = removed;
+                        in.actuators = act;
+                        ModeMachine m(P, mode, 0.0);
+                        ++cases;
+                        std::optional<Mode> expected = expectedAutomatic(mode, in, 0.0);
+                        std::optional<Transition> tr = m.update(in);
+                        if (!expected) {
+                          ASSERT_FALSE(tr.has_value()) << modeName(mode) << " t=0: " << tr->reason;
+                          in.t_s = T;
+                          expected = expectedAutomatic(mode, in, T);
+                          tr = m.update(in);
+                        }
+                        const std::string what =
+                            std::string(modeName(mode)) + " T=" + std::to_string(T) +
+                            " valid=" + std::to_string(valid) + " err=" + std::to_string(err_deg) +
+                            " sunlit=" + std::to_string(sunlit) + " peri=" + std::to_string(peri) +
+                            " frac=" + std::to_string(frac) +
+                            " removed=" + std::to_string(removed) +
+                            " wj=" + std::to_string(act == kWJ) + " fault=" + std::to_string(fault);
+                        ASSERT_EQ(tr.has_value(), expected.has_value()) << what;
+                        if (tr) {
+                          ++transitions;
+                          EXPECT_EQ(tr->from, mode) << what;
+                          EXPECT_EQ(tr->to, *expected) << what;
+                          EXPECT_EQ(m.mode(), *expected) << what;
+                          EXPECT_GE(rowOf(*tr), 0) << what << ": " << tr->reason;
+                        } else {
+                          EXPECT_EQ(m.mode(), mode) << what;
+                        }
                       }
-                      const std::string what =
-                          std::string(modeName(mode)) + " T=" + std::to_string(T) +
-                          " valid=" + std::to_string(valid) + " err=" + std::to_string(err_deg) +
-                          " sunlit=" + std::to_string(sunlit) + " peri=" + std::to_string(peri) +
-                          " frac=" + std::to_string(frac) + " removed=" + std::to_string(removed) +
-                          " wj=" + std::to_string(act == kWJ) +
-                          " fault=" + std::to_string(fault);
-                      ASSERT_EQ(tr.has_value(), expected.has_value()) << what;
-                      if (tr) {
-                        ++transitions;
-                        EXPECT_EQ(tr->from, mode) << what;
-                        EXPECT_EQ(tr->to, *expected) << what;
-                        EXPECT_EQ(m.mode(), *expected) << what;
-                        EXPECT_GE(rowOf(*tr), 0) << what << ": " << tr->reason;
-                      } else {
-                        EXPECT_EQ(m.mode(), mode) << what;
-                      }
-                    }
   EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 2 * 5);
   EXPECT_GT(transitions, 0);
 }
@@ -612,6 +621,27 @@ TEST(ModeTable, HighMomentumWaitsForThePointingToSettle) {
   ASSERT_TRUE(peri.update(in).has_value());
   in.momentum_removed = false;
   EXPECT_FALSE(runTicks(peri, ramp(in, 201.0, 800.0, 0.5), "after").has_value());
+}
+
+TEST(ModeTable, DesaturationInterruptedByTheEclipseResumes) {
+  ModeParams p = params();
+  p.desaturation_momentum_settle_s = 200.0;
+  ModeMachine m(p, SUN, 0.0);
+  ModeInputs in = tick(500.0, true);
+  in.pericenter_crossed = true;
+  ASSERT_TRUE(m.update(in).has_value());
+  ASSERT_EQ(m.mode(), DESAT);
+  in.pericenter_crossed = false;
+  in = tick(501.0, false);  // the eclipse begins during the window
+  const auto stop = m.update(in);
+  ASSERT_TRUE(stop.has_value());
+  EXPECT_EQ(stop->to, EARTH);
+  EXPECT_TRUE(startsWith(stop->reason, "entered eclipse during the desaturation")) << stop->reason;
+  EXPECT_FALSE(runTicks(m, ramp(in, 501.5, 700.5, 0.5), "re-pointing").has_value());
+  in.t_s = 701.0;
+  const auto again = m.update(in);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->to, DESAT);
 }
 
 // Measured over 90 days (adcs_sim --duration 7776000): from day 62 the pericentre falls on

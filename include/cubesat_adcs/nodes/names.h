@@ -36,10 +36,11 @@ inline constexpr const char* kMode = "fsw/mode";
 inline constexpr const char* kActuatorCommand = "actuators/command";
 inline constexpr const char* kReady = "adcs/ready";
 inline constexpr const char* kMetadata = "adcs/metadata";
-/// Publisher queue of the per-tick topics: the lockstep loop waits only for the allocator,
-/// so a subscriber in another process (recorder, test checker) can lag the graph by many
-/// ticks at 2,000x real time; roscpp keeps up to this many messages per slow subscriber
-/// (1,000 sim-s, a few MB) before it drops the oldest.
+/// Publisher and subscriber queue of the per-tick topics. The lockstep loop waits only for
+/// the allocator, so a subscriber in another process (recorder, test checker) can lag the
+/// graph by many ticks at 2,000x real time, and a burst of foreign messages (test_fuzz) can
+/// outrun a node for a moment; roscpp keeps up to this many messages per connection and
+/// subscriber (1,000 sim-s of ticks, a few MB) before it drops the oldest.
 inline constexpr unsigned kTickQueue = 10000;
 
 // ---- services

@@ -60,9 +60,17 @@ bool desaturationDone(const GuardContext& c) {
   return c.in.momentum_removed || c.time_in_mode_s >= c.params.desaturation_max_duration_s;
 }
 bool desaturationDoneSunlit(const GuardContext& c) { return desaturationDone(c) && c.in.sunlit; }
-bool desaturationDoneEclipse(const GuardContext& c) {
-  return desaturationDone(c) && !c.in.sunlit;
+// The eclipse boundary during a desaturation moves its target (Sun <-> Earth): the window
+// stops, the re-pointing goes first, and the desaturation resumes once it has settled
+// (measured over 90 days: windows that crossed the eclipse entry re-pointed by up to 110 deg
+// with the jets firing).
+bool desaturationInterruptedSunlit(const GuardContext& c) {
+  return c.sunlit_changed && c.in.sunlit;
 }
+bool desaturationInterruptedEclipse(const GuardContext& c) {
+  return c.sunlit_changed && !c.in.sunlit;
+}
+bool desaturationDoneEclipse(const GuardContext& c) { return desaturationDone(c) && !c.in.sunlit; }
 
 // ---- command guards ----
 bool slewCommandAllowed(const GuardContext& c) {
@@ -128,6 +136,14 @@ const std::vector<TransitionRow> kTable = {
      "desaturation_max_duration_s, eclipse",
      "desaturation done (momentum removed down to the jet pulse quantum, or "
      "desaturation_max_duration_s elapsed), in eclipse: Earth pointing"},
+    {Mode::DESATURATION, Mode::SUN_POINTING, desaturationInterruptedSunlit,
+     "left eclipse (desaturation pending)",
+     "left eclipse during the desaturation: Sun pointing first, the desaturation resumes "
+     "after the re-pointing"},
+    {Mode::DESATURATION, Mode::EARTH_POINTING, desaturationInterruptedEclipse,
+     "entered eclipse (desaturation pending)",
+     "entered eclipse during the desaturation: Earth pointing first, the desaturation resumes "
+     "after the re-pointing"},
 };
 
 constexpr const char* kAlways = "always allowed";
@@ -165,9 +181,9 @@ std::string describe(const GuardContext& c) {
      << (c.in.attitude_valid ? "valid" : "invalid") << ", error "
      << c.in.error_angle_rad * kRadToDeg << " deg, " << (c.in.sunlit ? "sunlit" : "eclipse")
      << ", pericenter " << (c.in.pericenter_crossed ? "crossed" : "not crossed")
-     << (c.desaturation_pending ? " (desaturation pending)" : "")
-     << ", wheel momentum fraction " << c.in.wheel_momentum_fraction << ", stored momentum "
-     << std::setprecision(6) << c.in.stored_momentum_Nms << " N m s"
+     << (c.desaturation_pending ? " (desaturation pending)" : "") << ", wheel momentum fraction "
+     << c.in.wheel_momentum_fraction << ", stored momentum " << std::setprecision(6)
+     << c.in.stored_momentum_Nms << " N m s"
      << (c.in.momentum_removed ? " (at the pulse quantum)" : "") << ", actuators "
      << toString(c.in.actuators);
   return os.str();
@@ -323,14 +339,16 @@ GuardContext ModeMachine::context(const ModeInputs& in) const {
                       in.t_s - settle_start_s_,
                       in.t_s - attitude_lost_since_s_,
                       forced_target_,
-                      desaturation_pending_};
+                      desaturation_pending_,
+                      sunlit_changed_};
 }
 
 std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
   requireTime(in.t_s, t_last_s_, "ModeMachine::update");
   t_last_s_ = in.t_s;
 
-  if (last_sunlit_.has_value() && *last_sunlit_ != in.sunlit) forced_target_ = false;
+  sunlit_changed_ = last_sunlit_.has_value() && *last_sunlit_ != in.sunlit;
+  if (sunlit_changed_) forced_target_ = false;
   last_sunlit_ = in.sunlit;
 
   if (needsAttitude(mode_) && !in.attitude_valid) {
@@ -356,6 +374,9 @@ std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
     Transition tr{mode_, row.to, in.t_s, std::string(row.reason) + " [" + describe(ctx) + "]"};
     enter(row.to, in.t_s);
     forced_target_ = false;
+    if (row.guard == desaturationInterruptedSunlit || row.guard == desaturationInterruptedEclipse) {
+      desaturation_pending_ = true;
+    }
     return tr;
   }
   return std::nullopt;

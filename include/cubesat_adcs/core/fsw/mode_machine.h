@@ -75,7 +75,7 @@ struct ModeParams {
   /// A desaturation (pericentre or high momentum) waits until the spacecraft has been this
   /// long in Sun or Earth pointing, so that no re-pointing is under way [s].
   double desaturation_momentum_settle_s = 0.0;
-  double attitude_loss_timeout_s = 0.0;         ///< SAFE after attitude lost longer [s]
+  double attitude_loss_timeout_s = 0.0;  ///< SAFE after attitude lost longer [s]
 };
 
 /// Load "control/modes/..." (`control` positioned at the top-level key of
@@ -111,11 +111,12 @@ struct Transition {
 struct GuardContext {
   const ModeInputs& in;
   const ModeParams& params;
-  double time_in_mode_s;   ///< since the current mode was entered [s]
-  double slew_settled_s;   ///< error below slew_done continuously for [s] (NaN: not below)
-  double attitude_lost_s;  ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
-  bool forced_target;      ///< a commanded SUN <-> EARTH choice is holding
+  double time_in_mode_s;      ///< since the current mode was entered [s]
+  double slew_settled_s;      ///< error below slew_done continuously for [s] (NaN: not below)
+  double attitude_lost_s;     ///< attitude invalid continuously for [s] (NaN: valid/unneeded)
+  bool forced_target;         ///< a commanded SUN <-> EARTH choice is holding
   bool desaturation_pending;  ///< a pericentre was crossed in pointing, not yet desaturated
+  bool sunlit_changed;        ///< the eclipse state differs from the previous update's
 };
 
 /// Guard of a table row.
@@ -194,6 +195,7 @@ class ModeMachine {
   std::optional<bool> last_sunlit_;
   bool forced_target_ = false;
   bool desaturation_pending_ = false;  // pericentre crossed in SUN/EARTH pointing, not yet done
+  bool sunlit_changed_ = false;        // at this update
 };
 
 }  // namespace adcs
