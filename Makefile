@@ -10,7 +10,7 @@ JOBS ?= 2
 CATKIN_MAKE := cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
 DEVEL := $(WS)/devel/lib/cubesat_adcs
 
-.PHONY: all setup build run test lint bench format clean
+.PHONY: all setup build run test test-setup lint bench format clean
 
 all: build
 
@@ -33,12 +33,18 @@ run: build
 lint: setup
 	@cd $(WS)/src/cubesat_adcs && catkin_lint --strict -W2 . 2>&1 | grep -v -e 'rosdep database' -e 'unknown dependencies will be ignored'
 
-test: build lint
+test: test-setup build lint
 	@rm -rf $(WS)/build/test_results
 	@$(CATKIN_MAKE) run_tests > $(WS)/test.log 2>&1 || { tail -n 80 $(WS)/test.log; echo "run_tests failed (full log: $(WS)/test.log)"; exit 1; }
 	@grep -E '^\[ *(RUN|  FAILED|  PASSED) *\]|^\[ *FAILED|tests? from .* ran' $(WS)/test.log | grep -v '^\[ RUN' | tail -n 40 || true
 	@catkin_test_results --verbose $(WS)/build/test_results | tail -n 40; \
 	 catkin_test_results $(WS)/build/test_results > /dev/null
+
+# scripts/setup against stand-in dpkg-query/apt-get: no root, no network (CI has every package
+# installed, so only this test sees a broken install step).
+test-setup:
+	@$(ROOT)/test/scripts/test_setup.sh > $(WS)/test_setup.log 2>&1 || { cat $(WS)/test_setup.log; exit 1; }
+	@echo "test-setup: $$(tail -n 1 $(WS)/test_setup.log)"
 
 bench: build
 	@$(CATKIN_MAKE) adcs_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
