@@ -113,26 +113,37 @@ std::vector<std::string> MapParamSource::childKeys(const std::string& key) const
 
 namespace adcs {
 
+namespace {
+// One value in the syntax shared by toText and toJson; `text` writes a quoted string.
+template <class Quote>
+void writeValue(std::ostream& os, const MapParamSource::Value& value, Quote text) {
+  if (const double* d = std::get_if<double>(&value)) {
+    os << *d;
+  } else if (const bool* b = std::get_if<bool>(&value)) {
+    os << (*b ? "true" : "false");
+  } else if (const std::string* t = std::get_if<std::string>(&value)) {
+    text(*t);
+  } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
+    os << "[";
+    for (std::size_t i = 0; i < v->size(); ++i) os << (i ? ", " : "") << (*v)[i];
+    os << "]";
+  } else if (const auto* l = std::get_if<std::vector<std::string>>(&value)) {
+    os << "[";
+    for (std::size_t i = 0; i < l->size(); ++i) {
+      os << (i ? ", " : "");
+      text((*l)[i]);
+    }
+    os << "]";
+  }
+}
+}  // namespace
+
 std::string toText(const MapParamSource& config) {
   std::ostringstream os;
   os << std::setprecision(17);
   for (const auto& [key, value] : config.values()) {
     os << key << ": ";
-    if (const double* d = std::get_if<double>(&value)) {
-      os << *d;
-    } else if (const bool* b = std::get_if<bool>(&value)) {
-      os << (*b ? "true" : "false");
-    } else if (const std::string* t = std::get_if<std::string>(&value)) {
-      os << std::quoted(*t);
-    } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
-      os << "[";
-      for (std::size_t i = 0; i < v->size(); ++i) os << (i ? ", " : "") << (*v)[i];
-      os << "]";
-    } else if (const auto* l = std::get_if<std::vector<std::string>>(&value)) {
-      os << "[";
-      for (std::size_t i = 0; i < l->size(); ++i) os << (i ? ", " : "") << std::quoted((*l)[i]);
-      os << "]";
-    }
+    writeValue(os, value, [&os](const std::string& t) { os << std::quoted(t); });
     os << "\n";
   }
   return os.str();
@@ -155,24 +166,7 @@ std::string toJson(const MapParamSource& config) {
     first = false;
     text(key);
     os << ": ";
-    if (const double* d = std::get_if<double>(&value)) {
-      os << *d;
-    } else if (const bool* b = std::get_if<bool>(&value)) {
-      os << (*b ? "true" : "false");
-    } else if (const std::string* t = std::get_if<std::string>(&value)) {
-      text(*t);
-    } else if (const auto* v = std::get_if<std::vector<double>>(&value)) {
-      os << "[";
-      for (std::size_t i = 0; i < v->size(); ++i) os << (i ? ", " : "") << (*v)[i];
-      os << "]";
-    } else if (const auto* l = std::get_if<std::vector<std::string>>(&value)) {
-      os << "[";
-      for (std::size_t i = 0; i < l->size(); ++i) {
-        os << (i ? ", " : "");
-        text((*l)[i]);
-      }
-      os << "]";
-    }
+    writeValue(os, value, text);
   }
   os << "}";
   return os.str();
