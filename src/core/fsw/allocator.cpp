@@ -61,12 +61,18 @@ JetSelection JetSelector::select(const Vec3& T_request_B, unsigned required_mask
       break;
     }
   }
-  JetSelection s;
-  s.mask = chosen;
-  s.count = popCount(chosen);
-  for (int j = 0; j < 4; ++j) s.on[j] = ((chosen >> j) & 1U) != 0;
-  s.torque_B = torque_B_[chosen];
+  JetSelection s = selection(chosen);
   s.residual_Nm = residual[chosen];
+  return s;
+}
+
+JetSelection JetSelector::selection(unsigned mask) const {
+  if (mask > 15U) invalid("mask", "must be 0..15", mask);
+  JetSelection s;
+  s.mask = mask;
+  s.count = popCount(mask);
+  for (int j = 0; j < 4; ++j) s.on[j] = ((mask >> j) & 1U) != 0;
+  s.torque_B = torque_B_[mask];
   return s;
 }
 
@@ -158,7 +164,7 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
       // (desaturationPulse), whole ticks at a time; the wheels absorb its torque below.
       const unsigned mask = desaturationPulse(Ah, selector_, in.dt_s, required_jets_mask_);
       out.T_jets_request_B = -Ah / in.dt_s;
-      const JetSelection sel = selector_.select(selector_.combinationTorque_B(mask), mask);
+      const JetSelection sel = selector_.selection(mask);
       out.jet_on = sel.on;
       out.jets_open = sel.count;
       out.T_jets_B = sel.torque_B;

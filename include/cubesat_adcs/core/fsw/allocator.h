@@ -46,6 +46,8 @@ class JetSelector {
   /// Best combination for the requested torque T_request_B [N m, BODY] among those that
   /// open every jet of required_mask (a jet known to be stuck open).
   JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
+  /// The combination `mask` (0..15) as a selection (residual 0: nothing was requested).
+  JetSelection selection(unsigned mask) const;
   /// T_thr u for the combination `mask` (0..15) [N m, BODY].
   const Vec3& combinationTorque_B(unsigned mask) const { return torque_B_.at(mask); }
   /// Largest |T_thr u| over the 16 combinations [N m].
