@@ -12,9 +12,10 @@ mission:
   initial_attitude_A_BN: [1, 0, 0, 0, 1, 0, 0, 0, 1] # A_BN(t0), row-major
   initial_wheel_momentum_nms: [0.0, 0.0, 0.0, 0.0]   # h_rw(t0) [N m s]
   realtime_factor: 0.0                 # 0: lockstep as fast as the graph allows; r > 0: paced to r x wall clock
-  command_timeout_s: 5.0
+  command_timeout_s: 5.0               # wall-clock wait for the tick's actuator command before holding the last one [s]
   pacing_jitter_limit_us: 200.0        # realtime_factor > 0: a tick starting later than this after its paced wall time is late; a p99 above it marks the run degraded [us]
-  pacing_late_command_limit: 0         # realtime_factor > 0: more commands than this after their paced tick mark the run degraded               # wall-clock wait for the tick's actuator command before holding the last one [s]
+  pacing_late_command_limit: 0         # realtime_factor > 0: more commands than this after their paced tick mark the run degraded
+  pacing_spin_us: 300.0                # realtime_factor > 0: sleep until this long before a tick is due, then spin on the clock [us]
   # Injected hardware faults (beyond the report; include/cubesat_adcs/core/faults/faults.h),
   # one string each: "<kind> [unit=N] start=S [duration=D] [bias_deg_s=x,y,z]" with kind
   # jet_stuck_off | jet_stuck_on | wheel_failed (unit 1..4) | star_tracker_blackout |

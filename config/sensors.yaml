@@ -15,7 +15,7 @@ sensors:
   # Star tracker: random stars in the FOV, exact inertial directions v_N (eq. 10) and noisy
   # body directions s_B (eq. 11); no output while blinded (docs/model.md "Sensors").
   star_tracker:
-    rate_hz: 10.0  # [Hz] sample rate, at most 10 Hz; report table 5
+    rate_hz: 10.0  # [Hz] sample rate, at most 10 Hz (report table 5) and a whole fraction of the control rate
     stars_per_sample: 3  # [-] stars per sample, must be 3; report section 5.2
     # [deg] full cone angle of the circular FOV, alpha_i ~ U[0, fov/2]; report table 5, eq. (9)
     fov_deg: 20.0

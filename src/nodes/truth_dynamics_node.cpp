@@ -3,20 +3,24 @@
 // command from the allocator and integrates the truth over the tick with it (TruthStage).
 // Event-driven: the command callback steps the truth and publishes the next tick, so one
 // thread can carry a whole tick around the graph; a wall-clock timer holds the last command
-// when none comes within mission/command_timeout_s, and with realtime_factor r > 0 a second
-// timer starts each tick at its paced wall time.
+// when none comes within mission/command_timeout_s. With realtime_factor r > 0 a pacing
+// thread starts each tick at its paced wall time (Pacer).
 #include <cubesat_adcs/MissionStatus.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <sys/prctl.h>
+
+#include <condition_variable>
 #include <pluginlib/class_list_macros.hpp>
 #include <set>
+#include <thread>
 
 #include "cubesat_adcs/InjectFault.h"
 #include "cubesat_adcs/core/common/frames.h"
-#include "cubesat_adcs/core/mission/statistics.h"
+#include "cubesat_adcs/core/mission/pacing.h"
 #include "node_base.h"
 
 namespace adcs::nodes {
@@ -52,9 +56,7 @@ Mat3 frameWithX(const Vec3& x_B) {
 class TruthDynamicsNode : public NodeBase {
  public:
   TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant),
-        stage_(plant()),
-        jitter_us_(1e-3, 1e7, 2000) {
+      : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant), stage_(plant()) {
     std::vector<std::string> required(names::kRequiredNodes.begin(), names::kRequiredNodes.end());
     pnh_.param("required_nodes", required, required);
     pnh_.param("end_on_completion", end_on_completion_, end_on_completion_);
@@ -83,11 +85,24 @@ class TruthDynamicsNode : public NodeBase {
     const double timeout = plant().mission.command_timeout_s;
     timeout_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(0.1, timeout / 10.0)),
                                          &TruthDynamicsNode::onTimeoutCheck, this);
-    pace_timer_ =
-        nh_.createWallTimer(ros::WallDuration(1.0), &TruthDynamicsNode::onPace, this, true, false);
+    const MissionParams& mp = plant().mission;
+    if (mp.realtime_factor > 0.0) {
+      pacer_.emplace(mp.control_period_s, mp.realtime_factor, mp.pacing_jitter_limit_s,
+                     mp.pacing_late_command_limit);
+      pace_thread_ = std::thread(&TruthDynamicsNode::pace, this);
+    }
     start_timer_ =
         nh_.createWallTimer(ros::WallDuration(0.05), &TruthDynamicsNode::onStartCheck, this);
     start_wall_s_ = wallNow_s();
+  }
+
+  ~TruthDynamicsNode() override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex());
+      quit_ = true;
+    }
+    pace_cv_.notify_one();
+    if (pace_thread_.joinable()) pace_thread_.join();
   }
 
   int exitCode() const override { return aborted_ ? 3 : 0; }
@@ -120,25 +135,17 @@ class TruthDynamicsNode : public NodeBase {
     ROS_INFO("truth_dynamics: graph ready, %ld ticks of %.3f s (realtime_factor %.1f)",
              stage_.ticks(), stage_.controlPeriod_s(), plant().mission.realtime_factor);
     wall_start_s_ = wallNow_s();
+    if (pacer_) pacer_->start(wall_start_s_);
     running_ = true;
     publishStatus(cubesat_adcs::MissionStatus::RUNNING, "ticking");
     publishTick();
   }
 
   // ---- one tick
-  double pacedWall_s(long k) const {
-    return wall_start_s_ +
-           stage_.controlPeriod_s() * static_cast<double>(k) / plant().mission.realtime_factor;
-  }
-
   void publishTick() {
     const TruthSample& t = stage_.sample();
+    if (pacer_) pacer_->tickStarted(t.tick, wallNow_s());
     const ros::Time stamp = clock().stamp(t.tick);
-    if (plant().mission.realtime_factor > 0.0 && t.tick > 0) {
-      const double late_s = std::max(0.0, wallNow_s() - pacedWall_s(t.tick));
-      jitter_us_.add(late_s * 1e6);
-      if (late_s > plant().mission.pacing_jitter_limit_s) ++late_ticks_;
-    }
     rosgraph_msgs::Clock c;
     c.clock = stamp;
     clock_pub_.publish(c);
@@ -168,7 +175,7 @@ class TruthDynamicsNode : public NodeBase {
       return;
     }
     ++health_.accepted;
-    if (plant().mission.realtime_factor > 0.0 && wallNow_s() > pacedWall_s(k + 1)) ++paced_late_;
+    if (pacer_) pacer_->commandArrived(k, wallNow_s());
     advance(u);
   }
 
@@ -186,9 +193,31 @@ class TruthDynamicsNode : public NodeBase {
     advance(held_);
   }
 
-  void onPace(const ros::WallTimerEvent&) {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (running_) publishTick();
+  // ---- real-time pacing: a thread of its own sleeps until pacing_spin_s before the next
+  // tick is due, spins on the clock for the rest and starts the tick. One wake-up, where a
+  // ROS wall timer takes two (its timer thread, then the callback queue's spinner).
+  void pace() {
+    prctl(PR_SET_TIMERSLACK, 1UL);  // 1 ns: the default 50 us slack would delay each wake-up
+    std::unique_lock<std::mutex> lock(mutex());
+    while (!quit_) {
+      if (due_tick_ < 0) {
+        pace_cv_.wait(lock);
+        continue;
+      }
+      const double due = pacer_->due_s(due_tick_);
+      const double wake = due - plant().mission.pacing_spin_s;
+      if (wallNow_s() < wake) {
+        pace_cv_.wait_until(lock, steadyTimePoint(wake));
+        continue;
+      }
+      lock.unlock();
+      while (wallNow_s() < due) {
+      }
+      lock.lock();
+      if (quit_ || due_tick_ < 0) continue;
+      due_tick_ = -1;
+      publishTick();
+    }
   }
 
   void advance(const ActuatorCommand& u) {
@@ -210,13 +239,10 @@ class TruthDynamicsNode : public NodeBase {
       finish(cubesat_adcs::MissionStatus::COMPLETE, "mission complete");
       return;
     }
-    if (plant().mission.realtime_factor > 0.0) {
-      const double wait = pacedWall_s(stage_.tick()) - wallNow_s();
-      if (wait > 0.0) {
-        pace_timer_.setPeriod(ros::WallDuration(wait));
-        pace_timer_.start();
-        return;
-      }
+    if (pacer_ && wallNow_s() < pacer_->due_s(stage_.tick())) {
+      due_tick_ = stage_.tick();  // the pacing thread starts it when it is due
+      pace_cv_.notify_one();
+      return;
     }
     publishTick();
   }
@@ -235,7 +261,7 @@ class TruthDynamicsNode : public NodeBase {
       ROS_INFO(
           "truth_dynamics: %s at t = %.1f s (%ld commands held after the timeout, %ld after "
           "their paced tick, %ld rejected, %ld from untrusted publishers)",
-          reason.c_str(), stage_.time_s(), held_commands_, paced_late_, health_.rejected,
+          reason.c_str(), stage_.time_s(), held_commands_, lateCommands(), health_.rejected,
           health_.untrusted);
     }
     // Let the latched status reach its subscribers, then end the graph (unless the launch
@@ -256,27 +282,19 @@ class TruthDynamicsNode : public NodeBase {
     m.commands_held = static_cast<std::uint64_t>(held_commands_);
     m.commands_rejected = static_cast<std::uint64_t>(health_.rejected);
     m.commands_untrusted = static_cast<std::uint64_t>(health_.untrusted);
-    m.commands_late = static_cast<std::uint64_t>(paced_late_);
+    m.commands_late = static_cast<std::uint64_t>(lateCommands());
     const double wall = wallNow_s() - wall_start_s_;
     m.realtime_factor = running_ || state != cubesat_adcs::MissionStatus::WAITING
                             ? (wall > 0.0 ? stage_.time_s() / wall : 0.0)
                             : 0.0;
-    const MissionParams& mp = plant().mission;
-    if (mp.realtime_factor > 0.0 && jitter_us_.count() > 0) {
-      m.jitter_p50_us = jitter_us_.quantile(0.5);
-      m.jitter_p99_us = jitter_us_.quantile(0.99);
-      m.jitter_max_us = jitter_us_.max();
-      m.ticks_started_late = static_cast<std::uint64_t>(late_ticks_);
-      char why[200] = "";
-      if (m.jitter_p99_us > mp.pacing_jitter_limit_s * 1e6) {
-        std::snprintf(why, sizeof(why), "tick start jitter p99 %.0f us above %.0f us",
-                      m.jitter_p99_us, mp.pacing_jitter_limit_s * 1e6);
-      } else if (paced_late_ > mp.pacing_late_command_limit) {
-        std::snprintf(why, sizeof(why), "%ld commands after their paced tick (limit %ld)",
-                      paced_late_, mp.pacing_late_command_limit);
-      }
-      m.degraded = why[0] != '\0';
-      m.degraded_reason = why;
+    if (pacer_) {
+      const PacingReport r = pacer_->report();
+      m.jitter_p50_us = r.jitter_p50_us;
+      m.jitter_p99_us = r.jitter_p99_us;
+      m.jitter_max_us = r.jitter_max_us;
+      m.ticks_started_late = static_cast<std::uint64_t>(r.ticks_started_late);
+      m.degraded = r.degraded;
+      m.degraded_reason = r.degraded_reason;
     }
     status_pub_.publish(m);
   }
@@ -317,23 +335,24 @@ class TruthDynamicsNode : public NodeBase {
 
   void diagnoseLockstep(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const double wall = wallNow_s() - wall_start_s_;
-    const bool ok =
-        held_commands_ == 0 && health_.rejected == 0 && paced_late_ == 0 && health_.untrusted == 0;
+    const bool ok = held_commands_ == 0 && health_.rejected == 0 && lateCommands() == 0 &&
+                    health_.untrusted == 0;
     stat.summary(
         ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN,
         held_commands_ == 0 ? "lockstep" : "late actuator commands held");
     stat.add("tick", stage_.tick());
     stat.add("sim time [s]", stage_.time_s());
     stat.add("late commands", held_commands_);
-    stat.add("commands after their paced tick", paced_late_);
+    stat.add("commands after their paced tick", lateCommands());
     stat.add("rejected commands", health_.rejected);
     stat.add("untrusted commands", health_.untrusted);
     stat.add("real-time factor", wall > 0.0 && wall_start_s_ > 0.0 ? stage_.time_s() / wall : 0.0);
-    if (plant().mission.realtime_factor > 0.0 && jitter_us_.count() > 0) {
-      stat.add("tick start jitter p50 [us]", jitter_us_.quantile(0.5));
-      stat.add("tick start jitter p99 [us]", jitter_us_.quantile(0.99));
-      stat.add("tick start jitter max [us]", jitter_us_.max());
-      stat.add("ticks started late", late_ticks_);
+    if (pacer_) {
+      const PacingReport r = pacer_->report();
+      stat.add("tick start jitter p50 [us]", r.jitter_p50_us);
+      stat.add("tick start jitter p99 [us]", r.jitter_p99_us);
+      stat.add("tick start jitter max [us]", r.jitter_max_us);
+      stat.add("ticks started late", r.ticks_started_late);
     }
   }
 
@@ -351,6 +370,14 @@ class TruthDynamicsNode : public NodeBase {
     }
   }
 
+  long lateCommands() const { return pacer_ ? pacer_->report().commands_late : 0; }
+
+  static std::chrono::steady_clock::time_point steadyTimePoint(double s) {
+    return std::chrono::steady_clock::time_point(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(s)));
+  }
+
   TruthStage stage_;
   std::set<std::string> required_, ready_;
   ros::Publisher clock_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_, status_pub_;
@@ -359,14 +386,18 @@ class TruthDynamicsNode : public NodeBase {
   ros::ServiceServer inject_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
-  ros::WallTimer start_timer_, timeout_timer_, pace_timer_, end_timer_;
+  ros::WallTimer start_timer_, timeout_timer_, end_timer_;
   ActuatorCommand held_;
   bool running_ = false, finished_ = false, aborted_ = false, end_on_completion_ = true;
   bool awaiting_ = false;  ///< a tick is published and its command not yet in
-  long held_commands_ = 0, paced_late_ = 0, late_ticks_ = 0;
+  long held_commands_ = 0;
   double start_wall_s_ = 0.0, wall_start_s_ = 0.0, last_wait_log_s_ = 0.0;
   double tick_published_wall_s_ = 0.0;
-  StreamingStats jitter_us_;
+  std::optional<Pacer> pacer_;  ///< realtime_factor > 0 only
+  std::thread pace_thread_;
+  std::condition_variable pace_cv_;
+  long due_tick_ = -1;  ///< the tick the pacing thread is to start (-1: none)
+  bool quit_ = false;
 };
 
 }  // namespace adcs::nodes

@@ -149,7 +149,8 @@ int run(const cli::Args& args) {
     if (out == nullptr) throw cli::UsageError("--out: cannot open '" + path + "' for writing");
   }
   if (out != nullptr) writeHeader(out);
-  MissionStatistics stats(sim.orbitPeriod_s(), dt);
+  MissionStatistics stats(sim.orbitPeriod_s(), dt,
+                          std::lround(1.0 / (plant.star_tracker.rate_hz * dt)));
   const bool quiet = args.has("quiet");
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;

@@ -75,6 +75,45 @@ TEST(TruthStage, FaultStartsSnapToTheConfiguredTickGrid) {
   EXPECT_DOUBLE_EQ(truth.schedule(f).start_s, 1.0);
 }
 
+// A control rate faster than the star tracker (100 Hz control, 10 Hz tracker): a sample on
+// every 10th tick, nothing between, and the sample sequence of the 10 Hz default (the same
+// draws on the same truth), so the tracker's noise does not depend on the control rate.
+TEST(StarTrackerStage, SamplesOnWholeTicksOfAFasterControlRate) {
+  MapParamSource fast = shipped();
+  fast.set("mission/control_period_s", 0.01);
+  fast.set("sensors/gyro/sample_rate_hz", 100.0);
+  StarTrackerStage at100(loadPlantConfig(fast));
+  StarTrackerStage at10(loadPlantConfig(shipped()));
+  TruthSample truth = TruthStage(loadPlantConfig(shipped())).sample();
+  // The Sun along BODY +y, opposite the boresight (BODY -y): the tracker is not blinded.
+  truth.environment.sun_dir_N = truth.state.A_BN.transpose() * Vec3(0, 1, 0);
+  for (long k = 0; k < 30; ++k) {
+    truth.tick = k;
+    const StarTrackerMeasurement m = at100.measure(truth);
+    if (k % 10 != 0) {
+      EXPECT_FALSE(m.valid) << "tick " << k;
+      continue;
+    }
+    truth.tick = k / 10;
+    const StarTrackerMeasurement ref = at10.measure(truth);
+    ASSERT_TRUE(m.valid && ref.valid) << "tick " << k;
+    for (std::size_t i = 0; i < m.s_B.size(); ++i) {
+      EXPECT_EQ(m.s_B[i], ref.s_B[i]);
+      EXPECT_EQ(m.v_N[i], ref.v_N[i]);
+    }
+  }
+  // A tracker rate that is not a whole fraction of the control rate is refused by name.
+  MapParamSource bad = shipped();
+  bad.set("sensors/star_tracker/rate_hz", 3.0);
+  try {
+    loadPlantConfig(bad);
+    ADD_FAILURE() << "3 Hz at a 10 Hz control rate was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensors/star_tracker/rate_hz"), std::string::npos)
+        << e.what();
+  }
+}
+
 // Sensor faults travel with the truth sample, so each sensor applies them on its tick.
 TEST(TruthStage, SensorFaultsTravelWithTheSample) {
   MapParamSource cfg = shipped();

@@ -50,11 +50,13 @@ void checkSensorRates(const ParamReader& sensors, const GyroParams& gyro,
         "sample_rate_hz",
         "must be a whole multiple of the control rate 1 / mission/control_period_s");
   }
-  if (std::abs(star_tracker.rate_hz * dt - 1.0) > 1e-9) {
+  const double ticks_per_sample = 1.0 / (star_tracker.rate_hz * dt);
+  if (std::abs(ticks_per_sample - std::round(ticks_per_sample)) > 1e-9 ||
+      std::round(ticks_per_sample) < 1.0) {
     sensors.sub("star_tracker")
         .fail("rate_hz",
-              "the star tracker samples once per control tick: must be "
-              "1 / mission/control_period_s");
+              "the star tracker samples on whole control ticks: the control rate 1 / "
+              "mission/control_period_s must be a whole multiple of it");
   }
 }
 

@@ -35,8 +35,11 @@ double StreamingStats::quantile(double q) const {
   return max_;
 }
 
-MissionStatistics::MissionStatistics(double orbit_period_s, double control_period_s)
-    : orbit_period_s_(orbit_period_s), dt_(control_period_s) {
+MissionStatistics::MissionStatistics(double orbit_period_s, double control_period_s,
+                                     long star_tracker_ticks_per_sample)
+    : orbit_period_s_(orbit_period_s),
+      dt_(control_period_s),
+      st_ticks_per_sample_(std::max(1L, star_tracker_ticks_per_sample)) {
   s_.orbit_period_s = orbit_period_s;
   s_.control_period_s = control_period_s;
 }
@@ -93,8 +96,10 @@ void MissionStatistics::add(const TickRecord& r) {
     }
   }
   if (slew_start_s_ >= 0.0) {
-    ++st_samples_;
-    if (r.star_tracker.valid) ++st_valid_;
+    if (std::lround(r.t_s / dt_) % st_ticks_per_sample_ == 0) {
+      ++st_samples_;
+      if (r.star_tracker.valid) ++st_valid_;
+    }
     if (std::isfinite(r.estimation_error_rad)) estimation_error_.add(r.estimation_error_rad * kRadToDeg);
   }
   s_.peak_wheel_momentum_Nms = std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());

@@ -86,9 +86,20 @@ GyroMeasurement GyroStage::measure(const TruthSample& truth) {
 }
 
 StarTrackerStage::StarTrackerStage(const PlantConfig& plant)
-    : tracker_(plant.star_tracker, plant.mission.seed) {}
+    : tracker_(plant.star_tracker, plant.mission.seed),
+      ticks_per_sample_(std::lround(1.0 / (plant.star_tracker.rate_hz *
+                                           plant.mission.control_period_s))) {
+  if (ticks_per_sample_ < 1) {
+    throw std::invalid_argument(
+        "sensors/star_tracker/rate_hz: must not exceed the control rate 1 / "
+        "mission/control_period_s");
+  }
+}
 
 StarTrackerMeasurement StarTrackerStage::measure(const TruthSample& truth) {
+  // Between samples (control faster than the tracker) there is no output: no draw either,
+  // so the sample sequence does not depend on the control rate.
+  if (truth.tick % ticks_per_sample_ != 0) return StarTrackerMeasurement{};
   tracker_.setBlackout(truth.sensor_faults.star_tracker_blackout);
   return tracker_.measure(truth.state.A_BN, truth.environment.sun_dir_N,
                           truth.environment.orbit.r_N);

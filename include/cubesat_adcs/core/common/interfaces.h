@@ -23,7 +23,7 @@ struct GyroMeasurement {
 /// One star-tracker sample (sensors/star_tracker). When valid is false the star arrays are
 /// all zeros: a consumer that ignores the flag gets a degenerate set that Wahba rejects.
 struct StarTrackerMeasurement {
-  bool valid = false;         ///< usable: not blinded by the Sun, the Earth or a blackout
+  bool valid = false;  ///< usable: a sample tick, not blinded by the Sun, the Earth or a blackout
   bool sun_in_fov = false;    ///< Sun-boresight angle below the Sun exclusion half-angle
   bool earth_in_fov = false;  ///< boresight-to-Earth-centre angle below asin(R_E/r) + margin
   std::array<Vec3, kStarsPerSample> v_N{{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< catalogue star directions, ECI (unit)

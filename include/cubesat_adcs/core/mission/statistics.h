@@ -77,7 +77,10 @@ std::string toJson(const MissionSummary& s);
 
 class MissionStatistics {
  public:
-  explicit MissionStatistics(double orbit_period_s, double control_period_s);
+  /// star_tracker_ticks_per_sample: the tracker samples every n-th tick (1 at the default
+  /// rates); its availability counts those ticks only.
+  MissionStatistics(double orbit_period_s, double control_period_s,
+                    long star_tracker_ticks_per_sample = 1);
   void add(const TickRecord& r);
   MissionSummary summary() const;
 
@@ -92,7 +95,7 @@ class MissionStatistics {
   long day_ticks_ = 0;
   double propellant_at_slew_kg_ = -1.0;
   double slew_start_s_ = -1.0;
-  long st_samples_ = 0, st_valid_ = 0;
+  long st_ticks_per_sample_ = 1, st_samples_ = 0, st_valid_ = 0;
 };
 
 /// Human-readable summary table (the report's numbers next to ours where it has them).

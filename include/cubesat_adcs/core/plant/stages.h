@@ -99,7 +99,8 @@ class GyroStage {
   double output_sigma_rad_s_;
 };
 
-/// The star-tracker node's stage.
+/// The star-tracker node's stage: one sample every 1 / (rate_hz * control_period_s) ticks
+/// (every tick at the default 10 Hz), an invalid measurement on the ticks between.
 class StarTrackerStage {
  public:
   explicit StarTrackerStage(const PlantConfig& plant);
@@ -108,6 +109,7 @@ class StarTrackerStage {
 
  private:
   StarTrackerModel tracker_;
+  long ticks_per_sample_;
 };
 
 }  // namespace adcs
