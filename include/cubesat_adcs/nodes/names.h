@@ -1,6 +1,7 @@
 // Every ROS name of the graph in one place: node, topic, service and frame names, the
 // parameters every node reads and the configuration namespaces of each side. The launch
-// files use the same strings (kept equal by hand; no test compares them yet).
+// files use the same strings; test/python/test_names.py parses this header and every launch
+// and .test file and fails on any name, remap, parameter or required-node list that differs.
 #pragma once
 
 #include <array>
@@ -62,8 +63,9 @@ inline constexpr const char* kFrameWheelPrefix = "rw_";  ///< rw_1 .. rw_4
 // ---- parameters
 /// Directory of config/*.yaml (relative file names such as the IGRF file resolve there).
 inline constexpr const char* kConfigDirParam = "/adcs/config_dir";
-/// Set by launch/mission.launch in_process:=true: the nodelet manager every publisher of the
-/// graph lives in (all messages then carry its caller id).
+/// Set by launch/mission.launch in_process:=true or one_process:=true: the process every
+/// publisher of the graph lives in (nodelet manager or adcs_graph; all messages then carry its
+/// caller id).
 inline constexpr const char* kManagerParam = "/adcs/manager";
 /// If set, every node accepts inputs only from this publisher (e.g. /player for a replayed
 /// bag); "*" accepts any publisher (the fuzz test, to reach the content checks).
