@@ -117,7 +117,7 @@ install(TARGETS adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_node
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/bench scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/bench scripts/profile_tick scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/adcs_campaign scripts/adcs_launch scripts/analyze scripts/viz_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

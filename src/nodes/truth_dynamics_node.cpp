@@ -194,8 +194,10 @@ class TruthDynamicsNode : public NodeBase {
   }
 
   // ---- real-time pacing: a thread of its own sleeps until pacing_spin_s before the next
-  // tick is due, spins on the clock for the rest and starts the tick. One wake-up, where a
-  // ROS wall timer takes two (its timer thread, then the callback queue's spinner).
+  // tick is due, spins on the clock for the rest and starts the tick. Measured here
+  // (docs/results.md "Speed"): a wake-up from sleep is now and then milliseconds late, a
+  // spinning thread is not; and a ROS wall timer adds a second hand-off (timer thread, then
+  // the callback queue's spinner).
   void pace() {
     prctl(PR_SET_TIMERSLACK, 1UL);  // 1 ns: the default 50 us slack would delay each wake-up
     std::unique_lock<std::mutex> lock(mutex());

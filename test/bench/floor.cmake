@@ -19,3 +19,6 @@ install(TARGETS adcs_floor floor_driver floor_hop
 install(FILES test/bench/floor.launch test/bench/floor_plugins.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/bench)
 install(PROGRAMS scripts/bench_floor DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The operating system's floor of real-time pacing (no ROS): wake-up lateness and spin stalls.
+add_executable(adcs_wake_floor src/bench/wake_floor.cpp)
+install(TARGETS adcs_wake_floor RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

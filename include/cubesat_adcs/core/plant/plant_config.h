@@ -38,7 +38,7 @@ struct MissionParams {
   /// ... as do more than this many commands arriving after their paced tick
   long pacing_late_command_limit = 0;
   /// realtime_factor > 0: the truth sleeps until this long before a tick is due and spins on
-  /// the clock for the rest (a wake-up from sleep is late by 0.1-0.2 ms here) [s]
+  /// the clock for the rest (a wake-up from sleep can be milliseconds late on a VM) [s]
   double pacing_spin_s = 0.0;
   FaultSchedule faults;            ///< injected faults (optional key mission/faults)
 };
