@@ -164,7 +164,10 @@ read -r DISPLAY XAUTHORITY HOLD_PID < "$TMP/display"
 export DISPLAY XAUTHORITY
 XVFB_PID=$(tr -dc '0-9' < "/tmp/.X${DISPLAY#:}-lock" 2>/dev/null)
 
-roslaunch -p "$ADCS_PORT" cubesat_adcs mission.launch rviz:=true \
+# Paced only to give rviz time to draw: the pacing thread sleeps instead of spinning on the
+# clock (mission/pacing_spin_us), leaving the cores to rviz's software renderer.
+printf 'mission:\n  pacing_spin_us: 0.0\n' > "$TMP/overrides.yaml"
+roslaunch -p "$ADCS_PORT" cubesat_adcs mission.launch rviz:=true overrides:="$TMP/overrides.yaml" \
   duration:="$SIM_DURATION_S" realtime_factor:="$REALTIME_FACTOR" > "$TMP/launch.log" 2>&1 &
 LAUNCH_PID=$!
 
