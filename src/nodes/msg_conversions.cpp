@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/nodes/names.h"
 
@@ -186,6 +187,62 @@ cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& t, const ros::Time
   d.density = t.environment.density_kg_m3;
   d.gust_N = toMsg(t.environment.gust_N);
   return d;
+}
+
+namespace {
+
+geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::string& parent,
+                                          const std::string& child, const Mat3& A_child_parent,
+                                          const Vec3& origin_parent) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform.translation = toMsg(origin_parent);
+  t.transform.rotation = orientationMsg(A_child_parent);
+  return t;
+}
+
+/// A frame whose x axis is `x_B`, for drawing jets and wheels: rows are the frame's axes.
+Mat3 frameWithX(const Vec3& x_B) {
+  const Vec3 x = x_B.normalized();
+  const Vec3 helper = std::abs(x.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
+  const Vec3 y = helper.cross(x).normalized();
+  Mat3 A;
+  A.row(0) = x.transpose();
+  A.row(1) = y.transpose();
+  A.row(2) = x.cross(y).transpose();
+  return A;
+}
+
+}  // namespace
+
+std::vector<geometry_msgs::TransformStamped> frameTransforms(const TruthSample& t,
+                                                             const ros::Time& stamp) {
+  const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
+  const Vec3& r_N = t.environment.orbit.r_N;
+  return {transform(stamp, names::kFrameEci, names::kFrameEcef, A_EN(t.environment.gmst_rad),
+                    Vec3::Zero()),
+          transform(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
+          transform(stamp, names::kFrameEci, names::kFrameSun,
+                    A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
+          transform(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)};
+}
+
+std::vector<geometry_msgs::TransformStamped> staticFrameTransforms(const PlantConfig& plant,
+                                                                   const ros::Time& stamp) {
+  std::vector<geometry_msgs::TransformStamped> frames;
+  frames.push_back(transform(stamp, names::kFrameBody, names::kFrameStarTracker,
+                             plant.star_tracker.A_BS.transpose(), Vec3::Zero()));
+  for (std::size_t j = 0; j < 4; ++j) {
+    const std::string n = std::to_string(j + 1);
+    frames.push_back(transform(stamp, names::kFrameBody, names::kFrameJetPrefix + n,
+                               frameWithX(plant.jets.direction_B[j]), plant.jets.position_B[j]));
+    const Vec3 axis = plant.wheels.A_rw.col(static_cast<int>(j));
+    frames.push_back(transform(stamp, names::kFrameBody, names::kFrameWheelPrefix + n,
+                               frameWithX(axis), 0.03 * axis));
+  }
+  return frames;
 }
 
 // ------------------------------------------------------------------ sensors, actuators

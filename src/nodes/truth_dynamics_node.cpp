@@ -6,7 +6,6 @@
 // when none comes within mission/command_timeout_s. With realtime_factor r > 0 a pacing
 // thread starts each tick at its paced wall time (Pacer).
 #include <cubesat_adcs/MissionStatus.h>
-#include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -19,39 +18,10 @@
 #include <thread>
 
 #include "cubesat_adcs/InjectFault.h"
-#include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/mission/pacing.h"
 #include "node_base.h"
 
 namespace adcs::nodes {
-
-namespace {
-
-geometry_msgs::TransformStamped frame(const ros::Time& stamp, const std::string& parent,
-                                      const std::string& child, const Mat3& A_child_parent,
-                                      const Vec3& origin_parent) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation = toMsg(origin_parent);
-  t.transform.rotation = orientationMsg(A_child_parent);
-  return t;
-}
-
-// A frame whose x axis is `x_B`, for drawing jets and wheels: rows are the frame's axes.
-Mat3 frameWithX(const Vec3& x_B) {
-  const Vec3 x = x_B.normalized();
-  const Vec3 helper = std::abs(x.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
-  const Vec3 y = helper.cross(x).normalized();
-  Mat3 A;
-  A.row(0) = x.transpose();
-  A.row(1) = y.transpose();
-  A.row(2) = x.cross(y).transpose();
-  return A;
-}
-
-}  // namespace
 
 class TruthDynamicsNode : public NodeBase {
  public:
@@ -78,7 +48,7 @@ class TruthDynamicsNode : public NodeBase {
         nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
     diagnostics_.add("lockstep", this, &TruthDynamicsNode::diagnoseLockstep);
     diagnostics_.add("faults", this, &TruthDynamicsNode::diagnoseFaults);
-    publishStaticFrames();
+    static_tf_.sendTransform(staticFrameTransforms(plant(), clock().stamp(0)));
     publishStatus(cubesat_adcs::MissionStatus::WAITING, "waiting for the graph");
     // The command timeout is checked by a periodic timer rather than re-armed every tick:
     // arming a timer wakes the timer thread, one more thread hand-off per tick.
@@ -149,14 +119,7 @@ class TruthDynamicsNode : public NodeBase {
     rosgraph_msgs::Clock c;
     c.clock = stamp;
     clock_pub_.publish(c);
-    const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
-    const Vec3& r_N = t.environment.orbit.r_N;
-    tf_.sendTransform({frame(stamp, names::kFrameEci, names::kFrameEcef,
-                             A_EN(t.environment.gmst_rad), Vec3::Zero()),
-                       frame(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
-                       frame(stamp, names::kFrameEci, names::kFrameSun,
-                             A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
-                       frame(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)});
+    tf_.sendTransform(frameTransforms(t, stamp));
     WheelMeasurement w;
     w.h_rw_Nms = t.state.h_rw_Nms;
     publishShared(wheels_pub_, toMsg(w, stamp));
@@ -317,22 +280,6 @@ class TruthDynamicsNode : public NodeBase {
       ROS_WARN("truth_dynamics: fault request refused: %s", e.what());
     }
     return true;
-  }
-
-  void publishStaticFrames() {
-    const ros::Time stamp = clock().stamp(0);
-    std::vector<geometry_msgs::TransformStamped> frames;
-    frames.push_back(frame(stamp, names::kFrameBody, names::kFrameStarTracker,
-                           plant().star_tracker.A_BS.transpose(), Vec3::Zero()));
-    for (std::size_t j = 0; j < 4; ++j) {
-      const std::string n = std::to_string(j + 1);
-      frames.push_back(frame(stamp, names::kFrameBody, names::kFrameJetPrefix + n,
-                             frameWithX(plant().jets.direction_B[j]), plant().jets.position_B[j]));
-      const Vec3 axis = plant().wheels.A_rw.col(static_cast<int>(j));
-      frames.push_back(frame(stamp, names::kFrameBody, names::kFrameWheelPrefix + n,
-                             frameWithX(axis), 0.03 * axis));
-    }
-    static_tf_.sendTransform(frames);
   }
 
   void diagnoseLockstep(diagnostic_updater::DiagnosticStatusWrapper& stat) {

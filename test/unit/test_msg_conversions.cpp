@@ -6,8 +6,11 @@
 #include <cmath>
 #include <limits>
 
+#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/nodes/msg_conversions.h"
+#include "cubesat_adcs/nodes/names.h"
 
 namespace adcs::nodes {
 namespace {
@@ -276,6 +279,65 @@ TEST(Conversions, ModeStatusCarriesTheTransition) {
   EXPECT_EQ(m.mode_name, "EARTH_POINTING");
   EXPECT_EQ(m.reason, "entered eclipse");
   EXPECT_TRUE(m.commanded);
+}
+
+Mat3 rotationOf(const geometry_msgs::TransformStamped& t) {
+  const auto& q = t.transform.rotation;
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
+}
+
+Vec3 originOf(const geometry_msgs::TransformStamped& t) {
+  return Vec3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+}
+
+// tf's convention: a transform parent <- child maps child coordinates into the parent's,
+// p_parent = R p_child + origin, so R is the child's DCM from the parent transposed
+// (A_BN^T for the body). Checked against the core DCMs (frames.h) of one state.
+TEST(Conversions, FramesFollowTfConventions) {
+  TruthSample t;
+  t.tick = kTick;
+  t.state.A_BN = someRotation();
+  t.environment.orbit.r_N = Vec3(6.9e6, 1.0e5, -2.0e5);
+  t.environment.orbit.v_N = Vec3(100.0, 7.5e3, 1.0e3);
+  t.environment.sun_dir_N = Vec3(0.2, 0.9, 0.4).normalized();
+  t.environment.gmst_rad = 1.234;
+  const auto frames = frameTransforms(t, kClock.stamp(kTick));
+  ASSERT_EQ(frames.size(), 4u);
+  const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
+  const std::vector<std::pair<std::string, Mat3>> expected = {
+      {names::kFrameEcef, A_EN(t.environment.gmst_rad)},
+      {names::kFrameLvlh, L},
+      {names::kFrameSun, A_SN(t.environment.sun_dir_N, L.row(1).transpose())},
+      {names::kFrameBody, t.state.A_BN}};
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_EQ(frames[i].header.frame_id, names::kFrameEci);
+    EXPECT_EQ(frames[i].child_frame_id, expected[i].first);
+    EXPECT_EQ(frames[i].header.stamp, kClock.stamp(kTick));
+    EXPECT_LT((rotationOf(frames[i]) - expected[i].second.transpose()).norm(), 1e-12)
+        << expected[i].first;
+    const Vec3 origin = i == 0 ? Vec3::Zero() : t.environment.orbit.r_N;
+    EXPECT_EQ(originOf(frames[i]), origin) << expected[i].first;
+  }
+
+  // The fixed frames: star tracker p_B = A_BS p_S; a jet's x axis along its thrust at its
+  // position; a wheel's x axis along its spin axis (config/actuators.yaml, sensors.yaml).
+  const PlantConfig plant = loadPlantConfig(loadConfigDirectory(ADCS_CONFIG_DIR));
+  const auto fixed = staticFrameTransforms(plant, kClock.stamp(0));
+  ASSERT_EQ(fixed.size(), 9u);
+  EXPECT_EQ(fixed[0].child_frame_id, names::kFrameStarTracker);
+  EXPECT_LT((rotationOf(fixed[0]) - plant.star_tracker.A_BS).norm(), 1e-12);
+  for (std::size_t j = 0; j < 4; ++j) {
+    const auto& jet = fixed[1 + 2 * j];
+    const auto& wheel = fixed[2 + 2 * j];
+    EXPECT_EQ(jet.header.frame_id, names::kFrameBody);
+    EXPECT_EQ(jet.child_frame_id, names::kFrameJetPrefix + std::to_string(j + 1));
+    EXPECT_LT((rotationOf(jet).col(0) - plant.jets.direction_B[j].normalized()).norm(), 1e-12);
+    EXPECT_LT((originOf(jet) - plant.jets.position_B[j]).norm(), 1e-15);
+    EXPECT_EQ(wheel.child_frame_id, names::kFrameWheelPrefix + std::to_string(j + 1));
+    const Vec3 axis = plant.wheels.A_rw.col(static_cast<int>(j)).normalized();
+    EXPECT_LT((rotationOf(wheel).col(0) - axis).norm(), 1e-12);
+    EXPECT_LT(std::abs(rotationOf(wheel).determinant() - 1.0), 1e-12);
+  }
 }
 
 TEST(TickClockTest, StampsAreOnTheGrid) {

@@ -15,6 +15,7 @@
 #include <cubesat_adcs/TruthState.h>
 #include <cubesat_adcs/WheelMeasurement.h>
 #include <geometry_msgs/Quaternion.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Vector3.h>
 #include <sensor_msgs/Imu.h>
 
@@ -25,6 +26,7 @@
 #include "cubesat_adcs/core/fsw/estimator.h"
 #include "cubesat_adcs/core/fsw/mode_manager.h"
 #include "cubesat_adcs/core/plant/faults.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 #include "cubesat_adcs/core/plant/stages.h"
 #include "cubesat_adcs/nodes/tick_clock.h"
 
@@ -49,6 +51,14 @@ cubesat_adcs::TruthState toMsg(const TruthSample& truth, const ros::Time& stamp)
 /// Every field; tick must agree with header.stamp.
 TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock);
 cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& truth, const ros::Time& stamp);
+/// The moving frames of tick `truth` for tf, each a child of eci (names.h): ecef (origin at
+/// the Earth's centre), lvlh, sun and body (origin at the spacecraft).
+std::vector<geometry_msgs::TransformStamped> frameTransforms(const TruthSample& truth,
+                                                             const ros::Time& stamp);
+/// The fixed frames of the spacecraft, children of body: the star tracker, and for drawing,
+/// each jet (x along its thrust, at its position) and each wheel (x along its spin axis).
+std::vector<geometry_msgs::TransformStamped> staticFrameTransforms(const PlantConfig& plant,
+                                                                   const ros::Time& stamp);
 
 // ---- sensors and actuators (the hardware-in-the-loop interface)
 /// sensor_msgs/Imu as REP 145 wants it: no orientation (covariance[0] = -1), no
