@@ -29,7 +29,8 @@ struct Quantiles {
 Quantiles quantiles(std::vector<double> late_s) {
   std::sort(late_s.begin(), late_s.end());
   const std::size_t n = late_s.size();
-  const long over = std::count_if(late_s.begin(), late_s.end(), [](double x) { return x > 200e-6; });
+  const long over =
+      std::count_if(late_s.begin(), late_s.end(), [](double x) { return x > 200e-6; });
   return {late_s[n / 2] * 1e6, late_s[std::min(n - 1, n * 99 / 100)] * 1e6, late_s.back() * 1e6,
           over};
 }

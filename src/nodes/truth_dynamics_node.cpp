@@ -7,10 +7,9 @@
 // thread starts each tick at its paced wall time (Pacer).
 #include <cubesat_adcs/MissionStatus.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sys/prctl.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
-
-#include <sys/prctl.h>
 
 #include <condition_variable>
 #include <pluginlib/class_list_macros.hpp>
