@@ -1,16 +1,20 @@
 """One pass over a mission bag into numpy arrays.
 
-Only rosbag is needed: messages are deserialised with the definitions stored in the bag
-(read_messages(raw=False)), so the workspace's generated message classes are not imported.
+Messages are decoded with the definitions stored in the bag, so the workspace's generated
+message classes are not imported. bagfile reads indexed bags, the tables' topics with numpy;
+the bags it does not handle are read by rosbag (read_messages), message by message.
 Times are sim seconds, t = header.stamp - epoch; ticks are k = round(t / control_period).
 """
 
+import collections
 import os
 import time
 
+import genpy
 import numpy as np
+from numpy.lib.recfunctions import structured_to_unstructured
 
-import rosbag
+from . import bagfile
 
 # Logical name -> topic of the mission graph.
 TOPICS = {
@@ -42,6 +46,8 @@ COLUMNS = {
     'lockstep': [('t', 1), ('tick', 1), ('late_commands', 1), ('rejected_commands', 1),
                  ('real_time_factor', 1)],
 }
+# Fields that bags recorded before the MEKF lack: zeros.
+OPTIONAL_FIELDS = {'attitude': ('gyro_bias_B', 'attitude_covariance')}
 
 # Keys of the truth node's "lockstep" diagnostic status -> lockstep column.
 LOCKSTEP_KEYS = {
@@ -89,7 +95,7 @@ class BagData(object):
 
     tables: name -> Table (absent if the topic is missing or unusable); transitions: list of
     ModeTransition; missing: topics absent or empty; unusable: topic -> reason; counts: topic ->
-    messages in the bag; read_time_s: wall time of the pass.
+    messages in the bag; read_time_s: wall time of the pass; reader: what read it.
     """
 
     def __init__(self, path):
@@ -105,6 +111,7 @@ class BagData(object):
         self.bag_start_s = float('nan')
         self.bag_end_s = float('nan')
         self.metadata = None  # dict of the adcs/metadata message, if the bag has one
+        self.reader = None  # 'bagfile', or 'rosbag (why bagfile could not)'
 
 
 METADATA_TOPIC = '/adcs/metadata'
@@ -115,58 +122,96 @@ METADATA_FIELDS = ('software_version', 'epoch_utc', 'control_period', 'duration'
 
 def read_metadata(path):
     """The bag's adcs/metadata message as a dict (None for bags recorded without one)."""
+    try:
+        with bagfile.BagFile(path) as bag:
+            messages = bag.read([METADATA_TOPIC]).get(METADATA_TOPIC)
+            msg = messages.objects[0] if messages else None
+    except bagfile.Unsupported:
+        msg = _first_rosbag_message(path, METADATA_TOPIC)
+    return None if msg is None else dict((f, getattr(msg, f)) for f in METADATA_FIELDS)
+
+
+def _first_rosbag_message(path, topic):
+    """The first message of topic read by rosbag, or None."""
     bag = open_bag(path)
     try:
-        for _, msg, _ in bag.read_messages(topics=[METADATA_TOPIC]):
-            return dict((f, getattr(msg, f)) for f in METADATA_FIELDS)
+        for _, msg, _ in bag.read_messages(topics=[topic]):
+            return msg
     finally:
         bag.close()
     return None
 
 
-def _vec(v):
-    return (v.x, v.y, v.z)
+def _object_row(name, msg, t):
+    """The COLUMNS[name] row of a deserialised message: nested messages (Vector3) and
+    fixed-size arrays spread over their columns; OPTIONAL_FIELDS it lacks are zeros."""
+    row = [t]
+    for field, width in COLUMNS[name][1:]:
+        if field in OPTIONAL_FIELDS.get(name, ()) and not hasattr(msg, field):
+            row.extend([0.0] * width)
+            continue
+        value = getattr(msg, field)
+        if isinstance(value, genpy.Message):
+            row.extend(getattr(value, slot) for slot in value.__slots__)
+        elif isinstance(value, (list, tuple, bytes)):
+            row.extend(value)
+        else:
+            row.append(value)
+    return tuple(row)
 
 
-def _row_state(m, t):
-    return (t, m.tick) + tuple(m.A_BN) + _vec(m.omega_BN_B) + tuple(m.h_rw) + (
-        m.propellant_used, m.lit_fraction)
+def _float_columns(values):
+    """A field of decoded messages (number, fixed-size array or nested message of numbers)
+    as an (n, width) float array, its numbers in serialised order."""
+    n = len(values)
+    if values.dtype.names:
+        return structured_to_unstructured(values, dtype=float).reshape(n, -1)
+    if values.dtype.kind == 'b':  # a ROS bool is a byte, true if not 0 (genpy's bool())
+        values = values.view(np.uint8) != 0
+    return values.astype(float).reshape(n, -1)
 
 
-def _row_disturbances(m, t):
-    return (t,) + _vec(m.gravity_gradient) + _vec(m.drag) + _vec(m.magnetic) + _vec(
-        m.srp) + _vec(m.total)
+def _record_rows(name, t, body):
+    """The COLUMNS[name] rows, as one float array, of messages decoded by numpy (body: the
+    structured array of their fields after the header)."""
+    rows = np.empty((len(t), sum(w for _, w in COLUMNS[name])))
+    rows[:, 0] = t
+    col = 1
+    for field, width in COLUMNS[name][1:]:
+        if field in body.dtype.names:
+            column = _float_columns(body[field])
+        elif field in OPTIONAL_FIELDS.get(name, ()):
+            column = np.zeros((len(t), width))
+        else:
+            raise bagfile.Unsupported('%s has no field %s' % (TOPICS[name], field))
+        if column.shape[1] != width:
+            raise bagfile.Unsupported('%s.%s has %d values, not %d'
+                                      % (TOPICS[name], field, column.shape[1], width))
+        rows[:, col:col + width] = column
+        col += width
+    return rows
 
 
-def _row_star_tracker(m, t):
-    return (t, m.valid, m.sun_in_fov, m.earth_in_fov)
+def stamp_time(stamp, epoch_unix_s):
+    """Sim seconds of a header stamp, to the microsecond (stamps carry float noise ~1e-7 s)."""
+    return round(stamp.secs - epoch_unix_s + 1e-9 * stamp.nsecs, 6)
 
 
-def _row_attitude(m, t):
-    # Bags recorded before the MEKF carry neither the bias nor the covariance: zeros.
-    bias = _vec(m.gyro_bias_B) if hasattr(m, 'gyro_bias_B') else (0.0, 0.0, 0.0)
-    cov = tuple(m.attitude_covariance) if hasattr(m, 'attitude_covariance') else (0.0,) * 9
-    return (t, m.attitude_valid, m.source) + tuple(m.A_BN) + _vec(m.omega_BN_B) + (
-        m.time_since_fix,) + bias + cov
+def stamp_times(secs, nsecs, epoch_unix_s):
+    """stamp_time of arrays of stamps, the same floats."""
+    return round_like_python(secs.astype(float) - epoch_unix_s + 1e-9 * nsecs.astype(float), 6)
 
 
-def _row_torque(m, t):
-    return (t, m.mode, m.actuators, m.desaturate, m.target) + tuple(m.A_TN) + (
-        m.error_angle, m.sunlit) + _vec(m.torque_B)
-
-
-def _row_actuators(m, t):
-    return (t,) + tuple(bool(j) for j in m.jet_on) + tuple(m.h_dot_rw) + (m.propellant_rate,)
-
-
-_ROW_FUNCTIONS = {
-    'state': _row_state,
-    'disturbances': _row_disturbances,
-    'star_tracker': _row_star_tracker,
-    'attitude': _row_attitude,
-    'torque': _row_torque,
-    'actuators': _row_actuators,
-}
+def round_like_python(x, ndigits):
+    """round(v, ndigits) of every v of the float array x, exactly: np.round (rint of v * 10**
+    ndigits) differs where that product is within its rounding error of a half-integer, and
+    those few are rounded by Python."""
+    scaled = x * 10.0 ** ndigits
+    out = np.round(x, ndigits)
+    near_half = np.abs(scaled - np.floor(scaled) - 0.5) < 1e-3 + 8 * np.spacing(np.abs(scaled))
+    unsure = np.flatnonzero(near_half)
+    out[unsure] = [round(v, ndigits) for v in x[unsure].tolist()]
+    return out
 
 
 def _to_float(text):
@@ -190,18 +235,21 @@ def _lockstep_rows(m, t):
 
 
 def build_table(name, rows, control_period_s):
-    """Rows (tuples in COLUMNS[name] order) -> Table sorted by t, one row per tick."""
+    """Rows (tuples in COLUMNS[name] order, or an array of them) -> Table sorted by t, one row
+    per tick."""
     columns = COLUMNS[name]
     width = sum(w for _, w in columns)
-    data = np.array(rows, dtype=float).reshape(-1, width)
+    data = np.asarray(rows, dtype=float).reshape(-1, width)
     order = np.argsort(data[:, 0], kind='stable')
-    data = data[order]
+    if np.any(order != np.arange(len(order))):  # (the copy of a table in order takes time)
+        data = data[order]
     ticks = np.round(data[:, 0] / control_period_s).astype(np.int64)
     if len(ticks):
         # keep the last message of each tick
         keep = np.ones(len(ticks), dtype=bool)
         keep[:-1] = ticks[1:] != ticks[:-1]
-        data, ticks = data[keep], ticks[keep]
+        if not keep.all():
+            data, ticks = data[keep], ticks[keep]
     table = Table()
     col = 0
     for field, w in columns:
@@ -218,6 +266,7 @@ def open_bag(path):
     """rosbag.Bag(path) or BagError with a one-line message and reindex advice."""
     if not os.path.exists(path):
         raise BagError('%s: no such file' % path)
+    import rosbag  # 0.4 s to import: only for the bags bagfile leaves to it
     advice = ('if it is a truncated or unfinished recording, try `rosbag reindex %s` '
               '(it writes a .orig.bag backup)' % path)
     try:
@@ -230,12 +279,62 @@ def open_bag(path):
                        % (path, type(e).__name__, str(e).strip() or 'no detail', advice))
 
 
-def read_bag(path, control_period_s, epoch_unix_s, metadata=None):
-    """Reads the TOPICS of the bag at path in one pass; raises BagError if unreadable."""
-    start = time.time()
+def _select_topics(data, message_count):
+    """Fills data.counts and data.missing; returns topic -> logical name of the topics to read."""
+    name_of = {}
+    for name, topic in TOPICS.items():
+        count = message_count(topic)
+        data.counts[topic] = count
+        if count == 0:
+            data.missing.append(topic)
+        else:
+            name_of[topic] = name
+    return name_of
+
+
+def _add_message(data, rows, name, msg, epoch_unix_s):
+    """A deserialised message of the topic of logical name into data (mode transitions) or
+    rows (table name -> list of rows)."""
+    t = stamp_time(msg.header.stamp, epoch_unix_s)
+    if name == 'mode':
+        data.transitions.append(ModeTransition(
+            t, int(msg.mode), int(msg.previous_mode), str(msg.mode_name), str(msg.reason)))
+    elif name == 'diagnostics':
+        rows['lockstep'].extend(_lockstep_rows(msg, t))
+    else:
+        rows[name].append(_object_row(name, msg, t))
+
+
+def _read_indexed(path, epoch_unix_s):
+    """(BagData, rows) read by bagfile: numpy decoding of the tables' topics, genpy for the
+    others; bagfile.Unsupported if it cannot read the bag exactly as rosbag would."""
     data = BagData(path)
-    data.metadata = metadata
-    data.size_bytes = os.path.getsize(path) if os.path.exists(path) else 0
+    data.reader = 'bagfile'
+    rows = collections.defaultdict(list)
+    with bagfile.BagFile(path) as bag:
+        data.bag_start_s = bag.start_time() - epoch_unix_s
+        data.bag_end_s = bag.end_time() - epoch_unix_s
+        name_of = _select_topics(data, bag.message_count)
+        messages = bag.read(list(name_of), fixed=[t for t, n in name_of.items() if n in COLUMNS])
+    for topic, name in name_of.items():
+        m = messages[topic]
+        if m.objects is None:
+            rows[name] = _record_rows(name, stamp_times(m.secs, m.nsecs, epoch_unix_s), m.body)
+            continue
+        for msg in m.objects:
+            try:
+                _add_message(data, rows, name, msg, epoch_unix_s)
+            except (AttributeError, TypeError, ValueError) as e:
+                # rosbag's reading says which topic is unusable and reads the others
+                raise bagfile.Unsupported('%s: unexpected message layout (%s)' % (topic, e))
+    return data, rows
+
+
+def _read_with_rosbag(path, epoch_unix_s):
+    """(BagData, rows) read by rosbag, message by message; raises BagError if unreadable."""
+    data = BagData(path)
+    data.reader = 'rosbag'
+    rows = collections.defaultdict(list)
     bag = open_bag(path)
     try:
         try:
@@ -245,51 +344,46 @@ def read_bag(path, control_period_s, epoch_unix_s, metadata=None):
         except Exception as e:
             raise BagError('%s: cannot read the bag index (%s: %s); try `rosbag reindex %s`'
                            % (path, type(e).__name__, e, path))
-        name_of = {}
-        for name, topic in TOPICS.items():
-            count = info[topic].message_count if topic in info else 0
-            data.counts[topic] = count
-            if count == 0:
-                data.missing.append(topic)
-            else:
-                name_of[topic] = name
-        rows = dict((name, []) for name in list(_ROW_FUNCTIONS) + ['lockstep'])
+        name_of = _select_topics(
+            data, lambda topic: info[topic].message_count if topic in info else 0)
         try:
             for topic, msg, _ in bag.read_messages(topics=sorted(name_of)):
                 name = name_of.get(topic)
                 if name is None:
                     continue
                 try:
-                    stamp = msg.header.stamp
-                    # sim seconds to the microsecond (stamps carry float noise ~1e-7 s)
-                    t = round(stamp.secs - epoch_unix_s + 1e-9 * stamp.nsecs, 6)
-                    if name == 'mode':
-                        data.transitions.append(ModeTransition(
-                            t, int(msg.mode), int(msg.previous_mode), str(msg.mode_name),
-                            str(msg.reason)))
-                    elif name == 'diagnostics':
-                        rows['lockstep'].extend(_lockstep_rows(msg, t))
-                    else:
-                        rows[name].append(_ROW_FUNCTIONS[name](msg, t))
+                    _add_message(data, rows, name, msg, epoch_unix_s)
                 except (AttributeError, TypeError, ValueError) as e:
                     data.unusable[topic] = 'unexpected message layout (%s)' % e
                     del name_of[topic]
+                    rows.pop('lockstep' if name == 'diagnostics' else name, None)
         except Exception as e:  # corrupt chunk, truncated record, bad definition
             raise BagError('%s: reading failed (%s: %s); the bag may be corrupt, try '
                            '`rosbag reindex %s` or `rosbag check %s`'
                            % (path, type(e).__name__, str(e).strip() or 'no detail', path, path))
     finally:
         bag.close()
-    for name in _ROW_FUNCTIONS:
-        topic = TOPICS[name]
-        if topic in name_of and rows[name]:
+    return data, rows
+
+
+def read_bag(path, control_period_s, epoch_unix_s, metadata=None):
+    """Reads the TOPICS of the bag at path in one pass; raises BagError if unreadable.
+
+    bagfile reads indexed bags with numpy; anything it does not handle exactly as rosbag would
+    (see bagfile.Unsupported) is read by rosbag (data.reader says which, and why).
+    """
+    start = time.time()
+    try:
+        data, rows = _read_indexed(path, epoch_unix_s)
+    except bagfile.Unsupported as e:
+        data, rows = _read_with_rosbag(path, epoch_unix_s)
+        data.reader = 'rosbag (%s)' % e
+    data.metadata = metadata
+    data.size_bytes = os.path.getsize(path) if os.path.exists(path) else 0
+    for name in COLUMNS:
+        if len(rows.get(name, ())):
             data.tables[name] = build_table(name, rows[name], control_period_s)
-    if TOPICS['diagnostics'] in name_of:
-        if rows['lockstep']:
-            data.has_lockstep = True
-            data.tables['lockstep'] = build_table('lockstep', rows['lockstep'],
-                                                  control_period_s)
+    data.has_lockstep = 'lockstep' in data.tables
     data.transitions.sort(key=lambda tr: tr.t)
     data.read_time_s = time.time() - start
     return data
-

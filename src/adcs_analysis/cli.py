@@ -1,9 +1,12 @@
 """Command line of scripts/analyze: bags in, figures + metrics.json + summary.md out."""
 
 import argparse
+import gc
+import multiprocessing
 import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 from . import analysis
 from . import bagio
@@ -22,6 +25,9 @@ def parse_args(argv):
                    help='output directory (default: <directory of the first bag>/analysis)')
     p.add_argument('--config-dir', metavar='DIR', default=config.DEFAULT_CONFIG_DIR,
                    help='project config directory (default: %(default)s)')
+    p.add_argument('--jobs', '-j', metavar='N', type=int, default=default_jobs(),
+                   help='processes drawing the figures (default: the %(default)s CPUs '
+                        'available; 1: all in this process)')
     return p.parse_args(argv)
 
 
@@ -34,17 +40,58 @@ def _unique_prefixes(runs):
             a.prefix = '%s%s_' % (a.prefix, a.stem)
 
 
-def _draw(fn, args, path, log):
-    """(file name or None, reason if not drawn)."""
+def _draw(fn, args, path):
+    """(file name or None, reason if not drawn, warning or None) of one figure."""
     from . import figures
     try:
         fn(*args, path)
-        return os.path.basename(path), None
+        return os.path.basename(path), None, None
     except figures.Skip as e:
-        return None, str(e)
+        return None, str(e), None
     except Exception as e:  # a figure must not stop the others; reported and fails the run
-        log('warning: %s failed: %s: %s' % (os.path.basename(path), type(e).__name__, e))
-        return None, 'failed (%s: %s)' % (type(e).__name__, e)
+        return None, 'failed (%s: %s)' % (type(e).__name__, e), 'warning: %s failed: %s: %s' % (
+            os.path.basename(path), type(e).__name__, e)
+
+
+def _outcome(drawn, log):
+    """(file name or None, reason if not drawn) of a _draw result, its warning logged."""
+    name, why, warning = drawn
+    if warning:
+        log(warning)
+    return name, why
+
+
+_TASKS = []  # the (function, arguments) of each task, for the forked workers
+
+
+def _run_task(i):
+    fn, args = _TASKS[i]
+    return fn(*args)
+
+
+def parallel_map(tasks, processes):
+    """[fn(*args) for fn, args in tasks], computed by up to processes forked workers, which
+    inherit this process's memory (the analysed data) and send back only the results. A
+    worker that dies raises BrokenProcessPool here."""
+    processes = min(processes, len(tasks))
+    if processes <= 1:
+        return [fn(*args) for fn, args in tasks]
+    _TASKS[:] = tasks
+    gc.freeze()  # the workers' garbage collector then leaves the inherited objects' pages alone
+    try:
+        with ProcessPoolExecutor(processes, multiprocessing.get_context('fork')) as pool:
+            return list(pool.map(_run_task, range(len(tasks))))
+    finally:
+        gc.unfreeze()
+        del _TASKS[:]
+
+
+def default_jobs():
+    """The CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
 
 
 def main(argv=None, log=None):
@@ -92,13 +139,19 @@ def main(argv=None, log=None):
     started = time.time()
     runs = [analysis.analyze(d, d.cfg) for d in datas]
     _unique_prefixes(runs)
+    plans = [(a, figures.figure_plan(a)) for a in runs]
+    comparisons = figures.COMPARISONS if len(runs) > 1 else []
+    jobs = [(fn, (a,), os.path.join(out, a.prefix + stem + '.png'))
+            for a, plan in plans for stem, fn in plan]
+    jobs += [(fn, (runs,), os.path.join(out, stem + '.png')) for stem, fn in comparisons]
+    drawn = iter(parallel_map([(_draw, job) for job in jobs], args.jobs))
     failed = False
-    for a in runs:
+    for a, plan in plans:
         for note in a.notes:
             log('  %s: %s' % (a.stem, note))
         a.figures, a.figures_skipped = [], {}
-        for stem, fn in figures.figure_plan(a):
-            name, why = _draw(fn, (a,), os.path.join(out, a.prefix + stem + '.png'), log)
+        for stem, _ in plan:
+            name, why = _outcome(next(drawn), log)
             if name:
                 a.figures.append(name)
             else:
@@ -106,15 +159,14 @@ def main(argv=None, log=None):
                 failed = failed or why.startswith('failed')
                 log('  %s: figure %s not drawn: %s' % (a.stem, a.prefix + stem, why))
     comparison, comparison_skipped = [], {}
-    if len(runs) > 1:
-        for stem, fn in figures.COMPARISONS:
-            name, why = _draw(fn, (runs,), os.path.join(out, stem + '.png'), log)
-            if name:
-                comparison.append(name)
-            else:
-                comparison_skipped[stem] = why
-                failed = failed or why.startswith('failed')
-                log('  figure %s not drawn: %s' % (stem, why))
+    for stem, _ in comparisons:
+        name, why = _outcome(next(drawn), log)
+        if name:
+            comparison.append(name)
+        else:
+            comparison_skipped[stem] = why
+            failed = failed or why.startswith('failed')
+            log('  figure %s not drawn: %s' % (stem, why))
     metrics_path = report.write_metrics_json(runs, os.path.join(out, 'metrics.json'),
                                              comparison)
     summary_path = report.write_summary(runs, os.path.join(out, 'summary.md'), comparison,

@@ -5,10 +5,12 @@ and genpy, the bags are written with rosbag.Bag, and the analysis reads them bac
 definitions stored in the bags. The synthetic mission has closed-form truth (see Mission).
 """
 
+import heapq
 import json
 import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -25,6 +27,8 @@ import genpy  # noqa: E402
 import genpy.dynamic  # noqa: E402
 import rosbag  # noqa: E402
 
+from adcs_analysis import bagfile  # noqa: E402
+from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import cli  # noqa: E402
 
 EPOCH = 1727009040  # docs/model.md "Epoch, time, Earth rotation, Sun": UNIX time of t0
@@ -36,14 +40,14 @@ TYPES = ['cubesat_adcs/TruthState', 'cubesat_adcs/Disturbances',
          'cubesat_adcs/ModeStatus', 'diagnostic_msgs/DiagnosticArray']
 
 
-def message_classes():
-    """Python classes of TYPES generated from the .msg files (project and system)."""
+def message_classes(types=TYPES):
+    """Python classes of types generated from the .msg files (project and system)."""
     search = {'cubesat_adcs': [os.path.join(ROOT, 'msg')]}
     for pkg in ('std_msgs', 'geometry_msgs', 'diagnostic_msgs'):
         search[pkg] = [os.path.join('/usr/share', pkg, 'msg')]
     ctx = genmsg.MsgContext.create_default()
     classes = {}
-    for t in TYPES:
+    for t in types:
         spec = genmsg.msg_loader.load_msg_by_type(ctx, t, search)
         genmsg.msg_loader.load_depends(ctx, spec, search)
         classes.update(genpy.dynamic.generate_dynamic(t, genmsg.compute_full_text(ctx, spec)))
@@ -107,10 +111,11 @@ def vec(cls, v):
 
 
 class FilteredBag(rosbag.Bag):
-    """rosbag.Bag writing only the topics in keep (all if keep is None)."""
+    """rosbag.Bag writing only the topics in keep (all if keep is None); options: of
+    rosbag.Bag (compression, chunk_threshold)."""
 
-    def __init__(self, path, keep):
-        rosbag.Bag.__init__(self, path, 'w')
+    def __init__(self, path, keep, **options):
+        rosbag.Bag.__init__(self, path, 'w', **options)
         self.keep = keep
 
     def write(self, topic, msg, t=None, raw=False, **kw):
@@ -118,14 +123,15 @@ class FilteredBag(rosbag.Bag):
             rosbag.Bag.write(self, topic, msg, t, raw, **kw)
 
 
-def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=None):
+def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=None,
+              **options):
     """Writes the synthetic Mission to path; wheels selects the actuator configuration, keep
-    (a set of topics) drops every other topic."""
+    (a set of topics) drops every other topic, options go to rosbag.Bag."""
     c = message_classes()
     Vector3 = c['geometry_msgs/Vector3']
     mission = Mission()
     w_dir = np.array([2.0, -1.0, 2.0]) / 3.0  # unit vector
-    with FilteredBag(path, keep) as bag:
+    with FilteredBag(path, keep, **options) as bag:
         for k_mode, (t0, mode) in enumerate(Mission.MODES):
             k = int(round(t0 / DT))
             m = c['cubesat_adcs/ModeStatus'](
@@ -307,6 +313,22 @@ class AnalyzeBagTest(unittest.TestCase):
         self.assertEqual(w['lockstep']['rejected_commands'], 0)
         self.assertAlmostEqual(w['lockstep']['real_time_factor_mean'], 25.0)
 
+    def test_figures_drawn_in_this_process_are_the_same(self):
+        # setUpClass drew them with the default --jobs (forked workers where there are CPUs)
+        out = os.path.join(self.tmp, 'out_serial')
+        log = []
+        self.assertEqual(cli.main([self.wheels, self.jets, '--out', out, '--jobs', '1'],
+                                  log=log.append), 0, '\n'.join(log))
+        self.assertEqual([line for line in log if 'read in' not in line and 'figures:' not in
+                          line], [line.replace(self.out, out) for line in self.log
+                                  if 'read in' not in line and 'figures:' not in line])
+        names = sorted(n for n in os.listdir(self.out) if n.endswith('.png'))
+        self.assertEqual(names, sorted(n for n in os.listdir(out) if n.endswith('.png')))
+        for name in names:
+            with open(os.path.join(self.out, name), 'rb') as f1, \
+                    open(os.path.join(out, name), 'rb') as f2:
+                self.assertEqual(f1.read(), f2.read(), name)
+
     def test_summary_side_by_side(self):
         self.assertIn('| quantity | wheels + jets | jets only | report |', self.summary)
         self.assertIn('12.9 (jets only), 0.035 (wheels + jets)', self.summary)
@@ -344,6 +366,124 @@ class AnalyzeBagTest(unittest.TestCase):
                 self.assertIn(topic, summary)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
+
+
+class IndexedReaderTest(unittest.TestCase):
+    """bagio reads bags with bagfile (numpy decoding): every value must be rosbag's."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix='adcs_bagfile_test_')
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def assert_same_reading(self, path):
+        """bagio's two readers give the same rows, transitions, counts and times."""
+        fast, fast_rows = bagio._read_indexed(path, EPOCH)
+        slow, slow_rows = bagio._read_with_rosbag(path, EPOCH)
+        self.assertEqual(sorted(fast_rows), sorted(slow_rows))
+        for name in slow_rows:
+            # exact: the same floats (NaN where rosbag has NaN)
+            np.testing.assert_array_equal(np.asarray(fast_rows[name], dtype=float),
+                                          np.asarray(slow_rows[name], dtype=float), name)
+        self.assertEqual([vars(tr) for tr in fast.transitions],
+                         [vars(tr) for tr in slow.transitions])
+        for attr in ('counts', 'missing', 'unusable', 'bag_start_s', 'bag_end_s'):
+            self.assertEqual(getattr(fast, attr), getattr(slow, attr), attr)
+        self.assertEqual(bagio.read_bag(path, DT, EPOCH).reader, 'bagfile')
+
+    def test_compressions_and_chunks(self):
+        # small chunks: many chunks, a connection record in each one
+        for compression in ('none', 'lz4', 'bz2'):
+            path = os.path.join(self.tmp, '%s.bag' % compression)
+            write_bag(path, wheels=True, compression=compression, chunk_threshold=20000)
+            self.assertGreater(len(bagfile.BagFile(path).chunks), 10)
+            self.assert_same_reading(path)
+
+    def test_topics_missing(self):
+        path = os.path.join(self.tmp, 'missing.bag')
+        write_bag(path, wheels=False, with_disturbances=False, with_diagnostics=False)
+        self.assert_same_reading(path)
+
+    def test_two_connections_on_a_topic(self):
+        # rosbag.Bag writes one connection per topic: /sim/statX is renamed /sim/state in the
+        # file. Its messages come at the same receive times and on the same ticks as the
+        # /sim/state ones, some out of order: rosbag's merge decides which one a tick keeps.
+        c = message_classes()
+        path = os.path.join(self.tmp, 'two.bag')
+        with rosbag.Bag(path, 'w', chunk_threshold=2000) as bag:
+            for i, k in enumerate([0, 1, 2, 3, 5, 4, 6, 7, 9, 8]):
+                for topic, tick in (('/sim/state', k), ('/sim/statX', 100 + k)):
+                    s = c['cubesat_adcs/TruthState'](tick=tick)
+                    s.header.stamp = stamp(k if i % 3 else k + 1)
+                    bag.write(topic, s, stamp(i // 2))
+        with open(path, 'rb') as f:
+            data = f.read()
+        with open(path, 'wb') as f:
+            f.write(data.replace(b'topic=/sim/statX', b'topic=/sim/state'))
+        self.assertEqual(len(rosbag.Bag(path).get_type_and_topic_info().topics), 1)
+        self.assert_same_reading(path)
+
+    def test_attitude_recorded_before_the_mekf(self):
+        # its definition has neither gyro_bias_B nor attitude_covariance: zeros in both readers
+        msg_type = 'cubesat_adcs/AttitudeEstimate'
+        text = message_classes([msg_type])[msg_type]._full_text  # what a bag stores
+        new_fields = ('geometry_msgs/Vector3 gyro_bias_B', 'float64[9] attitude_covariance')
+        old_text = '\n'.join(line for line in text.splitlines()
+                             if not line.startswith(new_fields))
+        self.assertLess(len(old_text), len(text))
+        Estimate = genpy.dynamic.generate_dynamic(msg_type, old_text)[msg_type]
+        path = os.path.join(self.tmp, 'old_attitude.bag')
+        with rosbag.Bag(path, 'w', compression='lz4') as bag:
+            for k in range(20):
+                est = Estimate(attitude_valid=k > 5, source=1, A_BN=[float(k)] * 9,
+                               time_since_fix=0.1 * k)
+                est.header.stamp = stamp(k)
+                bag.write('/fsw/attitude', est, stamp(k))
+        self.assert_same_reading(path)
+        attitude = bagio.read_bag(path, DT, EPOCH).tables['attitude']
+        self.assertFalse(np.any(attitude.attitude_covariance))
+        self.assertEqual(attitude.A_BN[7, 2, 1], 7.0)
+
+    def test_metadata(self):
+        c = message_classes(['cubesat_adcs/MissionMetadata'])
+        path = os.path.join(self.tmp, 'metadata.bag')
+        meta = c['cubesat_adcs/MissionMetadata'](software_version='v', epoch_utc='2024',
+                                                 control_period=0.1, seed=7,
+                                                 actuators='jets', plant_config_yaml='a: 1')
+        with rosbag.Bag(path, 'w', compression='lz4') as bag:
+            bag.write(bagio.METADATA_TOPIC, meta, stamp(0))
+        expected = bagio._first_rosbag_message(path, bagio.METADATA_TOPIC)
+        self.assertEqual(bagio.read_metadata(path),
+                         dict((f, getattr(expected, f)) for f in bagio.METADATA_FIELDS))
+        self.assertEqual(bagio.read_metadata(path)['seed'], 7)
+
+    def test_index_entry_at_a_connection_record(self):
+        # rosbag skips connection records at an index offset (other writers put them there)
+        def record(fields, data):
+            header = b''.join(struct.pack('<I', len(k) + 1 + len(v)) + k + b'=' + v
+                              for k, v in fields)
+            return (struct.pack('<I', len(header)) + header + struct.pack('<I', len(data))
+                    + data)
+        connection = record([(b'topic', b'/t'), (b'op', b'\x07'), (b'conn', b'\0' * 4)],
+                            b'connection header')
+        message = record([(b'time', b'\0' * 8), (b'conn', b'\0' * 4), (b'op', b'\x02')],
+                         b'message')
+        buf = np.frombuffer(connection + message + message, np.uint8)
+        pos, size = bagfile._message_data(buf, [0, len(connection) + len(message)])
+        self.assertEqual([buf[p:p + n].tobytes() for p, n in zip(pos, size)],
+                         [b'message', b'message'])
+        with self.assertRaises(bagfile.Unsupported):
+            bagfile._message_data(buf, [1])
+
+    def test_merge_order_is_heapq_merge(self):
+        times = [np.array([5, 1, 3, 3]), np.array([3, 0, 9]), np.array([3])]
+        entries = [[(t, (i, j)) for j, t in enumerate(ts)] for i, ts in enumerate(times)]
+        expected = [e for _, e in heapq.merge(*entries, key=lambda e: e[0])]
+        flat = [e for es in entries for _, e in es]
+        self.assertEqual([flat[i] for i in bagfile._merge_order(times)], expected)
 
 
 class UnreadableBagTest(unittest.TestCase):

@@ -221,6 +221,32 @@ class BuildTableTest(unittest.TestCase):
         self.assertEqual(len(tb), 0)
 
 
+class StampTimeTest(unittest.TestCase):
+    def test_round_like_python(self):
+        # np.round(x, 6) is rint(x * 1e6) / 1e6 and differs from round(x, 6) where x * 1e6 is
+        # within its rounding error of a half-integer: nanoseconds ending in 500 are such
+        # stamps; round_like_python must equal Python's round everywhere.
+        rng = np.random.RandomState(1)
+        secs = rng.randint(0, 20000, 200000).astype(float)
+        nsecs = rng.randint(0, 10 ** 9, 200000).astype(float)
+        nsecs[::2] = nsecs[::2] // 1000 * 1000 + 500
+        x = secs + 1e-9 * nsecs
+        expected = [round(v, 6) for v in x.tolist()]
+        self.assertTrue(np.any(np.round(x, 6) != expected))  # the case that matters occurs
+        np.testing.assert_array_equal(bagio.round_like_python(x, 6), expected)
+
+    def test_stamp_times_equal_stamp_time(self):
+        class Stamp(object):
+            def __init__(self, secs, nsecs):
+                self.secs, self.nsecs = secs, nsecs
+
+        epoch = 1727009040.0
+        secs = np.array([1727009040, 1727009041, 1727012345, 1727022954], dtype=np.uint32)
+        nsecs = np.array([0, 100000500, 999999999, 300000001], dtype=np.uint32)
+        expected = [bagio.stamp_time(Stamp(int(s), int(n)), epoch) for s, n in zip(secs, nsecs)]
+        np.testing.assert_array_equal(bagio.stamp_times(secs, nsecs, epoch), expected)
+
+
 class ConfigTest(unittest.TestCase):
     def test_orbit_period(self):
         # docs/model.md "Orbit": a = 6878.137 km, mu = 398600.4418 km^3/s^2 -> 5676.98 s.
