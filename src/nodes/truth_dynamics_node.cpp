@@ -318,7 +318,7 @@ class TruthDynamicsNode : public NodeBase {
     }
   }
 
-  long lateCommands() const { return pacer_ ? pacer_->report().commands_late : 0; }
+  long lateCommands() const { return pacer_ ? pacer_->commandsLate() : 0; }
 
   static std::chrono::steady_clock::time_point steadyTimePoint(double s) {
     return std::chrono::steady_clock::time_point(

@@ -150,7 +150,7 @@ int run(const cli::Args& args) {
   }
   if (out != nullptr) writeHeader(out);
   MissionStatistics stats(sim.orbitPeriod_s(), dt,
-                          std::lround(1.0 / (plant.star_tracker.rate_hz * dt)));
+                          starTrackerTicksPerSample(plant.star_tracker, dt));
   const bool quiet = args.has("quiet");
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;

@@ -23,7 +23,8 @@ StarTrackerParams loadStarTrackerParams(const ParamReader& sensors, double earth
   const ParamReader r = sensors.sub("star_tracker");
   StarTrackerParams p;
   p.rate_hz = r.positive("rate_hz");
-  if (p.rate_hz > kStarTrackerMaxRate_hz) r.fail("rate_hz", "must not exceed 10 Hz (report table 5)");
+  if (p.rate_hz > kStarTrackerMaxRate_hz)
+    r.fail("rate_hz", "must not exceed 10 Hz (report table 5)");
   if (r.integer("stars_per_sample", 1, 1000) != kStarsPerSample) {
     r.fail("stars_per_sample", "must be 3: a measurement carries three stars (report section 5.2)");
   }
@@ -42,6 +43,10 @@ StarTrackerParams loadStarTrackerParams(const ParamReader& sensors, double earth
   return p;
 }
 
+long starTrackerTicksPerSample(const StarTrackerParams& star_tracker, double control_period_s) {
+  return std::lround(1.0 / (star_tracker.rate_hz * control_period_s));
+}
+
 void checkSensorRates(const ParamReader& sensors, const GyroParams& gyro,
                       const StarTrackerParams& star_tracker, double dt) {
   const double per_tick = gyro.sample_rate_hz * dt;
@@ -50,9 +55,8 @@ void checkSensorRates(const ParamReader& sensors, const GyroParams& gyro,
         "sample_rate_hz",
         "must be a whole multiple of the control rate 1 / mission/control_period_s");
   }
-  const double ticks_per_sample = 1.0 / (star_tracker.rate_hz * dt);
-  if (std::abs(ticks_per_sample - std::round(ticks_per_sample)) > 1e-9 ||
-      std::round(ticks_per_sample) < 1.0) {
+  const long n = starTrackerTicksPerSample(star_tracker, dt);
+  if (n < 1 || std::abs(1.0 / (star_tracker.rate_hz * dt) - static_cast<double>(n)) > 1e-9) {
     sensors.sub("star_tracker")
         .fail("rate_hz",
               "the star tracker samples on whole control ticks: the control rate 1 / "

@@ -57,7 +57,8 @@ ActuatorCommand TruthStage::step(const ActuatorCommand& commanded) {
 
 Fault TruthStage::schedule(Fault f) {
   validate(f);
-  const double k_start = std::max(std::ceil(f.start_s / dt_ - 1e-9), static_cast<double>(tick_ + 1));
+  const double k_start =
+      std::max(std::ceil(f.start_s / dt_ - 1e-9), static_cast<double>(tick_ + 1));
   f.start_s = k_start * dt_;
   faults_.add(f);
   return f;
@@ -87,8 +88,8 @@ GyroMeasurement GyroStage::measure(const TruthSample& truth) {
 
 StarTrackerStage::StarTrackerStage(const PlantConfig& plant)
     : tracker_(plant.star_tracker, plant.mission.seed),
-      ticks_per_sample_(std::lround(1.0 / (plant.star_tracker.rate_hz *
-                                           plant.mission.control_period_s))) {
+      ticks_per_sample_(
+          starTrackerTicksPerSample(plant.star_tracker, plant.mission.control_period_s)) {
   if (ticks_per_sample_ < 1) {
     throw std::invalid_argument(
         "sensors/star_tracker/rate_hz: must not exceed the control rate 1 / "

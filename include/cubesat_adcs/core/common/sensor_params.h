@@ -49,6 +49,10 @@ StarTrackerParams loadStarTrackerParams(const ParamReader& sensors, double earth
 /// Both sides run the sensors on the lockstep tick of control_period_s [s]: the gyro a whole
 /// number of samples per tick (averaged into one output), the star tracker exactly once.
 /// Throws ConfigError naming sensors/gyro/sample_rate_hz or sensors/star_tracker/rate_hz.
+/// Control ticks per star-tracker sample, round(1 / (rate_hz * control_period_s)); 1 at the
+/// default rates. checkSensorRates refuses rates for which it is not a whole number >= 1.
+long starTrackerTicksPerSample(const StarTrackerParams& star_tracker, double control_period_s);
+
 void checkSensorRates(const ParamReader& sensors, const GyroParams& gyro,
                       const StarTrackerParams& star_tracker, double control_period_s);
 

@@ -37,6 +37,9 @@ class Pacer {
   void tickStarted(long k, double wall_s);
   /// The command for tick k arrived at wall_s (late when tick k + 1 was already due).
   void commandArrived(long k, double wall_s);
+  /// Commands so far that arrived after their paced tick (report().commands_late, without
+  /// the quantiles).
+  long commandsLate() const { return late_commands_; }
   PacingReport report() const;
 
  private:
