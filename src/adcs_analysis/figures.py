@@ -59,9 +59,13 @@ def _label(a):
 
 
 def _gapped(t, y, dt):
-    """t, y with a NaN row inserted after every gap > 1.5 dt, so lines break at gaps."""
+    """t, y with a NaN row inserted after every gap, so lines break at gaps. A gap is a step
+    over 1.5 times the series' own sampling step: the larger of dt and the median step (a
+    topic the default record profile keeps at 1 Hz is not all gaps)."""
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
+    if len(t) > 1:
+        dt = max(dt, float(np.median(np.diff(t))))
     gaps = np.flatnonzero(np.diff(t) > 1.5 * dt) + 1
     if not len(gaps):
         return t, y

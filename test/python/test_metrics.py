@@ -14,6 +14,7 @@ import numpy as np
 
 from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import config  # noqa: E402
+from adcs_analysis import figures  # noqa: E402
 from adcs_analysis import metrics as mx  # noqa: E402
 
 
@@ -245,6 +246,24 @@ class StampTimeTest(unittest.TestCase):
         nsecs = np.array([0, 100000500, 999999999, 300000001], dtype=np.uint32)
         expected = [bagio.stamp_time(Stamp(int(s), int(n)), epoch) for s, n in zip(secs, nsecs)]
         np.testing.assert_array_equal(bagio.stamp_times(secs, nsecs, epoch), expected)
+
+
+class GappedTest(unittest.TestCase):
+    """Lines break at gaps of a series, measured against its own sampling step."""
+
+    def test_one_hertz_series_of_a_ten_hertz_mission_is_not_all_gaps(self):
+        # The default record profile keeps the torque command (hence the error angle) at
+        # 1 Hz of sim time: 0, 1, 2, ... s with a 0.1 s control period.
+        t = np.arange(0.0, 10.0, 1.0)
+        gt, gy = figures._gapped(t, t * 2.0, 0.1)
+        self.assertEqual(len(gt), len(t))
+        self.assertFalse(np.any(np.isnan(gy)))
+
+    def test_a_real_gap_still_breaks_the_line(self):
+        t = np.concatenate([np.arange(0.0, 1.0, 0.1), np.arange(5.0, 6.0, 0.1)])
+        gt, gy = figures._gapped(t, np.ones_like(t), 0.1)
+        self.assertEqual(int(np.sum(np.isnan(gy))), 1)
+        self.assertEqual(len(gt), len(t) + 1)
 
 
 class ConfigTest(unittest.TestCase):
