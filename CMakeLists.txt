@@ -27,7 +27,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_nodes
+  LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_bridge adcs_nodes
   CATKIN_DEPENDS
     diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
     pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
@@ -64,16 +64,24 @@ target_link_libraries(adcs_mission PUBLIC adcs_plant adcs_fsw)
 add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 
+# ---- adcs_bridge: where ROS meets the core, and nothing else: message <-> core struct
+# conversions (validating), the tick clock (sim time <-> ROS stamps) and the parameter-server
+# ParamSource. Tested without a master (test_msg_conversions).
+add_library(adcs_bridge
+  src/bridge/msg_conversions.cpp src/bridge/ros_param_source.cpp src/bridge/tick_clock.cpp)
+target_link_libraries(adcs_bridge PUBLIC adcs_mission ${catkin_LIBRARIES})
+add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE ADCS_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 add_library(adcs_nodes
   src/nodes/allocator_node.cpp src/nodes/estimator_node.cpp src/nodes/gyro_node.cpp
   src/nodes/mission_monitor_node.cpp src/nodes/mission_recorder_node.cpp
-  src/nodes/mode_manager_node.cpp src/nodes/msg_conversions.cpp src/nodes/node_base.cpp
-  src/nodes/ros_param_source.cpp src/nodes/star_tracker_node.cpp src/nodes/tick_clock.cpp
+  src/nodes/mode_manager_node.cpp src/nodes/node_base.cpp src/nodes/pace_thread.cpp
+  src/nodes/star_tracker_node.cpp
   src/nodes/truth_dynamics_node.cpp)
-target_link_libraries(adcs_nodes adcs_mission ${catkin_LIBRARIES})
+target_link_libraries(adcs_nodes adcs_mission adcs_bridge ${catkin_LIBRARIES})
 target_compile_definitions(adcs_nodes PRIVATE
   ADCS_SOFTWARE_VERSION="${PROJECT_NAME} 0.2.0 ${ADCS_GIT_VERSION}")
 add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
@@ -81,16 +89,10 @@ add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPOR
 include(test/bench/floor.cmake)
 
 set(ADCS_NODE_EXECUTABLES)
-foreach(pair allocator:AllocatorNode estimator:EstimatorNode gyro:GyroNode
-        mission_monitor:MissionMonitorNode mission_recorder:MissionRecorderNode
-        mode_manager:ModeManagerNode
-        star_tracker:StarTrackerNode truth_dynamics:TruthDynamicsNode)
-  string(REPLACE ":" ";" parts ${pair})
-  list(GET parts 0 node_name)
-  list(GET parts 1 node_class)
+foreach(node_name allocator estimator gyro mission_monitor mission_recorder mode_manager
+        star_tracker truth_dynamics)
   add_executable(${node_name}_node src/nodes/standalone_main.cpp)
-  target_compile_definitions(${node_name}_node PRIVATE
-    ADCS_NODE_NAME="${node_name}" ADCS_NODE_FACTORY=make${node_class})
+  target_compile_definitions(${node_name}_node PRIVATE ADCS_NODE_NAME="${node_name}")
   target_include_directories(${node_name}_node PRIVATE src/nodes)
   target_link_libraries(${node_name}_node adcs_nodes)
   list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
@@ -110,7 +112,7 @@ endforeach()
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
+install(TARGETS adcs_bridge adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -136,7 +138,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tools adcs_env adcs_propagate adcs_sim)
   add_dependencies(test_plant_stages adcs_sim)
   # The conversion layer needs the generated messages but no master.
-  target_link_libraries(test_msg_conversions adcs_nodes)
+  target_link_libraries(test_msg_conversions adcs_bridge)
 endif()
 
 # ---- benchmarks (make bench; not part of the default build) ----

@@ -27,7 +27,7 @@
 #include "cubesat_adcs/AttitudeEstimate.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/TruthState.h"
-#include "cubesat_adcs/nodes/names.h"
+#include "cubesat_adcs/bridge/names.h"
 #include "floor.h"
 
 namespace adcs::floor {

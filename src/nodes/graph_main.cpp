@@ -13,56 +13,34 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <map>
-#include <memory>
-#include <string>
-#include <vector>
 
-#include "cubesat_adcs/nodes/names.h"
 #include "node_base.h"
-
-namespace adcs::nodes {
-std::unique_ptr<NodeBase> makeTruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeGyroNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeStarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeEstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeAllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-std::unique_ptr<NodeBase> makeMissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-}  // namespace adcs::nodes
 
 int main(int argc, char** argv) {
   using namespace adcs::nodes;
+  namespace names = adcs::names;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "adcs_graph");
-  const std::map<std::string, NodeFactory> factories = {
-      {adcs::names::kTruthDynamics, makeTruthDynamicsNode},
-      {adcs::names::kGyro, makeGyroNode},
-      {adcs::names::kStarTracker, makeStarTrackerNode},
-      {adcs::names::kEstimator, makeEstimatorNode},
-      {adcs::names::kModeManager, makeModeManagerNode},
-      {adcs::names::kAllocator, makeAllocatorNode},
-      {adcs::names::kMissionMonitor, makeMissionMonitorNode}};
   ros::NodeHandle nh, pnh("~");
   std::vector<std::string> wanted;
   if (!pnh.getParam("nodes", wanted)) {
-    wanted = {adcs::names::kTruthDynamics, adcs::names::kGyro,        adcs::names::kStarTracker,
-              adcs::names::kEstimator,     adcs::names::kModeManager, adcs::names::kAllocator};
+    wanted = {names::kTruthDynamics, names::kGyro,        names::kStarTracker,
+              names::kEstimator,     names::kModeManager, names::kAllocator};
   }
   // With the monitor here this process's output is the user's console (mission.launch):
   // the monitor prints the transitions and progress itself, so the nodes' INFO lines (the
   // same transitions again) stay out of it; warnings and errors still show.
-  if (std::find(wanted.begin(), wanted.end(), adcs::names::kMissionMonitor) != wanted.end() &&
+  if (std::find(wanted.begin(), wanted.end(), names::kMissionMonitor) != wanted.end() &&
       ros::console::set_logger_level(ROSCONSOLE_DEFAULT_NAME, ros::console::levels::Warn)) {
     ros::console::notifyLoggerLevelsChanged();
   }
   std::vector<std::unique_ptr<NodeBase>> nodes;
   const NodeBase* truth = nullptr;
   for (const std::string& name : wanted) {
-    const auto it = factories.find(name);
-    if (it == factories.end()) {
+    const auto it = nodeFactories().find(name);
+    if (it == nodeFactories().end()) {
       std::string known;
-      for (const auto& [n, f] : factories) known += (known.empty() ? "" : ", ") + n;
+      for (const auto& [n, f] : nodeFactories()) known += (known.empty() ? "" : ", ") + n;
       reportStartupFailure("adcs_graph", pnh.resolveName("nodes") + ": unknown node '" + name +
                                              "' (known: " + known + ")");
       return 1;
@@ -73,7 +51,7 @@ int main(int argc, char** argv) {
       reportStartupFailure(name, e.what());
       return 1;
     }
-    if (name == adcs::names::kTruthDynamics) truth = nodes.back().get();
+    if (name == names::kTruthDynamics) truth = nodes.back().get();
   }
   ros::spin();  // one thread: every callback of every node, in arrival order
   const int status = truth ? truth->exitCode() : 0;

@@ -11,25 +11,20 @@ class GyroNode : public NodeBase {
  public:
   GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kGyro, NodeSide::kPlant), stage_(plant()) {
-    pub_ = nh_.advertise<sensor_msgs::Imu>(names::kGyroTopic, names::kTickQueue);
-    state_ = input<cubesat_adcs::TruthState, TruthSample>(
-        names::kTruthState, names::kTickQueue,
-        [this](const cubesat_adcs::TruthState& m) { return fromMsg(m, clock()); },
-        [this](long k, TruthSample&& truth) {
-          publishShared(pub_,
-                        toMsg(stage_.measure(truth), clock().stamp(k), stage_.outputSigma_rad_s()));
-          ++health_.accepted;
-          tickDone();
-        });
+    pub_ = advertiseTick<sensor_msgs::Imu>(names::kGyroTopic);
+    subscribeTicks<cubesat_adcs::TruthState>(names::kTruthState, [this](long k, TruthSample&& t) {
+      runTick(k, [&] {
+        publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k), stage_.outputSigma_rad_s()));
+      });
+    });
     announceWhenConnected();
   }
 
  private:
   GyroStage stage_;
   ros::Publisher pub_;
-  std::unique_ptr<Input<cubesat_adcs::TruthState, TruthSample>> state_;
 };
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(GyroNode)
+ADCS_NODE(GyroNode, names::kGyro)

@@ -14,12 +14,11 @@
 #include <cubesat_adcs/MissionMetadata.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <rosbag/bag.h>
-#include <topic_tools/shape_shifter.h>
 
 #include <boost/function.hpp>
-#include <cstring>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "cubesat_adcs/core/mission/record_filter.h"
 #include "node_base.h"
 
 #ifndef ADCS_SOFTWARE_VERSION
@@ -57,19 +56,6 @@ const std::vector<TopicPlan> kTopics = {
     {"/diagnostics", false, Rate::kEvery, Rate::kOnChange, Rate::kNever},
     {"/rosout_agg", false, Rate::kEvery, Rate::kNever, Rate::kNever},
 };
-
-/// header.stamp of a serialized message whose first field is a std_msgs/Header (seq,
-/// stamp.secs, stamp.nsecs, ...).
-ros::Time headerStamp(const topic_tools::ShapeShifter& m) {
-  std::vector<std::uint8_t> buf(m.size());
-  ros::serialization::OStream out(buf.data(), static_cast<std::uint32_t>(buf.size()));
-  m.write(out);
-  if (buf.size() < 12) return ros::Time();
-  std::uint32_t secs = 0, nsecs = 0;
-  std::memcpy(&secs, buf.data() + 4, 4);
-  std::memcpy(&nsecs, buf.data() + 8, 4);
-  return ros::Time(secs, nsecs);
-}
 
 }  // namespace
 
@@ -122,37 +108,16 @@ class MissionRecorderNode : public NodeBase {
   }
 
   void writeMetadata(const std::string& actuators) {
-    cubesat_adcs::MissionMetadata m;
-    m.header.stamp = start_;
-    m.software_version = ADCS_SOFTWARE_VERSION;
-    m.epoch_utc = plant().mission.epoch_utc;
-    m.control_period = plant().mission.control_period_s;
-    m.duration = plant().duration_s();
-    m.orbit_period = plant().orbitPeriod_s();
-    m.seed = plant().mission.seed;
-    m.actuators = actuators;
-    m.wheel_max_momentum = plant().wheels.max_momentum_Nms;
-    m.jet_thrust = plant().jets.thrust_N;
-    m.plant_config_yaml = toText(sideView(params(), ConfigSide::kPlant));
-    m.onboard_config_yaml = toText(sideView(params(), ConfigSide::kOnboard));
-    auto header = boost::make_shared<ros::M_string>();
-    (*header)["latching"] = "1";
-    (*header)["callerid"] = ros::this_node::getName();
-    (*header)["topic"] = ros::names::resolve(names::kMetadata);
-    (*header)["type"] = ros::message_traits::datatype<cubesat_adcs::MissionMetadata>();
-    (*header)["md5sum"] = ros::message_traits::md5sum<cubesat_adcs::MissionMetadata>();
-    (*header)["message_definition"] =
-        ros::message_traits::definition<cubesat_adcs::MissionMetadata>();
-    bag_.write(ros::names::resolve(names::kMetadata), start_, m, header);
+    const auto m = metadataMsg(plant(), params(), actuators, ADCS_SOFTWARE_VERSION, start_);
+    const std::string topic = ros::names::resolve(names::kMetadata);
+    bag_.write(topic, start_, m, latchedHeader<cubesat_adcs::MissionMetadata>(topic));
   }
 
   bool keep(const topic_tools::ShapeShifter& m, Rate rate) {
     if (rate == Rate::kEvery) return true;
     if (rate == Rate::kOneHertz) {
       try {
-        const long k = clock().tickOf(headerStamp(m));
-        const long per_second = std::max(1L, std::lround(1.0 / clock().dt_s()));
-        return k % per_second == 0;
+        return onWholeSecond(clock().tickOf(headerStamp(m)), clock().dt_s());
       } catch (const std::invalid_argument&) {
         return true;  // not on the grid: keep it, the analysis will say so
       }
@@ -163,14 +128,7 @@ class MissionRecorderNode : public NodeBase {
     const std::lock_guard<std::mutex> lock(mutex());
     bool changed = false;
     for (const auto& st : array->status) {
-      auto& last = diagnostics_[st.name];
-      const double t = array->header.stamp.toSec();
-      if (last.level != st.level || last.message != st.message || t - last.t_s >= 60.0) {
-        changed = true;
-        last.level = st.level;
-        last.message = st.message;
-        last.t_s = t;
-      }
+      changed |= status_filter_.keep(st.name, st.level, st.message, array->header.stamp.toSec());
     }
     return changed;
   }
@@ -196,14 +154,9 @@ class MissionRecorderNode : public NodeBase {
     }
   }
 
-  struct LastStatus {
-    std::int8_t level = -1;
-    std::string message;
-    double t_s = -1e300;
-  };
   rosbag::Bag bag_;
   std::string profile_;
-  std::map<std::string, LastStatus> diagnostics_;
+  StatusChangeFilter status_filter_;
   ros::Time start_;
   std::vector<std::unique_ptr<ros::Subscriber>> subs_;
   std::map<std::string, long> counts_;
@@ -211,4 +164,4 @@ class MissionRecorderNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(MissionRecorderNode)
+ADCS_NODE(MissionRecorderNode, names::kMissionRecorder)

@@ -1,17 +1,22 @@
 #include "node_base.h"
 
-#include <chrono>
+#include <std_msgs/String.h>
+
 #include <cmath>
 #include <map>
-#include <sstream>
 
+#include "cubesat_adcs/bridge/ros_param_source.h"
 #include "cubesat_adcs/core/common/epoch.h"
-#include "cubesat_adcs/nodes/ros_param_source.h"
 
 namespace adcs::nodes {
 
 double wallNow_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::map<std::string, NodeFactory>& nodeFactories() {
+  static std::map<std::string, NodeFactory> factories;
+  return factories;
 }
 
 void reportStartupFailure(const std::string& node, const std::string& reason) {
@@ -21,40 +26,13 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
   }
 }
 
-void InputHealth::report(diagnostic_updater::DiagnosticStatusWrapper& stat) const {
-  if (stale) {
-    std::ostringstream os;
-    os.precision(1);
-    os << std::fixed << "inputs stale: nothing received for " << stale_for_s << " s (wall clock)";
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, os.str());
-  } else if (rejected != 0 || untrusted != 0) {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                 untrusted != 0 ? "ignored messages from untrusted publishers"
-                                : "rejected malformed input messages");
-  } else {
-    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "inputs ok");
-  }
-  stat.add("accepted messages", accepted);
-  stat.add("rejected messages", rejected);
-  stat.add("untrusted messages", untrusted);
-  stat.add("last rejection", last_error.empty() ? "none" : last_error);
-  stat.add("last untrusted publisher", last_untrusted.empty() ? "none" : last_untrusted);
-  stat.add("stale", stale);
+std::chrono::steady_clock::time_point steadyTimePoint(double wall_s) {
+  return std::chrono::steady_clock::time_point(
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(wall_s)));
 }
 
 namespace {
-
-std::vector<std::string> namespacesOf(NodeSide side) {
-  std::vector<std::string> ns;
-  auto add = [&](const auto& list) {
-    for (const char* n : list) {
-      if (std::find(ns.begin(), ns.end(), n) == ns.end()) ns.emplace_back(n);
-    }
-  };
-  if (side != NodeSide::kOnboard) add(names::kPlantNamespaces);
-  if (side != NodeSide::kPlant) add(names::kOnboardNamespaces);
-  return ns;
-}
 
 /// Which node publishes each input topic of the graph.
 const std::map<std::string, const char*>& publisherOfTopic() {
@@ -72,39 +50,10 @@ const std::map<std::string, const char*>& publisherOfTopic() {
 
 }  // namespace
 
-MapParamSource loadRosParams(const ros::NodeHandle& nh, NodeSide side) {
-  std::string dir;
-  if (!nh.getParam(names::kConfigDirParam, dir)) {
-    throw ConfigError(std::string(names::kConfigDirParam) +
-                      ": missing (the directory of config/*.yaml; launch/config.launch sets it)");
-  }
-  std::vector<std::string> optional;
-  if (side != NodeSide::kOnboard) optional.emplace_back(configSideName(ConfigSide::kPlant));
-  if (side != NodeSide::kPlant) optional.emplace_back(configSideName(ConfigSide::kOnboard));
-  return RosParamSource(nh, namespacesOf(side), dir, optional);
-}
-
-ReadyAnnouncer::ReadyAnnouncer(ros::NodeHandle& nh, std::string name,
-                               std::vector<ros::Subscriber*> inputs)
-    : name_(std::move(name)), inputs_(std::move(inputs)) {
-  pub_ = nh.advertise<std_msgs::String>(names::kReady, 1, true);
-  timer_ = nh.createWallTimer(ros::WallDuration(0.05), &ReadyAnnouncer::check, this);
-}
-
-void ReadyAnnouncer::check(const ros::WallTimerEvent&) {
-  for (const ros::Subscriber* s : inputs_) {
-    if (s->getNumPublishers() == 0) return;
-  }
-  std_msgs::String m;
-  m.data = name_;
-  pub_.publish(m);
-  timer_.stop();
-}
-
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh, "/" + name_) {
-  params_ = loadRosParams(nh_, side);
+  params_ = loadSideParams(nh_, side != NodeSide::kOnboard, side != NodeSide::kPlant);
   if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
   if (side != NodeSide::kPlant) onboard_ = loadOnboardConfig(params_);
   const std::string epoch = plant_ ? plant_->mission.epoch_utc : onboard_->epoch_utc;
@@ -119,8 +68,7 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
                       ": must be a positive number of wall seconds");
   }
   diagnostics_.setHardwareID("cubesat_adcs/" + name_);
-  diagnostics_.add("inputs",
-                   [this](diagnostic_updater::DiagnosticStatusWrapper& s) { health_.report(s); });
+  addStatus("inputs", [this] { return health_.report(); });
   stale_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(1.0, stale_after_s_ / 2.0)),
                                      &NodeBase::checkStale, this);
 }
@@ -146,6 +94,44 @@ void NodeBase::untrusted(const std::string& topic, const std::string& publisher)
   health_.last_untrusted = publisher + " on " + topic;
   ROS_WARN_THROTTLE(5.0, "%s: ignored %s from %s, not the configured publisher (%ld so far)",
                     name_.c_str(), topic.c_str(), publisher.c_str(), health_.untrusted);
+}
+
+void NodeBase::addStatus(const std::string& task, std::function<StatusReport()> report) {
+  diagnostics_.add(task,
+                   [report = std::move(report)](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+                     const StatusReport r = report();
+                     using diagnostic_msgs::DiagnosticStatus;
+                     stat.summary(r.level == StatusReport::Level::kOk     ? DiagnosticStatus::OK
+                                  : r.level == StatusReport::Level::kWarn ? DiagnosticStatus::WARN
+                                                                          : DiagnosticStatus::ERROR,
+                                  r.summary);
+                     for (const auto& [key, value] : r.values) stat.add(key, value);
+                   });
+}
+
+void NodeBase::endGraphAfter(double wall_s) {
+  end_timer_ = nh_.createWallTimer(
+      ros::WallDuration(wall_s), [](const ros::WallTimerEvent&) { ros::shutdown(); }, true);
+}
+
+ReadyAnnouncer::ReadyAnnouncer(ros::NodeHandle& nh, std::string name,
+                               std::vector<ros::Subscriber*> inputs)
+    : name_(std::move(name)), inputs_(std::move(inputs)) {
+  pub_ = nh.advertise<std_msgs::String>(names::kReady, 1, true);
+  timer_ = nh.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) {
+    if (!connected(inputs_)) return;
+    std_msgs::String m;
+    m.data = name_;
+    pub_.publish(m);
+    timer_.stop();
+  });
+}
+
+bool ReadyAnnouncer::connected(const std::vector<ros::Subscriber*>& inputs) {
+  for (const ros::Subscriber* s : inputs) {
+    if (s->getNumPublishers() == 0) return false;
+  }
+  return true;
 }
 
 void NodeBase::announceWhenConnected() {

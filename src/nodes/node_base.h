@@ -6,135 +6,59 @@
 //
 // Threads: a standalone node spins one thread, so its callbacks never overlap. In one
 // nodelet manager the callbacks of a node can run on several worker threads: each node
-// serialises its own callbacks with NodeBase::mutex() (Input callbacks, timers and services
-// all take it), and nodes share no state.
+// serialises its own callbacks with NodeBase::mutex() (inputs, timers and services all take
+// it), and nodes share no state.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
-#include <std_msgs/String.h>
 
+#include <array>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <tuple>
 #include <vector>
 
+#include "cubesat_adcs/bridge/msg_conversions.h"
+#include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/bridge/tick_clock.h"
+#include "cubesat_adcs/core/common/status_report.h"
+#include "cubesat_adcs/core/common/tick_join.h"
 #include "cubesat_adcs/core/fsw/onboard_config.h"
 #include "cubesat_adcs/core/fsw/stages.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
 #include "cubesat_adcs/core/plant/stages.h"
-#include "cubesat_adcs/nodes/msg_conversions.h"
-#include "cubesat_adcs/nodes/names.h"
-#include "cubesat_adcs/nodes/tick_clock.h"
 
 namespace adcs::nodes {
 
+using namespace adcs::bridge;  // the nodes speak through the bridge's conversions
+
+/// Seconds of the steady clock (wall time for timeouts, pacing and statistics).
 double wallNow_s();
+std::chrono::steady_clock::time_point steadyTimePoint(double wall_s);
 
 /// Which configuration a node reads: the plant's view (simulator side), the flight
 /// software's (on-board side), or both (ground support: monitor, recorder).
 enum class NodeSide { kPlant, kOnboard, kGround };
 
-/// Counts of what a node accepted and rejected, reported through diagnostics.
-struct InputHealth {
-  long accepted = 0;
-  long rejected = 0;
-  long untrusted = 0;  ///< messages from a publisher other than the configured one
-  std::string last_error;
-  std::string last_untrusted;
-  double last_input_wall_s = 0.0;  ///< 0: nothing received yet
-  bool stale = false;              ///< set by the watchdog
-  double stale_for_s = 0.0;
-  void report(diagnostic_updater::DiagnosticStatusWrapper& stat) const;
-};
-
-class NodeBase;
-
-/// The configuration a node of `side` reads from the parameter server: the side's
-/// namespaces (names.h) and its optional override tree. Throws ConfigError naming the key.
-MapParamSource loadRosParams(const ros::NodeHandle& nh, NodeSide side);
-
-/// Announces this node's name on the latched topic adcs/ready once every watched subscriber
-/// has at least one publisher; the truth starts ticking when every required node has.
+/// Announces `name` on the latched topic adcs/ready once every watched subscriber has at
+/// least one publisher; the truth starts ticking when every required node has.
 class ReadyAnnouncer {
  public:
   ReadyAnnouncer(ros::NodeHandle& nh, std::string name, std::vector<ros::Subscriber*> inputs);
+  /// True when every watched subscriber has a publisher.
+  static bool connected(const std::vector<ros::Subscriber*>& inputs);
 
  private:
-  void check(const ros::WallTimerEvent&);
   std::string name_;
   std::vector<ros::Subscriber*> inputs_;
   ros::Publisher pub_;
   ros::WallTimer timer_;
-};
-
-/// One subscribed topic. Each message is checked before it goes on: the publisher must be
-/// the trusted one (NodeBase::trustedPublisher), the stamp on the tick grid, newer than the
-/// last tick accepted on this topic and at most max_lead ticks after it, and every field
-/// valid (fromMsg). Rejections are counted in the node's InputHealth and never delivered.
-/// Deliver gets the tick and the converted core struct, with the node's mutex held.
-template <class Msg, class Core>
-class Input {
- public:
-  using Convert = std::function<Core(const Msg&)>;
-  using Deliver = std::function<void(long, Core&&)>;
-  Input(NodeBase& node, const std::string& topic, std::uint32_t queue, Convert convert,
-        Deliver deliver);
-  ros::Subscriber& subscriber() { return sub_; }
-  long lastTick() const { return last_; }
-
- private:
-  void onMessage(const ros::MessageEvent<const Msg>& event);
-  NodeBase& node_;
-  std::string topic_;
-  std::string trusted_;
-  Convert convert_;
-  Deliver deliver_;
-  long last_ = -1;
-  ros::Subscriber sub_;
-};
-
-/// Joins one value per input for the same tick and calls back when a tick is complete;
-/// incomplete older ticks are dropped then (an exact-time synchroniser over validated core
-/// structs). At most max_pending ticks are kept.
-template <class... Ts>
-class TickJoin {
- public:
-  using Callback = std::function<void(long, const Ts&...)>;
-  explicit TickJoin(Callback callback, std::size_t max_pending = 1000)
-      : callback_(std::move(callback)), max_pending_(max_pending) {}
-
-  template <std::size_t I, class V>
-  void add(long k, V&& value) {
-    auto& entry = pending_[k];
-    std::get<I>(entry) = std::forward<V>(value);
-    if (complete(entry, std::index_sequence_for<Ts...>{})) {
-      auto ready = std::move(entry);
-      pending_.erase(pending_.begin(), pending_.upper_bound(k));
-      fire(k, ready, std::index_sequence_for<Ts...>{});
-      return;
-    }
-    while (pending_.size() > max_pending_) pending_.erase(pending_.begin());
-  }
-
- private:
-  using Entry = std::tuple<std::optional<Ts>...>;
-  template <std::size_t... I>
-  static bool complete(const Entry& e, std::index_sequence<I...>) {
-    return (std::get<I>(e).has_value() && ...);
-  }
-  template <std::size_t... I>
-  void fire(long k, const Entry& e, std::index_sequence<I...>) {
-    callback_(k, *std::get<I>(e)...);
-  }
-  Callback callback_;
-  std::size_t max_pending_;
-  std::map<long, Entry> pending_;
 };
 
 class NodeBase {
@@ -166,22 +90,76 @@ class NodeBase {
   const OnboardConfig& onboard() const { return *onboard_; }
   const MapParamSource& params() const { return params_; }
 
-  template <class Msg, class Core>
-  std::unique_ptr<Input<Msg, Core>> input(const std::string& topic, std::uint32_t queue,
-                                          typename Input<Msg, Core>::Convert convert,
-                                          typename Input<Msg, Core>::Deliver deliver) {
-    auto in = std::make_unique<Input<Msg, Core>>(*this, topic, queue, std::move(convert),
-                                                 std::move(deliver));
-    inputs_.push_back(&in->subscriber());
-    return in;
+  /// A gated per-tick input on `topic`: deliver(k, core struct) for each message that passes
+  /// the gate, with the node's mutex held. The gate: the publisher must be the trusted one
+  /// (trustedPublisher), the stamp on the tick grid and accepted by the topic's TickGate,
+  /// and every field valid (fromTickMsg). Rejections are counted in health() and never
+  /// delivered.
+  template <class Msg, class F>
+  ros::Subscriber& subscribeTicks(const std::string& topic, F&& deliver) {
+    auto gate = std::make_shared<TickGate>();
+    owned_.push_back(gate);
+    ros::SubscribeOptions options;
+    options.template initByFullCallbackType<const ros::MessageEvent<const Msg>&>(
+        topic, names::kTickQueue,
+        [this, topic, trusted = trustedPublisher(topic), gate = gate.get(),
+         deliver = std::forward<F>(deliver)](const ros::MessageEvent<const Msg>& event) {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          health_.last_input_wall_s = wallNow_s();
+          if (!trusted.empty() && event.getPublisherName() != trusted) {
+            untrusted(topic, event.getPublisherName());
+            return;
+          }
+          try {
+            const long k = clock().tickOf(event.getConstMessage()->header.stamp);
+            gate->check(k);
+            CoreOf<Msg> core = fromTickMsg(*event.getConstMessage(), clock());
+            gate->accepted(k);
+            deliver(k, std::move(core));
+          } catch (const std::invalid_argument& e) {
+            reject(topic, e);
+          }
+        });
+    options.transport_hints = ros::TransportHints().tcpNoDelay();
+    auto sub = std::make_shared<ros::Subscriber>(nh_.subscribe(options));
+    owned_.push_back(sub);
+    watchConnection(sub.get());
+    return *sub;
   }
-  /// Also wait for this subscriber (one not made with input()) before announcing.
+  /// Gated inputs on `topics` (one message type each, in order) joined by tick: callback(k,
+  /// core structs...) once every input of tick k has arrived.
+  template <class... Msgs, class F>
+  void joinTicks(const std::array<const char*, sizeof...(Msgs)>& topics, F&& callback) {
+    joinTicksOf<Msgs...>(topics, std::forward<F>(callback), std::index_sequence_for<Msgs...>{});
+  }
+  /// One tick's stage call: counted accepted, or rejected naming the tick when the stage
+  /// refuses its inputs (std::invalid_argument); then the diagnostics at their own rate.
+  template <class F>
+  void runTick(long k, F&& stage_call) {
+    try {
+      stage_call();
+      ++health_.accepted;
+    } catch (const std::invalid_argument& e) {
+      reject("tick " + std::to_string(k), e);
+    }
+    diagnostics_.update();
+  }
+  /// A diagnostic task "<node>: <task>" whose content the core states.
+  void addStatus(const std::string& task, std::function<StatusReport()> report);
+  /// A per-tick output (queue names::kTickQueue).
+  template <class Msg>
+  ros::Publisher advertiseTick(const std::string& topic) {
+    return nh_.advertise<Msg>(topic, names::kTickQueue);
+  }
+  /// True when every watched input has at least one publisher.
+  bool inputsConnected() const { return ReadyAnnouncer::connected(inputs_); }
+  /// Shut the process's ROS down after `wall_s` seconds (the truth, at the end of a run).
+  void endGraphAfter(double wall_s);
+  /// Also wait for this subscriber before announcing.
   void watchConnection(ros::Subscriber* s) { inputs_.push_back(s); }
   /// Announce on adcs/ready once every input has a publisher (call after the inputs and
   /// publishers exist); the truth starts ticking when every required node has.
   void announceWhenConnected();
-  /// Once per processed tick: diagnostics at their own (sim-time) rate.
-  void tickDone() { diagnostics_.update(); }
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;
@@ -193,13 +171,24 @@ class NodeBase {
   InputHealth health_;
 
  private:
+  template <class... Msgs, class F, std::size_t... I>
+  void joinTicksOf(const std::array<const char*, sizeof...(Msgs)>& topics, F&& callback,
+                   std::index_sequence<I...>) {
+    auto join = std::make_shared<TickJoin<CoreOf<Msgs>...>>(std::forward<F>(callback));
+    owned_.push_back(join);
+    (subscribeTicks<Msgs>(
+         topics[I],
+         [j = join.get()](long k, CoreOf<Msgs>&& v) { j->template add<I>(k, std::move(v)); }),
+     ...);
+  }
   void checkStale(const ros::WallTimerEvent&);
 
   std::mutex mutex_;
   std::string trusted_override_, manager_;
   std::vector<ros::Subscriber*> inputs_;
+  std::vector<std::shared_ptr<void>> owned_;  ///< the subscribers, gates and joins made above
   double stale_after_s_ = 3.0;
-  ros::WallTimer stale_timer_;
+  ros::WallTimer stale_timer_, end_timer_;
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
 
@@ -232,62 +221,24 @@ class NodeletOf : public nodelet::Nodelet {
 };
 
 using NodeFactory = std::unique_ptr<NodeBase> (*)(ros::NodeHandle, ros::NodeHandle);
-
-// ------------------------------------------------------------------ Input implementation
-template <class Msg, class Core>
-Input<Msg, Core>::Input(NodeBase& node, const std::string& topic, std::uint32_t queue,
-                        Convert convert, Deliver deliver)
-    : node_(node),
-      topic_(topic),
-      trusted_(node.trustedPublisher(topic)),
-      convert_(std::move(convert)),
-      deliver_(std::move(deliver)) {
-  ros::SubscribeOptions options;
-  options.template initByFullCallbackType<const ros::MessageEvent<const Msg>&>(
-      topic, queue, [this](const ros::MessageEvent<const Msg>& e) { onMessage(e); });
-  options.transport_hints = ros::TransportHints().tcpNoDelay();
-  sub_ = node.nodeHandle().subscribe(options);
-}
-
-template <class Msg, class Core>
-void Input<Msg, Core>::onMessage(const ros::MessageEvent<const Msg>& event) {
-  const std::lock_guard<std::mutex> lock(node_.mutex());
-  node_.health().last_input_wall_s = wallNow_s();
-  if (!trusted_.empty() && event.getPublisherName() != trusted_) {
-    node_.untrusted(topic_, event.getPublisherName());
-    return;
-  }
-  const Msg& msg = *event.getConstMessage();
-  try {
-    const long k = node_.clock().tickOf(msg.header.stamp);
-    if (k <= last_) {
-      throw BadMessage("header.stamp: tick " + std::to_string(k) +
-                       " is stale or repeated (last accepted " + std::to_string(last_) + ")");
-    }
-    // The reference is this input's own last tick, not the node's /clock: under load a
-    // node's sim clock can lag the data by tens of ticks.
-    constexpr long kMaxLeadTicks = 1000;
-    if (last_ >= 0 && k > last_ + kMaxLeadTicks) {
-      throw BadMessage("header.stamp: tick " + std::to_string(k) +
-                       " is in the future (last accepted " + std::to_string(last_) + ")");
-    }
-    Core core = convert_(msg);
-    last_ = k;
-    deliver_(k, std::move(core));
-  } catch (const std::invalid_argument& e) {
-    node_.reject(topic_, e);
-  }
+/// Every node of the library by name (names.h), for adcs_graph and the standalone mains;
+/// ADCS_NODE registers each.
+std::map<std::string, NodeFactory>& nodeFactories();
+template <class Node>
+bool registerNode(const char* name) {
+  nodeFactories()[name] = [](ros::NodeHandle nh, ros::NodeHandle pnh) -> std::unique_ptr<NodeBase> {
+    return std::make_unique<Node>(nh, pnh);
+  };
+  return true;
 }
 
 }  // namespace adcs::nodes
 
-/// Defines the nodelet class <Class>Nodelet (exported to pluginlib) and the factory
-/// make<Class> used by the standalone executable.
-#define ADCS_NODE(Class)                                                           \
-  namespace adcs::nodes {                                                          \
-  std::unique_ptr<NodeBase> make##Class(ros::NodeHandle nh, ros::NodeHandle pnh) { \
-    return std::make_unique<Class>(nh, pnh);                                       \
-  }                                                                                \
-  class Class##let : public NodeletOf<Class> {};                                   \
-  }                                                                                \
+/// Defines the nodelet class <Class>let (exported to pluginlib) and registers the node
+/// under `name` in nodeFactories() for the standalone executables and adcs_graph.
+#define ADCS_NODE(Class, name)                                        \
+  namespace adcs::nodes {                                             \
+  class Class##let : public NodeletOf<Class> {};                      \
+  static const bool k##Class##Registered = registerNode<Class>(name); \
+  }                                                                   \
   PLUGINLIB_EXPORT_CLASS(adcs::nodes::Class##let, nodelet::Nodelet)

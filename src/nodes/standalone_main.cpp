@@ -1,5 +1,5 @@
 // Standalone entry point of one node (one process each, the HIL picture). The node is chosen
-// at compile time (ADCS_NODE_NAME, ADCS_NODE_FACTORY from CMakeLists.txt). A configuration
+// at compile time (ADCS_NODE_NAME from CMakeLists.txt, its name in names.h). A configuration
 // error stops the process with a message naming the parameter and exit status 1; otherwise
 // the exit status is the node's (truth_dynamics: 3 when the mission was aborted).
 #include <ros/ros.h>
@@ -8,10 +8,6 @@
 
 #include "node_base.h"
 
-namespace adcs::nodes {
-std::unique_ptr<NodeBase> ADCS_NODE_FACTORY(ros::NodeHandle nh, ros::NodeHandle pnh);
-}
-
 int main(int argc, char** argv) {
   // Line-buffered output, so progress and transitions reach a log file as they happen.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -19,7 +15,7 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<adcs::nodes::NodeBase> node;
   try {
-    node = adcs::nodes::ADCS_NODE_FACTORY(nh, pnh);
+    node = adcs::nodes::nodeFactories().at(ADCS_NODE_NAME)(nh, pnh);
   } catch (const std::exception& e) {
     adcs::nodes::reportStartupFailure(ADCS_NODE_NAME, e.what());
     return 1;

@@ -18,10 +18,11 @@
 #include "cubesat_adcs/ModeStatus.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/TruthState.h"
+#include "cubesat_adcs/bridge/ros_param_source.h"
+#include "cubesat_adcs/core/common/epoch.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/mission/statistics.h"
-#include "cubesat_adcs/core/common/epoch.h"
 #include "node_base.h"
 
 namespace adcs::nodes {
@@ -33,7 +34,7 @@ class GraphMatchesSim : public ::testing::Test {
  protected:
   void SetUp() override {
     ros::NodeHandle nh, pnh("~");
-    config_ = loadRosParams(nh, NodeSide::kGround);
+    config_ = loadSideParams(nh, true, true);
     plant_ = loadPlantConfig(config_);
     flight_ = loadOnboardConfig(config_);
     std::string actuators;

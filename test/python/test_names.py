@@ -1,4 +1,4 @@
-"""The launch files against include/cubesat_adcs/nodes/names.h, without a ROS master.
+"""The launch files against include/cubesat_adcs/bridge/names.h, without a ROS master.
 
 names.h holds every ROS name of the graph; launch/*.launch and test/integration/*.test
 (roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
@@ -61,7 +61,7 @@ import xml.parsers.expat as expat
 import yaml
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
-NAMES_H = os.path.join(ROOT, 'include', 'cubesat_adcs', 'nodes', 'names.h')
+NAMES_H = os.path.join(ROOT, 'include', 'cubesat_adcs', 'bridge', 'names.h')
 PLUGINS_XML = os.path.join(ROOT, 'nodelet_plugins.xml')
 CONFIG_DIR = os.path.join(ROOT, 'config')
 PACKAGE = 'cubesat_adcs'

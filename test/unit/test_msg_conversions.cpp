@@ -6,13 +6,13 @@
 #include <cmath>
 #include <limits>
 
+#include "cubesat_adcs/bridge/msg_conversions.h"
+#include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/common/rotations.h"
-#include "cubesat_adcs/nodes/msg_conversions.h"
-#include "cubesat_adcs/nodes/names.h"
 
-namespace adcs::nodes {
+namespace adcs::bridge {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -348,4 +348,4 @@ TEST(TickClockTest, StampsAreOnTheGrid) {
 }
 
 }  // namespace
-}  // namespace adcs::nodes
+}  // namespace adcs::bridge

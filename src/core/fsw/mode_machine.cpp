@@ -1,6 +1,7 @@
 #include "cubesat_adcs/core/fsw/mode_machine.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -455,6 +456,13 @@ std::string ModeMachine::toDot() {
   }
   os << "}\n";
   return os.str();
+}
+
+std::string describe(const Transition& t, bool commanded) {
+  char time[32];
+  std::snprintf(time, sizeof(time), "t=%8.1f s", t.t_s);
+  return std::string(time) + "  " + modeName(t.from) + " -> " + modeName(t.to) +
+         (commanded ? " (commanded)" : "") + ": " + t.reason;
 }
 
 }  // namespace adcs

@@ -28,6 +28,47 @@ AttitudeEstimate EstimatorStage::update(long k, const GyroMeasurement& gyro,
   return e;
 }
 
+StatusReport EstimatorStage::report() const {
+  const AttitudeEstimate& e = estimator_.estimate();
+  StatusReport r(e.attitude_valid ? StatusReport::Level::kOk : StatusReport::Level::kWarn,
+                 e.attitude_source == AttitudeSource::STAR_TRACKER       ? "star tracker"
+                 : e.attitude_source == AttitudeSource::GYRO_PROPAGATION ? "gyro propagation"
+                                                                         : "no attitude");
+  r.add("time since fix [s]", e.time_since_fix_s)
+      .add("rejected star fixes", estimator_.rejectedFixCount());
+  return r;
+}
+
+EstimatorInputQueue::EstimatorInputQueue(int wait_ticks) : wait_ticks_(wait_ticks) {
+  if (wait_ticks < 0) throw std::invalid_argument("wait_ticks: must not be negative");
+}
+
+void EstimatorInputQueue::addSensors(long k, const GyroMeasurement& gyro,
+                                     const StarTrackerMeasurement& star) {
+  pending_.emplace(k, std::make_pair(gyro, star));
+}
+
+std::optional<EstimatorInput> EstimatorInputQueue::next(long last_tick) {
+  while (!delivered_.empty() && delivered_.begin()->first < last_tick) {
+    delivered_.erase(delivered_.begin());
+  }
+  if (pending_.empty()) return std::nullopt;
+  EstimatorInput in;
+  in.tick = pending_.begin()->first;
+  in.T_p_previous_B = last_T_p_B_;
+  const auto it = delivered_.find(in.tick - 1);
+  if (it != delivered_.end()) {
+    in.T_p_previous_B = it->second;
+  } else if (last_tick >= 0 && static_cast<long>(pending_.size()) <= wait_ticks_) {
+    return std::nullopt;  // the previous tick's command is still on its way
+  }
+  in.gyro = pending_.begin()->second.first;
+  in.star = pending_.begin()->second.second;
+  pending_.erase(pending_.begin());
+  last_T_p_B_ = in.T_p_previous_B;
+  return in;
+}
+
 ModeStage::ModeStage(const OnboardConfig& c, ActuatorConfig actuators)
     : manager_(c.modes, c.control, c.spacecraft.inertia_B, c.jets, c.wheels, actuators,
                c.fault_detection, c.control_period_s,
@@ -41,7 +82,20 @@ ModeOutput ModeStage::update(long k, const AttitudeEstimate& estimate,
   if (last_tick_ < 0 && k > 0) out.resumed = manager_.resume(estimate, wheels.h_rw_Nms);
   out.command = manager_.update(estimate, wheels.h_rw_Nms);
   last_tick_ = k;
+  ++ticks_;
+  last_t_s_ = estimate.t_s;
+  last_error_rad_ = out.command.error_angle_rad;
   return out;
+}
+
+StatusReport ModeStage::report() const {
+  const Mode m = manager_.mode();
+  StatusReport r(m == Mode::SAFE ? StatusReport::Level::kWarn : StatusReport::Level::kOk,
+                 modeName(m));
+  r.add("time in mode [s]", manager_.machine().timeInMode(last_t_s_))
+      .add("error angle [deg]", last_error_rad_ * kRadToDeg)
+      .add("actuator fault detected", manager_.stuckJetDetector().faultDetected());
+  return r;
 }
 
 AllocatorStage::AllocatorStage(const OnboardConfig& c)
@@ -72,7 +126,40 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   out.command.propellant_rate_kg_s = out.detail.propellant_rate_kg_s;
   propellant_kg_ += out.detail.propellant_rate_kg_s * dt_;
   last_tick_ = k;
+  for (const std::string& event : out.fault_events) {
+    event_log_.push_back("t=" + std::to_string(k * dt_) + " s: " + event);
+  }
   return out;
+}
+
+StatusReport AllocatorStage::healthReport() const {
+  std::string jets, wheels;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (allocator_.jetsStuckOn()[i]) jets += " jet_" + std::to_string(i + 1);
+    if (allocator_.wheelsFailed()[i]) wheels += " rw_" + std::to_string(i + 1);
+  }
+  StatusReport r;
+  if (jets.empty() && wheels.empty()) {
+    r = StatusReport(StatusReport::Level::kOk, "all actuators healthy");
+  } else {
+    r = StatusReport(
+        allocator_.wheelsUsable() ? StatusReport::Level::kWarn : StatusReport::Level::kError,
+        "accommodating actuator faults:" + jets + wheels);
+  }
+  r.add("jets stuck open", jets.empty() ? "none" : jets.substr(1))
+      .add("wheels failed", wheels.empty() ? "none" : wheels.substr(1))
+      .add("wheels usable", allocator_.wheelsUsable())
+      .add("stuck-jet threshold [N m]", fdir_.jets().threshold_Nm());
+  for (std::size_t i = 0; i < event_log_.size(); ++i) {
+    r.add("event " + std::to_string(i + 1), event_log_[i]);
+  }
+  return r;
+}
+
+StatusReport AllocatorStage::propellantReport() const {
+  StatusReport r(StatusReport::Level::kOk, "commanded propellant");
+  r.add("commanded propellant [g]", propellant_kg_ * 1e3);
+  return r;
 }
 
 }  // namespace adcs

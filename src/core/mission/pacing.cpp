@@ -24,8 +24,7 @@ Pacer::Pacer(double control_period_s, double realtime_factor, double jitter_limi
           "control_period_s must be positive");
   require(std::isfinite(realtime_factor) && realtime_factor > 0.0,
           "realtime_factor must be positive");
-  require(std::isfinite(jitter_limit_s) && jitter_limit_s > 0.0,
-          "jitter_limit_s must be positive");
+  require(std::isfinite(jitter_limit_s) && jitter_limit_s > 0.0, "jitter_limit_s must be positive");
   require(late_command_limit >= 0, "late_command_limit must not be negative");
 }
 
@@ -52,8 +51,8 @@ PacingReport Pacer::report() const {
   }
   char why[200] = "";
   if (r.jitter_p99_us > jitter_limit_s_ * 1e6) {
-    std::snprintf(why, sizeof(why), "tick start jitter p99 %.0f us above %.0f us",
-                  r.jitter_p99_us, jitter_limit_s_ * 1e6);
+    std::snprintf(why, sizeof(why), "tick start jitter p99 %.0f us above %.0f us", r.jitter_p99_us,
+                  jitter_limit_s_ * 1e6);
   } else if (late_commands_ > late_command_limit_) {
     std::snprintf(why, sizeof(why), "%ld commands after their paced tick (limit %ld)",
                   late_commands_, late_command_limit_);

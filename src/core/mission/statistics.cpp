@@ -100,9 +100,11 @@ void MissionStatistics::add(const TickRecord& r) {
       ++st_samples_;
       if (r.star_tracker.valid) ++st_valid_;
     }
-    if (std::isfinite(r.estimation_error_rad)) estimation_error_.add(r.estimation_error_rad * kRadToDeg);
+    if (std::isfinite(r.estimation_error_rad))
+      estimation_error_.add(r.estimation_error_rad * kRadToDeg);
   }
-  s_.peak_wheel_momentum_Nms = std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
+  s_.peak_wheel_momentum_Nms =
+      std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
   s_.propellant_total_kg =
       r.truth.propellant_used_kg + r.actuators.propellant_rate_kg_s * dt_;  // after this tick
   if (slew_start_s_ < 0.0) s_.propellant_detumble_kg = s_.propellant_total_kg;
@@ -131,7 +133,8 @@ MissionSummary MissionStatistics::summary() const {
     s.pointing_duration_s = s.duration_s - slew_start_s_;
     s.propellant_pointing_kg = s.propellant_total_kg - propellant_at_slew_kg_;
     if (s.pointing_duration_s > 0.0) {
-      s.propellant_per_orbit_kg = s.propellant_pointing_kg * orbit_period_s_ / s.pointing_duration_s;
+      s.propellant_per_orbit_kg =
+          s.propellant_pointing_kg * orbit_period_s_ / s.pointing_duration_s;
     }
   }
   s.star_tracker_availability = st_samples_ ? static_cast<double>(st_valid_) / st_samples_ : 0.0;
@@ -149,12 +152,14 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
   add("  simulated                  %10.1f s (%.2f orbits of %.2f s)\n", s.duration_s,
       s.duration_s / s.orbit_period_s, s.orbit_period_s);
   if (s.detumble_time_to_1deg_s >= 0.0) {
-    add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n", s.detumble_time_to_1deg_s);
+    add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n",
+        s.detumble_time_to_1deg_s);
   } else {
     add("  detumble to |w| < 1 deg/s  not reached    (report: < 2500 s)\n");
   }
   if (s.rate_after_fine_deg_s >= 0.0) {
-    add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n", s.rate_after_fine_deg_s);
+    add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n",
+        s.rate_after_fine_deg_s);
   } else {
     add("  |w| after the fine phase   not reached    (report: ~0.03 deg/s)\n");
   }
@@ -255,7 +260,8 @@ std::string toJson(const MissionSummary& s) {
   num("pointing_error_max_deg", s.pointing_error_max_deg);
   num("propellant_total_g", s.propellant_total_kg * 1e3);
   num("propellant_detumble_g", s.propellant_detumble_kg * 1e3);
-  num("propellant_per_orbit_g", s.pointing_duration_s > 0.0 ? s.propellant_per_orbit_kg * 1e3 : NAN);
+  num("propellant_per_orbit_g",
+      s.pointing_duration_s > 0.0 ? s.propellant_per_orbit_kg * 1e3 : NAN);
   num("peak_wheel_momentum_nms", s.peak_wheel_momentum_Nms);
   num("peak_wheel_momentum_after_first_day_nms", s.peak_wheel_momentum_after_first_day_Nms);
   num("star_tracker_availability", s.star_tracker_availability);
@@ -273,12 +279,34 @@ std::string toJson(const MissionSummary& s) {
                   "%s{\"peak_wheel_momentum_nms\": %.6g, \"H_N_mean_nms\": %.6g, ", i ? ", " : "",
                   d.peak_wheel_momentum_Nms, d.H_N_mean_Nms);
     out += buf;
-    std::snprintf(buf, sizeof(buf), "\"H_N_max_nms\": %.6g, \"propellant_g\": %.6g}",
-                  d.H_N_max_Nms, d.propellant_used_kg * 1e3);
+    std::snprintf(buf, sizeof(buf), "\"H_N_max_nms\": %.6g, \"propellant_g\": %.6g}", d.H_N_max_Nms,
+                  d.propellant_used_kg * 1e3);
     out += buf;
   }
   out += "]}";
   return out;
+}
+
+std::string formatProgress(const std::string& title, double t_s, double t_end_s, Mode mode,
+                           double error_rad, double omega_rad_s, double sim_per_wall) {
+  char what[64], line[256];
+  if (std::isfinite(error_rad)) {
+    std::snprintf(what, sizeof(what), "error %9.4f deg", error_rad * kRadToDeg);
+  } else {
+    std::snprintf(what, sizeof(what), "|w| %9.4f deg/s", omega_rad_s * kRadToDeg);
+  }
+  std::snprintf(line, sizeof(line), "[%s] t = %8.1f / %.1f s  mode %-15s  %s  %.0fx real time\n",
+                title.c_str(), t_s, t_end_s, modeName(mode), what, sim_per_wall);
+  return line;
+}
+
+std::string formatGraphFooter(long seen, long ticks, double sim_s, double wall_s) {
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "  ticks seen by the monitor  %10ld of %ld\n  speed                      %10.0f "
+                "sim-s per wall-s (%.1f s wall)\n",
+                seen, ticks, sim_s / std::max(wall_s, 1e-9), wall_s);
+  return text;
 }
 
 }  // namespace adcs

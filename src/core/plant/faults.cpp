@@ -195,4 +195,17 @@ FaultSchedule loadFaultSchedule(const ParamReader& mission) {
   return s;
 }
 
+StatusReport FaultSchedule::report(double t_s) const {
+  const std::vector<Fault> active = activeAt(t_s);
+  std::string list;
+  for (const Fault& f : active) list += (list.empty() ? "" : "; ") + f.describe();
+  StatusReport r(active.empty() ? StatusReport::Level::kOk : StatusReport::Level::kWarn,
+                 active.empty() ? "no active fault" : "injected fault active: " + list);
+  r.add("scheduled faults", faults_.size()).add("active faults", active.size());
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    r.add("fault " + std::to_string(i + 1), faults_[i].describe());
+  }
+  return r;
+}
+
 }  // namespace adcs

@@ -102,8 +102,20 @@ StarTrackerMeasurement StarTrackerStage::measure(const TruthSample& truth) {
   // so the sample sequence does not depend on the control rate.
   if (truth.tick % ticks_per_sample_ != 0) return StarTrackerMeasurement{};
   tracker_.setBlackout(truth.sensor_faults.star_tracker_blackout);
-  return tracker_.measure(truth.state.A_BN, truth.environment.sun_dir_N,
-                          truth.environment.orbit.r_N);
+  const StarTrackerMeasurement m =
+      tracker_.measure(truth.state.A_BN, truth.environment.sun_dir_N, truth.environment.orbit.r_N);
+  ++(m.valid ? valid_ : blinded_);
+  return m;
+}
+
+StatusReport StarTrackerStage::report() const {
+  const bool blackout = tracker_.blackout();
+  StatusReport r(blackout ? StatusReport::Level::kWarn : StatusReport::Level::kOk,
+                 blackout        ? "blackout (injected fault)"
+                 : blinded_ == 0 ? "tracking"
+                                 : "blinded at times");
+  r.add("valid samples", valid_).add("blinded samples", blinded_);
+  return r;
 }
 
 }  // namespace adcs

@@ -106,6 +106,8 @@ struct Transition {
   double t_s;
   std::string reason;
 };
+/// "t=<t_s> s  FROM -> TO[ (commanded)]: reason", as the logs and the monitor print it.
+std::string describe(const Transition& t, bool commanded);
 
 /// What a guard sees: the inputs plus the machine's timers at this update.
 struct GuardContext {

@@ -6,11 +6,13 @@
 // actuator command of tick k.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/fsw/allocator.h"
 #include "cubesat_adcs/core/fsw/estimator.h"
 #include "cubesat_adcs/core/fsw/fault_detection.h"
@@ -33,11 +35,42 @@ class EstimatorStage {
 
   long lastTick() const { return last_tick_; }
   const AttitudeEstimator& estimator() const { return estimator_; }
+  /// The "attitude" diagnostic: the source of the latest estimate, rejected fixes.
+  StatusReport report() const;
 
  private:
   double dt_;
   AttitudeEstimator estimator_;
   long last_tick_ = -1;
+};
+
+/// One tick's inputs to EstimatorStage::update, complete.
+struct EstimatorInput {
+  long tick = 0;
+  GyroMeasurement gyro;
+  StarTrackerMeasurement star;
+  Vec3 T_p_previous_B = Vec3::Zero();  ///< torque delivered over the previous tick [N m]
+};
+
+/// Orders the estimator's inputs when they arrive separately (the graph): each tick's sensor
+/// samples wait for the actuator command of the tick before, whose delivered torque the
+/// estimator needs, as the headless runner passes it. After wait_ticks sensor ticks are
+/// held, the oldest goes on with the last torque used (a dead allocator must not stop the
+/// estimate); the first tick never waits.
+class EstimatorInputQueue {
+ public:
+  explicit EstimatorInputQueue(int wait_ticks);
+  void addSensors(long k, const GyroMeasurement& gyro, const StarTrackerMeasurement& star);
+  void addCommand(long k, const Vec3& T_p_B) { delivered_[k] = T_p_B; }
+  /// The next tick ready for the estimator (in tick order), or none yet. `last_tick` is the
+  /// estimator's (EstimatorStage::lastTick, -1 before the first).
+  std::optional<EstimatorInput> next(long last_tick);
+
+ private:
+  int wait_ticks_;
+  std::map<long, std::pair<GyroMeasurement, StarTrackerMeasurement>> pending_;
+  std::map<long, Vec3> delivered_;  ///< T_p of the actuator command of each tick
+  Vec3 last_T_p_B_ = Vec3::Zero();
 };
 
 /// What the mode manager produced in one tick.
@@ -63,10 +96,17 @@ class ModeStage {
 
   const ModeManager& manager() const { return manager_; }
   long lastTick() const { return last_tick_; }
+  long ticks() const { return ticks_; }
+  /// Sim time of the latest tick's estimate [s] and its pointing error [rad].
+  double lastTime_s() const { return last_t_s_; }
+  double lastErrorAngle_rad() const { return last_error_rad_; }
+  /// The "mode" diagnostic: the mode (WARN in SAFE), time in it, error, fault flag.
+  StatusReport report() const;
 
  private:
   ModeManager manager_;
-  long last_tick_ = -1;
+  long last_tick_ = -1, ticks_ = 0;
+  double last_t_s_ = 0.0, last_error_rad_ = 0.0;
 };
 
 /// What the allocator produced in one tick.
@@ -90,6 +130,13 @@ class AllocatorStage {
   const AllocatorFdir& fdir() const { return fdir_; }
   double commandedPropellant_kg() const { return propellant_kg_; }
   long lastTick() const { return last_tick_; }
+  /// Every fault event so far, "t=<s> s: <event>".
+  const std::vector<std::string>& eventLog() const { return event_log_; }
+  /// The "actuator health" diagnostic: OK, WARN while accommodating faults, ERROR without
+  /// usable wheels; the events listed.
+  StatusReport healthReport() const;
+  /// The "propellant" diagnostic.
+  StatusReport propellantReport() const;
 
  private:
   double dt_;
@@ -97,6 +144,7 @@ class AllocatorStage {
   AllocatorFdir fdir_;
   double propellant_kg_ = 0.0;
   long last_tick_ = -1;
+  std::vector<std::string> event_log_;
 };
 
 }  // namespace adcs

@@ -51,7 +51,7 @@ struct MissionSummary {
   double peak_wheel_momentum_Nms = 0.0;    ///< max_i |h_i| over the run
   double star_tracker_availability = 0.0;  ///< valid samples / samples, after detumbling
   double estimation_error_mean_deg = 0.0, estimation_error_p95_deg = 0.0,
-         estimation_error_max_deg = 0.0;   ///< estimate vs truth, pointing phase
+         estimation_error_max_deg = 0.0;  ///< estimate vs truth, pointing phase
   long desaturations = 0;
   long transitions = 0;
   /// Error angle per mode in steady state: ticks more than steady_after_s after the last
@@ -69,7 +69,7 @@ struct MissionSummary {
   };
   std::vector<Day> days;
   double peak_wheel_momentum_after_first_day_Nms = 0.0;  ///< 0 for runs of a day or less
-  double H_N_start_Nms = 0.0, H_N_end_Nms = 0.0;  ///< |H_N| at the first and last tick
+  double H_N_start_Nms = 0.0, H_N_end_Nms = 0.0;         ///< |H_N| at the first and last tick
 };
 
 /// The summary as one JSON object (adcs_sim --summary-json, the campaign's metrics).
@@ -100,5 +100,14 @@ class MissionStatistics {
 
 /// Human-readable summary table (the report's numbers next to ours where it has them).
 std::string formatSummary(const MissionSummary& s, const std::string& title);
+
+/// What the graph's monitor adds to the summary: the ticks it saw of the run's and the speed
+/// (sim_s simulated in wall_s).
+std::string formatGraphFooter(long seen, long ticks, double sim_s, double wall_s);
+
+/// One progress line of a running mission: sim time of t_end_s, mode, the error angle to
+/// the target or (without one, e.g. detumbling) the body rate, and the speed.
+std::string formatProgress(const std::string& title, double t_s, double t_end_s, Mode mode,
+                           double error_rad, double omega_rad_s, double sim_per_wall);
 
 }  // namespace adcs

@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/param_source.h"
-#include "cubesat_adcs/core/plant/truth_dynamics.h"
+#include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/common/types.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
 
 namespace adcs {
 
@@ -70,6 +71,9 @@ class FaultSchedule {
   bool starTrackerBlackout(double t_s) const;
   /// Sum of the active gyro bias steps, BODY [rad/s].
   Vec3 gyroBias_rad_s(double t_s) const;
+  /// The "faults" diagnostic at t_s: WARN while a fault is active, each scheduled fault
+  /// listed.
+  StatusReport report(double t_s) const;
 
  private:
   std::vector<Fault> faults_;

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/plant/faults.h"
 #include "cubesat_adcs/core/plant/gyro.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
@@ -21,8 +22,8 @@ namespace adcs {
 /// passes these on with its state (sim/state), so every sensor applies them on exactly the
 /// tick the schedule says, whatever the order messages arrive in.
 struct SensorFaults {
-  bool star_tracker_blackout = false;    ///< no valid star-tracker output
-  Vec3 gyro_bias_rad_s = Vec3::Zero();   ///< added to the gyro output, BODY [rad/s]
+  bool star_tracker_blackout = false;   ///< no valid star-tracker output
+  Vec3 gyro_bias_rad_s = Vec3::Zero();  ///< added to the gyro output, BODY [rad/s]
 };
 
 /// The truth at the start of one tick (before the step), as sim/state carries it.
@@ -106,10 +107,13 @@ class StarTrackerStage {
   explicit StarTrackerStage(const PlantConfig& plant);
   StarTrackerMeasurement measure(const TruthSample& truth);
   const StarTrackerModel& model() const { return tracker_; }
+  /// The "availability" diagnostic: samples with and without a fix so far.
+  StatusReport report() const;
 
  private:
   StarTrackerModel tracker_;
   long ticks_per_sample_;
+  long valid_ = 0, blinded_ = 0;  ///< sample ticks with and without a fix
 };
 
 }  // namespace adcs

@@ -1,11 +1,11 @@
-#include "cubesat_adcs/nodes/tick_clock.h"
+#include "cubesat_adcs/bridge/tick_clock.h"
 
 #include <cmath>
 #include <string>
 
 #include "cubesat_adcs/core/common/param_source.h"
 
-namespace adcs::nodes {
+namespace adcs::bridge {
 
 TickClock::TickClock(double epoch_unix_s, double dt_s)
     : epoch_ns_(static_cast<std::int64_t>(std::llround(epoch_unix_s * 1e9))),
@@ -29,4 +29,4 @@ long TickClock::tickOf(const ros::Time& stamp) const {
   return static_cast<long>(d / dt_ns_);
 }
 
-}  // namespace adcs::nodes
+}  // namespace adcs::bridge

@@ -1,13 +1,14 @@
-#include "cubesat_adcs/nodes/msg_conversions.h"
+#include "cubesat_adcs/bridge/msg_conversions.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/common/rotations.h"
-#include "cubesat_adcs/nodes/names.h"
 
-namespace adcs::nodes {
+namespace adcs::bridge {
 
 // The core enums and the message constants are one definition: a change on either side
 // that breaks the correspondence does not compile.
@@ -31,6 +32,11 @@ static_assert(static_cast<int>(FaultKind::WHEEL_FAILED) == FaultMsg::WHEEL_FAILE
 static_assert(static_cast<int>(FaultKind::STAR_TRACKER_BLACKOUT) ==
               FaultMsg::STAR_TRACKER_BLACKOUT);
 static_assert(static_cast<int>(FaultKind::GYRO_BIAS_STEP) == FaultMsg::GYRO_BIAS_STEP);
+using StatusMsg = cubesat_adcs::MissionStatus;
+static_assert(static_cast<int>(RunState::kWaiting) == StatusMsg::WAITING);
+static_assert(static_cast<int>(RunState::kRunning) == StatusMsg::RUNNING);
+static_assert(static_cast<int>(RunState::kComplete) == StatusMsg::COMPLETE);
+static_assert(static_cast<int>(RunState::kAborted) == StatusMsg::ABORTED);
 using EstimateMsg = cubesat_adcs::AttitudeEstimate;
 static_assert(static_cast<int>(AttitudeSource::NONE) == EstimateMsg::SOURCE_NONE);
 static_assert(static_cast<int>(AttitudeSource::STAR_TRACKER) == EstimateMsg::SOURCE_STAR_TRACKER);
@@ -484,4 +490,69 @@ cubesat_adcs::InjectFault::Request toMsg(const Fault& f) {
   return req;
 }
 
-}  // namespace adcs::nodes
+rosgraph_msgs::Clock clockMsg(const ros::Time& stamp) {
+  rosgraph_msgs::Clock c;
+  c.clock = stamp;
+  return c;
+}
+
+cubesat_adcs::MissionStatus toMsg(const RunStatus& s, const ros::Time& stamp) {
+  cubesat_adcs::MissionStatus m;
+  m.header.stamp = stamp;
+  m.state = static_cast<std::uint8_t>(s.state);
+  m.reason = s.reason;
+  m.ticks_done = static_cast<std::uint64_t>(s.ticks_done);
+  m.ticks_total = static_cast<std::uint64_t>(s.ticks_total);
+  m.commands_held = static_cast<std::uint64_t>(s.commands_held);
+  m.commands_rejected = static_cast<std::uint64_t>(s.commands_rejected);
+  m.commands_untrusted = static_cast<std::uint64_t>(s.commands_untrusted);
+  m.commands_late = static_cast<std::uint64_t>(s.commands_late);
+  m.realtime_factor = s.realtime_factor;
+  if (s.pacing) {
+    m.jitter_p50_us = s.pacing->jitter_p50_us;
+    m.jitter_p99_us = s.pacing->jitter_p99_us;
+    m.jitter_max_us = s.pacing->jitter_max_us;
+    m.ticks_started_late = static_cast<std::uint64_t>(s.pacing->ticks_started_late);
+    m.degraded = s.pacing->degraded;
+    m.degraded_reason = s.pacing->degraded_reason;
+  }
+  return m;
+}
+
+geometry_msgs::TransformStamped estimateTransform(const AttitudeEstimate& e, const Vec3& r_N,
+                                                  const ros::Time& stamp) {
+  return transform(stamp, names::kFrameEci, names::kFrameBodyEstimate, e.A_BN, r_N);
+}
+
+cubesat_adcs::MissionMetadata metadataMsg(const PlantConfig& plant, const MapParamSource& params,
+                                          const std::string& actuators,
+                                          const std::string& software_version,
+                                          const ros::Time& stamp) {
+  cubesat_adcs::MissionMetadata m;
+  m.header.stamp = stamp;
+  m.software_version = software_version;
+  m.epoch_utc = plant.mission.epoch_utc;
+  m.control_period = plant.mission.control_period_s;
+  m.duration = plant.duration_s();
+  m.orbit_period = plant.orbitPeriod_s();
+  m.seed = plant.mission.seed;
+  m.actuators = actuators;
+  m.wheel_max_momentum = plant.wheels.max_momentum_Nms;
+  m.jet_thrust = plant.jets.thrust_N;
+  m.plant_config_yaml = toText(sideView(params, ConfigSide::kPlant));
+  m.onboard_config_yaml = toText(sideView(params, ConfigSide::kOnboard));
+  return m;
+}
+
+ros::Time headerStamp(const topic_tools::ShapeShifter& m) {
+  std::vector<std::uint8_t> buf(m.size());
+  ros::serialization::OStream out(buf.data(), static_cast<std::uint32_t>(buf.size()));
+  m.write(out);
+  if (buf.size() < 12) return ros::Time();
+  std::uint32_t secs = 0, nsecs = 0;
+  std::memcpy(&secs, buf.data() + 4, 4);
+  std::memcpy(&nsecs, buf.data() + 8, 4);
+  return ros::Time(secs, nsecs);
+}
+
+}  // namespace adcs::bridge

@@ -19,11 +19,15 @@ class RosParamSource : public MapParamSource {
   /// Throws ConfigError naming the first missing namespace or unsupported value. The
   /// `optional` namespaces (the side's override tree, plant/ or onboard/) may be absent.
   RosParamSource(const ros::NodeHandle& nh, const std::vector<std::string>& namespaces,
-                 const std::string& base_directory,
-                 const std::vector<std::string>& optional = {});
+                 const std::string& base_directory, const std::vector<std::string>& optional = {});
 
  private:
   void add(const std::string& key, const XmlRpc::XmlRpcValue& value);
 };
+
+/// The configuration of one side of the graph from the parameter server: the namespaces of
+/// the plant's view and/or the flight software's (names.h) and each side's optional override
+/// tree; relative file names resolve in /adcs/config_dir. Throws ConfigError naming the key.
+MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboard);
 
 }  // namespace adcs

@@ -9,6 +9,8 @@
 #include <cubesat_adcs/AttitudeEstimate.h>
 #include <cubesat_adcs/Disturbances.h>
 #include <cubesat_adcs/InjectFault.h>
+#include <cubesat_adcs/MissionMetadata.h>
+#include <cubesat_adcs/MissionStatus.h>
 #include <cubesat_adcs/ModeStatus.h>
 #include <cubesat_adcs/StarTrackerMeasurement.h>
 #include <cubesat_adcs/TorqueCommand.h>
@@ -17,20 +19,27 @@
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Vector3.h>
+#include <ros/this_node.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
+#include <topic_tools/shape_shifter.h>
 
 #include <boost/array.hpp>
 #include <string>
+#include <type_traits>
+#include <utility>
 
+#include "cubesat_adcs/bridge/tick_clock.h"
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/fsw/estimator.h"
 #include "cubesat_adcs/core/fsw/mode_manager.h"
+#include "cubesat_adcs/core/mission/lockstep.h"
 #include "cubesat_adcs/core/plant/faults.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
 #include "cubesat_adcs/core/plant/stages.h"
-#include "cubesat_adcs/nodes/tick_clock.h"
 
-namespace adcs::nodes {
+namespace adcs::bridge {
 
 // ---- fields
 geometry_msgs::Vector3 toMsg(const Vec3& v);
@@ -75,6 +84,10 @@ ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m);
 // ---- flight software (fsw/*)
 cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time& stamp);
 AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickClock& clock);
+/// The estimated body frame (body_est, a child of eci) at the spacecraft's position r_N as
+/// the flight software knows it (its on-board orbit).
+geometry_msgs::TransformStamped estimateTransform(const AttitudeEstimate& e, const Vec3& r_N,
+                                                  const ros::Time& stamp);
 cubesat_adcs::TorqueCommand toMsg(const TorqueCommand& c, const ros::Time& stamp);
 /// The transition is not carried (fsw/mode carries it).
 TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clock);
@@ -86,9 +99,58 @@ PointingTarget targetFromMsg(std::uint8_t value, const std::string& field);
 ActuatorConfig actuatorsFromMsg(std::uint8_t value, const std::string& field);
 std::uint8_t toMsg(ActuatorConfig a);
 
+// ---- the run (/clock, sim/mission_status, adcs/metadata)
+rosgraph_msgs::Clock clockMsg(const ros::Time& stamp);
+cubesat_adcs::MissionStatus toMsg(const RunStatus& s, const ros::Time& stamp);
+/// What a bag says about its run: the software version, the plant's mission constants and
+/// both sides' configuration as YAML (from `params`, the node's whole parameter view).
+cubesat_adcs::MissionMetadata metadataMsg(const PlantConfig& plant, const MapParamSource& params,
+                                          const std::string& actuators,
+                                          const std::string& software_version,
+                                          const ros::Time& stamp);
+/// The connection header of a latched topic carrying M, for a message written into a bag
+/// (rosbag play then republishes it latched).
+template <class M>
+boost::shared_ptr<ros::M_string> latchedHeader(const std::string& topic) {
+  auto h = boost::make_shared<ros::M_string>();
+  (*h)["latching"] = "1";
+  (*h)["callerid"] = ros::this_node::getName();
+  (*h)["topic"] = topic;
+  (*h)["type"] = ros::message_traits::datatype<M>();
+  (*h)["md5sum"] = ros::message_traits::md5sum<M>();
+  (*h)["message_definition"] = ros::message_traits::definition<M>();
+  return h;
+}
+/// header.stamp of a serialized message whose first field is a std_msgs/Header (seq,
+/// stamp.secs, stamp.nsecs, ...); ros::Time() when it is too short to have one.
+ros::Time headerStamp(const topic_tools::ShapeShifter& m);
+
 // ---- fault injection
 /// Throws std::invalid_argument naming the field (kind, unit, start, duration, gyro_bias).
 Fault fromMsg(const cubesat_adcs::InjectFault::Request& req);
 cubesat_adcs::InjectFault::Request toMsg(const Fault& f);
 
-}  // namespace adcs::nodes
+// ---- one entry point per message type, for the node base's gated inputs
+namespace detail {
+template <class Msg, class = void>
+struct StampedConversion : std::false_type {};
+template <class Msg>
+struct StampedConversion<Msg, std::void_t<decltype(fromMsg(std::declval<const Msg&>(),
+                                                           std::declval<const TickClock&>()))>>
+    : std::true_type {};
+}  // namespace detail
+
+/// fromMsg(m, clock) where the core struct carries a time, else fromMsg(m).
+template <class Msg>
+auto fromTickMsg(const Msg& m, const TickClock& clock) {
+  if constexpr (detail::StampedConversion<Msg>::value) {
+    return fromMsg(m, clock);
+  } else {
+    return fromMsg(m);
+  }
+}
+/// The core struct a message converts to.
+template <class Msg>
+using CoreOf = decltype(fromTickMsg(std::declval<const Msg&>(), std::declval<const TickClock&>()));
+
+}  // namespace adcs::bridge

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 
-namespace adcs::nodes {
+namespace adcs::bridge {
 
 /// A message field that failed validation; the message names the field.
 class BadMessage : public std::invalid_argument {
@@ -31,4 +31,4 @@ class TickClock {
   double dt_;
 };
 
-}  // namespace adcs::nodes
+}  // namespace adcs::bridge

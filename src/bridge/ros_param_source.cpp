@@ -1,4 +1,8 @@
-#include "cubesat_adcs/nodes/ros_param_source.h"
+#include "cubesat_adcs/bridge/ros_param_source.h"
+
+#include <algorithm>
+
+#include "cubesat_adcs/bridge/names.h"
 
 namespace adcs {
 
@@ -75,6 +79,29 @@ void RosParamSource::add(const std::string& key, const XmlRpc::XmlRpcValue& valu
     default:
       throw ConfigError(key + ": unsupported parameter type");
   }
+}
+
+MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboard) {
+  std::string dir;
+  if (!nh.getParam(names::kConfigDirParam, dir)) {
+    throw ConfigError(std::string(names::kConfigDirParam) +
+                      ": missing (the directory of config/*.yaml; launch/config.launch sets it)");
+  }
+  std::vector<std::string> ns, optional;
+  auto add = [&](const auto& list) {
+    for (const char* n : list) {
+      if (std::find(ns.begin(), ns.end(), n) == ns.end()) ns.emplace_back(n);
+    }
+  };
+  if (plant) {
+    add(names::kPlantNamespaces);
+    optional.emplace_back(configSideName(ConfigSide::kPlant));
+  }
+  if (onboard) {
+    add(names::kOnboardNamespaces);
+    optional.emplace_back(configSideName(ConfigSide::kOnboard));
+  }
+  return RosParamSource(nh, ns, dir, optional);
 }
 
 }  // namespace adcs

@@ -1,0 +1,103 @@
+// The truth's side of the lockstep graph, without ROS: which nodes it waits for before the
+// first tick, whether an actuator command may be applied, when a missing command is held,
+// and what the run's status and diagnostics say. truth_dynamics passes wall times in
+// (seconds of a steady clock), does the publishing and owns the threads; every decision is
+// here, tested in test_lockstep.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cubesat_adcs/core/common/status_report.h"
+#include "cubesat_adcs/core/mission/pacing.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
+
+namespace adcs {
+
+/// The state of a run (the values of MissionStatus' constants; the bridge checks them).
+enum class RunState { kWaiting = 0, kRunning = 1, kComplete = 2, kAborted = 3 };
+
+/// A run's status (sim/mission_status in core terms).
+struct RunStatus {
+  RunState state = RunState::kWaiting;
+  std::string reason;
+  long ticks_done = 0, ticks_total = 0;
+  long commands_held = 0;              ///< ticks whose command missed the timeout (last one held)
+  long commands_rejected = 0;          ///< malformed, off-grid, stale or repeated
+  long commands_untrusted = 0;         ///< from a publisher other than the configured one
+  long commands_late = 0;              ///< paced runs: arrived after their paced tick
+  double realtime_factor = 0.0;        ///< sim s per wall s since the start (0 while waiting)
+  std::optional<PacingReport> pacing;  ///< paced runs only
+};
+
+class Lockstep {
+ public:
+  /// `required`: the nodes that must announce themselves ready; `ticks`: the run's length.
+  /// A realtime_factor > 0 in `mission` makes the run paced (Pacer). Throws
+  /// std::invalid_argument naming the parameter when the pacing limits are out of range.
+  Lockstep(const std::vector<std::string>& required, long ticks, const MissionParams& mission);
+
+  // ---- start-up
+  void ready(const std::string& node) { ready_.insert(node); }
+  /// The required nodes not yet ready, space-separated ("" when none).
+  std::string missing() const;
+  /// True when every required node is ready and the command has a publisher.
+  bool canStart(bool command_connected) const { return command_connected && missing().empty(); }
+  void start(double wall_s);
+
+  // ---- ticks
+  /// Tick k went out at wall_s (its first output); a command is then awaited unless k is the
+  /// final state.
+  void tickStarted(long k, double wall_s);
+  /// Why a command for tick k cannot be applied while the truth is at tick `at` ("": it can).
+  std::string refuse(long k, long at) const;
+  /// The command for tick k was accepted at wall_s.
+  void commandAccepted(long k, double wall_s);
+  /// True when a tick is out and its command has not come within the timeout: the caller
+  /// then holds the last command (holdCommand) and steps with it.
+  bool commandOverdue(double wall_s) const;
+  void holdCommand() { ++held_; }
+  /// The truth stepped: no command is awaited until the next tick starts.
+  void stepped() { awaiting_ = false; }
+  /// What follows a step to tick `next`: kAbort when the new state is not finite (nothing
+  /// sensible can follow), kComplete after the run's last tick, kPaced when a paced run must
+  /// wait for the tick's wall time, else kNow.
+  enum class Next { kAbort, kComplete, kPaced, kNow };
+  Next afterStep(long next, bool state_finite, double wall_s) const;
+  /// Paced runs: the wall time tick k is due (never later than now for an unpaced run).
+  bool dueLater(long k, double wall_s) const { return pacer_ && wall_s < pacer_->due_s(k); }
+  double due_s(long k) const { return pacer_ ? pacer_->due_s(k) : 0.0; }
+  bool paced() const { return pacer_.has_value(); }
+  void finish(RunState state, std::string reason);
+
+  bool running() const { return state_ == RunState::kRunning; }
+  bool finished() const { return state_ == RunState::kComplete || state_ == RunState::kAborted; }
+  bool aborted() const { return state_ == RunState::kAborted; }
+  long commandsHeld() const { return held_; }
+  long commandsLate() const { return pacer_ ? pacer_->commandsLate() : 0; }
+
+  // ---- reporting; sim_t_s and tick are the truth's, wall_s now, `commands` what the
+  // truth's input gate counted of the actuator commands
+  RunStatus status(long tick, double sim_t_s, double wall_s, const InputHealth& commands) const;
+  /// The "lockstep" diagnostic: OK while no command was held, rejected, late or untrusted.
+  StatusReport report(long tick, double sim_t_s, double wall_s, const InputHealth& commands) const;
+  /// One line for the log at the end of a run.
+  std::string summaryLine(double sim_t_s, const InputHealth& commands) const;
+
+ private:
+  double realtimeFactor(double sim_t_s, double wall_s) const;
+
+  std::set<std::string> required_, ready_;
+  long ticks_;
+  double command_timeout_s_;
+  std::optional<Pacer> pacer_;
+  RunState state_ = RunState::kWaiting;
+  std::string reason_ = "waiting for the graph";
+  bool awaiting_ = false;  ///< a tick is out and its command not yet in
+  double tick_wall_s_ = 0.0, start_wall_s_ = 0.0;
+  long held_ = 0;
+};
+
+}  // namespace adcs
