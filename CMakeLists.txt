@@ -91,7 +91,7 @@ include(test/bench/floor.cmake)
 set(ADCS_NODE_EXECUTABLES)
 foreach(node_name allocator estimator gyro mission_monitor mission_recorder mode_manager
         star_tracker truth_dynamics)
-  add_executable(${node_name}_node src/nodes/standalone_main.cpp)
+  add_executable(${node_name}_node src/nodes/graph_main.cpp)
   target_compile_definitions(${node_name}_node PRIVATE ADCS_NODE_NAME="${node_name}")
   target_include_directories(${node_name}_node PRIVATE src/nodes)
   target_link_libraries(${node_name}_node adcs_nodes)
@@ -101,7 +101,7 @@ endforeach()
 add_executable(adcs_graph src/nodes/graph_main.cpp)
 target_include_directories(adcs_graph PRIVATE src/nodes)
 target_link_libraries(adcs_graph adcs_nodes)
-list(APPEND ADCS_NODE_EXECUTABLES adcs_graph)
+list(INSERT ADCS_NODE_EXECUTABLES 0 adcs_graph)
 
 # ---- command-line tools ----
 foreach(tool adcs_env adcs_propagate adcs_sim)

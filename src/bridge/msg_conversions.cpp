@@ -54,13 +54,16 @@ Vec4 fromArray4(const boost::array<double, 4>& a, const std::string& field) {
   return v;
 }
 boost::array<double, 4> toArray4(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
-geometry_msgs::Point toPoint(const Vec3& v) {
-  geometry_msgs::Point p;
-  p.x = v.x();
-  p.y = v.y();
-  p.z = v.z();
-  return p;
+/// A geometry_msgs type with fields x, y, z (Point, Vector3) from a vector.
+template <class M>
+M xyzMsg(const Vec3& v) {
+  M m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
 }
+geometry_msgs::Point toPoint(const Vec3& v) { return xyzMsg<geometry_msgs::Point>(v); }
 /// The tick of header.stamp and its time; BadMessage when off the grid.
 double timeOf(const std_msgs::Header& h, const TickClock& clock, long* tick = nullptr) {
   const long k = clock.tickOf(h.stamp);
@@ -75,13 +78,7 @@ std_msgs::Header header(const ros::Time& stamp, const char* frame) {
 }
 }  // namespace
 
-geometry_msgs::Vector3 toMsg(const Vec3& v) {
-  geometry_msgs::Vector3 m;
-  m.x = v.x();
-  m.y = v.y();
-  m.z = v.z();
-  return m;
-}
+geometry_msgs::Vector3 toMsg(const Vec3& v) { return xyzMsg<geometry_msgs::Vector3>(v); }
 
 Vec3 fromMsg(const geometry_msgs::Vector3& m, const std::string& field) {
   const Vec3 v(m.x, m.y, m.z);

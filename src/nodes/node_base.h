@@ -204,7 +204,7 @@ void publishShared(const ros::Publisher& pub, M&& msg) {
 void reportStartupFailure(const std::string& node, const std::string& reason);
 
 /// Each node is a nodelet (all in one manager with in_process:=true) and a standalone
-/// executable (<name>_node, standalone_main.cpp); ADCS_NODE(Class) makes both.
+/// executable (<name>_node, graph_main.cpp); ADCS_NODE(Class, name) makes both.
 template <class Node>
 class NodeletOf : public nodelet::Nodelet {
  private:

@@ -340,6 +340,86 @@ TEST(Conversions, FramesFollowTfConventions) {
   }
 }
 
+TEST(Conversions, EstimatedBodyFrameSitsAtTheOnboardPosition) {
+  AttitudeEstimate e;
+  e.A_BN = someRotation();
+  const Vec3 r_N(6.9e6, 1.0e5, -2.0e5);
+  const auto tf = estimateTransform(e, r_N, kClock.stamp(kTick));
+  EXPECT_EQ(tf.header.frame_id, names::kFrameEci);
+  EXPECT_EQ(tf.child_frame_id, names::kFrameBodyEstimate);
+  EXPECT_LT((rotationOf(tf) - e.A_BN.transpose()).norm(), 1e-12);  // as body's (above)
+  EXPECT_EQ(originOf(tf), r_N);
+}
+
+TEST(Conversions, MissionStatusCarriesTheRunStatus) {
+  RunStatus r;
+  r.state = RunState::kAborted;
+  r.reason = "why";
+  r.ticks_done = 7;
+  r.ticks_total = 9;
+  r.commands_held = 1;
+  r.commands_rejected = 2;
+  r.commands_untrusted = 3;
+  r.commands_late = 4;
+  r.realtime_factor = 12.5;
+  auto m = toMsg(r, kClock.stamp(kTick));
+  EXPECT_EQ(m.state, cubesat_adcs::MissionStatus::ABORTED);
+  EXPECT_EQ(m.header.stamp, kClock.stamp(kTick));
+  EXPECT_EQ(m.reason, "why");
+  EXPECT_EQ(m.ticks_done, 7u);
+  EXPECT_EQ(m.ticks_total, 9u);
+  EXPECT_EQ(m.commands_held, 1u);
+  EXPECT_EQ(m.commands_rejected, 2u);
+  EXPECT_EQ(m.commands_untrusted, 3u);
+  EXPECT_EQ(m.commands_late, 4u);
+  EXPECT_EQ(m.realtime_factor, 12.5);
+  EXPECT_EQ(m.jitter_p99_us, 0.0);  // unpaced: no pacing fields
+  PacingReport p;
+  p.jitter_p50_us = 1.0;
+  p.jitter_p99_us = 2.0;
+  p.jitter_max_us = 3.0;
+  p.ticks_started_late = 5;
+  p.degraded = true;
+  p.degraded_reason = "late";
+  r.pacing = p;
+  m = toMsg(r, kClock.stamp(kTick));
+  EXPECT_EQ(m.jitter_p50_us, 1.0);
+  EXPECT_EQ(m.jitter_p99_us, 2.0);
+  EXPECT_EQ(m.jitter_max_us, 3.0);
+  EXPECT_EQ(m.ticks_started_late, 5u);
+  EXPECT_TRUE(m.degraded);
+  EXPECT_EQ(m.degraded_reason, "late");
+  EXPECT_EQ(clockMsg(kClock.stamp(kTick)).clock, kClock.stamp(kTick));
+}
+
+TEST(Conversions, MetadataDescribesTheRun) {
+  const MapParamSource params = loadConfigDirectory(ADCS_CONFIG_DIR);
+  const PlantConfig plant = loadPlantConfig(params);
+  const auto m = metadataMsg(plant, params, "jets", "v1", kClock.stamp(0));
+  EXPECT_EQ(m.software_version, "v1");
+  EXPECT_EQ(m.actuators, "jets");
+  EXPECT_EQ(m.epoch_utc, plant.mission.epoch_utc);
+  EXPECT_EQ(m.control_period, plant.mission.control_period_s);
+  EXPECT_EQ(m.orbit_period, plant.orbitPeriod_s());
+  EXPECT_EQ(m.seed, plant.mission.seed);
+  EXPECT_NE(m.plant_config_yaml.find("mission"), std::string::npos);
+  EXPECT_NE(m.onboard_config_yaml.find("estimator"), std::string::npos);
+  // config/ has no plant/ or onboard/ override: both sides see the nominal values.
+  EXPECT_EQ(m.plant_config_yaml, m.onboard_config_yaml);
+}
+
+TEST(Conversions, HeaderStampOfASerializedMessage) {
+  cubesat_adcs::WheelMeasurement w = toMsg(WheelMeasurement{}, kClock.stamp(kTick));
+  topic_tools::ShapeShifter shifter;
+  std::vector<std::uint8_t> buf(ros::serialization::serializationLength(w));
+  ros::serialization::OStream out(buf.data(), static_cast<std::uint32_t>(buf.size()));
+  ros::serialization::serialize(out, w);
+  ros::serialization::IStream in(buf.data(), static_cast<std::uint32_t>(buf.size()));
+  shifter.read(in);
+  EXPECT_EQ(headerStamp(shifter), kClock.stamp(kTick));
+  EXPECT_EQ(headerStamp(topic_tools::ShapeShifter()), ros::Time());  // empty: no header
+}
+
 TEST(TickClockTest, StampsAreOnTheGrid) {
   EXPECT_EQ(kClock.tickOf(kClock.stamp(kTick)), kTick);
   EXPECT_EQ(kClock.stamp(0).toNSec(), 1727009040ULL * 1000000000ULL);

@@ -3,10 +3,12 @@
 //    includes a plant header, no common file includes a flight-software header, and adcs_fsw
 //    links adcs_common only (CMakeLists.txt). Flight software that could see the plant's
 //    headers could use its truth.
+//  - The core knows no ROS, and each node file stays thin (NodeFilesAreThin).
 //  - The repository stands alone: every document a file refers to exists in the tree, and
 //    a reference to a section of docs/*.md names a heading that exists.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -88,6 +90,51 @@ TEST(Layering, CommonIncludesNeitherSide) {
 
 TEST(Layering, PlantIncludesNoFlightSoftwareHeader) {
   expectNoInclude({"src/core/plant", "include/cubesat_adcs/core/plant"}, "cubesat_adcs/core/fsw/");
+}
+
+/// Lines of a file.
+long lineCount(const fs::path& p) {
+  const std::string text = readFile(p);
+  return static_cast<long>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(Layering, CoreKnowsNoRos) {
+  // The core depends on Eigen and ERFA only: no ROS header, no generated message, nothing of
+  // the bridge or the nodes.
+  static const std::regex ros(R"re(#include\s+[<"](ros/|cubesat_adcs/[A-Z]|[a-z_]+_msgs/|tf2))re");
+  int checked = 0;
+  for (const char* dir : {"src/core", "include/cubesat_adcs/core"}) {
+    for (const auto& entry : fs::recursive_directory_iterator(kRoot / dir)) {
+      if (!entry.is_regular_file()) continue;
+      ++checked;
+      const std::string text = readFile(entry.path());
+      EXPECT_FALSE(std::regex_search(text, ros))
+          << fs::relative(entry.path(), kRoot) << " includes a ROS header";
+    }
+  }
+  EXPECT_GT(checked, 40);
+  expectNoInclude({"src/core", "include/cubesat_adcs/core"}, "cubesat_adcs/bridge/");
+}
+
+TEST(Layering, NodeFilesAreThin) {
+  // A node file says only what is its own (inputs, one stage, outputs); what every node needs
+  // is in node_base, conversions are in src/bridge, decisions are in the core. Each node file
+  // stays under 200 lines, and the node layer (src/nodes) must not grow back: it was 2,306
+  // lines before the conversions, the lockstep and the reports left it, 1,305 after (the
+  // target is 1,200).
+  long total = 0;
+  int nodes = 0;
+  for (const auto& entry : fs::directory_iterator(kRoot / "src/nodes")) {
+    const long n = lineCount(entry.path());
+    total += n;
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 9 && name.compare(name.size() - 9, 9, "_node.cpp") == 0) {
+      ++nodes;
+      EXPECT_LT(n, 200) << name;
+    }
+  }
+  EXPECT_EQ(nodes, 8);
+  EXPECT_LE(total, 1310);
 }
 
 TEST(Layering, FlightSoftwareLibraryLinksCommonOnly) {

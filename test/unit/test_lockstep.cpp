@@ -1,0 +1,297 @@
+// The ROS-free pieces the nodes hand their decisions to: the truth's Lockstep (start-up,
+// command acceptance, hold on timeout, what follows a step, status), the input gate and the
+// tick join, the estimator's input queue, the recorder's filters and the status reports.
+// Expected values follow from the contracts in the headers (no physics here); where a
+// number is derived it says how.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/common/status_report.h"
+#include "cubesat_adcs/core/common/tick_join.h"
+#include "cubesat_adcs/core/fsw/stages.h"
+#include "cubesat_adcs/core/mission/lockstep.h"
+#include "cubesat_adcs/core/mission/record_filter.h"
+#include "cubesat_adcs/core/plant/stages.h"
+
+namespace adcs {
+namespace {
+
+MissionParams unpaced() {
+  MissionParams m;
+  m.control_period_s = 0.1;
+  m.command_timeout_s = 5.0;
+  return m;
+}
+
+TEST(Lockstep, StartsOnlyWhenEveryRequiredNodeIsReadyAndTheCommandConnected) {
+  Lockstep l({"gyro", "allocator"}, 100, unpaced());
+  EXPECT_EQ(l.missing(), "allocator gyro");  // sorted, space-separated
+  EXPECT_FALSE(l.canStart(true));
+  l.ready("gyro");
+  l.ready("someone_else");  // not required: changes nothing
+  EXPECT_EQ(l.missing(), "allocator");
+  l.ready("allocator");
+  EXPECT_EQ(l.missing(), "");
+  EXPECT_FALSE(l.canStart(false));  // nobody publishes the command yet
+  EXPECT_TRUE(l.canStart(true));
+  EXPECT_FALSE(l.running());
+  l.start(10.0);
+  EXPECT_TRUE(l.running());
+}
+
+TEST(Lockstep, AcceptsOnlyTheCommandOfTheCurrentTickWhileRunning) {
+  Lockstep l({}, 100, unpaced());
+  EXPECT_NE(l.refuse(0, 0), "");  // not started
+  l.start(0.0);
+  EXPECT_EQ(l.refuse(7, 7), "");
+  EXPECT_NE(l.refuse(6, 7).find("tick 6 while at tick 7"), std::string::npos);
+  EXPECT_NE(l.refuse(8, 7), "");
+  l.finish(RunState::kComplete, "mission complete");
+  EXPECT_TRUE(l.finished());
+  EXPECT_NE(l.refuse(7, 7), "");
+}
+
+TEST(Lockstep, HoldsOnlyAfterTheTimeoutOfAnAwaitedTick) {
+  Lockstep l({}, 100, unpaced());
+  l.start(0.0);
+  EXPECT_FALSE(l.commandOverdue(100.0));  // no tick out yet
+  l.tickStarted(0, 1.0);
+  EXPECT_FALSE(l.commandOverdue(5.99));  // 4.99 s < command_timeout_s = 5 s
+  EXPECT_TRUE(l.commandOverdue(6.0));
+  l.holdCommand();
+  l.stepped();
+  EXPECT_FALSE(l.commandOverdue(60.0));  // stepped: nothing awaited
+  EXPECT_EQ(l.commandsHeld(), 1);
+  l.tickStarted(100, 61.0);  // the final state: no command is awaited for it
+  EXPECT_FALSE(l.commandOverdue(100.0));
+}
+
+TEST(Lockstep, WhatFollowsAStep) {
+  Lockstep l({}, 100, unpaced());
+  l.start(0.0);
+  EXPECT_EQ(l.afterStep(5, true, 0.0), Lockstep::Next::kNow);
+  EXPECT_EQ(l.afterStep(100, true, 0.0), Lockstep::Next::kComplete);
+  EXPECT_EQ(l.afterStep(5, false, 0.0), Lockstep::Next::kAbort);  // before completion too
+  EXPECT_EQ(l.afterStep(100, false, 0.0), Lockstep::Next::kAbort);
+  // Paced at realtime_factor 2 and 0.1 s ticks: tick k is due 0.05 k s after the start.
+  MissionParams m = unpaced();
+  m.realtime_factor = 2.0;
+  m.pacing_jitter_limit_s = 0.001;
+  Lockstep p({}, 100, m);
+  ASSERT_TRUE(p.paced());
+  p.start(10.0);
+  EXPECT_DOUBLE_EQ(p.due_s(4), 10.2);
+  EXPECT_EQ(p.afterStep(4, true, 10.1), Lockstep::Next::kPaced);
+  EXPECT_EQ(p.afterStep(4, true, 10.2), Lockstep::Next::kNow);
+}
+
+TEST(Lockstep, StatusAndReportCountWhatHappened) {
+  Lockstep l({}, 100, unpaced());
+  InputHealth commands;
+  RunStatus s = l.status(0, 0.0, 3.0, commands);
+  EXPECT_EQ(s.state, RunState::kWaiting);
+  EXPECT_EQ(s.reason, "waiting for the graph");
+  EXPECT_EQ(s.realtime_factor, 0.0);
+  EXPECT_FALSE(s.pacing.has_value());
+  EXPECT_EQ(l.report(0, 0.0, 3.0, commands).level, StatusReport::Level::kOk);
+
+  l.start(1.0);
+  l.tickStarted(0, 1.0);
+  l.holdCommand();
+  commands.rejected = 2;
+  commands.untrusted = 1;
+  l.finish(RunState::kComplete, "mission complete");
+  // 10 sim-s in 2 wall-s (started at 1 s, now 3 s): 5x.
+  s = l.status(100, 10.0, 3.0, commands);
+  EXPECT_EQ(s.state, RunState::kComplete);
+  EXPECT_EQ(s.ticks_done, 100);
+  EXPECT_EQ(s.ticks_total, 100);
+  EXPECT_EQ(s.commands_held, 1);
+  EXPECT_EQ(s.commands_rejected, 2);
+  EXPECT_EQ(s.commands_untrusted, 1);
+  EXPECT_DOUBLE_EQ(s.realtime_factor, 5.0);
+  const StatusReport r = l.report(100, 10.0, 3.0, commands);
+  EXPECT_EQ(r.level, StatusReport::Level::kWarn);
+  EXPECT_EQ(r.summary, "late actuator commands held");
+  EXPECT_EQ(r.value("late commands"), "1");
+  EXPECT_EQ(r.value("rejected commands"), "2");
+  EXPECT_EQ(r.value("real-time factor"), "5");
+  EXPECT_NE(l.summaryLine(10.0, commands).find("1 commands held after the timeout"),
+            std::string::npos);
+}
+
+TEST(Lockstep, PacedStatusCarriesTheJitter) {
+  MissionParams m = unpaced();
+  m.realtime_factor = 1.0;
+  m.pacing_jitter_limit_s = 0.001;
+  Lockstep l({}, 100, m);
+  l.start(0.0);
+  l.tickStarted(0, 0.0);
+  l.tickStarted(1, 0.1 + 0.0005);  // 500 us late: not late by the 1 ms limit
+  const RunStatus s = l.status(2, 0.2, 0.2, InputHealth{});
+  ASSERT_TRUE(s.pacing.has_value());
+  EXPECT_EQ(s.pacing->ticks, 1);
+  EXPECT_NEAR(s.pacing->jitter_max_us, 500.0, 10.0);  // the Pacer's bins are about 1 % wide
+  EXPECT_EQ(s.pacing->ticks_started_late, 0);
+}
+
+TEST(Lockstep, RejectsPacingLimitsOutOfRange) {
+  MissionParams m = unpaced();
+  m.realtime_factor = 1.0;
+  m.pacing_jitter_limit_s = 0.0;  // must be positive when paced
+  EXPECT_THROW(Lockstep({}, 100, m), std::invalid_argument);
+}
+
+TEST(TickGate, AcceptsOnlyNewerTicksWithinTheLead) {
+  TickGate g;
+  EXPECT_NO_THROW(g.check(0));
+  g.accepted(5);
+  EXPECT_THROW(g.check(5), std::invalid_argument);  // repeated
+  EXPECT_THROW(g.check(4), std::invalid_argument);  // stale
+  EXPECT_NO_THROW(g.check(6));
+  EXPECT_NO_THROW(g.check(5 + TickGate::kMaxLead));
+  try {
+    g.check(6 + TickGate::kMaxLead);
+    ADD_FAILURE() << "a tick beyond the lead passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("header.stamp"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TickJoin, CallsBackOnCompleteTicksAndDropsOlderIncompleteOnes) {
+  std::vector<long> fired;
+  TickJoin<int, double> join([&](long k, const int& a, const double& b) {
+    EXPECT_EQ(a, static_cast<int>(k));
+    EXPECT_EQ(b, 0.5 * static_cast<double>(k));
+    fired.push_back(k);
+  });
+  join.add<0>(1, 1);
+  join.add<0>(2, 2);
+  join.add<1>(2, 1.0);  // tick 2 complete: fires, and the incomplete tick 1 goes
+  join.add<1>(1, 0.5);  // too late for tick 1: never fires
+  join.add<1>(3, 1.5);
+  join.add<0>(3, 3);
+  EXPECT_EQ(fired, (std::vector<long>{2, 3}));
+}
+
+TEST(TickJoin, KeepsAtMostMaxPendingTicks) {
+  int fired = 0;
+  TickJoin<int, int> join([&](long, const int&, const int&) { ++fired; }, 3);
+  for (long k = 0; k < 10; ++k) join.add<0>(k, 0);
+  join.add<1>(0, 0);  // tick 0 was dropped (only 7, 8, 9 are kept)
+  EXPECT_EQ(fired, 0);
+  join.add<1>(9, 0);
+  EXPECT_EQ(fired, 1);
+}
+
+TEST(EstimatorInputQueue, PairsEachTickWithThePreviousTicksCommand) {
+  EstimatorInputQueue q(2);
+  GyroMeasurement g;
+  StarTrackerMeasurement s;
+  q.addSensors(0, g, s);
+  auto in = q.next(-1);  // the first tick never waits
+  ASSERT_TRUE(in.has_value());
+  EXPECT_EQ(in->tick, 0);
+  EXPECT_EQ(in->T_p_previous_B, Vec3::Zero());
+  q.addSensors(1, g, s);
+  EXPECT_FALSE(q.next(0).has_value());  // waits for tick 0's command
+  q.addCommand(0, Vec3(1, 2, 3));
+  in = q.next(0);
+  ASSERT_TRUE(in.has_value());
+  EXPECT_EQ(in->tick, 1);
+  EXPECT_EQ(in->T_p_previous_B, Vec3(1, 2, 3));
+  EXPECT_FALSE(q.next(1).has_value());  // nothing pending
+}
+
+TEST(EstimatorInputQueue, GoesOnWithTheLastTorqueAfterWaitTicks) {
+  EstimatorInputQueue q(2);
+  GyroMeasurement g;
+  StarTrackerMeasurement s;
+  q.addSensors(0, g, s);
+  q.addCommand(0, Vec3(1, 0, 0));
+  ASSERT_TRUE(q.next(-1).has_value());
+  ASSERT_TRUE((q.addSensors(1, g, s), q.next(0)).has_value());  // with tick 0's command
+  q.addSensors(2, g, s);  // tick 1's command never comes (a dead allocator)
+  EXPECT_FALSE(q.next(1).has_value());
+  q.addSensors(3, g, s);
+  EXPECT_FALSE(q.next(1).has_value());  // 2 held: still within wait_ticks
+  q.addSensors(4, g, s);                // 3 held: tick 2 goes on with the last torque
+  const auto in = q.next(1);
+  ASSERT_TRUE(in.has_value());
+  EXPECT_EQ(in->tick, 2);
+  EXPECT_EQ(in->T_p_previous_B, Vec3(1, 0, 0));
+  EXPECT_THROW(EstimatorInputQueue(-1), std::invalid_argument);
+}
+
+TEST(RecordFilter, OneHertzKeepsWholeSecondsOfEveryControlRate) {
+  EXPECT_TRUE(onWholeSecond(0, 0.1));
+  EXPECT_FALSE(onWholeSecond(5, 0.1));
+  EXPECT_TRUE(onWholeSecond(10, 0.1));
+  EXPECT_TRUE(onWholeSecond(200, 0.01));  // 100 Hz: every 100th tick
+  EXPECT_FALSE(onWholeSecond(150, 0.01));
+  EXPECT_TRUE(onWholeSecond(3, 2.0));  // slower than 1 Hz: every tick
+}
+
+TEST(RecordFilter, StatusChangeFilterKeepsChangesAndAMinutelyLine) {
+  StatusChangeFilter f(60.0);
+  EXPECT_TRUE(f.keep("gyro: inputs", 0, "inputs ok", 0.0));
+  EXPECT_FALSE(f.keep("gyro: inputs", 0, "inputs ok", 30.0));
+  EXPECT_TRUE(f.keep("allocator: inputs", 0, "inputs ok", 30.0));  // another status
+  EXPECT_TRUE(f.keep("gyro: inputs", 1, "inputs ok", 31.0));       // level changed
+  EXPECT_TRUE(f.keep("gyro: inputs", 1, "rejected", 32.0));        // message changed
+  EXPECT_FALSE(f.keep("gyro: inputs", 1, "rejected", 91.9));
+  EXPECT_TRUE(f.keep("gyro: inputs", 1, "rejected", 92.0));  // 60 s since the last kept
+}
+
+TEST(StatusReportTest, FormatsValuesAsDiagnosticsDo) {
+  StatusReport r(StatusReport::Level::kWarn, "x");
+  r.add("flag", true).add("count", 3L).add("value", 0.25).add("text", "none");
+  EXPECT_EQ(r.value("flag"), "True");
+  EXPECT_EQ(r.value("count"), "3");
+  EXPECT_EQ(r.value("value"), "0.25");
+  EXPECT_EQ(r.value("text"), "none");
+  EXPECT_EQ(r.value("absent"), "");
+}
+
+TEST(StatusReportTest, InputHealthLevels) {
+  InputHealth h;
+  EXPECT_EQ(h.report().level, StatusReport::Level::kOk);
+  h.rejected = 1;
+  EXPECT_EQ(h.report().level, StatusReport::Level::kWarn);
+  EXPECT_EQ(h.report().summary, "rejected malformed input messages");
+  h.untrusted = 1;
+  EXPECT_EQ(h.report().summary, "ignored messages from untrusted publishers");
+  h.stale = true;
+  h.stale_for_s = 4.04;
+  EXPECT_EQ(h.report().level, StatusReport::Level::kError);
+  EXPECT_EQ(h.report().summary, "inputs stale: nothing received for 4.0 s (wall clock)");
+}
+
+TEST(StatusReportTest, StagesReportTheirState) {
+  const MapParamSource params = loadConfigDirectory(ADCS_CONFIG_DIR);
+  const PlantConfig plant = loadPlantConfig(params);
+  const OnboardConfig onboard = loadOnboardConfig(params);
+  const AllocatorStage allocator(onboard);
+  EXPECT_EQ(allocator.healthReport().level, StatusReport::Level::kOk);
+  EXPECT_EQ(allocator.healthReport().value("jets stuck open"), "none");
+  EXPECT_EQ(allocator.propellantReport().value("commanded propellant [g]"), "0");
+  const ModeStage mode(onboard, ActuatorConfig::kWheelsAndJets);
+  EXPECT_EQ(mode.report().summary, "DETUMBLE_COARSE");
+  const EstimatorStage estimator(onboard);
+  EXPECT_EQ(estimator.report().level, StatusReport::Level::kWarn);  // no fix yet
+  StarTrackerStage tracker(plant);
+  TruthStage truth(plant);
+  tracker.measure(truth.sample());
+  const StatusReport st = tracker.report();
+  EXPECT_EQ(std::stol(st.value("valid samples")) + std::stol(st.value("blinded samples")), 1);
+  FaultSchedule faults;
+  EXPECT_EQ(faults.report(0.0).summary, "no active fault");
+}
+
+}  // namespace
+}  // namespace adcs
