@@ -29,6 +29,7 @@
 #include "cubesat_adcs/TruthState.h"
 #include "cubesat_adcs/bridge/names.h"
 #include "floor.h"
+#include "node_base.h"
 
 namespace adcs::floor {
 
@@ -304,22 +305,10 @@ std::unique_ptr<FloorNode> makeFloorDriver(ros::NodeHandle nh, ros::NodeHandle p
   return std::make_unique<FloorDriver>(nh, pnh);
 }
 
-/// The node on the nodelet's own single-threaded callback queue, as the graph's nodelets.
-template <class Node>
-class NodeletOf : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    try {
-      node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle());
-    } catch (const std::exception& e) {
-      NODELET_FATAL("%s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<Node> node_;
-};
-class FloorHopNodelet : public NodeletOf<FloorHop> {};
-class FloorDriverNodelet : public NodeletOf<FloorDriver> {};
+// The nodes on the nodelet's own single-threaded callback queue, wrapped as the graph's
+// nodelets are (node_base.h).
+class FloorHopNodelet : public nodes::NodeletOf<FloorHop> {};
+class FloorDriverNodelet : public nodes::NodeletOf<FloorDriver> {};
 
 }  // namespace adcs::floor
 
