@@ -20,7 +20,6 @@ class AllocatorNode : public NodeBase {
                const WheelMeasurement& w) { runTick(k, [&] { tick(k, c, e, w); }); });
     addStatus("propellant", [this] { return stage_.propellantReport(); });
     addStatus("actuator health", [this] { return stage_.healthReport(); });
-    announceWhenConnected();
   }
 
  private:

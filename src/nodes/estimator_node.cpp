@@ -12,25 +12,15 @@
 
 namespace adcs::nodes {
 
-namespace {
-/// Sensor ticks held back while the previous tick's actuator command has not arrived; the
-/// replay waits longer, as its commands all come, late.
-int commandWaitTicks(const ros::NodeHandle& pnh) {
-  int ticks = 2;
-  pnh.param("command_wait_ticks", ticks, ticks);
-  if (ticks < 0)
-    throw ConfigError(pnh.resolveName("command_wait_ticks") + ": must not be negative");
-  return ticks;
-}
-}  // namespace
-
 class EstimatorNode : public NodeBase {
  public:
   EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kEstimator, NodeSide::kOnboard),
         stage_(onboard()),
         orbit_(onboard().orbit),
-        queue_(commandWaitTicks(pnh)) {
+        // Sensor ticks held back while the previous tick's actuator command is on its way;
+        // the replay waits longer, as its commands all come, late.
+        queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
         {names::kGyroTopic, names::kStarTrackerTopic},
@@ -44,7 +34,6 @@ class EstimatorNode : public NodeBase {
                                                     drain();
                                                   });
     addStatus("attitude", [this] { return stage_.report(); });
-    announceWhenConnected();
   }
 
  private:

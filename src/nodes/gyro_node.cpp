@@ -17,7 +17,6 @@ class GyroNode : public NodeBase {
         publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k), stage_.outputSigma_rad_s()));
       });
     });
-    announceWhenConnected();
   }
 
  private:

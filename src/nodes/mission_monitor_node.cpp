@@ -29,7 +29,6 @@ class MissionMonitorNode : public NodeBase {
                const StarTrackerMeasurement& st,
                const ActuatorCommand& u) { onTick(k, s, c, e, st, u); });
     mode_sub_ = nh_.subscribe(names::kMode, 100, &MissionMonitorNode::onMode, this);
-    announceWhenConnected();
     wall_start_s_ = last_progress_s_ = wallNow_s();
   }
   ~MissionMonitorNode() override { finish(); }

@@ -63,17 +63,20 @@ class MissionRecorderNode : public NodeBase {
  public:
   MissionRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kMissionRecorder, NodeSide::kGround) {
-    std::string path;
-    if (!pnh_.getParam("bag", path) || path.empty()) {
-      throw ConfigError(pnh_.resolveName("bag") + ": missing (the bag file to write)");
-    }
-    std::string actuators = "wheels_and_jets";
-    pnh_.param<std::string>("actuators", actuators, actuators);
-    pnh_.param<std::string>("profile", profile_, "default");
-    if (profile_ != "full" && profile_ != "default" && profile_ != "minimal") {
-      throw ConfigError(pnh_.resolveName("profile") + ": must be full, default or minimal, got '" +
-                        profile_ + "'");
-    }
+    const std::string path = param<std::string>("bag", "", [](const std::string& p) {
+      if (p.empty()) throw std::invalid_argument("missing (the bag file to write)");
+      return p;
+    });
+    const std::string actuators =
+        param<std::string>("actuators", "wheels_and_jets", [](const std::string& a) {
+          parseActuatorConfig(a);  // the same set the mode manager accepts
+          return a;
+        });
+    profile_ = param<std::string>("profile", "default", [](const std::string& p) {
+      if (p != "full" && p != "default" && p != "minimal")
+        throw std::invalid_argument("must be full, default or minimal, got '" + p + "'");
+      return p;
+    });
     start_ = clock().stamp(0);
     bag_.open(path, rosbag::bagmode::Write);
     bag_.setCompression(rosbag::compression::LZ4);
@@ -84,7 +87,6 @@ class MissionRecorderNode : public NodeBase {
       ros::Subscriber& s = subscribe(t.name, rate);
       if (t.waited) watchConnection(&s);
     }
-    announceWhenConnected();
     ROS_INFO("mission_recorder: writing %s", path.c_str());
   }
 

@@ -12,23 +12,11 @@
 
 namespace adcs::nodes {
 
-namespace {
-ActuatorConfig actuatorsParam(const ros::NodeHandle& pnh) {
-  std::string actuators = "wheels_and_jets";
-  pnh.param<std::string>("actuators", actuators, actuators);
-  try {
-    return parseActuatorConfig(actuators);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(pnh.resolveName("actuators") + ": " + e.what());
-  }
-}
-}  // namespace
-
 class ModeManagerNode : public NodeBase {
  public:
   ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kModeManager, NodeSide::kOnboard),
-        stage_(onboard(), actuatorsParam(pnh)) {
+        stage_(onboard(), param<std::string>("actuators", "wheels_and_jets", parseActuatorConfig)) {
     command_pub_ = advertiseTick<cubesat_adcs::TorqueCommand>(names::kTorqueCommand);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);
     joinTicks<cubesat_adcs::AttitudeEstimate, cubesat_adcs::WheelMeasurement>(
@@ -42,7 +30,6 @@ class ModeManagerNode : public NodeBase {
     last_status_ =
         toMsg(Transition{initial, initial, 0.0, "initial mode"}, clock().stamp(0), false);
     addStatus("mode", [this] { return stage_.report(); });
-    announceWhenConnected();
   }
 
  private:

@@ -62,11 +62,10 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
 
   nh_.param<std::string>(names::kTrustedPublisherParam, trusted_override_, "");
   nh_.param<std::string>(names::kManagerParam, manager_, "");
-  pnh_.param("stale_after_s", stale_after_s_, stale_after_s_);
-  if (!(std::isfinite(stale_after_s_) && stale_after_s_ > 0.0)) {
-    throw ConfigError(pnh_.resolveName("stale_after_s") +
-                      ": must be a positive number of wall seconds");
-  }
+  stale_after_s_ = param("stale_after_s", 3.0, [](double s) {
+    if (!(std::isfinite(s) && s > 0.0)) throw std::invalid_argument("must be positive [wall s]");
+    return s;
+  });
   diagnostics_.setHardwareID("cubesat_adcs/" + name_);
   addStatus("inputs", [this] { return health_.report(); });
   stale_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(1.0, stale_after_s_ / 2.0)),

@@ -81,10 +81,32 @@ class NodeBase {
   /// Count a rejected message (throttled warning naming the node, the input and why).
   void reject(const std::string& what, const std::exception& e);
   void untrusted(const std::string& topic, const std::string& publisher);
+  /// Announce on adcs/ready once every input has a publisher; the truth starts ticking when
+  /// every required node has. The factories (registerNode, NodeletOf) call it once the node
+  /// is built, so a node file never does.
+  void announceWhenConnected();
 
  protected:
   /// Loads and validates the node's configuration: throws ConfigError naming the key.
   NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side);
+
+  /// The private parameter ~key (`fallback` when absent), passed through `check`, which
+  /// returns the value to use or throws std::invalid_argument saying what is wrong: that
+  /// stops the node with ConfigError "<resolved key>: <what>".
+  template <class T, class Check>
+  auto param(const std::string& key, const T& fallback, Check&& check) const {
+    T value = fallback;
+    pnh_.param(key, value, fallback);
+    try {
+      return check(value);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(pnh_.resolveName(key) + ": " + e.what());
+    }
+  }
+  template <class T>
+  T param(const std::string& key, const T& fallback) const {
+    return param(key, fallback, [](const T& v) { return v; });
+  }
 
   const PlantConfig& plant() const { return *plant_; }
   const OnboardConfig& onboard() const { return *onboard_; }
@@ -157,9 +179,6 @@ class NodeBase {
   void endGraphAfter(double wall_s);
   /// Also wait for this subscriber before announcing.
   void watchConnection(ros::Subscriber* s) { inputs_.push_back(s); }
-  /// Announce on adcs/ready once every input has a publisher (call after the inputs and
-  /// publishers exist); the truth starts ticking when every required node has.
-  void announceWhenConnected();
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;
@@ -187,7 +206,7 @@ class NodeBase {
   std::string trusted_override_, manager_;
   std::vector<ros::Subscriber*> inputs_;
   std::vector<std::shared_ptr<void>> owned_;  ///< the subscribers, gates and joins made above
-  double stale_after_s_ = 3.0;
+  double stale_after_s_;
   ros::WallTimer stale_timer_, end_timer_;
   std::unique_ptr<ReadyAnnouncer> ready_;
 };
@@ -211,6 +230,7 @@ class NodeletOf : public nodelet::Nodelet {
   void onInit() override {
     try {
       node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle());
+      if constexpr (std::is_base_of_v<NodeBase, Node>) node_->announceWhenConnected();
     } catch (const std::exception& e) {
       std::string name = getName();
       reportStartupFailure(name.substr(name.rfind('/') + 1), e.what());
@@ -227,7 +247,9 @@ std::map<std::string, NodeFactory>& nodeFactories();
 template <class Node>
 bool registerNode(const char* name) {
   nodeFactories()[name] = [](ros::NodeHandle nh, ros::NodeHandle pnh) -> std::unique_ptr<NodeBase> {
-    return std::make_unique<Node>(nh, pnh);
+    auto node = std::make_unique<Node>(nh, pnh);
+    node->announceWhenConnected();
+    return node;
   };
   return true;
 }

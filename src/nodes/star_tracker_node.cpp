@@ -16,7 +16,6 @@ class StarTrackerNode : public NodeBase {
       runTick(k, [&] { publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k))); });
     });
     addStatus("availability", [this] { return stage_.report(); });
-    announceWhenConnected();
   }
 
  private:

@@ -163,6 +163,11 @@ class BadParameters(unittest.TestCase):
             Case("bad ~actuators", "mode_manager", None, "actuators", {"actuators": "rockets"}),
             Case("negative ~command_wait_ticks", "estimator", None, "command_wait_ticks",
                  {"command_wait_ticks": -1}),
+            Case("missing ~bag", "mission_recorder", None, "bag", {}),
+            Case("bad recorder ~actuators", "mission_recorder", None, "actuators",
+                 {"bag": "/tmp/adcs_bad_params_never_written.bag", "actuators": "rockets"}),
+            Case("bad ~profile", "mission_recorder", None, "profile",
+                 {"bag": "/tmp/adcs_bad_params_never_written.bag", "profile": "everything"}),
         ]
         out += [Case("negative ~stale_after_s", n, None, "stale_after_s", {"stale_after_s": -1.0})
                 for n in ["gyro", "star_tracker", "estimator", "mode_manager", "allocator"]]
