@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/mission/desaturation_log.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/mission/statistics.h"
 
@@ -26,6 +27,9 @@ const std::vector<cli::FlagSpec> kFlags = {
      "start=4000\" (added to the config's)"},
     {"out", true, "CSV file, '-' for stdout (default: none)"},
     {"out-every", true, "CSV row interval [s] (default: every tick)"},
+    {"desat-log", true,
+     "CSV, one row per desaturation window: wheel momentum at its start and end, propellant, "
+     "and each torque's ECI impulse since the previous window (docs/results.md)"},
     {"summary-json", true, "write the mission summary (metrics, daily momentum) as JSON here"},
     {"config-out", true,
      "write the configuration each side used (after overrides and flags) as JSON here: "
@@ -152,11 +156,18 @@ int run(const cli::Args& args) {
   MissionStatistics stats(sim.orbitPeriod_s(), dt,
                           starTrackerTicksPerSample(plant.star_tracker, dt));
   const bool quiet = args.has("quiet");
+  DesaturationLog desat(plant.wheels.A_rw, dt);
+  const std::string desat_path = args.text("desat-log", "");
+  std::FILE* desat_out = desat_path.empty() ? nullptr : std::fopen(desat_path.c_str(), "w");
+  if (!desat_path.empty() && desat_out == nullptr) {
+    throw cli::UsageError("--desat-log: cannot open '" + desat_path + "' for writing");
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
   for (long k = 0; k < ticks; ++k) {
     const TickRecord r = sim.tick();
     stats.add(r);
+    if (desat_out != nullptr) desat.add(r);
     if (out != nullptr && (k % every == 0 || k + 1 == ticks)) writeRow(out, r);
     if (r.command.transition && !quiet) {
       std::fprintf(stderr, "adcs_sim: t=%9.1f s  %s -> %s: %s\n", r.t_s,
@@ -182,6 +193,13 @@ int run(const cli::Args& args) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (out != nullptr && out != stdout) std::fclose(out);
+  if (desat_out != nullptr) {
+    std::fputs(DesaturationLog::csvHeader().c_str(), desat_out);
+    for (const DesaturationWindow& w : desat.windows()) {
+      std::fputs(DesaturationLog::csvRow(w).c_str(), desat_out);
+    }
+    std::fclose(desat_out);
+  }
   const MissionSummary summary = stats.summary();
   if (args.has("summary-json")) {
     const std::string json_path = args.text("summary-json", "");
