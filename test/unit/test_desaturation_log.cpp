@@ -40,8 +40,8 @@ TEST(DesaturationLog, OneWindowAndTheImpulseBeforeIt) {
   EXPECT_DOUBLE_EQ(w.t_start_s, 10.0);
   EXPECT_DOUBLE_EQ(w.t_end_s, 12.0);
   EXPECT_DOUBLE_EQ(w.interval_s, 10.0);
-  EXPECT_DOUBLE_EQ(w.h_start_Nms, 1e-4);  // |A_rw h| = |(0, 1e-4, 0)|
-  EXPECT_DOUBLE_EQ(w.h_end_Nms, 2e-5);
+  EXPECT_EQ(w.h_start_B, Vec3(0.0, 1e-4, 0.0));  // A_rw h: wheel 1 about body y
+  EXPECT_EQ(w.h_end_B, Vec3(0.0, 2e-5, 0.0));
   EXPECT_NEAR(w.propellant_g, 2.5e-3, 1e-12);  // 2.5e-6 kg from its first tick to the next
   EXPECT_EQ(w.next_mode, "EARTH_POINTING");
   // 100 ticks of 0.1 s of 2e-7 N m about body x: A_NB (2e-7, 0, 0) x 10 s, A_NB = A_BN^T.

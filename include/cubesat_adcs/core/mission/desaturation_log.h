@@ -15,13 +15,15 @@ namespace adcs {
 struct DesaturationWindow {
   double t_start_s = 0.0, t_end_s = 0.0;
   double lit_fraction_start = 0.0;
-  double h_start_Nms = 0.0, h_end_Nms = 0.0;  ///< |A_rw h| held by the wheels, BODY [N m s]
-  double propellant_g = 0.0;                  ///< burnt inside the window [g]
-  std::string next_mode;                      ///< the mode that closed it
+  double beta_start_deg = 0.0;  ///< the Sun's elevation above the orbit plane at the start
+  Vec3 h_start_B = Vec3::Zero(), h_end_B = Vec3::Zero();  ///< A_rw h, the wheels' [N m s]
+  double propellant_g = 0.0;                              ///< burnt inside the window [g]
+  std::string next_mode;                                  ///< the mode that closed it
   double interval_s = 0.0;  ///< from the previous window's end (or the log's start) [s]
   /// Integral of each torque over that interval, ECI [N m s].
   Vec3 impulse_gg_N = Vec3::Zero(), impulse_ad_N = Vec3::Zero(), impulse_mf_N = Vec3::Zero(),
        impulse_srp_N = Vec3::Zero();
+  Vec3 impulse_ad_sun_N = Vec3::Zero();  ///< the drag impulse received in SUN_POINTING
 };
 
 class DesaturationLog {
