@@ -18,9 +18,9 @@ class MissionMonitorNode : public NodeBase {
       : NodeBase(nh, pnh, names::kMissionMonitor, NodeSide::kPlant),
         ticks_(plant().ticks()),
         stats_(plant().orbitPeriod_s(), plant().mission.control_period_s) {
-    pnh_.param<std::string>("title", title_, "mission");
-    pnh_.param<std::string>("summary_file", summary_file_, "");
-    pnh_.param("progress_period_s", progress_period_s_, progress_period_s_);
+    title_ = param<std::string>("title", "mission");
+    summary_file_ = param<std::string>("summary_file", "");
+    progress_period_s_ = param("progress_period_s", 5.0);
     joinTicks<cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
               cubesat_adcs::StarTrackerMeasurement, cubesat_adcs::ActuatorCommand>(
         {names::kTruthState, names::kTorqueCommand, names::kAttitude, names::kStarTrackerTopic,
@@ -86,7 +86,7 @@ class MissionMonitorNode : public NodeBase {
   MissionStatistics stats_;
   ros::Subscriber mode_sub_;
   std::string title_, summary_file_;
-  double progress_period_s_ = 5.0;
+  double progress_period_s_;
   std::optional<Mode> last_mode_;
   double wall_start_s_ = 0.0, last_progress_s_ = 0.0;
   long seen_ = 0;

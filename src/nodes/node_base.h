@@ -68,11 +68,9 @@ class NodeBase {
   NodeBase& operator=(const NodeBase&) = delete;
 
   const std::string& name() const { return name_; }
-  ros::NodeHandle& nodeHandle() { return nh_; }
   /// The standalone executable's exit status once the node has ended (0: normal end).
   virtual int exitCode() const { return 0; }
   const TickClock& clock() const { return *clock_; }
-  InputHealth& health() { return health_; }
   std::mutex& mutex() { return mutex_; }
   /// The caller id a message on `topic` must carry ("": any): /adcs/trusted_publisher if
   /// set, else the nodelet manager (/adcs/manager) when the graph runs in one process, else
@@ -115,7 +113,7 @@ class NodeBase {
   /// A gated per-tick input on `topic`: deliver(k, core struct) for each message that passes
   /// the gate, with the node's mutex held. The gate: the publisher must be the trusted one
   /// (trustedPublisher), the stamp on the tick grid and accepted by the topic's TickGate,
-  /// and every field valid (fromTickMsg). Rejections are counted in health() and never
+  /// and every field valid (fromTickMsg). Rejections are counted in health_ and never
   /// delivered.
   template <class Msg, class F>
   ros::Subscriber& subscribeTicks(const std::string& topic, F&& deliver) {

@@ -23,8 +23,10 @@ class TruthDynamicsNode : public NodeBase {
   TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant),
         stage_(plant()),
-        lockstep_(requiredNodes(pnh), stage_.ticks(), plant().mission) {
-    pnh_.param("end_on_completion", end_on_completion_, end_on_completion_);
+        lockstep_(param("required_nodes", std::vector<std::string>(names::kRequiredNodes.begin(),
+                                                                   names::kRequiredNodes.end())),
+                  stage_.ticks(), plant().mission) {
+    end_on_completion_ = param("end_on_completion", true);
     clock_pub_ = advertiseTick<rosgraph_msgs::Clock>(names::kClock);
     state_pub_ = advertiseTick<cubesat_adcs::TruthState>(names::kTruthState);
     disturbance_pub_ = advertiseTick<cubesat_adcs::Disturbances>(names::kDisturbances);
@@ -63,12 +65,6 @@ class TruthDynamicsNode : public NodeBase {
   int exitCode() const override { return lockstep_.aborted() ? 3 : 0; }
 
  private:
-  static std::vector<std::string> requiredNodes(const ros::NodeHandle& pnh) {
-    std::vector<std::string> nodes(names::kRequiredNodes.begin(), names::kRequiredNodes.end());
-    pnh.param("required_nodes", nodes, nodes);
-    return nodes;
-  }
-
   // ---- start-up: wait until every required node announced that its inputs are connected
   void onStartCheck(const ros::WallTimerEvent&) {
     const std::lock_guard<std::mutex> lock(mutex());
@@ -190,7 +186,7 @@ class TruthDynamicsNode : public NodeBase {
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::WallTimer start_timer_, timeout_timer_;
   ActuatorCommand held_;
-  bool end_on_completion_ = true;
+  bool end_on_completion_;
   std::optional<PaceThread> pacer_;  ///< paced runs only; last member: stops first
 };
 

@@ -120,7 +120,7 @@ TEST(Layering, NodeFilesAreThin) {
   // A node file says only what is its own (inputs, one stage, outputs); what every node needs
   // is in node_base, conversions are in src/bridge, decisions are in the core. Each node file
   // stays under 200 lines, and the node layer (src/nodes) must not grow back: it was 2,306
-  // lines before the conversions, the lockstep and the reports left it, 1,305 after (the
+  // lines before the conversions, the lockstep and the reports left it, 1,294 after (the
   // target is 1,200).
   long total = 0;
   int nodes = 0;

@@ -17,14 +17,6 @@ MissionSimulation::MissionSimulation(const PlantConfig& plant, const OnboardConf
       mode_(onboard, actuators),
       allocator_(onboard) {}
 
-void scoreErrors(TickRecord& r) {
-  r.true_error_angle_rad = r.command.target == PointingTarget::NONE
-                               ? std::numeric_limits<double>::quiet_NaN()
-                               : errorAngle(r.truth.A_BN, r.command.A_TN);
-  r.estimation_error_rad = r.estimate.attitude_valid ? errorAngle(r.estimate.A_BN, r.truth.A_BN)
-                                                     : std::numeric_limits<double>::quiet_NaN();
-}
-
 TickRecord tickRecord(const TruthSample& truth, const StarTrackerMeasurement& star,
                       const AttitudeEstimate& estimate, const TorqueCommand& command,
                       const ActuatorCommand& actuators) {
@@ -38,7 +30,11 @@ TickRecord tickRecord(const TruthSample& truth, const StarTrackerMeasurement& st
   r.estimate = estimate;
   r.command = command;
   r.actuators = actuators;
-  scoreErrors(r);
+  r.true_error_angle_rad = command.target == PointingTarget::NONE
+                               ? std::numeric_limits<double>::quiet_NaN()
+                               : errorAngle(r.truth.A_BN, command.A_TN);
+  r.estimation_error_rad = estimate.attitude_valid ? errorAngle(estimate.A_BN, r.truth.A_BN)
+                                                   : std::numeric_limits<double>::quiet_NaN();
   return r;
 }
 

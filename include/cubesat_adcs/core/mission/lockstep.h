@@ -66,8 +66,7 @@ class Lockstep {
   /// wait for the tick's wall time, else kNow.
   enum class Next { kAbort, kComplete, kPaced, kNow };
   Next afterStep(long next, bool state_finite, double wall_s) const;
-  /// Paced runs: the wall time tick k is due (never later than now for an unpaced run).
-  bool dueLater(long k, double wall_s) const { return pacer_ && wall_s < pacer_->due_s(k); }
+  /// Paced runs: the wall time tick k is due (0 for an unpaced run).
   double due_s(long k) const { return pacer_ ? pacer_->due_s(k) : 0.0; }
   bool paced() const { return pacer_.has_value(); }
   void finish(RunState state, std::string reason);
@@ -88,6 +87,7 @@ class Lockstep {
 
  private:
   double realtimeFactor(double sim_t_s, double wall_s) const;
+  bool dueLater(long k, double wall_s) const { return pacer_ && wall_s < pacer_->due_s(k); }
 
   std::set<std::string> required_, ready_;
   long ticks_;

@@ -36,16 +36,12 @@ struct TickRecord {
 };
 
 /// The record of one tick from the truth at t_k and the flight software's outputs of that
-/// tick, with its error angles scored (scoreErrors). The headless runner and the graph's
-/// monitor both build their records with it.
+/// tick, with its error angles: truth vs target (NaN without a target) and estimate vs truth
+/// (NaN before a fix). The headless runner and the graph's monitor both build their records
+/// with it.
 TickRecord tickRecord(const TruthSample& truth, const StarTrackerMeasurement& star,
                       const AttitudeEstimate& estimate, const TorqueCommand& command,
                       const ActuatorCommand& actuators);
-
-/// Sets the record's two error angles from its truth, command and estimate: truth vs
-/// target (NaN without a target) and estimate vs truth (NaN before a fix). The headless
-/// runner and the graph's monitor score a tick with this one function.
-void scoreErrors(TickRecord& r);
 
 class MissionSimulation {
  public:
