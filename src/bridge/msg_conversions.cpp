@@ -427,15 +427,46 @@ TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clo
   return c;
 }
 
-cubesat_adcs::ModeStatus toMsg(const Transition& t, const ros::Time& stamp, bool commanded) {
+cubesat_adcs::ModeStatus toMsg(const ModeChange& c, const TickClock& clock) {
   cubesat_adcs::ModeStatus m;
-  m.header.stamp = stamp;
-  m.previous_mode = static_cast<std::uint8_t>(t.from);
-  m.mode = static_cast<std::uint8_t>(t.to);
-  m.mode_name = modeName(t.to);
-  m.reason = t.reason;
-  m.commanded = commanded;
+  m.header.stamp = clock.stamp(std::lround(c.transition.t_s / clock.dt_s()));
+  m.previous_mode = static_cast<std::uint8_t>(c.transition.from);
+  m.mode = static_cast<std::uint8_t>(c.transition.to);
+  m.mode_name = modeName(c.transition.to);
+  m.reason = c.transition.reason;
+  m.commanded = c.commanded;
   return m;
+}
+
+ModeChange fromMsg(const cubesat_adcs::ModeStatus& m, const TickClock& clock) {
+  return {{modeFromMsg(m.previous_mode, "previous_mode"), modeFromMsg(m.mode, "mode"),
+           clock.time_s(clock.tickOf(m.header.stamp)), m.reason},
+          m.commanded != 0};
+}
+
+cubesat_adcs::GetStatus::Response statusMsg(const ModeStage& stage, const TickClock& clock) {
+  cubesat_adcs::GetStatus::Response res;
+  res.status = toMsg(stage.lastChange(), clock);
+  res.time_in_mode = stage.manager().machine().timeInMode(stage.lastTime_s());
+  res.error_angle = stage.lastErrorAngle_rad();
+  res.ticks = static_cast<std::uint64_t>(stage.ticks());
+  return res;
+}
+
+// ------------------------------------------------------------------ diagnostics
+void toMsg(const StatusReport& r, diagnostic_msgs::DiagnosticStatus& status) {
+  using diagnostic_msgs::DiagnosticStatus;
+  status.level = r.level == StatusReport::Level::kOk     ? DiagnosticStatus::OK
+                 : r.level == StatusReport::Level::kWarn ? DiagnosticStatus::WARN
+                                                         : DiagnosticStatus::ERROR;
+  status.message = r.summary;
+  status.values.clear();
+  for (const auto& [key, value] : r.values) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = key;
+    kv.value = value;
+    status.values.push_back(kv);
+  }
 }
 
 // ------------------------------------------------------------------ enums
@@ -485,6 +516,15 @@ cubesat_adcs::InjectFault::Request toMsg(const Fault& f) {
   req.duration = std::isfinite(f.duration_s) ? f.duration_s : 0.0;
   req.gyro_bias = toMsg(f.bias_rad_s);
   return req;
+}
+
+cubesat_adcs::InjectFault::Response faultReply(const std::optional<Fault>& scheduled,
+                                               const std::string& refusal) {
+  cubesat_adcs::InjectFault::Response res;
+  res.accepted = scheduled.has_value();
+  res.start = scheduled ? scheduled->start_s : 0.0;
+  res.reason = scheduled ? "scheduled: " + scheduled->describe() : refusal;
+  return res;
 }
 
 rosgraph_msgs::Clock clockMsg(const ros::Time& stamp) {

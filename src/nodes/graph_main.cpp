@@ -34,9 +34,7 @@ int main(int argc, char** argv) {
   const bool standalone = false;
   const char* process = "adcs_graph";
   ros::init(argc, argv, process);
-  std::vector<std::string> wanted = {names::kTruthDynamics, names::kGyro,
-                                     names::kStarTracker,   names::kEstimator,
-                                     names::kModeManager,   names::kAllocator};
+  std::vector<std::string> wanted(names::kTickNodes.begin(), names::kTickNodes.end());
   ros::NodeHandle("~").getParam("nodes", wanted);
 #endif
   // With the monitor among others this process's output is the user's console

@@ -38,10 +38,8 @@ class MissionMonitorNode : public NodeBase {
     const std::lock_guard<std::mutex> lock(mutex());
     if (m->mode == m->previous_mode) return;  // the initial mode
     try {
-      const Transition t{modeFromMsg(m->previous_mode, "previous_mode"),
-                         modeFromMsg(m->mode, "mode"),
-                         m->header.stamp.toSec() - clock().stamp(0).toSec(), m->reason};
-      std::printf("[%s] %s\n", title_.c_str(), describe(t, m->commanded).c_str());
+      const ModeChange c = fromMsg(*m, clock());
+      std::printf("[%s] %s\n", title_.c_str(), describe(c.transition, c.commanded).c_str());
       std::fflush(stdout);
     } catch (const std::invalid_argument& e) {
       reject(names::kMode, e);
@@ -50,12 +48,7 @@ class MissionMonitorNode : public NodeBase {
 
   void onTick(long k, const TruthSample& s, const TorqueCommand& c, const AttitudeEstimate& e,
               const StarTrackerMeasurement& st, const ActuatorCommand& u) {
-    TickRecord r = tickRecord(s, st, e, c, u);
-    // fsw/torque_command does not carry the transition (fsw/mode does): the statistics
-    // count one at each change of the mode.
-    if (last_mode_ && *last_mode_ != c.mode)
-      r.command.transition = Transition{*last_mode_, c.mode, r.t_s, ""};
-    last_mode_ = c.mode;
+    const TickRecord r = tickRecord(s, st, e, c, u);
     stats_.add(r);
     ++seen_;
     const double now = wallNow_s();
@@ -87,7 +80,6 @@ class MissionMonitorNode : public NodeBase {
   ros::Subscriber mode_sub_;
   std::string title_, summary_file_;
   double progress_period_s_;
-  std::optional<Mode> last_mode_;
   double wall_start_s_ = 0.0, last_progress_s_ = 0.0;
   long seen_ = 0;
   bool finished_ = false;

@@ -4,13 +4,8 @@
 // `rosbag record -a`, which discovers topics by polling and drops under load. The bag starts
 // with a latched adcs/metadata message (MissionMetadata) describing the run.
 //
-// ~profile chooses what goes in (README "Bags"):
-//   full     every topic of the graph at every tick (replay.launch needs it: the sensors);
-//   default  every truth state and applied command, the mode changes and the mission status;
-//            the estimate, torque and actuator commands, star tracker and disturbances at 1 Hz
-//            of sim time; a diagnostic status when its level or message changes, else once a
-//            minute; no /tf or /clock (both follow from sim/state and the stamps);
-//   minimal  the truth states, the applied commands, the mode changes and the mission status.
+// ~profile (full, default, minimal) chooses what goes in: bridge/record_plan.cpp, README
+// "Bags".
 #include <cubesat_adcs/MissionMetadata.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <rosbag/bag.h>
@@ -18,7 +13,7 @@
 #include <boost/function.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "cubesat_adcs/core/mission/record_filter.h"
+#include "cubesat_adcs/bridge/record_plan.h"
 #include "node_base.h"
 
 #ifndef ADCS_SOFTWARE_VERSION
@@ -26,38 +21,6 @@
 #endif
 
 namespace adcs::nodes {
-
-namespace {
-
-/// How a topic is recorded in a profile.
-enum class Rate { kEvery, kOneHertz, kOnChange, kNever };
-
-struct TopicPlan {
-  const char* name;
-  bool waited;  ///< has a publisher before the first tick (the handshake waits for it)
-  Rate full, normal, minimal;
-};
-
-const std::vector<TopicPlan> kTopics = {
-    {names::kTruthState, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
-    {names::kAppliedCommand, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
-    {names::kMode, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
-    {names::kMissionStatus, true, Rate::kEvery, Rate::kEvery, Rate::kEvery},
-    {names::kAttitude, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
-    {names::kTorqueCommand, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
-    {names::kActuatorCommand, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
-    {names::kStarTrackerTopic, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
-    {names::kDisturbances, true, Rate::kEvery, Rate::kOneHertz, Rate::kNever},
-    {names::kGyroTopic, true, Rate::kEvery, Rate::kNever, Rate::kNever},
-    {names::kWheels, true, Rate::kEvery, Rate::kNever, Rate::kNever},
-    {names::kClock, true, Rate::kEvery, Rate::kNever, Rate::kNever},
-    {"/tf", true, Rate::kEvery, Rate::kNever, Rate::kNever},
-    {"/tf_static", true, Rate::kEvery, Rate::kEvery, Rate::kNever},
-    {"/diagnostics", false, Rate::kEvery, Rate::kOnChange, Rate::kNever},
-    {"/rosout_agg", false, Rate::kEvery, Rate::kNever, Rate::kNever},
-};
-
-}  // namespace
 
 class MissionRecorderNode : public NodeBase {
  public:
@@ -72,19 +35,13 @@ class MissionRecorderNode : public NodeBase {
           parseActuatorConfig(a);  // the same set the mode manager accepts
           return a;
         });
-    profile_ = param<std::string>("profile", "default", [](const std::string& p) {
-      if (p != "full" && p != "default" && p != "minimal")
-        throw std::invalid_argument("must be full, default or minimal, got '" + p + "'");
-      return p;
-    });
+    const RecordProfile profile = param<std::string>("profile", "default", parseRecordProfile);
     start_ = clock().stamp(0);
     bag_.open(path, rosbag::bagmode::Write);
     bag_.setCompression(rosbag::compression::LZ4);
     writeMetadata(actuators);
-    for (const TopicPlan& t : kTopics) {
-      const Rate rate = profile_ == "full" ? t.full : profile_ == "default" ? t.normal : t.minimal;
-      if (rate == Rate::kNever) continue;
-      ros::Subscriber& s = subscribe(t.name, rate);
+    for (const RecordedTopic& t : recordPlan(profile)) {
+      ros::Subscriber& s = subscribe(t.name, t.rate);
       if (t.waited) watchConnection(&s);
     }
     ROS_INFO("mission_recorder: writing %s", path.c_str());
@@ -98,7 +55,7 @@ class MissionRecorderNode : public NodeBase {
   }
 
  private:
-  ros::Subscriber& subscribe(const std::string& name, Rate rate) {
+  ros::Subscriber& subscribe(const std::string& name, RecordRate rate) {
     const std::string topic = ros::names::resolve(name);  // bags hold full names
     boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> cb =
         [this, topic, rate](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
@@ -115,9 +72,9 @@ class MissionRecorderNode : public NodeBase {
     bag_.write(topic, start_, m, latchedHeader<cubesat_adcs::MissionMetadata>(topic));
   }
 
-  bool keep(const topic_tools::ShapeShifter& m, Rate rate) {
-    if (rate == Rate::kEvery) return true;
-    if (rate == Rate::kOneHertz) {
+  bool keep(const topic_tools::ShapeShifter& m, RecordRate rate) {
+    if (rate == RecordRate::kEvery) return true;
+    if (rate == RecordRate::kOneHertz) {
       try {
         return onWholeSecond(clock().tickOf(headerStamp(m)), clock().dt_s());
       } catch (const std::invalid_argument&) {
@@ -157,7 +114,6 @@ class MissionRecorderNode : public NodeBase {
   }
 
   rosbag::Bag bag_;
-  std::string profile_;
   StatusChangeFilter status_filter_;
   ros::Time start_;
   std::vector<std::unique_ptr<ros::Subscriber>> subs_;

@@ -26,24 +26,21 @@ class ModeManagerNode : public NodeBase {
         });
     set_mode_srv_ = nh_.advertiseService(names::kSetMode, &ModeManagerNode::onSetMode, this);
     status_srv_ = nh_.advertiseService(names::kGetStatus, &ModeManagerNode::onGetStatus, this);
-    const Mode initial = stage_.manager().mode();
-    last_status_ =
-        toMsg(Transition{initial, initial, 0.0, "initial mode"}, clock().stamp(0), false);
     addStatus("mode", [this] { return stage_.report(); });
   }
 
  private:
-  void publishTransition(const Transition& t, bool commanded) {
-    last_status_ = toMsg(t, clock().stamp(std::lround(t.t_s / clock().dt_s())), commanded);
-    mode_pub_.publish(last_status_);
-    ROS_INFO("mode_manager: %s", describe(t, commanded).c_str());
+  void publishChange(const ModeChange& c) {
+    mode_pub_.publish(toMsg(c, clock()));
+    ROS_INFO("mode_manager: %s", describe(c.transition, c.commanded).c_str());
   }
 
   void tick(long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
+    // The initial mode (or the one commanded before), with the first input.
+    if (k == 0) mode_pub_.publish(toMsg(stage_.lastChange(), clock()));
     const ModeOutput out = stage_.update(k, e, w);
-    if (k == 0) mode_pub_.publish(last_status_);  // the initial mode, with the first input
-    if (out.resumed) publishTransition(*out.resumed, false);
-    if (out.command.transition) publishTransition(*out.command.transition, false);
+    if (out.resumed) publishChange({*out.resumed, false});
+    if (out.command.transition) publishChange({*out.command.transition, false});
     publishShared(command_pub_, toMsg(out.command, clock().stamp(k)));
   }
 
@@ -53,7 +50,7 @@ class ModeManagerNode : public NodeBase {
       const CommandResult r = stage_.command(modeFromMsg(req.mode, "mode"));
       res.accepted = r.accepted;
       res.reason = r.reason;
-      if (r.transition) publishTransition(*r.transition, true);
+      if (r.transition) publishChange(stage_.lastChange());
     } catch (const std::invalid_argument& e) {
       res.accepted = false;
       res.reason = e.what();
@@ -66,17 +63,13 @@ class ModeManagerNode : public NodeBase {
 
   bool onGetStatus(cubesat_adcs::GetStatus::Request&, cubesat_adcs::GetStatus::Response& res) {
     const std::lock_guard<std::mutex> lock(mutex());
-    res.status = last_status_;
-    res.time_in_mode = stage_.manager().machine().timeInMode(stage_.lastTime_s());
-    res.error_angle = stage_.lastErrorAngle_rad();
-    res.ticks = static_cast<std::uint64_t>(stage_.ticks());
+    res = statusMsg(stage_, clock());
     return true;
   }
 
   ModeStage stage_;
   ros::Publisher command_pub_, mode_pub_;
   ros::ServiceServer set_mode_srv_, status_srv_;
-  cubesat_adcs::ModeStatus last_status_;
 };
 
 }  // namespace adcs::nodes

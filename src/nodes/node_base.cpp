@@ -32,24 +32,6 @@ std::chrono::steady_clock::time_point steadyTimePoint(double wall_s) {
           std::chrono::duration<double>(wall_s)));
 }
 
-namespace {
-
-/// Which node publishes each input topic of the graph.
-const std::map<std::string, const char*>& publisherOfTopic() {
-  static const std::map<std::string, const char*> m = {
-      {names::kTruthState, names::kTruthDynamics},
-      {names::kWheels, names::kTruthDynamics},
-      {names::kAppliedCommand, names::kTruthDynamics},
-      {names::kGyroTopic, names::kGyro},
-      {names::kStarTrackerTopic, names::kStarTracker},
-      {names::kAttitude, names::kEstimator},
-      {names::kTorqueCommand, names::kModeManager},
-      {names::kActuatorCommand, names::kAllocator}};
-  return m;
-}
-
-}  // namespace
-
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh, "/" + name_) {
@@ -76,35 +58,27 @@ std::string NodeBase::trustedPublisher(const std::string& topic) const {
   if (trusted_override_ == "*") return "";  // any publisher
   if (!trusted_override_.empty()) return ros::names::resolve(trusted_override_);
   if (!manager_.empty()) return ros::names::resolve(manager_);
-  const auto it = publisherOfTopic().find(topic);
-  if (it == publisherOfTopic().end()) return "";
-  return ros::names::resolve(it->second);
+  for (const auto& [t, node] : names::kTopicPublishers) {
+    if (t == topic) return ros::names::resolve(node);
+  }
+  return "";
 }
 
 void NodeBase::reject(const std::string& what, const std::exception& e) {
-  ++health_.rejected;
-  health_.last_error = what + ": " + e.what();
-  ROS_WARN_THROTTLE(5.0, "%s: rejected %s (%ld so far)", name_.c_str(), health_.last_error.c_str(),
-                    health_.rejected);
+  ROS_WARN_THROTTLE(5.0, "%s: rejected %s (%ld so far)", name_.c_str(),
+                    health_.countRejected(what, e.what()).c_str(), health_.rejected);
 }
 
 void NodeBase::untrusted(const std::string& topic, const std::string& publisher) {
-  ++health_.untrusted;
-  health_.last_untrusted = publisher + " on " + topic;
+  health_.countUntrusted(topic, publisher);
   ROS_WARN_THROTTLE(5.0, "%s: ignored %s from %s, not the configured publisher (%ld so far)",
                     name_.c_str(), topic.c_str(), publisher.c_str(), health_.untrusted);
 }
 
 void NodeBase::addStatus(const std::string& task, std::function<StatusReport()> report) {
   diagnostics_.add(task,
-                   [report = std::move(report)](diagnostic_updater::DiagnosticStatusWrapper& stat) {
-                     const StatusReport r = report();
-                     using diagnostic_msgs::DiagnosticStatus;
-                     stat.summary(r.level == StatusReport::Level::kOk     ? DiagnosticStatus::OK
-                                  : r.level == StatusReport::Level::kWarn ? DiagnosticStatus::WARN
-                                                                          : DiagnosticStatus::ERROR,
-                                  r.summary);
-                     for (const auto& [key, value] : r.values) stat.add(key, value);
+                   [report = std::move(report)](diagnostic_updater::DiagnosticStatusWrapper& s) {
+                     toMsg(report(), s);
                    });
 }
 
@@ -139,19 +113,13 @@ void NodeBase::announceWhenConnected() {
 
 void NodeBase::checkStale(const ros::WallTimerEvent&) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (health_.last_input_wall_s <= 0.0) return;  // not started yet: the handshake waits
-  const double quiet = wallNow_s() - health_.last_input_wall_s;
-  const bool was_stale = health_.stale;
-  health_.stale = quiet > stale_after_s_;
-  health_.stale_for_s = quiet;
-  if (health_.stale) {
-    if (!was_stale)
-      ROS_ERROR("%s: inputs stale: nothing received for %.1f s", name_.c_str(), quiet);
-    // Sim time stops with the truth, so the sim-time diagnostics would fall silent.
-    diagnostics_.force_update();
-  } else if (was_stale) {
-    ROS_INFO("%s: inputs back after %.1f s", name_.c_str(), quiet);
-  }
+  const InputHealth::Watch w = health_.watch(wallNow_s(), stale_after_s_);
+  if (w == InputHealth::Watch::kBecameStale)
+    ROS_ERROR("%s: inputs stale: nothing received for %.1f s", name_.c_str(), health_.stale_for_s);
+  if (w == InputHealth::Watch::kBack)
+    ROS_INFO("%s: inputs back after %.1f s", name_.c_str(), health_.stale_for_s);
+  // Sim time stops with the truth, so the sim-time diagnostics would fall silent.
+  if (health_.stale) diagnostics_.force_update();
 }
 
 }  // namespace adcs::nodes

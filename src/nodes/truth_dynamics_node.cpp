@@ -164,13 +164,9 @@ class TruthDynamicsNode : public NodeBase {
                      cubesat_adcs::InjectFault::Response& res) {
     const std::lock_guard<std::mutex> lock(mutex());
     try {
-      const Fault f = stage_.schedule(fromMsg(req));
-      res.accepted = true;
-      res.start = f.start_s;
-      res.reason = "scheduled: " + f.describe();
+      res = faultReply(stage_.schedule(fromMsg(req)));
     } catch (const std::invalid_argument& e) {
-      res.accepted = false;
-      res.reason = e.what();
+      res = faultReply(std::nullopt, e.what());
     }
     ROS_WARN("truth_dynamics: fault request %s: %s", res.accepted ? "accepted" : "refused",
              res.reason.c_str());

@@ -3,7 +3,7 @@
 names.h holds every ROS name of the graph; launch/*.launch and test/integration/*.test
 (roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
 accepts inputs only from the caller id of their publisher ("/" + the names.h node name,
-node_base.cpp publisherOfTopic), adcs_graph refuses an unknown entry of ~nodes, and the truth
+names.h kTopicPublishers), adcs_graph refuses an unknown entry of ~nodes, and the truth
 ticks only once every name of truth_dynamics/required_nodes has been announced on adcs/ready,
 so a graph node started under another name, or a required node that no layout starts, drops
 every message or hangs the mission.
@@ -19,6 +19,8 @@ loop split (sim.launch with fsw.launch), replay.launch, rviz.launch, config.laun
 test/integration/*.test is evaluated; every element of every file must be instantiated by one
 of them, so no branch escapes the checks. Checked:
   - names.h: plausible counts; list sizes equal their initializers; list entries declared;
+    kTopicPublishers pairs each per-tick topic once with a node; kTickNodes is the truth and
+    kRequiredNodes;
   - a graph node (cubesat_adcs <x>_node executable, nodelet cubesat_adcs/<X> of
     nodelet_plugins.xml, or an entry of adcs_graph's ~nodes) runs under its names.h name,
     and a node that carries a names.h node name runs that node;
@@ -99,6 +101,9 @@ _LIST_FORMS = [
     r'%s(?P<name>k\w+)\s*\[\s*(?P<size>\d*)\s*\]\s*=\s*%s' % (_CHARPTR, _ITEMS),
     r'std::initializer_list\s*<\s*%s>\s*(?P<name>k\w+)\s*=\s*%s' % (_CHARPTR, _ITEMS),
 ]
+# std::array<std::pair<const char*, const char*>, N> kX = {{{kA, kB}, ...}}
+_PAIRS_FORM = (r'std::array\s*<\s*std::pair\s*<\s*%s,\s*%s>\s*,\s*(?P<size>\d+)\s*>\s*'
+               r'(?P<name>k\w+)\s*=\s*\{\s*\{(?P<items>.*)\}\s*\}' % (_CHARPTR, _CHARPTR))
 _NUMBER_FORM = (r'(?:(?:unsigned|signed)\s+)?(?:int|long|short|double|float|bool|unsigned|'
                 r'(?:std::)?u?int\d+_t|(?:std::)?size_t)\s+(?P<name>k\w+)\s*=\s*'
                 r'(?P<value>[-+]?[\d.]+(?:[eE][-+]?\d+)?[uUlLfF]*|true|false)')
@@ -164,6 +169,7 @@ class Names(object):
         self.strings = {}   # kX -> (value, section, line)
         self.lists = {}     # kX -> ([values], section, line)
         self.numbers = {}   # kX -> text of the value
+        self.pairs = {}     # kX -> ([(value, value)], section, line)
         headers = [(text.count('\n', 0, m.start()) + 1, m.group(1).strip().lower())
                    for m in re.finditer(r'^[ \t]*//[ \t]*-{3,}[ \t]*(.+?)[ \t]*$', text, re.M)]
         code = _blank_comments(text)
@@ -212,35 +218,56 @@ class Names(object):
         for form in _LIST_FORMS:
             m = re.fullmatch(form, decl, re.S)
             if m:
-                values = []
-                items = _split_items(m.group('items'), where)
-                for item in items:
-                    if re.fullmatch(_LITS, item):
-                        values.append(_literal(item, where))
-                    elif re.fullmatch(r'(?:(?:adcs::)?names::)?(k\w+)', item):
-                        ref = item.split('::')[-1]
-                        if ref not in self.strings:
-                            raise HeaderError('%s: %s refers to %s, no string constant declared '
-                                              'before it' % (where, m.group('name'), ref))
-                        values.append(self.strings[ref][0])
-                    else:
-                        raise HeaderError('%s: %s: cannot read the entry "%s"' % (
-                            where, m.group('name'), item))
-                size = m.groupdict().get('size')
-                if size and int(size) != len(values):
-                    raise HeaderError('%s: %s has size %s but %d initializers (the rest would be '
-                                      'null pointers)' % (where, m.group('name'), size,
-                                                          len(values)))
+                values = self._entries(m.group('items'), m.group('name'), where)
+                self._check_size(m, len(values), where)
                 self._add(self.lists, m.group('name'), values, section, line, where)
                 return
+        m = re.fullmatch(_PAIRS_FORM, decl, re.S)
+        if m:
+            rest = re.sub(r'\{([^{}]*)\}', '', m.group('items'))
+            if rest.strip(' ,'):
+                raise HeaderError('%s: %s: cannot read "%s" between the pairs' % (
+                    where, m.group('name'), rest.strip()))
+            pairs = [tuple(self._entries(p, m.group('name'), where))
+                     for p in re.findall(r'\{([^{}]*)\}', m.group('items'))]
+            for p in pairs:
+                if len(p) != 2:
+                    raise HeaderError('%s: %s: a pair of %d entries' % (
+                        where, m.group('name'), len(p)))
+            self._check_size(m, len(pairs), where)
+            self._add(self.pairs, m.group('name'), pairs, section, line, where)
+            return
         m = re.fullmatch(_NUMBER_FORM, decl)
         if m:
             self.numbers[m.group('name')] = m.group('value')
             return
         raise HeaderError('%s: cannot parse the declaration "%s"' % (where, stmt))
 
+    def _entries(self, items, name, where):
+        """The values of an initializer's entries: string literals or declared constants."""
+        values = []
+        for item in _split_items(items, where):
+            if re.fullmatch(_LITS, item):
+                values.append(_literal(item, where))
+            elif re.fullmatch(r'(?:(?:adcs::)?names::)?(k\w+)', item):
+                ref = item.split('::')[-1]
+                if ref not in self.strings:
+                    raise HeaderError('%s: %s refers to %s, no string constant declared '
+                                      'before it' % (where, name, ref))
+                values.append(self.strings[ref][0])
+            else:
+                raise HeaderError('%s: %s: cannot read the entry "%s"' % (where, name, item))
+        return values
+
+    @staticmethod
+    def _check_size(m, count, where):
+        size = m.groupdict().get('size')
+        if size and int(size) != count:
+            raise HeaderError('%s: %s has size %s but %d initializers (the rest would be '
+                              'null pointers)' % (where, m.group('name'), size, count))
+
     def _add(self, table, name, value, section, line, where):
-        if name in self.strings or name in self.lists or name in self.numbers:
+        if any(name in t for t in (self.strings, self.lists, self.numbers, self.pairs)):
             raise HeaderError('%s: %s declared twice' % (where, name))
         table[name] = (value, section, line)
 
@@ -1072,6 +1099,13 @@ class HeaderTest(unittest.TestCase):
         self.assertNotIn(n.s('kTruthDynamics'), n.list('kRequiredNodes'))  # it is the waiter
         for k in ('kRequiredNodes', 'kPlantNamespaces', 'kOnboardNamespaces'):
             self.assertEqual(len(set(n.list(k))), len(n.list(k)), k)
+        self.assertEqual(n.list('kTickNodes'), [n.s('kTruthDynamics')] + n.list('kRequiredNodes'))
+        publishers = n.pairs['kTopicPublishers'][0]
+        topics = [t for t, _ in publishers]
+        self.assertEqual(len(set(topics)), len(topics), topics)
+        for topic, node in publishers:
+            self.assertIn(topic.lstrip('/'), n.topics, topic)
+            self.assertIn(node, n.nodes, topic)
         for k, (v, section, line) in n.strings.items():
             self.assertRegex(v, r'^/?[a-z_]+(/[a-z_]+)*$' if section != 'frames' else
                              r'^[a-z_]+$', '%s:%d %s' % (rel(NAMES_H), line, k))
@@ -1084,6 +1118,10 @@ class HeaderTest(unittest.TestCase):
                 (good + 'inline constexpr std::array<const char*, 3> kL = {kA, "b"};\n',
                  'size 3 but 2'),
                 (good + 'inline constexpr std::array<const char*, 1> kL = {kZ};\n', 'refers to'),
+                (good + 'inline constexpr std::array<std::pair<const char*, const char*>, 1> '
+                 'kP = {{{kA, kA, kA}}};\n', 'a pair of 3'),
+                (good + 'inline constexpr std::array<std::pair<const char*, const char*>, 2> '
+                 'kP = {{{kA, kA}}};\n', 'size 2 but 1'),
                 (good + 'inline const std::string kS = "s";\n', 'supported constexpr form'),
                 ('constexpr const char* kA = "a";\n', 'before any'),
                 ('// ---- widgets\nconstexpr const char* kA = "a";\n', 'unknown section')):
@@ -1100,6 +1138,10 @@ class HeaderTest(unittest.TestCase):
         n = Names(text, 'x.h', require=False)
         self.assertEqual((n.s('kA'), n.list('kL'), n.s('kT')), ('a', ['a', 'b'], 'sim/state'))
         self.assertEqual((n.strings['kT'][1:], n.numbers['kQ']), (('topics', 7), '10u'))
+        pairs = ('// ---- topics\ninline constexpr std::array<std::pair<const char*, const char*>, '
+                 '2> kP = {{\n  {"a", "b"},  // one\n  {"c", "d"},\n}};\n')
+        self.assertEqual(Names(pairs, 'x.h', require=False).pairs['kP'][0],
+                         [('a', 'b'), ('c', 'd')])
 
 
 class LaunchModelTest(unittest.TestCase):

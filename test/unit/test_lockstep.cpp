@@ -272,6 +272,52 @@ TEST(StatusReportTest, InputHealthLevels) {
   EXPECT_EQ(h.report().summary, "inputs stale: nothing received for 4.0 s (wall clock)");
 }
 
+// The watchdog's verdicts over one outage (stale_after 3 s): quiet before the first input,
+// stale once more than 3 s passed, back with the next input.
+TEST(StatusReportTest, InputHealthWatchdogAndCounts) {
+  InputHealth h;
+  using W = InputHealth::Watch;
+  EXPECT_EQ(h.watch(100.0, 3.0), W::kQuiet);
+  h.last_input_wall_s = 100.0;
+  EXPECT_EQ(h.watch(102.0, 3.0), W::kFresh);
+  EXPECT_EQ(h.watch(103.5, 3.0), W::kBecameStale);
+  EXPECT_TRUE(h.stale);
+  EXPECT_DOUBLE_EQ(h.stale_for_s, 3.5);
+  EXPECT_EQ(h.watch(110.0, 3.0), W::kStillStale);
+  h.last_input_wall_s = 110.5;
+  EXPECT_EQ(h.watch(111.0, 3.0), W::kBack);
+  EXPECT_FALSE(h.stale);
+  EXPECT_EQ(h.countRejected("sensors/gyro", "angular_velocity.x: non-finite"),
+            "sensors/gyro: angular_velocity.x: non-finite");
+  h.countUntrusted("sim/state", "/intruder");
+  EXPECT_EQ(h.rejected, 1);
+  EXPECT_EQ(h.untrusted, 1);
+  EXPECT_EQ(h.last_untrusted, "/intruder on sim/state");
+}
+
+TEST(RecordFilter, ProfilesByName) {
+  EXPECT_EQ(parseRecordProfile("full"), RecordProfile::kFull);
+  EXPECT_EQ(parseRecordProfile("default"), RecordProfile::kDefault);
+  EXPECT_EQ(parseRecordProfile("minimal"), RecordProfile::kMinimal);
+  EXPECT_THROW(parseRecordProfile("everything"), std::invalid_argument);
+}
+
+// The mode stage remembers the latest change for fsw/get_status: the initial mode, then a
+// commanded one (SAFE is allowed from every mode: mode_machine.cpp's command table).
+TEST(ModeStageTest, RemembersTheLatestChange) {
+  ModeStage mode(loadOnboardConfig(loadConfigDirectory(ADCS_CONFIG_DIR)),
+                 ActuatorConfig::kWheelsAndJets);
+  EXPECT_EQ(mode.lastChange().transition.to, Mode::DETUMBLE_COARSE);
+  EXPECT_EQ(mode.lastChange().transition.from, Mode::DETUMBLE_COARSE);
+  EXPECT_EQ(mode.lastChange().transition.reason, "initial mode");
+  EXPECT_FALSE(mode.lastChange().commanded);
+  ASSERT_TRUE(mode.command(Mode::SAFE).accepted);
+  EXPECT_EQ(mode.lastChange().transition.to, Mode::SAFE);
+  EXPECT_TRUE(mode.lastChange().commanded);
+  EXPECT_FALSE(mode.command(Mode::SAFE).transition.has_value());  // already there
+  EXPECT_TRUE(mode.lastChange().commanded);
+}
+
 TEST(StatusReportTest, StagesReportTheirState) {
   const MapParamSource params = loadConfigDirectory(ADCS_CONFIG_DIR);
   const PlantConfig plant = loadPlantConfig(params);

@@ -18,7 +18,7 @@ namespace {
 struct MissionRun {
   MissionSummary summary;
   std::vector<Transition> transitions;
-  std::vector<double> rate_deg_s;        // true |w| per tick
+  std::vector<double> rate_deg_s;  // true |w| per tick
   std::vector<double> h_max_before_desat, h_max_after_desat;
   TruthState final_state;
 };
@@ -65,7 +65,9 @@ std::vector<Mode> sequence(const MissionRun& run) {
 
 class WheelsMission : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { run_ = new MissionRun(runMission(ActuatorConfig::kWheelsAndJets, 1.2)); }
+  static void SetUpTestSuite() {
+    run_ = new MissionRun(runMission(ActuatorConfig::kWheelsAndJets, 1.2));
+  }
   static void TearDownTestSuite() { delete run_; }
   static MissionRun* run_;
 };
@@ -114,6 +116,33 @@ TEST_F(WheelsMission, PointsWithBoundedErrorAndDesaturatesAtPericenter) {
     EXPECT_LT(run_->h_max_after_desat[i], run_->h_max_before_desat[i]);  // momentum dumped
   }
   EXPECT_GT(m.star_tracker_availability, 0.99);
+}
+
+// The statistics count a transition at each change of the commanded mode (the graph's
+// monitor has no Transition to give them): the same count as the mode stage's transitions.
+TEST_F(WheelsMission, StatisticsCountTheStagesTransitions) {
+  const MissionRun& r = *run_;
+  long desaturations = 0;
+  for (const Transition& t : r.transitions) desaturations += t.to == Mode::DESATURATION;
+  EXPECT_EQ(r.summary.transitions, static_cast<long>(r.transitions.size()));
+  EXPECT_EQ(r.summary.desaturations, desaturations);
+}
+
+TEST(Statistics, TransitionsAreChangesOfTheCommandedMode) {
+  MissionStatistics stats(5677.0, 0.1);
+  const Mode modes[] = {Mode::DETUMBLE_FINE, Mode::DETUMBLE_FINE, Mode::SLEW,
+                        Mode::SUN_POINTING,  Mode::DESATURATION,  Mode::DESATURATION};
+  for (int k = 0; k < 6; ++k) {
+    TickRecord rec;  // no command.transition, as the monitor builds it
+    rec.t_s = 0.1 * k;
+    rec.command.mode = modes[k];
+    rec.truth.omega_BN_B = Vec3(0.001 * k, 0.0, 0.0);  // |w| = k mrad/s
+    stats.add(rec);
+  }
+  const MissionSummary s = stats.summary();
+  EXPECT_EQ(s.transitions, 3);
+  EXPECT_EQ(s.desaturations, 1);
+  EXPECT_NEAR(s.rate_after_fine_deg_s, 0.002 * kRadToDeg, 1e-12);  // at the first SLEW tick
 }
 
 TEST(Mission, JetsOnlyPointsAndBurnsFarMoreThanWheels) {

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "cubesat_adcs/bridge/msg_conversions.h"
 #include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/bridge/record_plan.h"
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/frames.h"
 #include "cubesat_adcs/core/common/rotations.h"
@@ -269,16 +271,105 @@ TEST(Conversions, FaultRequestRoundTrip) {
   req = toMsg(forever);
   req.unit = 7;
   EXPECT_THROW(fromMsg(req), std::invalid_argument);
+  const cubesat_adcs::InjectFault::Response yes = faultReply(f);
+  EXPECT_TRUE(yes.accepted);
+  EXPECT_EQ(yes.start, 100.0);
+  EXPECT_EQ(yes.reason, "scheduled: " + f.describe());
+  const cubesat_adcs::InjectFault::Response no = faultReply(std::nullopt, "unit: 7");
+  EXPECT_FALSE(no.accepted);
+  EXPECT_EQ(no.reason, "unit: 7");
 }
 
-TEST(Conversions, ModeStatusCarriesTheTransition) {
-  const Transition t{Mode::SUN_POINTING, Mode::EARTH_POINTING, 4617.2, "entered eclipse"};
-  const cubesat_adcs::ModeStatus m = toMsg(t, kClock.stamp(46172), true);
+TEST(Conversions, ModeStatusRoundTrip) {
+  const ModeChange c{{Mode::SUN_POINTING, Mode::EARTH_POINTING, 4617.2, "entered eclipse"}, true};
+  const cubesat_adcs::ModeStatus m = toMsg(c, kClock);
+  EXPECT_EQ(m.header.stamp, kClock.stamp(46172));
   EXPECT_EQ(m.previous_mode, cubesat_adcs::ModeStatus::MODE_SUN_POINTING);
   EXPECT_EQ(m.mode, cubesat_adcs::ModeStatus::MODE_EARTH_POINTING);
   EXPECT_EQ(m.mode_name, "EARTH_POINTING");
   EXPECT_EQ(m.reason, "entered eclipse");
   EXPECT_TRUE(m.commanded);
+  const ModeChange back = fromMsg(m, kClock);
+  EXPECT_EQ(back.transition.from, c.transition.from);
+  EXPECT_EQ(back.transition.to, c.transition.to);
+  EXPECT_EQ(back.transition.t_s, kClock.time_s(46172));
+  EXPECT_EQ(back.transition.reason, c.transition.reason);
+  EXPECT_TRUE(back.commanded);
+  auto bad = m;
+  bad.mode = 99;
+  expectBadField([&] { fromMsg(bad, kClock); }, "mode");
+  bad = m;
+  bad.previous_mode = 7;
+  expectBadField([&] { fromMsg(bad, kClock); }, "previous_mode");
+  bad = m;
+  bad.header.stamp += ros::Duration(0.05);
+  expectBadField([&] { fromMsg(bad, kClock); }, "header.stamp");
+}
+
+TEST(Conversions, GetStatusDescribesTheModeStage) {
+  ModeStage stage(loadOnboardConfig(loadConfigDirectory(ADCS_CONFIG_DIR)),
+                  ActuatorConfig::kWheelsAndJets);
+  ASSERT_TRUE(stage.command(Mode::SAFE).accepted);
+  const cubesat_adcs::GetStatus::Response res = statusMsg(stage, kClock);
+  EXPECT_EQ(res.status.previous_mode, cubesat_adcs::ModeStatus::MODE_DETUMBLE_COARSE);
+  EXPECT_EQ(res.status.mode, cubesat_adcs::ModeStatus::MODE_SAFE);
+  EXPECT_TRUE(res.status.commanded);
+  EXPECT_EQ(res.status.header.stamp, kClock.stamp(0));
+  EXPECT_EQ(res.ticks, 0u);
+  EXPECT_EQ(res.time_in_mode, 0.0);
+}
+
+// The diagnostic levels of diagnostic_msgs/DiagnosticStatus (OK 0, WARN 1, ERROR 2).
+TEST(Conversions, DiagnosticStatusFromAReport) {
+  diagnostic_msgs::DiagnosticStatus d;
+  d.name = "gyro: inputs";
+  d.values.resize(3);  // stale values of an earlier report are replaced
+  StatusReport r(StatusReport::Level::kWarn, "rejected malformed input messages");
+  r.add("rejected messages", 2).add("stale", false);
+  toMsg(r, d);
+  EXPECT_EQ(d.name, "gyro: inputs");
+  EXPECT_EQ(d.level, 1);
+  EXPECT_EQ(d.message, "rejected malformed input messages");
+  ASSERT_EQ(d.values.size(), 2u);
+  EXPECT_EQ(d.values[0].key, "rejected messages");
+  EXPECT_EQ(d.values[0].value, "2");
+  EXPECT_EQ(d.values[1].value, "False");
+  toMsg(StatusReport(StatusReport::Level::kOk, "ok"), d);
+  EXPECT_EQ(d.level, 0);
+  toMsg(StatusReport(StatusReport::Level::kError, "stale"), d);
+  EXPECT_EQ(d.level, 2);
+}
+
+// README "Bags": full has every topic at every tick, minimal only what the analysis cannot
+// do without, default the rest decimated; the handshake waits for every topic but the two
+// that only appear once the graph runs.
+TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
+  const auto plan = [](RecordProfile p) {
+    std::map<std::string, RecordRate> m;
+    for (const RecordedTopic& t : recordPlan(p)) {
+      EXPECT_EQ(t.waited, t.name != "/diagnostics" && t.name != "/rosout_agg") << t.name;
+      m[t.name] = t.rate;
+    }
+    return m;
+  };
+  const auto full = plan(RecordProfile::kFull), normal = plan(RecordProfile::kDefault),
+             minimal = plan(RecordProfile::kMinimal);
+  EXPECT_EQ(full.size(), 16u);
+  for (const auto& [name, rate] : full) EXPECT_EQ(rate, RecordRate::kEvery) << name;
+  const std::map<std::string, RecordRate> expected_minimal = {
+      {names::kTruthState, RecordRate::kEvery},
+      {names::kAppliedCommand, RecordRate::kEvery},
+      {names::kMode, RecordRate::kEvery},
+      {names::kMissionStatus, RecordRate::kEvery}};
+  EXPECT_EQ(minimal, expected_minimal);
+  EXPECT_EQ(normal.count(names::kClock), 0u);
+  EXPECT_EQ(normal.count("/tf"), 0u);
+  EXPECT_EQ(normal.count(names::kGyroTopic), 0u);
+  EXPECT_EQ(normal.at(names::kAttitude), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at(names::kDisturbances), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at("/diagnostics"), RecordRate::kOnChange);
+  EXPECT_EQ(normal.at(names::kTruthState), RecordRate::kEvery);
+  EXPECT_EQ(normal.at("/tf_static"), RecordRate::kEvery);
 }
 
 Mat3 rotationOf(const geometry_msgs::TransformStamped& t) {

@@ -34,8 +34,8 @@ std::vector<fs::path> treeFiles() {
   std::vector<fs::path> out;
   const std::set<std::string> skip = {".git", "catkin_ws", "runs", "__pycache__"};
   // The catkin package directory is a farm of symlinks to the top-level entries.
-  for (auto it = fs::recursive_directory_iterator(
-           kRoot, fs::directory_options::follow_directory_symlink);
+  for (auto it =
+           fs::recursive_directory_iterator(kRoot, fs::directory_options::follow_directory_symlink);
        it != fs::recursive_directory_iterator(); ++it) {
     if (it->is_directory() && skip.count(it->path().filename().string()) != 0) {
       it.disable_recursion_pending();
@@ -75,15 +75,13 @@ void expectNoInclude(const std::vector<fs::path>& dirs, const std::string& forbi
 }
 
 TEST(Layering, FlightSoftwareIncludesNoPlantHeader) {
-  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"},
-                  "cubesat_adcs/core/plant/");
-  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"},
-                  "cubesat_adcs/core/mission/");
+  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"}, "cubesat_adcs/core/plant/");
+  expectNoInclude({"src/core/fsw", "include/cubesat_adcs/core/fsw"}, "cubesat_adcs/core/mission/");
 }
 
 TEST(Layering, CommonIncludesNeitherSide) {
-  for (const char* side : {"cubesat_adcs/core/plant/", "cubesat_adcs/core/fsw/",
-                           "cubesat_adcs/core/mission/"}) {
+  for (const char* side :
+       {"cubesat_adcs/core/plant/", "cubesat_adcs/core/fsw/", "cubesat_adcs/core/mission/"}) {
     expectNoInclude({"src/core/common", "include/cubesat_adcs/core/common"}, side);
   }
 }
@@ -119,9 +117,9 @@ TEST(Layering, CoreKnowsNoRos) {
 TEST(Layering, NodeFilesAreThin) {
   // A node file says only what is its own (inputs, one stage, outputs); what every node needs
   // is in node_base, conversions are in src/bridge, decisions are in the core. Each node file
-  // stays under 200 lines, and the node layer (src/nodes) must not grow back: it was 2,306
-  // lines before the conversions, the lockstep and the reports left it, 1,294 after (the
-  // target is 1,200).
+  // stays under 200 lines, and the node layer (src/nodes) stays under 1,200 lines: it was
+  // 2,306 before the conversions, the lockstep, the reports, the record plan and the
+  // publisher table left it.
   long total = 0;
   int nodes = 0;
   for (const auto& entry : fs::directory_iterator(kRoot / "src/nodes")) {
@@ -134,7 +132,7 @@ TEST(Layering, NodeFilesAreThin) {
     }
   }
   EXPECT_EQ(nodes, 8);
-  EXPECT_LE(total, 1310);
+  EXPECT_LT(total, 1200);
 }
 
 TEST(Layering, FlightSoftwareLibraryLinksCommonOnly) {
@@ -172,7 +170,8 @@ TEST(Repository, EveryReferencedDocumentExists) {
       const fs::path target = kRoot / "docs" / ((*it)[1].str() + ".md");
       if (!fs::exists(target)) continue;  // reported above
       // The section name may continue on the next comment line ("... \n// rest").
-      std::string name = std::regex_replace((*it)[2].str(), std::regex(R"(\s*\n\s*(///|//|#)\s*)"), " ");
+      std::string name =
+          std::regex_replace((*it)[2].str(), std::regex(R"(\s*\n\s*(///|//|#)\s*)"), " ");
       const std::string heading = "\n## " + name + "\n";
       EXPECT_NE(readFile(target).find(heading), std::string::npos)
           << where << " refers to section \"" << name << "\" of docs/" << (*it)[1]

@@ -8,6 +8,7 @@
 #include <cubesat_adcs/ActuatorCommand.h>
 #include <cubesat_adcs/AttitudeEstimate.h>
 #include <cubesat_adcs/Disturbances.h>
+#include <cubesat_adcs/GetStatus.h>
 #include <cubesat_adcs/InjectFault.h>
 #include <cubesat_adcs/MissionMetadata.h>
 #include <cubesat_adcs/MissionStatus.h>
@@ -16,6 +17,7 @@
 #include <cubesat_adcs/TorqueCommand.h>
 #include <cubesat_adcs/TruthState.h>
 #include <cubesat_adcs/WheelMeasurement.h>
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Vector3.h>
@@ -25,6 +27,7 @@
 #include <topic_tools/shape_shifter.h>
 
 #include <boost/array.hpp>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -32,8 +35,10 @@
 #include "cubesat_adcs/bridge/tick_clock.h"
 #include "cubesat_adcs/core/common/interfaces.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/fsw/estimator.h"
 #include "cubesat_adcs/core/fsw/mode_manager.h"
+#include "cubesat_adcs/core/fsw/stages.h"
 #include "cubesat_adcs/core/mission/lockstep.h"
 #include "cubesat_adcs/core/plant/faults.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
@@ -91,13 +96,23 @@ geometry_msgs::TransformStamped estimateTransform(const AttitudeEstimate& e, con
 cubesat_adcs::TorqueCommand toMsg(const TorqueCommand& c, const ros::Time& stamp);
 /// The transition is not carried (fsw/mode carries it).
 TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clock);
-cubesat_adcs::ModeStatus toMsg(const Transition& t, const ros::Time& stamp, bool commanded);
+/// Stamped with the tick of the transition's time.
+cubesat_adcs::ModeStatus toMsg(const ModeChange& c, const TickClock& clock);
+/// The transition's time from header.stamp (BadMessage when off the grid); both modes known.
+ModeChange fromMsg(const cubesat_adcs::ModeStatus& m, const TickClock& clock);
+/// fsw/get_status: the latest mode change, the time in the mode, the latest error angle and
+/// the ticks the mode manager processed.
+cubesat_adcs::GetStatus::Response statusMsg(const ModeStage& stage, const TickClock& clock);
 
 // ---- enums (tied to the message constants by static_assert in the .cpp)
 Mode modeFromMsg(std::uint8_t value, const std::string& field);
 PointingTarget targetFromMsg(std::uint8_t value, const std::string& field);
 ActuatorConfig actuatorsFromMsg(std::uint8_t value, const std::string& field);
 std::uint8_t toMsg(ActuatorConfig a);
+
+// ---- diagnostics
+/// level, message and values of `status` from a core report (name and hardware_id kept).
+void toMsg(const StatusReport& r, diagnostic_msgs::DiagnosticStatus& status);
 
 // ---- the run (/clock, sim/mission_status, adcs/metadata)
 rosgraph_msgs::Clock clockMsg(const ros::Time& stamp);
@@ -129,6 +144,10 @@ ros::Time headerStamp(const topic_tools::ShapeShifter& m);
 /// Throws std::invalid_argument naming the field (kind, unit, start, duration, gyro_bias).
 Fault fromMsg(const cubesat_adcs::InjectFault::Request& req);
 cubesat_adcs::InjectFault::Request toMsg(const Fault& f);
+/// The reply to a request: the fault as scheduled, or (an empty `scheduled`) refused for
+/// `refusal`.
+cubesat_adcs::InjectFault::Response faultReply(const std::optional<Fault>& scheduled,
+                                               const std::string& refusal = "");
 
 // ---- one entry point per message type, for the node base's gated inputs
 namespace detail {

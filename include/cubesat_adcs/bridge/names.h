@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 
 namespace adcs::names {
 
@@ -21,6 +22,9 @@ inline constexpr const char* kMissionRecorder = "mission_recorder";
 /// names others (~required_nodes).
 inline constexpr std::array<const char*, 5> kRequiredNodes = {kGyro, kStarTracker, kEstimator,
                                                               kModeManager, kAllocator};
+/// The nodes of one tick, which adcs_graph runs unless ~nodes names others.
+inline constexpr std::array<const char*, 6> kTickNodes = {
+    kTruthDynamics, kGyro, kStarTracker, kEstimator, kModeManager, kAllocator};
 
 // ---- topics (relative: a launch may push the whole graph into a namespace)
 inline constexpr const char* kClock = "/clock";
@@ -43,6 +47,18 @@ inline constexpr const char* kMetadata = "adcs/metadata";
 /// outrun a node for a moment; roscpp keeps up to this many messages per connection and
 /// subscriber (1,000 sim-s of ticks, a few MB) before it drops the oldest.
 inline constexpr unsigned kTickQueue = 10000;
+/// The node that publishes each per-tick input topic: a node accepts such an input only from
+/// it (unless kManagerParam or kTrustedPublisherParam says otherwise).
+inline constexpr std::array<std::pair<const char*, const char*>, 8> kTopicPublishers = {{
+    {kTruthState, kTruthDynamics},
+    {kWheels, kTruthDynamics},
+    {kAppliedCommand, kTruthDynamics},
+    {kGyroTopic, kGyro},
+    {kStarTrackerTopic, kStarTracker},
+    {kAttitude, kEstimator},
+    {kTorqueCommand, kModeManager},
+    {kActuatorCommand, kAllocator},
+}};
 
 // ---- services
 inline constexpr const char* kInjectFault = "sim/inject_fault";

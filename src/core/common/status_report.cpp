@@ -27,6 +27,26 @@ StatusReport InputHealth::report() const {
   return r;
 }
 
+const std::string& InputHealth::countRejected(const std::string& what, const std::string& why) {
+  ++rejected;
+  last_error = what + ": " + why;
+  return last_error;
+}
+
+void InputHealth::countUntrusted(const std::string& topic, const std::string& publisher) {
+  ++untrusted;
+  last_untrusted = publisher + " on " + topic;
+}
+
+InputHealth::Watch InputHealth::watch(double now_s, double after_s) {
+  if (last_input_wall_s <= 0.0) return Watch::kQuiet;  // not started: the handshake waits
+  const bool was_stale = stale;
+  stale_for_s = now_s - last_input_wall_s;
+  stale = stale_for_s > after_s;
+  if (stale) return was_stale ? Watch::kStillStale : Watch::kBecameStale;
+  return was_stale ? Watch::kBack : Watch::kFresh;
+}
+
 void TickGate::check(long k) const {
   if (k <= last_) {
     throw std::invalid_argument("header.stamp: tick " + std::to_string(k) +

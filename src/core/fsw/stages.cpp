@@ -73,7 +73,8 @@ ModeStage::ModeStage(const OnboardConfig& c, ActuatorConfig actuators)
     : manager_(c.modes, c.control, c.spacecraft.inertia_B, c.jets, c.wheels, actuators,
                c.fault_detection, c.control_period_s,
                OnboardGuidance(c.orbit, c.sun, MissionClock::fromIso8601(c.epoch_utc)),
-               Mode::DETUMBLE_COARSE, 0.0) {}
+               Mode::DETUMBLE_COARSE, 0.0),
+      last_change_{{manager_.mode(), manager_.mode(), 0.0, "initial mode"}, false} {}
 
 ModeOutput ModeStage::update(long k, const AttitudeEstimate& estimate,
                              const WheelMeasurement& wheels) {
@@ -85,7 +86,15 @@ ModeOutput ModeStage::update(long k, const AttitudeEstimate& estimate,
   ++ticks_;
   last_t_s_ = estimate.t_s;
   last_error_rad_ = out.command.error_angle_rad;
+  if (out.resumed) last_change_ = {*out.resumed, false};
+  if (out.command.transition) last_change_ = {*out.command.transition, false};
   return out;
+}
+
+CommandResult ModeStage::command(Mode target) {
+  CommandResult r = manager_.command(target);
+  if (r.transition) last_change_ = {*r.transition, true};
+  return r;
 }
 
 StatusReport ModeStage::report() const {

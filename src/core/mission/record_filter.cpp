@@ -2,8 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace adcs {
+
+RecordProfile parseRecordProfile(const std::string& name) {
+  if (name == "full") return RecordProfile::kFull;
+  if (name == "default") return RecordProfile::kDefault;
+  if (name == "minimal") return RecordProfile::kMinimal;
+  throw std::invalid_argument("must be full, default or minimal, got '" + name + "'");
+}
 
 bool onWholeSecond(long tick, double dt_s) {
   const long per_second = std::max(1L, std::lround(1.0 / dt_s));

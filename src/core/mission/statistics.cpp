@@ -47,6 +47,11 @@ MissionStatistics::MissionStatistics(double orbit_period_s, double control_perio
 void MissionStatistics::add(const TickRecord& r) {
   const Mode mode = r.command.mode;
   const int m = static_cast<int>(mode);
+  // A transition is a change of the commanded mode from the previous tick, so a record needs
+  // no Transition (fsw/torque_command, which the graph's monitor reads, carries none).
+  const std::optional<Mode> from =
+      last_mode_ && *last_mode_ != mode ? last_mode_ : std::optional<Mode>();
+  last_mode_ = mode;
   s_.duration_s = r.t_s + dt_;
   // Daily momentum and propellant.
   const std::size_t day = static_cast<std::size_t>(r.t_s / kSecondsPerDay);
@@ -69,16 +74,16 @@ void MissionStatistics::add(const TickRecord& r) {
   }
   if (r.t_s == 0.0) s_.H_N_start_Nms = H;
   s_.H_N_end_Nms = H;
-  if (r.command.transition) last_transition_s_ = r.t_s;
+  if (from) last_transition_s_ = r.t_s;
   ++s_.mode_ticks[static_cast<std::size_t>(m)];
   const double w = r.truth.omega_BN_B.norm() * kRadToDeg;
   if (s_.detumble_time_to_1deg_s < 0.0 && w < 1.0) s_.detumble_time_to_1deg_s = r.t_s;
-  if (r.command.transition) {
+  if (from) {
     ++s_.transitions;
-    if (r.command.transition->from == Mode::DETUMBLE_FINE && s_.rate_after_fine_deg_s < 0.0) {
+    if (*from == Mode::DETUMBLE_FINE && s_.rate_after_fine_deg_s < 0.0) {
       s_.rate_after_fine_deg_s = w;
     }
-    if (r.command.transition->to == Mode::DESATURATION) ++s_.desaturations;
+    if (mode == Mode::DESATURATION) ++s_.desaturations;
   }
   if (mode == Mode::SLEW && propellant_at_slew_kg_ < 0.0) {
     propellant_at_slew_kg_ = r.truth.propellant_used_kg;

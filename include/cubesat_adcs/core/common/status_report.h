@@ -55,6 +55,16 @@ struct InputHealth {
   double stale_for_s = 0.0;
   /// The "inputs" diagnostic: ERROR when stale, WARN after a rejection, else OK.
   StatusReport report() const;
+
+  /// Counts a rejected message; returns "<what>: <why>" (now last_error).
+  const std::string& countRejected(const std::string& what, const std::string& why);
+  /// Counts a message from `publisher` on `topic` that was not the configured publisher.
+  void countUntrusted(const std::string& topic, const std::string& publisher);
+  /// What the stale-input watchdog saw at wall time now_s.
+  enum class Watch { kQuiet, kFresh, kBecameStale, kStillStale, kBack };
+  /// The watchdog at wall time now_s: stale once nothing arrived for more than after_s
+  /// (kQuiet, never stale, until the first input).
+  Watch watch(double now_s, double after_s);
 };
 
 /// Gates one input's ticks: each accepted tick is newer than the last accepted one and at

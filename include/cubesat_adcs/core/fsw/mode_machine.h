@@ -108,6 +108,11 @@ struct Transition {
 };
 /// "t=<t_s> s  FROM -> TO[ (commanded)]: reason", as the logs and the monitor print it.
 std::string describe(const Transition& t, bool commanded);
+/// A transition as fsw/mode carries it: automatic, or commanded through fsw/set_mode.
+struct ModeChange {
+  Transition transition;
+  bool commanded = false;
+};
 
 /// What a guard sees: the inputs plus the machine's timers at this update.
 struct GuardContext {

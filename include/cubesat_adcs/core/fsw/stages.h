@@ -92,7 +92,10 @@ class ModeStage {
   ModeOutput update(long k, const AttitudeEstimate& estimate, const WheelMeasurement& wheels);
 
   /// Commanded mode change (fsw/set_mode), judged with the latest inputs.
-  CommandResult command(Mode target) { return manager_.command(target); }
+  CommandResult command(Mode target);
+  /// The latest mode change (fsw/get_status); before any, the initial mode ("initial mode",
+  /// from = to, at t = 0).
+  const ModeChange& lastChange() const { return last_change_; }
 
   const ModeManager& manager() const { return manager_; }
   long lastTick() const { return last_tick_; }
@@ -107,6 +110,7 @@ class ModeStage {
   ModeManager manager_;
   long last_tick_ = -1, ticks_ = 0;
   double last_t_s_ = 0.0, last_error_rad_ = 0.0;
+  ModeChange last_change_;
 };
 
 /// What the allocator produced in one tick.

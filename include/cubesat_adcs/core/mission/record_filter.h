@@ -1,12 +1,23 @@
-// What the mission recorder keeps of a decimated topic, without ROS: the ticks of a 1 Hz
-// (sim time) series and the diagnostic statuses worth a line in the bag. test_lockstep
-// checks both.
+// What the mission recorder keeps, without ROS: the bag profiles and their rates, the ticks
+// of a 1 Hz (sim time) series and the diagnostic statuses worth a line in the bag.
+// test_lockstep checks them; which topic a profile records at which rate is the bridge's
+// recordPlan (it knows the names).
 #pragma once
 
 #include <map>
 #include <string>
 
 namespace adcs {
+
+/// What goes into a bag (README "Bags"): every topic at every tick, the default selection,
+/// or only what the analysis cannot do without.
+enum class RecordProfile { kFull, kDefault, kMinimal };
+/// "full", "default" or "minimal"; otherwise throws std::invalid_argument saying so.
+RecordProfile parseRecordProfile(const std::string& name);
+
+/// How a topic is recorded: every message, one per second of sim time (onWholeSecond), a
+/// status when it changes (StatusChangeFilter), or not at all.
+enum class RecordRate { kEvery, kOneHertz, kOnChange, kNever };
 
 /// True on the ticks a 1 Hz decimation keeps: every round(1 / dt_s)-th, starting at 0.
 bool onWholeSecond(long tick, double dt_s);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,7 @@ class MissionStatistics {
   StreamingStats pointing_error_, estimation_error_;
   std::array<StreamingStats, kModeCount> steady_error_by_mode_;
   double last_transition_s_ = 0.0;
+  std::optional<Mode> last_mode_;  ///< of the previous record
   double day_H_sum_ = 0.0;
   long day_ticks_ = 0;
   double propellant_at_slew_kg_ = -1.0;
