@@ -490,6 +490,14 @@ def _check_each(runs, check):
             raise Skip('%s: %s' % (os.path.basename(a.path), e))
 
 
+def _mean_p95(s):
+    """'mean .. deg, p95 .. deg' of a stats() entry; 'n/a' when it holds no value (a run too
+    short to finish the slew)."""
+    if not s or not s.get('n'):
+        return 'n/a'
+    return 'mean %.3g deg, p95 %.3g deg' % (s['mean'], s['p95'])
+
+
 def compare_error_angle(runs, path):
     """True error angle of each configuration on one log axis."""
     _check_each(runs, _error_series)
@@ -500,8 +508,7 @@ def compare_error_angle(runs, path):
         s = a.metrics['error_angle_deg'].get('POINTING_AFTER_SLEW', {})
         ax.semilogy(*_gapped(e['t'], np.maximum(e['alpha_deg'], 1e-5), a.cfg.control_period_s),
                     color=c, lw=0.6, alpha=0.8,
-                    label='%s (after slew: mean %.3g deg, p95 %.3g deg)' % (
-                        _label(a), s.get('mean') or np.nan, s.get('p95') or np.nan))
+                    label='%s (after slew: %s)' % (_label(a), _mean_p95(s)))
     _log_limits(ax, *[a.series['error']['alpha_deg'] for a in runs])
     ax.set_xlabel('time t [s]')
     ax.set_ylabel(r'true error angle $\alpha$ [deg]')

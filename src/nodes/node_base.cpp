@@ -65,8 +65,10 @@ std::string NodeBase::trustedPublisher(const std::string& topic) const {
 }
 
 void NodeBase::reject(const std::string& what, const std::exception& e) {
-  ROS_WARN_THROTTLE(5.0, "%s: rejected %s (%ld so far)", name_.c_str(),
-                    health_.countRejected(what, e.what()).c_str(), health_.rejected);
+  // Counted before the log macro: ROS_WARN_THROTTLE evaluates its arguments only when it logs.
+  const std::string& why = health_.countRejected(what, e.what());
+  ROS_WARN_THROTTLE(5.0, "%s: rejected %s (%ld so far)", name_.c_str(), why.c_str(),
+                    health_.rejected);
 }
 
 void NodeBase::untrusted(const std::string& topic, const std::string& publisher) {

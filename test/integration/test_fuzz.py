@@ -192,9 +192,11 @@ class Fuzz(unittest.TestCase):
         self.assertGreater(ticks, fuzz_end_tick, "the fuzzing outlasted the mission")
         self.assertEqual(self.non_finite, 0)
         self.assertEqual(sorted(self.truth), list(range(ticks + 1)), "truth ticks missing")
+        for node, n in sorted(sent.items()):  # all counts in the log before any assertion
+            rospy.loginfo("fuzz: %s rejected %d of %d (%s)", node, self.rejected(node), n,
+                          self.last.get(node + ": inputs"))
         for node, n in sorted(sent.items()):
             got = self.rejected(node)
-            rospy.loginfo("fuzz: %s rejected %d of %d", node, got, n)
             # Every message that arrived was rejected; a subscriber queue may drop a few.
             self.assertGreaterEqual(got, int(0.95 * n), node)
             self.assertLessEqual(got, n, "%s rejected more than it was sent" % node)

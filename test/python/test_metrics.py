@@ -76,6 +76,14 @@ class StatsTest(unittest.TestCase):
         self.assertEqual((s['mean'], s['max'], s['n']), (2.0, 3.0, 2))
         self.assertEqual(mx.stats([]), {'mean': None, 'p95': None, 'max': None, 'n': 0})
 
+    def test_legend_text_of_stats(self):
+        # The comparison figure's legend: a run that never finished the slew has no values.
+        self.assertEqual(figures._mean_p95(mx.stats([])), 'n/a')
+        self.assertEqual(figures._mean_p95(None), 'n/a')
+        self.assertEqual(figures._mean_p95(mx.stats(np.arange(1, 21))),
+                         'mean 10.5 deg, p95 19.1 deg')
+        self.assertEqual(figures._mean_p95(mx.stats([0.0])), 'mean 0 deg, p95 0 deg')
+
     def test_per_mode(self):
         # SLEW ticks carry 10, SUN 1 and 3, EARTH 2; unknown mode -1 is left out.
         values = [10, 10, 1, 3, 2, 99]
