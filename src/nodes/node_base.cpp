@@ -26,12 +26,6 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
   }
 }
 
-std::chrono::steady_clock::time_point steadyTimePoint(double wall_s) {
-  return std::chrono::steady_clock::time_point(
-      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(wall_s)));
-}
-
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh, "/" + name_) {

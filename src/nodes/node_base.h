@@ -40,7 +40,6 @@ using namespace adcs::bridge;  // the nodes speak through the bridge's conversio
 
 /// Seconds of the steady clock (wall time for timeouts, pacing and statistics).
 double wallNow_s();
-std::chrono::steady_clock::time_point steadyTimePoint(double wall_s);
 
 /// Which configuration a node reads: the plant's view (simulator side), the flight
 /// software's (on-board side), or both (ground support: monitor, recorder).

@@ -6,6 +6,12 @@
 
 namespace adcs::nodes {
 
+static std::chrono::steady_clock::time_point steadyTimePoint(double wall_s) {  // of wallNow_s
+  return std::chrono::steady_clock::time_point(
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(wall_s)));
+}
+
 PaceThread::PaceThread(std::mutex& mutex, double spin_s, std::function<double(long)> due_s,
                        std::function<void(long)> start)
     : mutex_(mutex),
