@@ -30,11 +30,10 @@ void DesaturationLog::add(const TickRecord& r) {
   if (!in_window_) {
     // ECI impulse of each torque over the tick (the attitude of the tick's start).
     const Mat3 A_NB = r.truth.A_BN.transpose();
+    const Vec3 ad_N = A_NB * r.disturbances.ad_B * dt_s_;
     open_.impulse_gg_N += A_NB * r.disturbances.gg_B * dt_s_;
-    open_.impulse_ad_N += A_NB * r.disturbances.ad_B * dt_s_;
-    if (r.command.mode == Mode::SUN_POINTING) {
-      open_.impulse_ad_sun_N += A_NB * r.disturbances.ad_B * dt_s_;
-    }
+    open_.impulse_ad_N += ad_N;
+    if (r.command.mode == Mode::SUN_POINTING) open_.impulse_ad_sun_N += ad_N;
     open_.impulse_mf_N += A_NB * r.disturbances.mf_B * dt_s_;
     open_.impulse_srp_N += A_NB * r.disturbances.srp_B * dt_s_;
   }
