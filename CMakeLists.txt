@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Werror)
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_generation nodelet
-  pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
+  pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_msgs tf2_ros topic_tools
   visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -20,7 +20,7 @@ pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
 add_message_files(FILES
   ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg MissionMetadata.msg
-  MissionStatus.msg ModeStatus.msg StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg
+  MissionStatus.msg ModeStatus.msg RecorderStatus.msg StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg
   WheelMeasurement.msg)
 add_service_files(FILES GetStatus.srv InjectFault.srv SetMode.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
@@ -30,7 +30,7 @@ catkin_package(
   LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_bridge adcs_nodes
   CATKIN_DEPENDS
     diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
-    pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_ros topic_tools
+    pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_msgs tf2_ros topic_tools
     visualization_msgs
   DEPENDS EIGEN3
 )

@@ -16,6 +16,8 @@ mission:
   pacing_jitter_limit_us: 200.0        # realtime_factor > 0: a tick starting later than this after its paced wall time is late; a p99 above it marks the run degraded [us]
   pacing_late_command_limit: 0         # realtime_factor > 0: more commands than this after their paced tick mark the run degraded
   pacing_spin_us: 100000.0             # realtime_factor > 0: sleep until this long before a tick is due, then spin on the clock; 100 ms: a 10 Hz tick at realtime_factor 1 never sleeps (one core busy while paced; a wake-up from sleep can be ms late on this VM, docs/results.md "Speed") [us]
+  record_window_ticks: 2000            # recorded runs: the truth runs at most this many ticks ahead of what the bag holds, so nothing queued for the recorder is ever dropped (at most 5000, half the graph's message queues) [ticks]
+  record_timeout_s: 30.0               # recorded runs: abort when the recorder writes nothing for this long while the truth waits for it [wall s]
   # Injected hardware faults (beyond the report; include/cubesat_adcs/core/faults/faults.h),
   # one string each: "<kind> [unit=N] start=S [duration=D] [bias_deg_s=x,y,z]" with kind
   # jet_stuck_off | jet_stuck_on | wheel_failed (unit 1..4) | star_tracker_blackout |

@@ -22,3 +22,6 @@ float64 jitter_max_us       # ... largest [us]
 uint64 ticks_started_late   # ticks that started more than mission/pacing_jitter_limit_us late
 bool degraded               # paced run outside its limits (jitter p99 or late commands)
 string degraded_reason      # why, one line ("" when not degraded)
+bool recorded               # the mission recorder takes part in the lockstep (record:=true)
+uint64 ticks_recorded       # recorded: truth ticks the bag holds (from tick 0, no gap)
+float64 record_wait_s       # recorded: wall time the truth waited for the recorder [s]

@@ -37,6 +37,12 @@ static_assert(static_cast<int>(RunState::kWaiting) == StatusMsg::WAITING);
 static_assert(static_cast<int>(RunState::kRunning) == StatusMsg::RUNNING);
 static_assert(static_cast<int>(RunState::kComplete) == StatusMsg::COMPLETE);
 static_assert(static_cast<int>(RunState::kAborted) == StatusMsg::ABORTED);
+using RecorderMsg = cubesat_adcs::RecorderStatus;
+static_assert(static_cast<int>(RecordState::kRecording) == RecorderMsg::RECORDING);
+static_assert(static_cast<int>(RecordState::kFailed) == RecorderMsg::FAILED);
+static_assert(static_cast<int>(RecordState::kClosed) == RecorderMsg::CLOSED);
+// The record window must leave every queue of the graph room to spare (lockstep.h).
+static_assert(2 * kMaxRecordWindowTicks <= names::kTickQueue);
 using EstimateMsg = cubesat_adcs::AttitudeEstimate;
 static_assert(static_cast<int>(AttitudeSource::NONE) == EstimateMsg::SOURCE_NONE);
 static_assert(static_cast<int>(AttitudeSource::STAR_TRACKER) == EstimateMsg::SOURCE_STAR_TRACKER);
@@ -545,6 +551,9 @@ cubesat_adcs::MissionStatus toMsg(const RunStatus& s, const ros::Time& stamp) {
   m.commands_untrusted = static_cast<std::uint64_t>(s.commands_untrusted);
   m.commands_late = static_cast<std::uint64_t>(s.commands_late);
   m.realtime_factor = s.realtime_factor;
+  m.recorded = s.recorded;
+  m.ticks_recorded = static_cast<std::uint64_t>(std::max(0L, s.ticks_recorded));
+  m.record_wait_s = s.record_wait_s;
   if (s.pacing) {
     m.jitter_p50_us = s.pacing->jitter_p50_us;
     m.jitter_p99_us = s.pacing->jitter_p99_us;
@@ -579,6 +588,46 @@ cubesat_adcs::MissionMetadata metadataMsg(const PlantConfig& plant, const MapPar
   m.plant_config_yaml = toText(sideView(params, ConfigSide::kPlant));
   m.onboard_config_yaml = toText(sideView(params, ConfigSide::kOnboard));
   return m;
+}
+
+cubesat_adcs::RecorderStatus toMsg(const RecordLedger& ledger, long final_tick,
+                                   const std::string& bag, const TickClock& clock) {
+  const RecordProgress p = ledger.progress();
+  cubesat_adcs::RecorderStatus m;
+  m.header.stamp = clock.stamp(std::max(0L, p.through));
+  m.state = static_cast<std::uint8_t>(p.state);
+  m.recorded_through = p.through;
+  m.final_tick = final_tick;
+  m.bag = bag;
+  m.reason = p.reason;
+  m.messages_written = static_cast<std::uint64_t>(ledger.written());
+  m.messages_refused = static_cast<std::uint64_t>(ledger.refused());
+  for (const auto& [topic, t] : ledger.topics()) {
+    m.topics.push_back(topic);
+    m.written.push_back(static_cast<std::uint64_t>(t.written));
+    m.refused.push_back(static_cast<std::uint64_t>(t.untrusted));
+    m.ticks_missing.push_back(static_cast<std::uint64_t>(t.missing));
+  }
+  return m;
+}
+
+RecordProgress fromMsg(const cubesat_adcs::RecorderStatus& m) {
+  if (m.state > RecorderMsg::CLOSED) {
+    throw BadMessage("state: unknown value " + std::to_string(m.state));
+  }
+  if (m.recorded_through < -1 || m.recorded_through > m.final_tick) {
+    throw BadMessage("recorded_through: " + std::to_string(m.recorded_through) +
+                     " outside -1..final_tick (" + std::to_string(m.final_tick) + ")");
+  }
+  const std::size_t n = m.topics.size();
+  if (m.written.size() != n || m.refused.size() != n || m.ticks_missing.size() != n) {
+    throw BadMessage("topics, written, refused, ticks_missing: arrays of different sizes");
+  }
+  RecordProgress p;
+  p.state = static_cast<RecordState>(m.state);
+  p.through = m.recorded_through;
+  p.reason = m.reason;
+  return p;
 }
 
 ros::Time headerStamp(const topic_tools::ShapeShifter& m) {

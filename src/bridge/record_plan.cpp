@@ -32,10 +32,10 @@ const Row kRows[] = {
     {names::kGyroTopic, true, kEvery, kNever, kNever},
     {names::kWheels, true, kEvery, kNever, kNever},
     {names::kClock, true, kEvery, kNever, kNever},
-    {"/tf", true, kEvery, kNever, kNever},
-    {"/tf_static", true, kEvery, kEvery, kNever},
-    {"/diagnostics", false, kEvery, kChange, kNever},
-    {"/rosout_agg", false, kEvery, kNever, kNever},
+    {names::kTf, true, kEvery, kNever, kNever},
+    {names::kTfStatic, true, kEvery, kEvery, kNever},
+    {names::kDiagnostics, false, kEvery, kChange, kNever},
+    {names::kRosoutAgg, false, kEvery, kNever, kNever},
 };
 
 }  // namespace

@@ -3,8 +3,6 @@
 // actuators delivered over the previous tick (actuators/command; EstimatorInputQueue), and
 // publishes fsw/attitude and the tf frame body_est, placed where the on-board orbit puts the
 // spacecraft.
-#include <tf2_ros/transform_broadcaster.h>
-
 #include <pluginlib/class_list_macros.hpp>
 
 #include "cubesat_adcs/core/common/kepler.h"
@@ -22,6 +20,7 @@ class EstimatorNode : public NodeBase {
         // the replay waits longer, as its commands all come, late.
         queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
+    tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
         {names::kGyroTopic, names::kStarTrackerTopic},
         [this](long k, const GyroMeasurement& g, const StarTrackerMeasurement& s) {
@@ -48,14 +47,14 @@ class EstimatorNode : public NodeBase {
   void publish(long k, const AttitudeEstimate& e) {
     const ros::Time stamp = clock().stamp(k);
     publishShared(pub_, toMsg(e, stamp));
-    if (e.attitude_valid) tf_.sendTransform(estimateTransform(e, orbit_.at(e.t_s).r_N, stamp));
+    if (e.attitude_valid) publishTf(tf_pub_, {estimateTransform(e, orbit_.at(e.t_s).r_N, stamp)});
   }
 
   EstimatorStage stage_;
   KeplerOrbit orbit_;  ///< on-board orbit knowledge, for body_est's position
   EstimatorInputQueue queue_;
   ros::Publisher pub_;
-  tf2_ros::TransformBroadcaster tf_;
+  ros::Publisher tf_pub_;
 };
 
 }  // namespace adcs::nodes

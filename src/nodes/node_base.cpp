@@ -28,7 +28,12 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
 
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
-    : nh_(nh), pnh_(pnh), name_(std::move(name)), diagnostics_(nh, pnh, "/" + name_) {
+    : nh_(nh),
+      pnh_(pnh),
+      name_(std::move(name)),
+      diagnostics_queue_(
+          nh_.advertise<diagnostic_msgs::DiagnosticArray>(names::kDiagnostics, names::kTickQueue)),
+      diagnostics_(nh, pnh, "/" + name_) {
   params_ = loadSideParams(nh_, side != NodeSide::kOnboard, side != NodeSide::kPlant);
   if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
   if (side != NodeSide::kPlant) onboard_ = loadOnboardConfig(params_);
@@ -50,12 +55,24 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
 
 std::string NodeBase::trustedPublisher(const std::string& topic) const {
   if (trusted_override_ == "*") return "";  // any publisher
+  const char* publisher = nullptr;
+  for (const auto& [t, node] : names::kTopicPublishers) {
+    if (t == topic) publisher = node;
+  }
+  for (const auto& [t, node] : names::kEventTopicPublishers) {
+    if (t == topic) publisher = node;
+  }
+  if (publisher == nullptr) return "";  // a topic of several publishers (/tf, /diagnostics)
   if (!trusted_override_.empty()) return ros::names::resolve(trusted_override_);
   if (!manager_.empty()) return ros::names::resolve(manager_);
-  for (const auto& [t, node] : names::kTopicPublishers) {
-    if (t == topic) return ros::names::resolve(node);
-  }
-  return "";
+  return ros::names::resolve(publisher);
+}
+
+void publishTf(const ros::Publisher& pub,
+               std::vector<geometry_msgs::TransformStamped> transforms) {
+  tf2_msgs::TFMessage m;
+  m.transforms = std::move(transforms);
+  publishShared(pub, std::move(m));
 }
 
 void NodeBase::reject(const std::string& what, const std::exception& e) {

@@ -13,6 +13,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <array>
 #include <chrono>
@@ -71,10 +72,12 @@ class NodeBase {
   virtual int exitCode() const { return 0; }
   const TickClock& clock() const { return *clock_; }
   std::mutex& mutex() { return mutex_; }
-  /// The caller id a message on `topic` must carry ("": any): /adcs/trusted_publisher if
-  /// set, else the nodelet manager (/adcs/manager) when the graph runs in one process, else
-  /// the node that publishes the topic in this graph (names.h).
+  /// The caller id a message on `topic` must carry ("": any) when one node publishes it
+  /// (names.h kTopicPublishers, kEventTopicPublishers): /adcs/trusted_publisher if set, else
+  /// the nodelet manager (/adcs/manager) when the graph runs in one process, else that node.
   std::string trustedPublisher(const std::string& topic) const;
+  /// True when /adcs/trusted_publisher is "*": inputs from any publisher (the fuzz test).
+  bool acceptsAnyPublisher() const { return trusted_override_ == "*"; }
   /// Count a rejected message (throttled warning naming the node, the input and why).
   void reject(const std::string& what, const std::exception& e);
   void untrusted(const std::string& topic, const std::string& publisher);
@@ -170,6 +173,8 @@ class NodeBase {
   ros::Publisher advertiseTick(const std::string& topic) {
     return nh_.advertise<Msg>(topic, names::kTickQueue);
   }
+  /// /tf as a per-tick output (tf2_ros' broadcaster keeps only 100 messages per connection).
+  ros::Publisher advertiseTf() { return advertiseTick<tf2_msgs::TFMessage>(names::kTf); }
   /// True when every watched input has at least one publisher.
   bool inputsConnected() const { return ReadyAnnouncer::connected(inputs_); }
   /// Shut the process's ROS down after `wall_s` seconds (the truth, at the end of a run).
@@ -183,6 +188,10 @@ class NodeBase {
   std::optional<PlantConfig> plant_;
   std::optional<OnboardConfig> onboard_;
   std::optional<TickClock> clock_;
+  /// /diagnostics advertised with the tick queue before diagnostics_ advertises it with a
+  /// queue of 1: roscpp keeps the first advertisement's queue for the process's publication,
+  /// so a recorder behind the graph loses no status.
+  ros::Publisher diagnostics_queue_;
   diagnostic_updater::Updater diagnostics_;
   InputHealth health_;
 
@@ -214,6 +223,8 @@ template <class M>
 void publishShared(const ros::Publisher& pub, M&& msg) {
   pub.publish(boost::make_shared<std::decay_t<M>>(std::forward<M>(msg)));
 }
+/// One tf message of `transforms` on a publisher of advertiseTf().
+void publishTf(const ros::Publisher& pub, std::vector<geometry_msgs::TransformStamped> transforms);
 
 /// A node that cannot start: log it (FATAL, naming the node) and leave the reason on the
 /// parameter server as /adcs/failures/<node>, where adcs_launch reads it for its last line.

@@ -5,9 +5,11 @@
 // thread can carry a whole tick around the graph; a wall-clock timer holds the last command
 // when none comes within mission/command_timeout_s. With realtime_factor r > 0 a pacing
 // thread starts each tick at its paced wall time (PaceThread; the bookkeeping is Lockstep's).
+// A recorded run (the mission recorder among the required nodes) runs at most
+// mission/record_window_ticks ahead of the bag (adcs/recorder_status) and completes only
+// once the bag holds the final tick, so no tick is lost on the way to the bag.
 #include <std_msgs/String.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include <pluginlib/class_list_macros.hpp>
 
@@ -25,9 +27,10 @@ class TruthDynamicsNode : public NodeBase {
         stage_(plant()),
         lockstep_(param("required_nodes", std::vector<std::string>(names::kRequiredNodes.begin(),
                                                                    names::kRequiredNodes.end())),
-                  stage_.ticks(), plant().mission) {
+                  stage_.ticks(), plant().mission, names::kMissionRecorder) {
     end_on_completion_ = param("end_on_completion", true);
     clock_pub_ = advertiseTick<rosgraph_msgs::Clock>(names::kClock);
+    tf_pub_ = advertiseTf();
     state_pub_ = advertiseTick<cubesat_adcs::TruthState>(names::kTruthState);
     disturbance_pub_ = advertiseTick<cubesat_adcs::Disturbances>(names::kDisturbances);
     wheels_pub_ = advertiseTick<cubesat_adcs::WheelMeasurement>(names::kWheels);
@@ -40,6 +43,10 @@ class TruthDynamicsNode : public NodeBase {
                                                    const std::lock_guard<std::mutex> lock(mutex());
                                                    lockstep_.ready(m->data);
                                                  });
+    if (lockstep_.recorded()) {
+      recorder_sub_ = nh_.subscribe(names::kRecorderStatus, 100,
+                                    &TruthDynamicsNode::onRecorderStatus, this);
+    }
     inject_srv_ =
         nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
     addStatus("lockstep", [this] {
@@ -87,14 +94,15 @@ class TruthDynamicsNode : public NodeBase {
     lockstep_.tickStarted(t.tick, wallNow_s());
     const ros::Time stamp = clock().stamp(t.tick);
     clock_pub_.publish(clockMsg(stamp));
-    tf_.sendTransform(frameTransforms(t, stamp));
+    publishTf(tf_pub_, frameTransforms(t, stamp));
     publishShared(wheels_pub_, toMsg(WheelMeasurement{t.state.h_rw_Nms}, stamp));
     publishShared(disturbance_pub_, disturbancesMsg(t, stamp));
     publishShared(state_pub_, toMsg(t, stamp));
   }
 
   void onCommand(long k, const ActuatorCommand& u) {
-    if (lockstep_.finished()) return;  // the answer to the final state: nothing left to step
+    // The answer to the final state: nothing left to step.
+    if (lockstep_.ended(stage_.tick())) return;
     const std::string refused = lockstep_.refuse(k, stage_.tick());
     if (!refused.empty()) {
       reject("actuator command", BadMessage(refused));
@@ -107,6 +115,9 @@ class TruthDynamicsNode : public NodeBase {
 
   void onTimeoutCheck(const ros::WallTimerEvent&) {
     const std::lock_guard<std::mutex> lock(mutex());
+    if (lockstep_.recorderOverdue(wallNow_s())) {
+      return finish(RunState::kAborted, lockstep_.recorderFailure(wallNow_s()));
+    }
     if (!lockstep_.commandOverdue(wallNow_s())) return;
     lockstep_.holdCommand();
     ROS_WARN_THROTTLE(5.0,
@@ -124,18 +135,51 @@ class TruthDynamicsNode : public NodeBase {
     publishShared(applied_pub_, toMsg(applied, clock().stamp(k)));
     diagnostics_.update();
     const TruthState& s = stage_.sample().state;
-    switch (lockstep_.afterStep(stage_.tick(), s.omega_BN_B.allFinite() && s.A_BN.allFinite(),
-                                wallNow_s())) {
-      case Lockstep::Next::kAbort:  // the bad state is not published
-        return finish(RunState::kAborted,
-                      "the truth state became non-finite at tick " + std::to_string(k));
+    const Lockstep::Next next = lockstep_.afterStep(
+        stage_.tick(), s.omega_BN_B.allFinite() && s.A_BN.allFinite(), wallNow_s());
+    if (next == Lockstep::Next::kAbort) {  // the bad state is not published
+      return finish(RunState::kAborted,
+                    "the truth state became non-finite at tick " + std::to_string(k));
+    }
+    if (next == Lockstep::Next::kComplete) {
+      publishTick();  // the final state, for the monitor and the bag
+      // Complete now, or once the bag holds the final tick (onRecorderStatus).
+      if (lockstep_.mayComplete(wallNow_s())) finish(RunState::kComplete, "mission complete");
+      return;
+    }
+    go(next);
+  }
+
+  /// Start the next tick as `next` says (kRecorder: it waits for onRecorderStatus).
+  void go(Lockstep::Next next) {
+    switch (next) {
+      case Lockstep::Next::kAbort:
+        return finish(RunState::kAborted, lockstep_.recorderFailure(wallNow_s()));
       case Lockstep::Next::kComplete:
-        publishTick();  // the final state, for the monitor and the bag
         return finish(RunState::kComplete, "mission complete");
       case Lockstep::Next::kPaced:  // the pacing thread starts it when it is due
         return pacer_->schedule(stage_.tick());
       case Lockstep::Next::kNow:
         return publishTick();
+      case Lockstep::Next::kRecorder:
+        return;
+    }
+  }
+
+  // ---- recorded runs: the recorder's progress lets the held tick (or the completion) go
+  void onRecorderStatus(const ros::MessageEvent<const cubesat_adcs::RecorderStatus>& event) {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (lockstep_.finished()) return;
+    // Only the recorder publishes its status, whatever the layout.
+    if (!acceptsAnyPublisher() &&
+        event.getPublisherName() != ros::names::resolve(names::kMissionRecorder)) {
+      return untrusted(names::kRecorderStatus, event.getPublisherName());
+    }
+    try {
+      go(lockstep_.recorderProgress(fromMsg(*event.getConstMessage()), stage_.tick(),
+                                    wallNow_s()));
+    } catch (const std::invalid_argument& e) {
+      reject(names::kRecorderStatus, e);
     }
   }
 
@@ -175,10 +219,9 @@ class TruthDynamicsNode : public NodeBase {
 
   TruthStage stage_;
   Lockstep lockstep_;
-  ros::Publisher clock_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_, status_pub_;
-  ros::Subscriber ready_sub_;
+  ros::Publisher clock_pub_, tf_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_, status_pub_;
+  ros::Subscriber ready_sub_, recorder_sub_;
   ros::ServiceServer inject_srv_;
-  tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::WallTimer start_timer_, timeout_timer_;
   ActuatorCommand held_;

@@ -147,6 +147,132 @@ TEST(Lockstep, RejectsPacingLimitsOutOfRange) {
   EXPECT_THROW(Lockstep({}, 100, m), std::invalid_argument);
 }
 
+// A recorded run (the recorder among the required nodes): the truth runs at most the
+// window ahead of the last tick the bag holds and completes only with the final tick in it.
+// Window 10 and timeout 30 s are chosen for the arithmetic; the rule is lockstep.h's.
+MissionParams recordedParams() {
+  MissionParams m = unpaced();
+  m.record_window_ticks = 10;
+  m.record_timeout_s = 30.0;
+  return m;
+}
+RecordProgress through(long k, RecordState state = RecordState::kRecording) {
+  RecordProgress p;
+  p.state = state;
+  p.through = k;
+  if (state == RecordState::kFailed) p.reason = "cannot write the bag /x.bag: disk full";
+  return p;
+}
+
+TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
+  Lockstep unrecorded({"gyro"}, 100, recordedParams(), "mission_recorder");
+  EXPECT_FALSE(unrecorded.recorded());  // the recorder is not among the required nodes
+  EXPECT_EQ(unrecorded.afterStep(50, true, 0.0), Lockstep::Next::kNow);
+
+  Lockstep l({"gyro", "mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  ASSERT_TRUE(l.recorded());
+  l.start(0.0);
+  // Nothing in the bag yet (through -1): ticks up to -1 + 10 = 9 go, tick 10 waits.
+  EXPECT_EQ(l.afterStep(9, true, 1.0), Lockstep::Next::kNow);
+  EXPECT_EQ(l.afterStep(10, true, 1.0), Lockstep::Next::kRecorder);
+  // Progress that still leaves tick 10 more than a window ahead: it keeps waiting.
+  EXPECT_EQ(l.recorderProgress(through(-1), 10, 2.0), Lockstep::Next::kRecorder);
+  EXPECT_EQ(l.recorderProgress(through(0), 10, 3.0), Lockstep::Next::kNow);
+  EXPECT_EQ(l.recordedThrough(), 0);
+  // Not waiting: progress changes nothing (kRecorder: no tick to start).
+  EXPECT_EQ(l.recorderProgress(through(5), 11, 3.5), Lockstep::Next::kRecorder);
+  EXPECT_EQ(l.afterStep(15, true, 4.0), Lockstep::Next::kNow);
+  // The wall time spent waiting: 1 s to 3 s.
+  EXPECT_DOUBLE_EQ(l.status(15, 1.5, 4.0, InputHealth{}).record_wait_s, 2.0);
+  EXPECT_EQ(l.status(15, 1.5, 4.0, InputHealth{}).ticks_recorded, 6);  // ticks 0..5
+  // The end: the final tick (100) is out; the run completes once the bag holds it.
+  EXPECT_EQ(l.afterStep(100, true, 5.0), Lockstep::Next::kComplete);
+  EXPECT_FALSE(l.mayComplete(5.0));
+  EXPECT_EQ(l.recorderProgress(through(99), 100, 6.0), Lockstep::Next::kRecorder);
+  EXPECT_EQ(l.recorderProgress(through(100), 100, 7.0), Lockstep::Next::kComplete);
+}
+
+TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
+  Lockstep l({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  l.start(0.0);
+  EXPECT_EQ(l.recorderProgress(through(4), 5, 1.0), Lockstep::Next::kRecorder);
+  // A failure aborts whether or not the truth waits, with the recorder's reason and what
+  // the bag holds.
+  EXPECT_EQ(l.recorderProgress(through(6, RecordState::kFailed), 8, 2.0), Lockstep::Next::kAbort);
+  EXPECT_EQ(l.recorderFailure(2.0),
+            "recording failed: cannot write the bag /x.bag: disk full (the bag holds ticks 0 to "
+            "6 of 0 to 100)");
+
+  Lockstep quiet({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  quiet.start(0.0);
+  EXPECT_FALSE(quiet.recorderOverdue(1000.0));  // not waiting: no timeout
+  EXPECT_EQ(quiet.afterStep(20, true, 10.0), Lockstep::Next::kRecorder);
+  EXPECT_FALSE(quiet.recorderOverdue(39.9));  // 29.9 s < record_timeout_s = 30 s
+  EXPECT_EQ(quiet.recorderProgress(through(3), 20, 35.0), Lockstep::Next::kRecorder);
+  EXPECT_FALSE(quiet.recorderOverdue(64.9));  // progress at 35 s restarts the 30 s
+  EXPECT_TRUE(quiet.recorderOverdue(65.0));
+  EXPECT_EQ(quiet.recorderFailure(65.0),
+            "the recorder wrote nothing for 30.0 s (mission/record_timeout_s; the bag holds ticks "
+            "0 to 3 of 0 to 100)");
+}
+
+TEST(Lockstep, TheFinalStateTakesNoCommand) {
+  Lockstep l({}, 100, unpaced());
+  l.start(0.0);
+  EXPECT_FALSE(l.ended(99));
+  EXPECT_TRUE(l.ended(100));  // a recorded run waits there for the bag, still running
+  EXPECT_TRUE(l.running());
+}
+
+// The recorder's ledger: ticks 0..k of the state and the commands applied to reach them.
+TEST(RecordLedger, ThroughIsTheLastTruthTickWithItsCommandAndNoGap) {
+  RecordLedger ledger("/sim/state", "/sim/applied_command", 6, 2);
+  EXPECT_EQ(ledger.progress().through, -1);
+  EXPECT_FALSE(ledger.progressDue());  // nothing moved (the recorder announces at start-up)
+  ledger.arrived("/sim/state", 0, true);
+  EXPECT_EQ(ledger.progress().through, 0);  // tick 0 needs no command
+  ledger.arrived("/sim/state", 1, true);
+  EXPECT_EQ(ledger.progress().through, 0);  // tick 1's command (applied at tick 0) not in yet
+  ledger.arrived("/sim/applied_command", 0, true);
+  EXPECT_EQ(ledger.progress().through, 1);
+  EXPECT_TRUE(ledger.progressDue());  // 1 >= -1 + 2
+  EXPECT_FALSE(ledger.progressDue());
+  ledger.arrived("/fsw/attitude", 1, false);  // decimated: received, not written
+  ledger.arrived("/fsw/attitude", 4, true);   // ticks 2, 3 never came
+  ledger.arrived("/diagnostics", -1, true);   // not per tick
+  ledger.refused("/actuators/command");
+  for (long k = 2; k <= 6; ++k) ledger.arrived("/sim/state", k, true);
+  for (long k = 1; k <= 5; ++k) ledger.arrived("/sim/applied_command", k, true);
+  EXPECT_EQ(ledger.progress().through, 6);
+  EXPECT_TRUE(ledger.progressDue());
+  const auto& att = ledger.topics().at("/fsw/attitude");
+  EXPECT_EQ(att.written, 1);
+  EXPECT_EQ(att.received, 2);
+  EXPECT_EQ(att.missing, 2);
+  EXPECT_EQ(ledger.topics().at("/actuators/command").untrusted, 1);
+  EXPECT_EQ(ledger.written(), 7 + 6 + 1 + 1);
+  EXPECT_EQ(ledger.refused(), 1);
+  const StatusReport r = ledger.report();
+  EXPECT_EQ(r.level, StatusReport::Level::kWarn);
+  EXPECT_EQ(r.value("truth ticks in the bag"), "7");
+  EXPECT_EQ(r.value("ticks missing (all per-tick topics)"), "2");
+}
+
+TEST(RecordLedger, AGapInATruthTopicOrAWriteErrorFailsTheRecording) {
+  RecordLedger ledger("/sim/state", "/sim/applied_command", 100, 10);
+  ledger.arrived("/sim/state", 0, true);
+  ledger.arrived("/sim/state", 3, true);
+  EXPECT_EQ(ledger.progress().state, RecordState::kFailed);
+  EXPECT_EQ(ledger.progress().reason, "/sim/state: ticks 1 to 2 never arrived");
+  EXPECT_EQ(ledger.progress().through, -1);  // a gap holds it where the gap is
+  EXPECT_TRUE(ledger.progressDue());         // the state changed
+  ledger.fail("cannot write the bag /x.bag: disk full");
+  EXPECT_EQ(ledger.progress().reason, "/sim/state: ticks 1 to 2 never arrived");  // the first
+  EXPECT_EQ(ledger.report().level, StatusReport::Level::kError);
+  ledger.close();  // a failed recording stays failed
+  EXPECT_EQ(ledger.progress().state, RecordState::kFailed);
+}
+
 TEST(TickGate, AcceptsOnlyNewerTicksWithinTheLead) {
   TickGate g;
   EXPECT_NO_THROW(g.check(0));

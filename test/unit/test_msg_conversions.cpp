@@ -481,6 +481,53 @@ TEST(Conversions, MissionStatusCarriesTheRunStatus) {
   EXPECT_TRUE(m.degraded);
   EXPECT_EQ(m.degraded_reason, "late");
   EXPECT_EQ(clockMsg(kClock.stamp(kTick)).clock, kClock.stamp(kTick));
+  r.recorded = true;
+  r.ticks_recorded = 6;
+  r.record_wait_s = 0.25;
+  m = toMsg(r, kClock.stamp(kTick));
+  EXPECT_TRUE(m.recorded);
+  EXPECT_EQ(m.ticks_recorded, 6u);
+  EXPECT_EQ(m.record_wait_s, 0.25);
+}
+
+TEST(Conversions, RecorderStatusCarriesTheLedger) {
+  RecordLedger ledger("/sim/state", "/sim/applied_command", 50, 10);
+  ledger.arrived("/sim/state", 0, true);
+  ledger.arrived("/sim/state", 1, true);
+  ledger.arrived("/sim/applied_command", 0, true);
+  ledger.refused("/actuators/command");
+  auto m = toMsg(ledger, 50, "/tmp/m.bag", kClock);
+  EXPECT_EQ(m.state, cubesat_adcs::RecorderStatus::RECORDING);
+  EXPECT_EQ(m.recorded_through, 1);
+  EXPECT_EQ(m.header.stamp, kClock.stamp(1));
+  EXPECT_EQ(m.final_tick, 50);
+  EXPECT_EQ(m.bag, "/tmp/m.bag");
+  EXPECT_EQ(m.messages_written, 3u);
+  EXPECT_EQ(m.messages_refused, 1u);
+  ASSERT_EQ(m.topics.size(), 3u);  // sorted by name
+  EXPECT_EQ(m.topics[0], "/actuators/command");
+  EXPECT_EQ(m.refused[0], 1u);
+  EXPECT_EQ(m.written[2], 2u);  // /sim/state
+  const RecordProgress p = fromMsg(m);
+  EXPECT_EQ(p.state, RecordState::kRecording);
+  EXPECT_EQ(p.through, 1);
+  ledger.fail("cannot write the bag /tmp/m.bag: disk full");
+  m = toMsg(ledger, 50, "/tmp/m.bag", kClock);
+  EXPECT_EQ(m.state, cubesat_adcs::RecorderStatus::FAILED);
+  EXPECT_EQ(fromMsg(m).reason, "cannot write the bag /tmp/m.bag: disk full");
+  // Malformed: each names its field.
+  auto bad = m;
+  bad.state = 7;
+  expectBadField([&] { fromMsg(bad); }, "state");
+  bad = m;
+  bad.recorded_through = 51;
+  expectBadField([&] { fromMsg(bad); }, "recorded_through");
+  bad = m;
+  bad.recorded_through = -2;
+  expectBadField([&] { fromMsg(bad); }, "recorded_through");
+  bad = m;
+  bad.written.pop_back();
+  expectBadField([&] { fromMsg(bad); }, "arrays of different sizes");
 }
 
 TEST(Conversions, MetadataDescribesTheRun) {

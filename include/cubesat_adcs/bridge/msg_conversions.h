@@ -13,6 +13,7 @@
 #include <cubesat_adcs/MissionMetadata.h>
 #include <cubesat_adcs/MissionStatus.h>
 #include <cubesat_adcs/ModeStatus.h>
+#include <cubesat_adcs/RecorderStatus.h>
 #include <cubesat_adcs/StarTrackerMeasurement.h>
 #include <cubesat_adcs/TorqueCommand.h>
 #include <cubesat_adcs/TruthState.h>
@@ -136,6 +137,13 @@ boost::shared_ptr<ros::M_string> latchedHeader(const std::string& topic) {
   (*h)["message_definition"] = ros::message_traits::definition<M>();
   return h;
 }
+/// adcs/recorder_status: the ledger's progress and per-topic counts, stamped at the tick
+/// recorded through (the epoch before the first).
+cubesat_adcs::RecorderStatus toMsg(const RecordLedger& ledger, long final_tick,
+                                   const std::string& bag, const TickClock& clock);
+/// The progress the truth waits for; BadMessage naming the field on an unknown state, a
+/// tick outside -1..final_tick or per-topic arrays of different sizes.
+RecordProgress fromMsg(const cubesat_adcs::RecorderStatus& m);
 /// header.stamp of a serialized message whose first field is a std_msgs/Header (seq,
 /// stamp.secs, stamp.nsecs, ...); ros::Time() when it is too short to have one.
 ros::Time headerStamp(const topic_tools::ShapeShifter& m);

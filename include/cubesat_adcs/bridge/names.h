@@ -40,8 +40,16 @@ inline constexpr const char* kTorqueCommand = "fsw/torque_command";
 inline constexpr const char* kMode = "fsw/mode";
 inline constexpr const char* kActuatorCommand = "actuators/command";
 inline constexpr const char* kReady = "adcs/ready";
+inline constexpr const char* kTf = "/tf";
+inline constexpr const char* kTfStatic = "/tf_static";
+inline constexpr const char* kDiagnostics = "/diagnostics";
+inline constexpr const char* kRosoutAgg = "/rosout_agg";
 inline constexpr const char* kMetadata = "adcs/metadata";
-/// Publisher and subscriber queue of the per-tick topics. The lockstep loop waits only for
+/// The mission recorder's progress: the truth runs at most mission/record_window_ticks ahead
+/// of it. Only the recorder publishes it, in every layout (it always runs in its own process).
+inline constexpr const char* kRecorderStatus = "adcs/recorder_status";
+/// Publisher and subscriber queue of the per-tick topics (/tf and /diagnostics too: the node
+/// base advertises them with it, where tf2_ros and diagnostic_updater would keep 100 and 1). The lockstep loop waits only for
 /// the allocator, so a subscriber in another process (recorder, test checker) can lag the
 /// graph by many ticks at 2,000x real time, and a burst of foreign messages (test_fuzz) can
 /// outrun a node for a moment; roscpp keeps up to this many messages per connection and
@@ -49,8 +57,9 @@ inline constexpr const char* kMetadata = "adcs/metadata";
 inline constexpr unsigned kTickQueue = 10000;
 /// The node that publishes each per-tick input topic: a node accepts such an input only from
 /// it (unless kManagerParam or kTrustedPublisherParam says otherwise).
-inline constexpr std::array<std::pair<const char*, const char*>, 8> kTopicPublishers = {{
+inline constexpr std::array<std::pair<const char*, const char*>, 9> kTopicPublishers = {{
     {kTruthState, kTruthDynamics},
+    {kDisturbances, kTruthDynamics},
     {kWheels, kTruthDynamics},
     {kAppliedCommand, kTruthDynamics},
     {kGyroTopic, kGyro},
@@ -58,6 +67,12 @@ inline constexpr std::array<std::pair<const char*, const char*>, 8> kTopicPublis
     {kAttitude, kEstimator},
     {kTorqueCommand, kModeManager},
     {kActuatorCommand, kAllocator},
+}};
+/// The other topics with one publisher (not per tick): the recorder keeps them only from it.
+inline constexpr std::array<std::pair<const char*, const char*>, 3> kEventTopicPublishers = {{
+    {kClock, kTruthDynamics},
+    {kMissionStatus, kTruthDynamics},
+    {kMode, kModeManager},
 }};
 
 // ---- services

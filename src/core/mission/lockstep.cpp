@@ -5,10 +5,13 @@
 namespace adcs {
 
 Lockstep::Lockstep(const std::vector<std::string>& required, long ticks,
-                   const MissionParams& mission)
+                   const MissionParams& mission, const std::string& recorder)
     : required_(required.begin(), required.end()),
       ticks_(ticks),
-      command_timeout_s_(mission.command_timeout_s) {
+      command_timeout_s_(mission.command_timeout_s),
+      recorded_(!recorder.empty() && required_.count(recorder) != 0),
+      record_window_(mission.record_window_ticks),
+      record_timeout_s_(mission.record_timeout_s) {
   if (mission.realtime_factor > 0.0) {
     pacer_.emplace(mission.control_period_s, mission.realtime_factor, mission.pacing_jitter_limit_s,
                    mission.pacing_late_command_limit);
@@ -50,10 +53,61 @@ bool Lockstep::commandOverdue(double wall_s) const {
   return running() && awaiting_ && wall_s - tick_wall_s_ >= command_timeout_s_;
 }
 
-Lockstep::Next Lockstep::afterStep(long next, bool state_finite, double wall_s) const {
+Lockstep::Next Lockstep::afterStep(long next, bool state_finite, double wall_s) {
   if (!state_finite) return Next::kAbort;
   if (next >= ticks_) return Next::kComplete;
+  if (behindRecorder(next)) {
+    waitForRecorder(wall_s);
+    return Next::kRecorder;
+  }
   return dueLater(next, wall_s) ? Next::kPaced : Next::kNow;
+}
+
+bool Lockstep::behindRecorder(long next) const {
+  if (!recorded_) return false;
+  return next >= ticks_ ? recorded_through_ < ticks_ : next - recorded_through_ > record_window_;
+}
+
+void Lockstep::waitForRecorder(double wall_s) {
+  waiting_for_recorder_ = true;
+  record_wait_since_s_ = wall_s;
+  record_last_progress_s_ = wall_s;
+}
+
+Lockstep::Next Lockstep::recorderProgress(const RecordProgress& p, long next, double wall_s) {
+  recorder_ = p;
+  if (p.through > recorded_through_) {
+    recorded_through_ = p.through;
+    record_last_progress_s_ = wall_s;
+  }
+  if (p.state == RecordState::kFailed) return Next::kAbort;
+  if (!waiting_for_recorder_ || behindRecorder(next)) return Next::kRecorder;
+  waiting_for_recorder_ = false;
+  record_wait_s_ += wall_s - record_wait_since_s_;
+  if (next >= ticks_) return Next::kComplete;
+  return dueLater(next, wall_s) ? Next::kPaced : Next::kNow;
+}
+
+bool Lockstep::mayComplete(double wall_s) {
+  if (!behindRecorder(ticks_)) return true;
+  waitForRecorder(wall_s);
+  return false;
+}
+
+bool Lockstep::recorderOverdue(double wall_s) const {
+  return waiting_for_recorder_ && wall_s - record_last_progress_s_ >= record_timeout_s_;
+}
+
+std::string Lockstep::recorderFailure(double wall_s) const {
+  const std::string holds = "the bag holds ticks 0 to " + std::to_string(recorded_through_) +
+                            " of 0 to " + std::to_string(ticks_);
+  if (recorder_.state == RecordState::kFailed) {
+    return "recording failed: " + recorder_.reason + " (" + holds + ")";
+  }
+  char waited[64];
+  std::snprintf(waited, sizeof(waited), "%.1f", wall_s - record_last_progress_s_);
+  return "the recorder wrote nothing for " + std::string(waited) +
+         " s (mission/record_timeout_s; " + holds + ")";
 }
 
 void Lockstep::finish(RunState state, std::string reason) {
@@ -79,6 +133,9 @@ RunStatus Lockstep::status(long tick, double sim_t_s, double wall_s,
   s.commands_untrusted = commands.untrusted;
   s.commands_late = commandsLate();
   s.realtime_factor = realtimeFactor(sim_t_s, wall_s);
+  s.recorded = recorded_;
+  s.ticks_recorded = recorded_through_ + 1;
+  s.record_wait_s = record_wait_s_ + (waiting_for_recorder_ ? wall_s - record_wait_since_s_ : 0.0);
   if (pacer_) s.pacing = pacer_->report();
   return s;
 }
@@ -96,6 +153,11 @@ StatusReport Lockstep::report(long tick, double sim_t_s, double wall_s,
       .add("rejected commands", commands.rejected)
       .add("untrusted commands", commands.untrusted)
       .add("real-time factor", realtimeFactor(sim_t_s, wall_s));
+  if (recorded_) {
+    r.add("truth ticks in the bag", recorded_through_ + 1)
+        .add("wall time waiting for the recorder [s]",
+             record_wait_s_ + (waiting_for_recorder_ ? wall_s - record_wait_since_s_ : 0.0));
+  }
   if (pacer_) {
     const PacingReport p = pacer_->report();
     r.add("tick start jitter p50 [us]", p.jitter_p50_us)

@@ -35,6 +35,8 @@ MissionParams loadMissionParams(const ParamReader& r) {
   p.pacing_jitter_limit_s = r.inRange("pacing_jitter_limit_us", 1.0, 1e7) * 1e-6;
   p.pacing_late_command_limit = r.integer("pacing_late_command_limit", 0, 2147483647);
   p.pacing_spin_s = r.inRange("pacing_spin_us", 0.0, 1e5) * 1e-6;
+  p.record_window_ticks = r.integer("record_window_ticks", 1, kMaxRecordWindowTicks);
+  p.record_timeout_s = r.inRange("record_timeout_s", 1.0, 3600.0);
   p.faults = loadFaultSchedule(r);
   return p;
 }

@@ -12,6 +12,7 @@
 
 #include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/mission/pacing.h"
+#include "cubesat_adcs/core/mission/record_filter.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
 
 namespace adcs {
@@ -29,6 +30,9 @@ struct RunStatus {
   long commands_untrusted = 0;         ///< from a publisher other than the configured one
   long commands_late = 0;              ///< paced runs: arrived after their paced tick
   double realtime_factor = 0.0;        ///< sim s per wall s since the start (0 while waiting)
+  bool recorded = false;               ///< the mission recorder takes part in the lockstep
+  long ticks_recorded = 0;             ///< recorded runs: truth ticks the bag holds (0..through)
+  double record_wait_s = 0.0;          ///< recorded runs: wall time the truth waited for the bag
   std::optional<PacingReport> pacing;  ///< paced runs only
 };
 
@@ -37,7 +41,11 @@ class Lockstep {
   /// `required`: the nodes that must announce themselves ready; `ticks`: the run's length.
   /// A realtime_factor > 0 in `mission` makes the run paced (Pacer). Throws
   /// std::invalid_argument naming the parameter when the pacing limits are out of range.
-  Lockstep(const std::vector<std::string>& required, long ticks, const MissionParams& mission);
+  /// With `recorder` among the required nodes the run is recorded: the truth runs at most
+  /// mission.record_window_ticks ahead of the last tick the bag holds, and the run is complete
+  /// only once the bag holds the final tick.
+  Lockstep(const std::vector<std::string>& required, long ticks, const MissionParams& mission,
+           const std::string& recorder = "");
 
   // ---- start-up
   void ready(const std::string& node) { ready_.insert(node); }
@@ -62,16 +70,36 @@ class Lockstep {
   /// The truth stepped: no command is awaited until the next tick starts.
   void stepped() { awaiting_ = false; }
   /// What follows a step to tick `next`: kAbort when the new state is not finite (nothing
-  /// sensible can follow), kComplete after the run's last tick, kPaced when a paced run must
-  /// wait for the tick's wall time, else kNow.
-  enum class Next { kAbort, kComplete, kPaced, kNow };
-  Next afterStep(long next, bool state_finite, double wall_s) const;
+  /// sensible can follow), kComplete after the run's last tick, kRecorder when a recorded
+  /// run is a window ahead of the bag (the tick waits: recorderProgress then says when it
+  /// may go), kPaced when a paced run must wait for the tick's wall time, else kNow.
+  enum class Next { kAbort, kComplete, kPaced, kNow, kRecorder };
+  Next afterStep(long next, bool state_finite, double wall_s);
   /// Paced runs: the wall time tick k is due (0 for an unpaced run).
   double due_s(long k) const { return pacer_ ? pacer_->due_s(k) : 0.0; }
   bool paced() const { return pacer_.has_value(); }
   void finish(RunState state, std::string reason);
 
+  // ---- recording
+  bool recorded() const { return recorded_; }
+  /// The recorder's progress arrived at wall_s. While the truth waits for the bag, says what
+  /// follows for tick `next` now: kAbort when the recorder failed (finish with
+  /// recorderFailure()), kRecorder to wait on, else as afterStep (kComplete: the bag holds
+  /// the final tick). Not waiting: kAbort on a failure, else kRecorder (nothing to do).
+  Next recorderProgress(const RecordProgress& p, long next, double wall_s);
+  /// The run ended its last tick; true when it may complete now, false when it waits for the
+  /// bag to hold the final tick (recorderProgress then says kComplete).
+  bool mayComplete(double wall_s);
+  /// True when the truth has waited for the recorder longer than mission.record_timeout_s.
+  bool recorderOverdue(double wall_s) const;
+  /// Why the run ends on the recorder's account (a failure or the timeout), naming the tick.
+  std::string recorderFailure(double wall_s) const;
+  long recordedThrough() const { return recorded_through_; }
+
   bool running() const { return state_ == RunState::kRunning; }
+  /// True once no command can be applied any more: finished, or at the final state `at`
+  /// (a recorded run waits there for the bag).
+  bool ended(long at) const { return finished() || at >= ticks_; }
   bool finished() const { return state_ == RunState::kComplete || state_ == RunState::kAborted; }
   bool aborted() const { return state_ == RunState::kAborted; }
   long commandsHeld() const { return held_; }
@@ -88,6 +116,10 @@ class Lockstep {
  private:
   double realtimeFactor(double sim_t_s, double wall_s) const;
   bool dueLater(long k, double wall_s) const { return pacer_ && wall_s < pacer_->due_s(k); }
+  /// True when tick `next` may not start yet: a window ahead of the bag (or, past the last
+  /// tick, the bag lacks the final one).
+  bool behindRecorder(long next) const;
+  void waitForRecorder(double wall_s);
 
   std::set<std::string> required_, ready_;
   long ticks_;
@@ -98,6 +130,13 @@ class Lockstep {
   bool awaiting_ = false;  ///< a tick is out and its command not yet in
   double tick_wall_s_ = 0.0, start_wall_s_ = 0.0;
   long held_ = 0;
+  bool recorded_ = false;
+  long record_window_;
+  double record_timeout_s_;
+  long recorded_through_ = -1;
+  RecordProgress recorder_;
+  bool waiting_for_recorder_ = false;
+  double record_wait_since_s_ = 0.0, record_last_progress_s_ = 0.0, record_wait_s_ = 0.0;
 };
 
 }  // namespace adcs

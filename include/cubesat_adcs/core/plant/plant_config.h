@@ -18,6 +18,10 @@
 
 namespace adcs {
 
+/// The largest record window: half the graph's message queues (bridge/names.h kTickQueue,
+/// 10,000 messages per connection), so a recorder at the window's end still loses nothing.
+inline constexpr long kMaxRecordWindowTicks = 5000;
+
 struct MissionParams {
   std::string epoch_utc;
   double control_period_s = 0.1;
@@ -40,6 +44,13 @@ struct MissionParams {
   /// realtime_factor > 0: the truth sleeps until this long before a tick is due and spins on
   /// the clock for the rest (a wake-up from sleep can be milliseconds late on a VM) [s]
   double pacing_spin_s = 0.0;
+  /// Recorded runs (the mission recorder among the required nodes): the truth runs at most
+  /// this many ticks ahead of the last tick the bag holds, so no message queue of the graph
+  /// can overflow towards the recorder (Lockstep; at most kMaxRecordWindowTicks) [ticks]
+  long record_window_ticks = 2000;
+  /// ... and aborts the run when the recorder has written nothing for this long while the
+  /// truth waits for it [wall s]
+  double record_timeout_s = 30.0;
   FaultSchedule faults;            ///< injected faults (optional key mission/faults)
 };
 
