@@ -178,6 +178,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/integration/test_record_and_analyze.py
     DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   catkin_add_nosetests(test/integration/test_replay.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  # Recording under load (stress-ng), on a full disk and with stray commands: nothing lost
+  # without a word.
+  catkin_add_nosetests(test/integration/test_lossless_recording.py
+    DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The README's hardware-in-the-loop recipe: sim.launch and fsw.launch on one master.
   catkin_add_nosetests(test/integration/test_hil_split.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # rviz with the mission config under xvfb (software GL): it stays up, loads the config

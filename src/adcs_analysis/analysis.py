@@ -18,6 +18,8 @@ NEEDED_FOR = {
     '/sim/applied_command': 'fig 7 (jet commands u_i)',
     '/fsw/mode': 'mode transitions list',
     '/diagnostics': 'lockstep statistics (late commands, real-time factor)',
+    '/sim/mission_status': 'how the run ended (complete or aborted)',
+    '/adcs/recorder_status': 'how the recording ended (what the recorder wrote and refused)',
 }
 
 
@@ -120,7 +122,7 @@ def analyze(data, cfg):
                              for tr in data.transitions]
 
     if state is not None:
-        m['ticks'] = mx.tick_coverage(state.k, a.t_end, dt)
+        m['ticks'] = mx.tick_coverage(state.k, expected_end_s(data, a.t_end), dt)
         m['ticks']['n_gaps'] = len(m['ticks']['gaps'])
         w_deg = np.degrees(np.linalg.norm(state.omega_BN_B, axis=1))
         a.series['state'] = {'t': state.t, 'omega_norm_deg': w_deg,
@@ -233,8 +235,49 @@ def analyze(data, cfg):
             (name, mx.omega_dot_norm(dist[name], I))
             for name in ('gravity_gradient', 'drag', 'magnetic', 'srp'))
         a.series['disturbances']['t'] = dist.t
+    m['recording'] = recording_verdict(data, m.get('ticks'))
+    a.notes += ['INCOMPLETE: %s' % p for p in m['recording']['problems']]
+    if m['recording']['refused']:
+        a.notes.append('%d message(s) from publishers other than the topic\'s own were refused '
+                       'by the recorder (not in the bag): %s' % (
+                           sum(m['recording']['refused'].values()),
+                           ', '.join('%s %d' % kv for kv in sorted(
+                               m['recording']['refused'].items()))))
     m['notes'] = list(a.notes)
     return a
+
+
+def expected_end_s(data, t_last):
+    """Sim time of the run's final tick: the configured duration (adcs/metadata), else (bags
+    without metadata) the bag's last truth tick."""
+    return data.metadata['duration'] if data.metadata is not None else t_last
+
+
+def recording_verdict(data, ticks):
+    """Whether the bag holds the whole run, and why not: dict complete, problems (one line
+    each), refused (topic -> messages the recorder refused), recorder_state."""
+    problems = []
+    if ticks is None:
+        problems.append('no truth state (/sim/state) in the bag')
+    elif ticks['ticks_missing']:
+        problems.append('%d of %d truth ticks missing (expected from the %s)' % (
+            ticks['ticks_missing'], ticks['ticks_expected'],
+            'configured duration' if data.metadata is not None else 'last tick in the bag'))
+    status, rec = data.mission_status, data.recorder
+    if status is not None and status['state'] == bagio.MISSION_ABORTED:
+        problems.append('the mission aborted at tick %d: %s' % (status['ticks_done'],
+                                                                 status['reason']))
+    refused = {}
+    if rec is None:
+        if data.metadata is not None:  # recorded by a mission_recorder that writes one
+            problems.append('the bag has no final recorder status: the recording did not end '
+                            'normally')
+    else:
+        if rec['state'] == bagio.RECORDER_FAILED:
+            problems.append('the recording failed: %s' % rec['reason'])
+        refused = dict((t, int(n)) for t, n in zip(rec['topics'], rec['refused']) if n)
+    return {'complete': not problems, 'problems': problems, 'refused': refused,
+            'recorder_state': None if rec is None else int(rec['state'])}
 
 
 def eclipse_intervals(a):

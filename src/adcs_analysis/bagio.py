@@ -28,7 +28,19 @@ TOPICS = {
     'actuators': '/sim/applied_command',
     'mode': '/fsw/mode',
     'diagnostics': '/diagnostics',
+    # How the run and its recording ended (the last message of each counts).
+    'mission_status': '/sim/mission_status',
+    'recorder': '/adcs/recorder_status',
 }
+# Fields kept of the last message of these topics (BagData.mission_status, .recorder).
+LAST_MESSAGE_FIELDS = {
+    'mission_status': ('state', 'reason', 'ticks_done', 'ticks_total'),
+    'recorder': ('state', 'recorded_through', 'final_tick', 'bag', 'reason', 'messages_written',
+                 'messages_refused', 'topics', 'written', 'refused', 'ticks_missing'),
+}
+# The constants of MissionStatus and RecorderStatus the analysis reads.
+MISSION_ABORTED = 3
+RECORDER_FAILED, RECORDER_CLOSED = 1, 2
 
 # Column layout of each tabular topic: (field, width). 't' is always first.
 COLUMNS = {
@@ -111,6 +123,9 @@ class BagData(object):
         self.bag_start_s = float('nan')
         self.bag_end_s = float('nan')
         self.metadata = None  # dict of the adcs/metadata message, if the bag has one
+        # dicts of the last sim/mission_status and adcs/recorder_status (LAST_MESSAGE_FIELDS)
+        self.mission_status = None
+        self.recorder = None
         self.reader = None  # 'bagfile', or 'rosbag (why bagfile could not)'
 
 
@@ -301,6 +316,11 @@ def _add_message(data, rows, name, msg, epoch_unix_s):
             t, int(msg.mode), int(msg.previous_mode), str(msg.mode_name), str(msg.reason)))
     elif name == 'diagnostics':
         rows['lockstep'].extend(_lockstep_rows(msg, t))
+    elif name in LAST_MESSAGE_FIELDS:
+        last = dict((f, getattr(msg, f)) for f in LAST_MESSAGE_FIELDS[name])
+        if getattr(data, name) is None or t >= getattr(data, name)['t']:
+            last['t'] = t
+            setattr(data, name, last)
     else:
         rows[name].append(_object_row(name, msg, t))
 

@@ -94,8 +94,12 @@ def default_jobs():
         return os.cpu_count() or 1
 
 
+EXIT_OK, EXIT_FAILED, EXIT_INCOMPLETE = 0, 1, 4
+
+
 def main(argv=None, log=None):
-    """Runs the analysis; returns the exit status (0 ok, 1 unreadable input or failure)."""
+    """Runs the analysis; returns the exit status: 0 ok, 1 unreadable input or a failure, 4 a
+    bag does not hold its whole run (everything is written, and says so)."""
     log = log or (lambda s: print(s, flush=True))
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
@@ -177,4 +181,9 @@ def main(argv=None, log=None):
     log('figures (%d PNG): %s' % (n_figs, os.path.abspath(out)))
     log('summary: %s' % os.path.abspath(summary_path))
     log('metrics: %s' % os.path.abspath(metrics_path))
-    return 1 if failed else 0
+    incomplete = [a for a in runs if not a.metrics['recording']['complete']]
+    for a in incomplete:
+        log('INCOMPLETE BAG %s: %s' % (a.path, '; '.join(a.metrics['recording']['problems'])))
+    if failed:
+        return EXIT_FAILED
+    return EXIT_INCOMPLETE if incomplete else EXIT_OK

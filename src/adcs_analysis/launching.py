@@ -26,14 +26,14 @@ def ros_env(port, log_dir):
     return env
 
 
-def record_mission(directory, *args, timeout_s=2400):
+def record_mission(directory, *args, timeout_s=2400, port=0):
     """mission.launch with recording (extra launch args `args`) through adcs_launch on a fresh
-    private master; returns the bag path and the finished process (its returncode is the
-    mission's status)."""
+    private master (on `port`, 0: a free one); returns the bag path and the finished process
+    (its returncode is the mission's status)."""
     bag = os.path.join(directory, "mission.bag")
     launch = subprocess.run(
-        ["/usr/bin/python3", os.path.join(ROOT, "scripts", "adcs_launch"), "mission.launch",
-         "record:=true", "bag:=" + bag] + list(args),
+        ["/usr/bin/python3", os.path.join(ROOT, "scripts", "adcs_launch"), "--port", str(port),
+         "mission.launch", "record:=true", "bag:=" + bag] + list(args),
         env=dict(ros_env(0, os.path.join(directory, "log")), ROS_MASTER_URI=""),
         stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
         timeout=timeout_s)

@@ -72,7 +72,9 @@ def _rows(runs):
     row('bag', lambda m: '`%s` (%.0f MB, read in %.1f s)' % (
         os.path.basename(m['bag']), m['bag_size_mb'], m['read_time_s']))
     row('mission duration [s]', lambda m: _num(m.get('duration_s'), '%.1f'))
-    row('truth ticks in bag / expected (t_end/dt + 1)', lambda m: (
+    row('recording complete', lambda m: 'yes' if m['recording']['complete'] else (
+        '**NO**: ' + '; '.join(m['recording']['problems'])))
+    row('truth ticks in bag / expected (duration/dt + 1)', lambda m: (
         '%d / %d (%d missing in %d gap(s))' % (
             m['ticks']['ticks_in_bag'], m['ticks']['ticks_expected'],
             m['ticks']['ticks_missing'], m['ticks']['n_gaps']) if m.get('ticks') else 'n/a'))

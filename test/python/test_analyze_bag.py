@@ -37,7 +37,9 @@ ORBIT_PERIOD_S = 5676.978  # config/orbit.yaml -> 2 pi sqrt(a^3 / mu)
 TYPES = ['cubesat_adcs/TruthState', 'cubesat_adcs/Disturbances',
          'cubesat_adcs/StarTrackerMeasurement', 'cubesat_adcs/AttitudeEstimate',
          'cubesat_adcs/TorqueCommand', 'cubesat_adcs/ActuatorCommand',
-         'cubesat_adcs/ModeStatus', 'diagnostic_msgs/DiagnosticArray']
+         'cubesat_adcs/ModeStatus', 'diagnostic_msgs/DiagnosticArray',
+         'cubesat_adcs/MissionMetadata', 'cubesat_adcs/MissionStatus',
+         'cubesat_adcs/RecorderStatus']
 
 
 def message_classes(types=TYPES):
@@ -123,15 +125,45 @@ class FilteredBag(rosbag.Bag):
             rosbag.Bag.write(self, topic, msg, t, raw, **kw)
 
 
+def write_run_record(bag, c, end_tick, mission_state=2, recorder_state=2, reason='',
+                     refused=0):
+    """What a mission_recorder writes besides the topics: adcs/metadata (a 100 s run of 0.1 s
+    ticks, the analysis' inputs), the final sim/mission_status (2 COMPLETE, 3 ABORTED) and the
+    final adcs/recorder_status (2 CLOSED, 1 FAILED) with `refused` foreign commands."""
+    meta = c['cubesat_adcs/MissionMetadata'](
+        software_version='test', epoch_utc='2024-09-22T12:44:00', control_period=DT,
+        duration=Mission.T_END, orbit_period=ORBIT_PERIOD_S, seed=1, actuators='jets',
+        wheel_max_momentum=0.02, jet_thrust=0.0122,
+        plant_config_yaml='spacecraft/inertia_kgm2: [0.1, 0, 0, 0, 0.1, 0, 0, 0, 0.1]')
+    meta.header.stamp = stamp(0)
+    bag.write('/adcs/metadata', meta, stamp(0))
+    status = c['cubesat_adcs/MissionStatus'](state=mission_state, ticks_done=end_tick,
+                                             ticks_total=1000, reason=reason or 'done')
+    status.header.stamp = stamp(end_tick)
+    bag.write('/sim/mission_status', status, stamp(end_tick))
+    rec = c['cubesat_adcs/RecorderStatus'](
+        state=recorder_state, recorded_through=end_tick, final_tick=1000, bag='x.bag',
+        reason=reason if recorder_state == 1 else '', topics=['/actuators/command'],
+        written=[0], refused=[refused], ticks_missing=[0])
+    rec.header.stamp = stamp(end_tick)
+    bag.write('/adcs/recorder_status', rec, stamp(end_tick))
+
+
 def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=None,
-              **options):
+              missing=None, record=None, **options):
     """Writes the synthetic Mission to path; wheels selects the actuator configuration, keep
-    (a set of topics) drops every other topic, options go to rosbag.Bag."""
+    (a set of topics) drops every other topic, missing replaces Mission.MISSING (the ticks the
+    recording lacks), record (write_run_record's options) adds what a recorder writes,
+    options go to rosbag.Bag."""
     c = message_classes()
     Vector3 = c['geometry_msgs/Vector3']
     mission = Mission()
+    if missing is not None:
+        mission.MISSING = missing
     w_dir = np.array([2.0, -1.0, 2.0]) / 3.0  # unit vector
     with FilteredBag(path, keep, **options) as bag:
+        if record is not None:
+            write_run_record(bag, c, **record)
         for k_mode, (t0, mode) in enumerate(Mission.MODES):
             k = int(round(t0 / DT))
             m = c['cubesat_adcs/ModeStatus'](
@@ -218,10 +250,17 @@ class AnalyzeBagTest(unittest.TestCase):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
     def test_exit_status_and_final_lines(self):
-        self.assertEqual(self.status, 0, '\n'.join(self.log))
-        self.assertTrue(self.log[-3].startswith('figures (') and self.out in self.log[-3])
-        self.assertIn('summary.md', self.log[-2])
-        self.assertIn('metrics.json', self.log[-1])
+        # Both bags lack ticks 0-4 and 300-309: incomplete (4), everything written, and said.
+        self.assertEqual(self.status, cli.EXIT_INCOMPLETE, '\n'.join(self.log))
+        self.assertTrue(self.log[-5].startswith('figures (') and self.out in self.log[-5])
+        self.assertIn('summary.md', self.log[-4])
+        self.assertIn('metrics.json', self.log[-3])
+        for line, bag in zip(self.log[-2:], (self.wheels, self.jets)):
+            self.assertEqual(line, 'INCOMPLETE BAG %s: 15 of 1001 truth ticks missing (expected '
+                             'from the last tick in the bag)' % bag)
+        for b in self.metrics['bags']:
+            self.assertFalse(b['recording']['complete'])
+        self.assertIn('| recording complete | **NO**: 15 of 1001 truth ticks missing', self.summary)
 
     def test_every_png_exists_and_is_not_empty(self):
         expected = ['wheels_and_jets_fig2_disturbance_accelerations',
@@ -245,7 +284,8 @@ class AnalyzeBagTest(unittest.TestCase):
 
     def test_missing_topics_named(self):
         jets = self.by_config['jets']
-        self.assertEqual(sorted(jets['missing_topics']), ['/diagnostics', '/sim/disturbances'])
+        self.assertEqual(sorted(jets['missing_topics']), [
+            '/adcs/recorder_status', '/diagnostics', '/sim/disturbances', '/sim/mission_status'])
         self.assertIn('jets_fig3_disturbance_accelerations', jets['figures_not_drawn'])
         self.assertIn('/sim/disturbances', jets['figures_not_drawn'][
             'jets_fig3_disturbance_accelerations'])
@@ -318,7 +358,7 @@ class AnalyzeBagTest(unittest.TestCase):
         out = os.path.join(self.tmp, 'out_serial')
         log = []
         self.assertEqual(cli.main([self.wheels, self.jets, '--out', out, '--jobs', '1'],
-                                  log=log.append), 0, '\n'.join(log))
+                                  log=log.append), self.status, '\n'.join(log))
         self.assertEqual([line for line in log if 'read in' not in line and 'figures:' not in
                           line], [line.replace(self.out, out) for line in self.log
                                   if 'read in' not in line and 'figures:' not in line])
@@ -340,9 +380,9 @@ class AnalyzeBagTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='adcs_analyze_one_')
         try:
             bag = os.path.join(tmp, 'one.bag')
-            write_bag(bag, wheels=True, keep={'/sim/state', '/fsw/mode'})
+            write_bag(bag, wheels=True, keep={'/sim/state', '/fsw/mode'}, missing=set())
             log = []
-            self.assertEqual(cli.main([bag], log=log.append), 0, '\n'.join(log))
+            self.assertEqual(cli.main([bag], log=log.append), cli.EXIT_OK, '\n'.join(log))
             out = os.path.join(tmp, 'analysis')
             with open(os.path.join(out, 'summary.md')) as f:
                 summary = f.read()
@@ -366,6 +406,86 @@ class AnalyzeBagTest(unittest.TestCase):
                 self.assertIn(topic, summary)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
+
+
+class CompletenessTest(unittest.TestCase):
+    """A bag holds its whole run or the analysis says so (summary, metrics.json, console) and
+    exits 4: the expected ticks come from the configured duration (adcs/metadata: 100 s of
+    0.1 s ticks = ticks 0..1000), not from the bag's last tick."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix='adcs_complete_test_')
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def analyse(self, name, **bag_options):
+        path = os.path.join(self.tmp, name + '.bag')
+        write_bag(path, wheels=False, with_disturbances=False, **bag_options)
+        log = []
+        status = cli.main([path, '--out', os.path.join(self.tmp, name), '--jobs', '1'],
+                          log=log.append)
+        with open(os.path.join(self.tmp, name, 'metrics.json')) as f:
+            metrics = json.load(f)['bags'][0]
+        with open(os.path.join(self.tmp, name, 'summary.md')) as f:
+            summary = f.read()
+        return status, log, metrics, summary
+
+    def test_a_whole_run_is_complete(self):
+        status, log, m, summary = self.analyse('whole', missing=set(), record={'end_tick': 1000})
+        self.assertEqual(status, cli.EXIT_OK, '\n'.join(log))
+        self.assertEqual(m['recording'], {'complete': True, 'problems': [], 'refused': {},
+                                          'recorder_state': 2})
+        self.assertEqual(m['ticks']['ticks_expected'], 1001)
+        self.assertIn('| recording complete | yes |', summary)
+
+    def test_a_cut_tail_is_missing_ticks(self):
+        # The bag ends at 60 s (ticks 601..1000 lost): counted from the metadata's 100 s, not
+        # "0 missing" from the last tick.
+        status, log, m, summary = self.analyse('cut', missing=set(range(601, 1001)),
+                                               record={'end_tick': 1000})
+        self.assertEqual(status, cli.EXIT_INCOMPLETE)
+        self.assertEqual(m['ticks']['ticks_missing'], 400)
+        self.assertEqual(m['recording']['problems'], [
+            '400 of 1001 truth ticks missing (expected from the configured duration)'])
+        self.assertIn('INCOMPLETE BAG', log[-1])
+        self.assertIn('**NO**: 400 of 1001 truth ticks missing', summary)
+
+    def test_a_failed_recording_and_an_aborted_mission_say_why(self):
+        reason = 'cannot write the bag x.bag: its file system is full'
+        status, _, m, summary = self.analyse(
+            'failed', missing=set(range(401, 1001)),
+            record={'end_tick': 400, 'mission_state': 3, 'recorder_state': 1, 'reason': reason})
+        self.assertEqual(status, cli.EXIT_INCOMPLETE)
+        self.assertEqual(m['recording']['problems'], [
+            '600 of 1001 truth ticks missing (expected from the configured duration)',
+            'the mission aborted at tick 400: ' + reason,
+            'the recording failed: ' + reason])
+        self.assertEqual(m['recording']['recorder_state'], 1)
+        self.assertIn('INCOMPLETE: the recording failed: ' + reason, summary)
+
+    def test_refused_commands_are_counted_not_recorded(self):
+        status, log, m, summary = self.analyse('refused', missing=set(),
+                                               record={'end_tick': 1000, 'refused': 941})
+        self.assertEqual(status, cli.EXIT_OK)  # refused messages do not make a bag incomplete
+        self.assertEqual(m['recording']['refused'], {'/actuators/command': 941})
+        self.assertIn('941 message(s) from publishers other than the topic\'s own were refused',
+                      summary)
+
+    def test_a_recorded_bag_without_the_final_status_did_not_end_normally(self):
+        path = os.path.join(self.tmp, 'unended.bag')
+        write_bag(path, wheels=False, missing=set(), record={'end_tick': 1000})
+        # the same bag without its final adcs/recorder_status (a recorder that was killed)
+        with rosbag.Bag(path) as src, rosbag.Bag(path + '.cut', 'w') as dst:
+            for topic, msg, t in src.read_messages(raw=True):
+                if topic != '/adcs/recorder_status':
+                    dst.write(topic, msg, t, raw=True)
+        log = []
+        self.assertEqual(cli.main([path + '.cut', '--out', os.path.join(self.tmp, 'unended'),
+                                   '--jobs', '1'], log=log.append), cli.EXIT_INCOMPLETE)
+        self.assertIn('the bag has no final recorder status', log[-1])
 
 
 class IndexedReaderTest(unittest.TestCase):
