@@ -3,8 +3,16 @@
 A campaign lives in one directory DIR: campaign.sqlite (spec, base configuration snapshot,
 one row per run; see storage.py), report.md, summary.json and the figures. `report` and
 `rerun` need only DIR.
+
+Runs the engine could not run (FAILED, kind `engine`: see runner.FAILURE_KINDS) are stored
+with the reason, counted by no requirement, and make `run` raise EngineFailure (exit 3) once
+the report is written. `--resume` runs again the runs of the kinds in runner.RETRIED: those
+that did not run, and those that timed out (a wall-clock verdict that depends on the load of
+the machine). The other FAILED runs are results of their inputs (adcs_sim is deterministic:
+a refused configuration or a crash comes back the same) and are kept.
 """
 
+import collections
 import json
 import os
 import shutil
@@ -18,8 +26,8 @@ from . import dispersions
 from . import paths
 from . import runner
 from . import spec as spec_mod
-from .engines import make_engine
-from .errors import CampaignError, SpecError
+from .engines import ENGINE_WAIT_S, make_engine
+from .errors import CampaignError, EngineFailure, SpecError
 from .progress import Progress
 from .storage import Store, DB_NAME
 
@@ -115,7 +123,7 @@ def _prepare(spec, ids, sim, timeout, store, scratch, progress):
             run = spec.sample(i)
         except SpecError as e:
             store.add_run({'run_id': i, 'seed': dispersions.run_seed(spec.seed, i),
-                           'status': 'FAILED', 'failure': 'run', 'error': str(e)}, {})
+                           'status': 'FAILED', 'failure': runner.RUN, 'error': str(e)}, {})
             progress.update(failed=True)
             continue
         text = runner.overrides_yaml(run)
@@ -127,8 +135,9 @@ def _prepare(spec, ids, sim, timeout, store, scratch, progress):
 
 def run_campaign(spec_path, runs, out_dir, workers=None, cluster=None, scheduler=None,
                  resume=False, adcs_sim=None, run_timeout=None, report=True, quiet=False,
-                 log=_log):
-    """Run (or resume) a campaign; returns the summary of the report (or None)."""
+                 engine_wait=ENGINE_WAIT_S, log=_log):
+    """Run (or resume) a campaign; returns the summary of the report (or None). Raises
+    EngineFailure, after the report, if some of the runs 1..runs did not run."""
     if runs is None or runs < 1:
         raise CampaignError('--runs: must be a positive integer, got %r' % (runs,))
     spec = spec_mod.load(spec_path) if spec_path else None
@@ -146,31 +155,62 @@ def run_campaign(spec_path, runs, out_dir, workers=None, cluster=None, scheduler
             store.set_meta(run_estimate_s=estimate)
         store.set_meta(run_timeout_s=timeout,
                        runs_requested=max(runs, store.meta('runs_requested', 0)))
-        _execute(spec, store, runs, sim, sim_sha, timeout, workers, cluster, scheduler,
-                 quiet, log, out_dir)
+        engine_opts = dict(workers=workers, cluster=cluster, scheduler=scheduler,
+                           engine_wait=engine_wait, log=log)
+        _execute(spec, store, runs, sim, sim_sha, timeout, engine_opts, quiet, log, out_dir)
+        not_run = [r for r in store.rows() if r['run_id'] <= runs
+                   and r['failure'] == runner.ENGINE]
     finally:
         store.close()
+    summary = None
     if report:
         from . import report as report_mod
-        return report_mod.write_report(out_dir, log=log)
-    return None
+        summary = report_mod.write_report(out_dir, log=log)
+    if not_run:
+        raise EngineFailure(not_run_text(not_run, runs, out_dir))
+    return summary
 
 
-def _execute(spec, store, runs, sim, sim_sha, timeout, workers, cluster, scheduler, quiet,
-             log, out_dir):
-    """Run the runs 1..runs not stored yet, storing each as it finishes."""
-    done = {r['run_id']: r['status'] for r in store.rows() if r['run_id'] <= runs}
-    todo = [i for i in range(1, runs + 1) if i not in done]
+def not_run_text(not_run, runs, out_dir):
+    """The console's account of the runs that did not run, with their reasons."""
+    reasons = collections.Counter(r['error'] for r in not_run).most_common()
+    text = '; '.join('%s (%d run%s)' % (e, n, 's' if n > 1 else '') for e, n in reasons[:2])
+    if len(reasons) > 2:
+        text += '; and %d other reasons (report.md)' % (len(reasons) - 2)
+    return ('%d of %d runs did not run: engine failure: %s. No requirement counts them; the '
+            'verdicts are over the %d runs that ran. Fix the engine, then `adcs_campaign run '
+            '--out %s --runs %d --resume` runs them' % (len(not_run), runs, text,
+                                                        runs - len(not_run), out_dir, runs))
+
+
+def _to_run(store, runs, log):
+    """(the stored statuses of 1..runs that stay, the ids to run): stored runs stay, except
+    those of the kinds runner.RETRIED."""
+    rows = [r for r in store.rows() if r['run_id'] <= runs]
+    kept = {r['run_id']: r['status'] for r in rows if r['failure'] not in runner.RETRIED}
+    retried = collections.Counter(r['failure'] for r in rows if r['failure'] in runner.RETRIED)
+    if retried:
+        log('running again %d FAILED runs: %s' % (sum(retried.values()), ', '.join(
+            '%d %s' % (n, {runner.ENGINE: 'did not run (engine failure)',
+                           runner.TIMEOUT: 'timed out'}[k]) for k, n in sorted(retried.items()))))
+    return kept, [i for i in range(1, runs + 1) if i not in kept]
+
+
+def _execute(spec, store, runs, sim, sim_sha, timeout, engine_opts, quiet, log, out_dir):
+    """Run the runs 1..runs not stored yet (or to be run again), storing each as it
+    finishes."""
+    done, todo = _to_run(store, runs, log)
     progress = Progress(runs, len(done), sum(s != 'OK' for s in done.values()), quiet=quiet)
     if not todo:
         log('all %d runs are stored; nothing to run' % runs)
         return
     # The runs' temporary directories: DIR/.scratch on this host (cleared first: a killed
-    # session leaves its runs' directories), the workers' own temp on a remote cluster.
-    scratch = None if scheduler else _scratch(out_dir)
+    # session leaves its runs' directories); on a remote cluster each Dask worker's own
+    # directory (runner._scratch_root).
+    scratch = None if engine_opts['scheduler'] else _scratch(out_dir)
     if scratch:
         shutil.rmtree(scratch, ignore_errors=True)
-    engine = make_engine(workers, cluster, scheduler)
+    engine = make_engine(scratch=scratch, **engine_opts)
     engine_text = engine.describe()
     log('campaign %r (seed %d): %d runs to go of %d, %s; adcs_sim %s'
         % (spec.name, spec.seed, len(todo), runs, engine_text, sim))
@@ -205,7 +245,8 @@ def _store_results(outcomes, inputs, spec, store, sim_sha, progress, finished):
         blobs['overrides_yaml'] = text
         store.add_run(row, blobs)
         finished[0] += 1
-        progress.update(failed=row['status'] != 'OK')
+        engine = row['failure'] == runner.ENGINE
+        progress.update(failed=row['status'] != 'OK' and not engine, not_run=engine)
 
 
 # -- rerun --

@@ -1,20 +1,25 @@
 """Command line of scripts/adcs_campaign: the verbs run, report, rerun, validate and bench.
 
 Exit status: 0 done (with `run --check` / `report --check`: and every requirement PASS),
-1 campaign error (invalid spec, adcs_sim missing, bad DIR), 2 usage error, 4 a requirement
-is not PASS under --check, 130 interrupted (resume with --resume).
+1 campaign error (invalid spec, adcs_sim missing, bad DIR), 2 usage error, 3 engine failure
+(some runs did not run: stored FAILED, kind engine, with the reason; `run --resume` runs
+them), 4 a requirement is not PASS under --check, 130 interrupted (resume with --resume).
 """
 
 import argparse
 import signal
 import sys
 
-from .errors import CampaignError
+from . import engines
+from .errors import CampaignError, EngineFailure
 
 EPILOG = ('Engines: the default is a pool of --workers adcs_sim processes on this machine; '
           '--cluster local starts a Dask LocalCluster on 127.0.0.1; --scheduler '
-          'tcp://HOST:8786 uses a running Dask cluster (see adcs_campaign.engines for '
-          'setting one up and its caveats). Results are identical whatever the engine.')
+          'tcp://HOST:8786 uses a running Dask cluster (start it with scripts/adcs_dask_scheduler '
+          'and scripts/adcs_dask_worker; adcs_campaign.engines has the caveats). Results are '
+          'identical whatever the engine. Exit status 3: some runs did not run (engine failure: '
+          'a worker that cannot import adcs_campaign, no worker, the scheduler gone); they are '
+          'counted by no requirement, and --resume runs them.')
 
 
 def _positive_int(text):
@@ -59,7 +64,13 @@ def parser():
     g.add_argument('--cluster', choices=['local'], help='a Dask LocalCluster on 127.0.0.1')
     g.add_argument('--scheduler', metavar='tcp://HOST:PORT', help='an existing Dask cluster')
     r.add_argument('--resume', action='store_true', help='continue the campaign in DIR, '
-                   'skipping stored runs (also extends it to a larger N)')
+                   'skipping stored runs (also extends it to a larger N); runs that did not run '
+                   '(engine failure) or timed out are run again, other FAILED runs are kept '
+                   '(their failure is a result of their inputs)')
+    r.add_argument('--engine-wait', metavar='S', type=_positive_float,
+                   default=engines.ENGINE_WAIT_S, help='Dask: how long runs wait for a worker '
+                   '(or a scheduler that does not answer) before they are stored as not run '
+                   '(engine failure) and the campaign stops (default %(default)g)')
     r.add_argument('--adcs-sim', metavar='PATH', help='adcs_sim executable (default: the '
                    'catkin devel space next to the repository, or rospkg)')
     r.add_argument('--run-timeout', metavar='S', type=_positive_float,
@@ -101,8 +112,11 @@ def parser():
 
 
 def _verdict_status(summary, check):
+    """With --check: 3 if some runs did not run, 4 unless every verdict is PASS."""
     if not check or summary is None:
         return 0
+    if summary['runs_not_run']:
+        return 3
     return 0 if all(r['verdict'] == 'PASS' for r in summary['requirements']) else 4
 
 
@@ -129,7 +143,8 @@ def main(argv=None):
             summary = campaign.run_campaign(
                 args.spec, args.runs, args.out, workers=args.workers, cluster=args.cluster,
                 scheduler=args.scheduler, resume=args.resume, adcs_sim=args.adcs_sim,
-                run_timeout=args.run_timeout, report=not args.no_report, quiet=args.quiet)
+                run_timeout=args.run_timeout, report=not args.no_report, quiet=args.quiet,
+                engine_wait=args.engine_wait)
             return _verdict_status(summary, args.check)
         if args.verb == 'report':
             from . import report
@@ -144,6 +159,9 @@ def main(argv=None):
             from . import bench
             bench.bench(args.spec, args.runs, args.rounds, args.adcs_sim)
             return 0
+    except EngineFailure as e:
+        sys.stderr.write('adcs_campaign: error: %s\n' % e)
+        return 3
     except CampaignError as e:
         sys.stderr.write('adcs_campaign: error: %s\n' % e)
         return 1

@@ -37,9 +37,13 @@ existing Dask cluster (`--scheduler tcp://HOST:8786`)
 
 import concurrent.futures
 import os
+import queue
+import time
 
 from . import runner
 from .errors import CampaignError
+
+ENGINE_WAIT_S = 120.0  # a Dask campaign's patience without a worker or a scheduler
 
 
 class EmbeddedEngine(object):
@@ -70,65 +74,173 @@ class EmbeddedEngine(object):
 
 
 class DaskEngine(object):
+    """Runs as Dask tasks. An outcome that is not a result of the run (the task raised on the
+    worker, e.g. an ImportError; Dask gave up after its workers died; the scheduler went
+    away; no worker for wait_s) comes back as runner.engine_outcome with the reason."""
     name = 'dask'
 
-    def __init__(self, scheduler=None, workers=None):
+    def __init__(self, scheduler=None, workers=None, scratch=None, wait_s=ENGINE_WAIT_S,
+                 log=None):
         try:
             import distributed
         except ImportError:
             raise CampaignError('--cluster/--scheduler need Dask distributed '
                                 '(Debian: python3-distributed)')
-        self._cluster = None
-        if scheduler is None:
+        self._distributed, self._cluster, self._client = distributed, None, None
+        self.wait_s, self._log = wait_s, log or (lambda msg: None)
+        self._pending, self._base = {}, None
+        if scheduler is None:  # its worker directories under DIR/.scratch, removed at the end
             self._cluster = distributed.LocalCluster(
                 n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                 processes=True, host='127.0.0.1', dashboard_address=None,
-                silence_logs=40)
-            address = self._cluster.scheduler_address
-        else:
-            address = scheduler
+                silence_logs=40, local_directory=scratch and os.path.join(scratch, 'dask'))
+        self.address = scheduler or self._cluster.scheduler_address
         try:
-            self._client = distributed.Client(address, timeout=30)
+            self._client = distributed.Client(self.address, timeout=30)
         except (OSError, TimeoutError) as e:
             self.close()
-            raise CampaignError('--scheduler %s: cannot connect: %s' % (address, e))
-        self._distributed = distributed
-        self._futures = []
-        self.address = address
+            raise CampaignError('--scheduler %s: cannot connect: %s' % (self.address, e))
 
     def describe(self):
-        n = len(self._client.scheduler_info().get('workers', {}))
         kind = 'local Dask cluster' if self._cluster else 'Dask cluster'
-        return '%s at %s, %d workers' % (kind, self.address, n)
+        return '%s at %s, %d workers' % (kind, self.address, len(self._workers() or ()))
+
+    def _workers(self):
+        """The scheduler's workers (address -> info), or None if it does not answer."""
+        try:
+            return self._client.scheduler_info()['workers']
+        except Exception:  # connection lost or closed: the client's status says which
+            return None
 
     def run(self, tasks, base_files):
-        shared = self._client.scatter([base_files], broadcast=True, hash=True)[0]
-        self._futures = [self._client.submit(runner.execute, t, shared, pure=False,
-                                             key='adcs-run-%d-%s' % (t['run_id'], os.urandom(4)
-                                                                     .hex()))
-                         for t in tasks]
-        for fut in self._distributed.as_completed(self._futures):
+        """Yield runner outcomes as the runs finish (engine outcomes for those that cannot)."""
+        watch = _Watch(self, self._log)
+        reason = watch.wait_for_workers()
+        if reason:
+            for t in tasks:
+                yield runner.engine_outcome(t['run_id'], reason)
+            return
+        done = queue.Queue()
+        # The base configuration as a task of its own (not scattered data): if the workers
+        # holding it are lost, the scheduler computes it again on the others.
+        self._base = self._client.submit(dict, base_files, pure=False,
+                                         key='adcs-base-' + os.urandom(8).hex())
+        for t in tasks:
+            fut = self._client.submit(runner.execute, t, self._base, pure=False,
+                                      key='adcs-run-%d-%s' % (t['run_id'], os.urandom(4).hex()))
+            self._pending[fut.key] = (t['run_id'], fut)
+            fut.add_done_callback(done.put)
+        while self._pending:
             try:
-                yield fut.result()
-            except Exception as e:  # a lost worker or an exception in execute itself
-                run_id = int(fut.key.split('-')[2])
-                yield {'run_id': run_id, 'error': 'Dask task failed: %s: %s'
-                       % (type(e).__name__, e)}
+                fut = done.get(timeout=1.0)
+            except queue.Empty:
+                reason = watch.reason()
+                if reason:
+                    for run_id, _ in list(self._pending.values()):
+                        yield runner.engine_outcome(run_id, reason)
+                    self._cancel()
+                    return
+                continue
+            entry = self._pending.pop(fut.key, None)
+            if entry is not None:
+                outcome = self._outcome(entry[0], fut)
+                fut.release()
+                yield outcome
+
+    def _outcome(self, run_id, fut):
+        if fut.status == 'finished':
+            try:
+                return fut.result(timeout=self.wait_s)
+            except Exception as e:  # its worker died before the result was fetched
+                return runner.engine_outcome(run_id, 'Dask: the result was lost: %s' % (
+                    _exception_text(e)))
+        if fut.status == 'cancelled':
+            return runner.engine_outcome(run_id, 'Dask: the connection to the scheduler %s '
+                                         'was lost (its runs were cancelled)' % self.address)
+        return runner.engine_outcome(run_id, 'Dask: ' + _exception_text(fut.exception()))
+
+    def _cancel(self):
+        futures = [f for _, f in self._pending.values()] + [f for f in (self._base,) if f]
+        self._pending, self._base = {}, None
+        if futures and self._client is not None and self._client.status == 'running':
+            self._client.cancel(futures)
 
     def close(self, interrupted=False):
-        for f in self._futures:
-            f.cancel()
-        if getattr(self, '_client', None) is not None:
+        if self._client is not None:
+            self._cancel()
             self._client.close()
         if self._cluster is not None:
             self._cluster.close()
 
 
-def make_engine(workers=None, cluster=None, scheduler=None):
+class _Watch(object):
+    """The cluster's health while runs are pending: logs workers joining and leaving, and
+    says why the pending runs cannot run (no worker, or no scheduler, for wait_s)."""
+
+    def __init__(self, engine, log):
+        self.engine, self.log = engine, log
+        self.known, self.since = None, time.monotonic()
+
+    def wait_for_workers(self):
+        if not self.engine._workers():
+            self.log('waiting up to %.0f s for a Dask worker at %s'
+                     % (self.engine.wait_s, self.engine.address))
+        while True:
+            workers = self.engine._workers()
+            if workers:
+                self.known, self.since = set(workers), None
+                return None
+            if time.monotonic() - self.since >= self.engine.wait_s:
+                return self._text(workers)
+            time.sleep(0.5)
+
+    def reason(self):
+        """None while a worker is connected (or was within wait_s), else the reason."""
+        workers = self.engine._workers()
+        if workers is not None:
+            self._report(set(workers))
+        if workers:
+            self.since = None
+            return None
+        self.since = self.since or time.monotonic()
+        return self._text(workers) if time.monotonic() - self.since >= self.engine.wait_s \
+            else None
+
+    def _report(self, now):
+        for w in sorted(self.known - now):
+            self.log('Dask worker %s left (%d connected); Dask reruns its runs elsewhere'
+                     % (w, len(now)))
+        for w in sorted(now - self.known):
+            self.log('Dask worker %s joined (%d connected)' % (w, len(now)))
+        self.known = now
+
+    def _text(self, workers):
+        if workers is None:
+            return ('Dask: the scheduler %s did not answer for %.0f s (status %s)'
+                    % (self.engine.address, self.engine.wait_s, self.engine._client.status))
+        return ('Dask: no worker connected to the scheduler %s for %.0f s (--engine-wait); '
+                'start workers with scripts/adcs_dask_worker %s'
+                % (self.engine.address, self.engine.wait_s, self.engine.address))
+
+
+def _exception_text(e):
+    """An exception from the cluster as a reason, with what to do about the usual ones."""
+    if isinstance(e, ImportError):
+        return ('%s: %s on a worker (start the workers with scripts/adcs_dask_worker: it puts '
+                'adcs_campaign on their PYTHONPATH)' % (type(e).__name__, e))
+    if type(e).__name__ == 'KilledWorker':
+        return ('KilledWorker: its workers died %d times while running it, the last %s '
+                '(Dask gave up on it; rerun it locally with `adcs_campaign rerun`)'
+                % (e.allowed_failures, getattr(e.last_worker, 'address', e.last_worker)))
+    return '%s: %s' % (type(e).__name__, e)
+
+
+def make_engine(workers=None, cluster=None, scheduler=None, scratch=None,
+                engine_wait=ENGINE_WAIT_S, log=None):
     if scheduler:
-        return DaskEngine(scheduler=scheduler)
+        return DaskEngine(scheduler=scheduler, wait_s=engine_wait, log=log)
     if cluster == 'local':
-        return DaskEngine(workers=workers)
+        return DaskEngine(workers=workers, scratch=scratch, wait_s=engine_wait, log=log)
     if cluster is not None:
         raise CampaignError("--cluster: only 'local' is supported, got %r" % cluster)
     return EmbeddedEngine(workers)

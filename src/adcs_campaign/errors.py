@@ -12,3 +12,8 @@ class SpecError(CampaignError):
     def __init__(self, key, message):
         self.key = key
         super().__init__('%s: %s' % (key, message) if key else message)
+
+
+class EngineFailure(CampaignError):
+    """Some runs did not run (the engine failed: see runner.FAILURE_KINDS['engine']); the
+    message counts them and gives the reasons."""

@@ -1,4 +1,5 @@
-"""The progress line on stderr: runs done / total, failures, throughput, ETA.
+"""The progress line on stderr: runs stored / total, failures, runs that did not run (engine
+failures), throughput, ETA.
 
 On a terminal the line is rewritten in place; otherwise (logs, CI) a line is printed every
 few seconds and at the end.
@@ -17,6 +18,7 @@ class Progress(object):
     def __init__(self, total, already_done=0, already_failed=0, stream=None, every_s=5.0,
                  quiet=False):
         self.total, self.done, self.failed = total, already_done, already_failed
+        self.not_run = 0
         self.start_done = already_done
         self.stream = stream or sys.stderr
         self.tty = hasattr(self.stream, 'isatty') and self.stream.isatty()
@@ -27,16 +29,19 @@ class Progress(object):
     def line(self):
         elapsed = time.monotonic() - self.t0
         new = self.done - self.start_done
-        text = 'adcs_campaign: %d/%d runs done, %d failed' % (self.done, self.total, self.failed)
+        text = 'adcs_campaign: %d/%d runs stored, %d failed' % (self.done, self.total, self.failed)
+        if self.not_run:
+            text += ', %d did not run (engine failure)' % self.not_run
         if new > 0 and elapsed > 0:
             rate = new / elapsed
             text += ', %.1f runs/min, elapsed %s, ETA %s' % (
                 60.0 * rate, _hms(elapsed), _hms((self.total - self.done) / rate))
         return text
 
-    def update(self, failed=False, force=False):
+    def update(self, failed=False, not_run=False, force=False):
         self.done += 1
         self.failed += int(bool(failed))
+        self.not_run += int(bool(not_run))
         self.show(force or self.done == self.total)
 
     def show(self, force=False):

@@ -1,7 +1,8 @@
 """The campaign report: DIR/report.md, DIR/summary.json and DIR/fig_*.png (matplotlib Agg).
 
 Sections: the campaign (spec, engine, counts), the requirement verdicts with the population
-confidence and the runs that break each one, FAILED runs with their errors, statistics of
+confidence and the runs that break each one, the runs that did not run (engine failures:
+no requirement, statistic or figure counts them), FAILED runs with their errors, statistics of
 the metrics, the inputs that drive each metric most (Spearman rank correlation over the OK
 runs), the worst runs with their `adcs_campaign rerun DIR ID` commands, and the figures:
 per metric a histogram and an empirical CDF with the requirement line, and a scatter of the
@@ -16,6 +17,7 @@ import sys
 import numpy as np
 
 from . import requirements as req_mod
+from . import runner
 from . import spec as spec_mod
 from .storage import Store
 
@@ -80,9 +82,11 @@ def sensitivities(rows, metric, inputs):
 def violation_drivers(rows, verdict, inputs):
     """[(input, Spearman rho)] between 'breaks the requirement' (1/0) and each input."""
     import pandas as pd
+    if len(rows) < 4:
+        return []
     bad = set(verdict['violating_run_ids'])
     y = pd.Series([1.0 if r['run_id'] in bad else 0.0 for r in rows])
-    if y.nunique() < 2 or len(rows) < 4:
+    if y.nunique() < 2:
         return []
     X = pd.DataFrame([{c: r.get(c) for c in inputs} for r in rows], dtype=float)
     rho = X.corrwith(y, method='spearman').dropna()
@@ -188,8 +192,9 @@ def _load(out_dir):
     return spec, meta, rows
 
 
-def analyse(spec, rows):
-    """The numbers of the report (what summary.json holds)."""
+def analyse(spec, stored):
+    """The numbers of the report (what summary.json holds), over the runs that ran."""
+    rows = [r for r in stored if r['failure'] != runner.ENGINE]
     verdicts = [req_mod.evaluate(r, rows) for r in spec.requirements]
     present = set(k for r in rows for k, v in r.items() if v is not None)
     metrics = list(dict.fromkeys([r.metric for r in spec.requirements] +
@@ -199,9 +204,12 @@ def analyse(spec, rows):
         'campaign': spec.name, 'seed': spec.seed, 'runs': len(rows),
         'runs_ok': sum(r['status'] == 'OK' for r in rows),
         'runs_failed': sum(r['status'] != 'OK' for r in rows),
+        'runs_not_run': len(stored) - len(rows),
         'requirements': verdicts,
-        'failed_runs': [{'run_id': r['run_id'], 'error': r['error']} for r in rows
-                        if r['status'] != 'OK'],
+        'failed_runs': [{'run_id': r['run_id'], 'error': r['error'], 'kind': r['failure']}
+                        for r in rows if r['status'] != 'OK'],
+        'not_run': [{'run_id': r['run_id'], 'error': r['error']} for r in stored
+                    if r['failure'] == runner.ENGINE],
         'metrics': {m: metric_stats(rows, m) for m in metrics},
         'sensitivities': {m: sensitivities(rows, m, inputs) for m in metrics},
         'violation_drivers': {v['requirement']: violation_drivers(rows, v, inputs)
@@ -211,9 +219,10 @@ def analyse(spec, rows):
 
 def write_report(out_dir, log=_log, figures=True):
     """Write report.md, summary.json and the figures; returns the summary dict."""
-    spec, meta, rows = _load(out_dir)
-    summary = analyse(spec, rows)
+    spec, meta, stored = _load(out_dir)
+    summary = analyse(spec, stored)
     summary['meta'] = meta
+    rows = [r for r in stored if r['failure'] != runner.ENGINE]
     figs = {}
     if figures:
         for m in summary['metrics']:
@@ -227,6 +236,9 @@ def write_report(out_dir, log=_log, figures=True):
                   allow_nan=False)
     with open(os.path.join(out_dir, 'report.md'), 'w') as f:
         f.write(markdown(out_dir, spec, meta, rows, summary, figs))
+    if summary['runs_not_run']:
+        log('%d runs did not run (engine failure; report.md lists them): the verdicts are over '
+            'the %d runs that ran' % (summary['runs_not_run'], summary['runs']))
     for v in summary['requirements']:
         log('%-18s %s: %s' % (v['verdict'], v['requirement'], v['detail']))
     log('report: %s' % os.path.join(out_dir, 'report.md'))
@@ -257,6 +269,7 @@ def markdown(out_dir, spec, meta, rows, summary, figs):
         lines += [spec.description.strip(), '']
     lines += _campaign_section(out_dir, spec, meta, summary)
     lines += _requirements_section(out_dir, spec, rows, summary)
+    lines += _not_run_section(out_dir, summary)
     lines += _failed_section(summary)
     lines += _metrics_section(summary)
     lines += _worst_section(out_dir, spec, rows)
@@ -270,8 +283,9 @@ def _campaign_section(out_dir, spec, meta, s):
     session = meta.get('last_session') or {}
     out = ['## Campaign', '',
            '| | |', '|---|---|',
-           '| runs | %d stored (%d OK, %d FAILED) of %s requested |' % (
-               s['runs'], s['runs_ok'], s['runs_failed'], meta.get('runs_requested')),
+           '| runs | %d ran (%d OK, %d FAILED)%s of %s requested |' % (
+               s['runs'], s['runs_ok'], s['runs_failed'], ', %d did not run (engine failure)'
+               % s['runs_not_run'] if s['runs_not_run'] else '', meta.get('runs_requested')),
            '| master seed | %d |' % spec.seed,
            '| mission | %s s, %s, estimator %s |' % (_g(m['duration_s'], 6) if m['duration_s']
                                                      else 'configuration default',
@@ -314,7 +328,8 @@ def _requirements_section(out_dir, spec, rows, s):
                 % ', '.join('%s %+.2f' % (c[3:], r) for c, r in drivers) if drivers else ''))
     out += ['', 'Percentile verdicts: one-sided Clopper-Pearson confidence that the population '
             'percentile meets the bound (a run without the metric - crashed, timed out, refused, '
-            'or never produced it - counts as violating); `INSUFFICIENT RUNS` when even N runs '
+            'or never produced it - counts as violating; a run that did not run, an engine '
+            'failure, is not counted); `INSUFFICIENT RUNS` when even N runs '
             'without a violation could not reach the confidence. max/min/mean are statements '
             'about the sample. A sample value `missing` is a run without the metric.', '']
     return out
@@ -327,12 +342,30 @@ def _sample_text(v):
     return _g(x)
 
 
+def _not_run_section(out_dir, s):
+    if not s['not_run']:
+        return []
+    out = ['## Runs that did not run (engine failure)', '',
+           '%d runs: no requirement, statistic or figure counts them. `adcs_campaign run --out '
+           '%s --runs N --resume` runs them again.' % (len(s['not_run']), out_dir), '']
+    return out + _run_table(s['not_run'])
+
+
 def _failed_section(s):
     if not s['failed_runs']:
         return []
-    out = ['## FAILED runs', '', '| run | error |', '|---|---|']
-    for f in s['failed_runs'][:50]:
-        out.append('| %d | %s |' % (f['run_id'], (f['error'] or '').replace('|', '/')[:300]))
+    return ['## FAILED runs', ''] + _run_table(s['failed_runs'], kinds=True)
+
+
+def _run_table(runs, kinds=False):
+    out = ['| run | %serror |' % ('kind | ' if kinds else ''), '|---|%s---|'
+           % ('---|' if kinds else '')]
+    for f in runs[:50]:
+        out.append('| %d | %s%s |' % (f['run_id'], '%s | ' % f['kind'] if kinds else '',
+                                      (f['error'] or '').replace('|', '/')[:300]))
+    if len(runs) > 50:
+        out.append('| ... | %s%d more (campaign.sqlite) |' % ('| ' if kinds else '',
+                                                              len(runs) - 50))
     return out + ['']
 
 

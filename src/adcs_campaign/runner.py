@@ -13,9 +13,7 @@ state.
 requirements need present and finite, every dispersed leaf used by the truth exactly as
 generated (read back from the plant view of --config-out), the flight software's view still
 nominal, the same adcs_sim build; any failure makes the row FAILED with its error text and
-`failure` = 'run' (no trustworthy metrics: crash, timeout, refused configuration, check
-failed) or 'metrics' (the run is sound but a required metric is missing or not finite,
-e.g. it never reached SUN_POINTING: its other metrics still count).
+its kind in `failure` (FAILURE_KINDS).
 """
 
 import atexit
@@ -48,6 +46,21 @@ GROUP_LEADER = ['/bin/sh', '-c',
 # adcs_sim ended by one of these while we did not time it out: the campaign was interrupted,
 # not a result: the run is not stored.
 INTERRUPT_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+# The kinds of a FAILED row. The first three are results of the mission (deterministic for
+# the run's inputs; a requirement counts such a run as violating), the last is not a result.
+RUN, METRICS, TIMEOUT, ENGINE = 'run', 'metrics', 'timeout', 'engine'
+FAILURE_KINDS = {
+    RUN: 'no trustworthy metrics: adcs_sim crashed or refused the configuration, or a check '
+         'of what it used failed',
+    METRICS: 'the run is sound but a required metric is missing or not finite (e.g. it never '
+             'reached SUN_POINTING): its other metrics still count',
+    TIMEOUT: 'adcs_sim was still running at the run limit (a wall-clock verdict: it depends '
+             'on the machine\'s load as much as on the run)',
+    ENGINE: 'the run did not run: the engine failed (a Dask worker that cannot import '
+            'adcs_campaign or start adcs_sim, a worker lost for good, the scheduler gone, a '
+            'host with another adcs_sim build); not counted by any requirement',
+}
+RETRIED = (ENGINE, TIMEOUT)  # what `run --resume` runs again
 _sha_cache = {}
 _sha_lock = threading.Lock()
 _live = set()  # running adcs_sim processes of this process (killed on interrupt)
@@ -171,17 +184,45 @@ class _Slot(object):
 _slots = threading.local()
 
 
+def _scratch_root(task):
+    """Where this run's slot lives: the task's scratch directory (the driver's DIR/.scratch),
+    else, on a Dask worker, the worker's own directory (Dask removes it when the worker
+    closes, and purges the one of a killed worker), else the temp directory."""
+    if task.get('scratch'):
+        return task['scratch']
+    if 'distributed' in sys.modules:
+        try:
+            return sys.modules['distributed'].get_worker().local_directory
+        except ValueError:  # not in a Dask worker
+            pass
+    return tempfile.gettempdir()
+
+
 def _slot(task, base_files):
     """This thread's slot for the task's scratch root and base configuration."""
     h = hashlib.sha256()
     for name in sorted(base_files):
         h.update(name.encode() + b'\0' + base_files[name])
-    key = (task.get('scratch') or tempfile.gettempdir(), h.hexdigest())
+    key = (_scratch_root(task), h.hexdigest())
     slots = _slots.__dict__.setdefault('slots', {})
     slot = slots.get(key)
     if slot is None or not os.path.isdir(slot.config):
         slot = slots[key] = _Slot(key[0], base_files)
     return slot
+
+
+def local_adcs_sim(path):
+    """The adcs_sim this host runs for the driver's `path`: that path where it exists, else
+    $ADCS_SIM (scripts/adcs_dask_worker sets it to its checkout's build); the driver
+    compares the SHA-256 either way."""
+    if not os.path.exists(path) and os.environ.get('ADCS_SIM'):
+        return os.environ['ADCS_SIM']
+    return path
+
+
+def engine_outcome(run_id, reason, host=None):
+    """The outcome of a run the engine could not run (see evaluate)."""
+    return {'run_id': run_id, 'error': reason, 'engine': True, 'host': host}
 
 
 def execute(task, base_files):
@@ -190,17 +231,19 @@ def execute(task, base_files):
     out = {'run_id': task['run_id'], 'host': socket.gethostname(), 'error': None,
            'returncode': None, 'summary_json': None, 'config_out_json': None, 'log': '',
            'sim_wall_s': None, 'adcs_sim_sha256': None}
+    sim = local_adcs_sim(task['adcs_sim'])
     try:
-        out['adcs_sim_sha256'] = file_sha256(task['adcs_sim'])
+        out['adcs_sim_sha256'] = file_sha256(sim)
         slot = _slot(task, base_files)
         slot.prepare(task['overrides_yaml'])
-        _run_process(command(task, slot.config, slot.summary, slot.config_out),
-                     task['timeout_s'], out)
+        _run_process(command(dict(task, adcs_sim=sim), slot.config, slot.summary,
+                             slot.config_out), task['timeout_s'], out)
         if out['returncode'] == 0 and out['error'] is None:
             out['summary_json'] = _read(slot.summary)
             out['config_out_json'] = _read(slot.config_out)
-    except OSError as e:
-        out['error'] = 'cannot run %s: %s' % (task['adcs_sim'], e)
+    except OSError as e:  # this host cannot run it: not a result of the run
+        out.update(engine_outcome(task['run_id'], 'host %s cannot run %s: %s'
+                                  % (out['host'], sim, e), out['host']))
     out['task_wall_s'] = time.monotonic() - t0
     return out
 
@@ -238,6 +281,7 @@ def _run_process(cmd, timeout_s, out):
         _, err = proc.communicate()
         out['error'] = 'timed out: adcs_sim still running after the run limit of %.1f s' % (
             timeout_s)
+        out['timeout'] = True
     finally:
         with _live_lock:
             _live.discard(proc)
@@ -310,16 +354,29 @@ def check_applied(run_inputs, base, config):
     return None
 
 
+def _engine_error(raw, expected_sha):
+    """Why the outcome is not a result of the run (ENGINE), or None."""
+    if raw.get('engine'):
+        return raw['error']
+    if raw.get('adcs_sim_sha256') and raw['adcs_sim_sha256'] != expected_sha:
+        return ('host %s ran a different adcs_sim build (sha256 %s, campaign %s)'
+                % (raw.get('host'), raw['adcs_sim_sha256'][:12], expected_sha[:12]))
+    return None
+
+
 def evaluate(raw, run_inputs, base, required_metrics, expected_sha):
     """(row, blobs) for the database from a worker's outcome."""
     row = {'run_id': run_inputs.run_id, 'seed': run_inputs.seed, 'status': 'OK',
            'error': None, 'failure': None, 'wall_s': raw.get('task_wall_s'),
            'sim_wall_s': raw.get('sim_wall_s'), 'host': raw.get('host')}
     row.update(run_inputs.inputs)
+    blobs = {'overrides_yaml': None, 'summary_json': raw.get('summary_json'),
+             'config_out_json': raw.get('config_out_json'), 'log': raw.get('log')}
+    engine = _engine_error(raw, expected_sha)
+    if engine:  # no metrics kept: they are not this campaign's
+        row.update(status='FAILED', failure=ENGINE, error=engine)
+        return row, blobs
     errors = [raw['error']] if raw.get('error') else []
-    if raw.get('adcs_sim_sha256') and raw['adcs_sim_sha256'] != expected_sha:
-        errors.append('host %s ran a different adcs_sim build (sha256 %s, campaign %s)'
-                      % (raw.get('host'), raw['adcs_sim_sha256'][:12], expected_sha[:12]))
     config = _parse_json(raw.get('config_out_json'), 'config-out', errors)
     if config is not None:
         for key in list(run_inputs.plant) + list(run_inputs.both) + ['mission/seed']:
@@ -339,13 +396,11 @@ def evaluate(raw, run_inputs, base, required_metrics, expected_sha):
         if not errors:
             errors += _missing_metrics(row, required_metrics)
             if errors:
-                row['failure'] = 'metrics'
+                row['failure'] = METRICS
                 errors += _safe_entries(raw.get('log') or '')
     if errors:
         row['status'], row['error'] = 'FAILED', '; '.join(errors)
-        row['failure'] = row['failure'] or 'run'
-    blobs = {'overrides_yaml': None, 'summary_json': raw.get('summary_json'),
-             'config_out_json': raw.get('config_out_json'), 'log': raw.get('log')}
+        row['failure'] = row['failure'] or (TIMEOUT if raw.get('timeout') else RUN)
     return row, blobs
 
 

@@ -438,7 +438,7 @@ class TestFailures(CampaignTest):
             self.assertGreater(max(h), 0.019)
         for r in ok:
             self.assertIsNotNone(r['propellant_total_g'])
-        self.assertIn('| %d | adcs_sim exit status 1' % failed[0]['run_id'], self.report)
+        self.assertIn('| %d | run | adcs_sim exit status 1' % failed[0]['run_id'], self.report)
 
     def test_failing_requirement_is_reported_with_its_runs(self):
         verdicts = {v['requirement']: v for v in self.summary['requirements']}
