@@ -122,7 +122,8 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(PROGRAMS scripts/bench scripts/profile_tick scripts/ros_env scripts/run_default scripts/setup DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/adcs_campaign scripts/adcs_launch scripts/analyze scripts/viz_markers
+catkin_install_python(PROGRAMS scripts/adcs_campaign scripts/adcs_dask_scheduler scripts/adcs_dask_worker
+  scripts/adcs_launch scripts/analyze scripts/viz_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ----

@@ -11,13 +11,26 @@ embedded (default, `--workers K`, K defaults to os.cpu_count())
 local Dask cluster (`--cluster local`, `--workers K` Dask workers)
     distributed.LocalCluster(n_workers=K, threads_per_worker=1, processes=True,
     host='127.0.0.1', dashboard_address=None): worker processes listening on the loopback
-    interface only, no dashboard.
+    interface only, no dashboard, their directories under DIR/.scratch (removed at the end).
 
 existing Dask cluster (`--scheduler tcp://HOST:8786`)
-    Client(address). To build one over several hosts (same Dask version everywhere):
-        host A:   dask-scheduler --host HOST_A --port 8786      # --host: the address to bind
-        each host: dask-worker tcp://HOST_A:8786 --nthreads 1 --nworkers N   # N = its cores
-        driver:   adcs_campaign run --spec S --runs 1000 --out DIR --scheduler tcp://HOST_A:8786
+    Client(address). To build one over several hosts (Debian's python3-distributed 2022.12
+    everywhere, and this repository, the same commit, built on every host):
+        host A:     scripts/adcs_dask_scheduler --host HOST_A --port 8786
+        each host:  scripts/adcs_dask_worker tcp://HOST_A:8786 --nworkers N --nthreads 1
+        driver:     scripts/adcs_campaign run --spec S --runs 1000 --out DIR \
+                        --scheduler tcp://HOST_A:8786
+    (adcs_campaign.dask_cluster: the worker gets adcs_campaign on its PYTHONPATH and its
+    checkout's adcs_sim, every listener binds to one host, its temporary files go to one
+    directory removed when it ends.)
+    What happens when the cluster fails: the runs wait up to --engine-wait (120 s) for a
+    first worker; a worker lost mid-run has its runs rerun by Dask on the others (the
+    results do not change: a run's inputs come from the seed and its id); a run whose
+    task raises on the worker (e.g. it cannot import adcs_campaign), that Dask gives up
+    on (KilledWorker: 3 workers died running it), that the scheduler's loss cancelled, or
+    that waited --engine-wait with no worker connected comes back as an engine failure:
+    a FAILED row of kind `engine` with the reason, counted by no requirement; the
+    campaign then exits 3, and `--resume` runs those runs again.
     Caveats:
       * Network: the scheduler binds to --host (use the interface the workers reach, not
         0.0.0.0 on an open network); workers open their own listening ports (pick them with
@@ -26,16 +39,18 @@ existing Dask cluster (`--scheduler tcp://HOST:8786`)
       * Security: by default there is no authentication and no TLS: anyone who reaches the
         scheduler can run code on every worker. Keep it on a trusted network or a VPN/SSH
         tunnel, or configure Dask's TLS security (tls:// addresses, certificates).
-      * Software: every worker needs the same adcs_sim build at the same path as the driver
-        (or a shared directory such as NFS), and the adcs_campaign package importable
-        (PYTHONPATH or installed). The base configuration travels with the tasks (scattered
-        once to every worker); each worker thread writes it once into its local temp
-        directory and then only each run's overrides file. The driver compares the SHA-256
-        of the adcs_sim each worker ran with its own and stores a mismatching run as FAILED.
+      * Software: every worker runs the driver's adcs_sim path, or where that does not exist
+        on its host, $ADCS_SIM (adcs_dask_worker sets it to its checkout's build). The base
+        configuration travels with the tasks (a task of its own, computed again if the
+        workers holding it are lost); each worker thread writes it once into a slot in its
+        Dask worker directory and then only each run's overrides file. The driver compares
+        the SHA-256 of the adcs_sim each worker ran with its own and stores a mismatching
+        run as an engine failure.
       * Results stay in the driver: only it writes DIR/campaign.sqlite.
 """
 
 import concurrent.futures
+import logging
 import os
 import queue
 import time
@@ -44,6 +59,7 @@ from . import runner
 from .errors import CampaignError
 
 ENGINE_WAIT_S = 120.0  # a Dask campaign's patience without a worker or a scheduler
+WATCH_S = 1.0  # how often a Dask campaign asks the scheduler for its workers
 
 
 class EmbeddedEngine(object):
@@ -132,16 +148,16 @@ class DaskEngine(object):
             fut.add_done_callback(done.put)
         while self._pending:
             try:
-                fut = done.get(timeout=1.0)
+                fut = done.get(timeout=WATCH_S)
             except queue.Empty:
-                reason = watch.reason()
-                if reason:
-                    for run_id, _ in list(self._pending.values()):
-                        yield runner.engine_outcome(run_id, reason)
-                    self._cancel()
-                    return
-                continue
-            entry = self._pending.pop(fut.key, None)
+                fut = None
+            reason = watch.reason()
+            if reason:
+                for run_id, _ in list(self._pending.values()):
+                    yield runner.engine_outcome(run_id, reason)
+                self._cancel()
+                return
+            entry = self._pending.pop(fut.key, None) if fut is not None else None
             if entry is not None:
                 outcome = self._outcome(entry[0], fut)
                 fut.release()
@@ -168,7 +184,16 @@ class DaskEngine(object):
     def close(self, interrupted=False):
         if self._client is not None:
             self._cancel()
-            self._client.close()
+            # A client whose scheduler is gone (reported as such) logs the cancelled
+            # reconnection's traceback as it closes.
+            lost = self._client.status != 'running'
+            if lost:
+                logging.disable(logging.CRITICAL)
+            try:
+                self._client.close()
+            finally:
+                if lost:
+                    logging.disable(logging.NOTSET)
         if self._cluster is not None:
             self._cluster.close()
 
@@ -179,7 +204,7 @@ class _Watch(object):
 
     def __init__(self, engine, log):
         self.engine, self.log = engine, log
-        self.known, self.since = None, time.monotonic()
+        self.known, self.since, self.checked = None, time.monotonic(), 0.0
 
     def wait_for_workers(self):
         if not self.engine._workers():
@@ -195,7 +220,11 @@ class _Watch(object):
             time.sleep(0.5)
 
     def reason(self):
-        """None while a worker is connected (or was within wait_s), else the reason."""
+        """None while a worker is connected (or was within wait_s), else the reason; asks
+        the scheduler at most every WATCH_S."""
+        if time.monotonic() - self.checked < WATCH_S:
+            return None
+        self.checked = time.monotonic()
         workers = self.engine._workers()
         if workers is not None:
             self._report(set(workers))

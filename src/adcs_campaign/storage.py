@@ -5,7 +5,7 @@ Tables
               sha256, base_config_sha256, run_timeout_s, runs_requested, created_utc, ...
   base_files  the base configuration snapshot (name, content)
   runs        one row per run: run_id, seed, status (OK | FAILED), error, failure (run |
-              metrics: see runner.evaluate), wall_s
+              metrics | timeout | engine: runner.FAILURE_KINDS), wall_s
               (task, incl. config generation), sim_wall_s (adcs_sim process), host,
               finished_utc; in_* the dispersed inputs as generated (vectors flattened to
               _x/_y/_z, _11.._33 or _1.._n), used_* what the truth used (from --config-out,
@@ -14,7 +14,8 @@ Tables
   run_blobs   per run: overrides_yaml, summary_json, config_out_json, log (adcs_sim stderr)
 
 Every finished run is committed at once (WAL journal), so an interrupted campaign loses at
-most the runs in flight and `--resume` skips what is stored.
+most the runs in flight and `--resume` skips what is stored (but for the runs that did not
+run or timed out: runner.RETRIED).
 """
 
 import datetime

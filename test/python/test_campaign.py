@@ -8,7 +8,14 @@
     metrics bit for bit;
   - a campaign whose driver is killed (SIGKILL) mid-way and resumed equals a clean one;
   - failing runs are kept as FAILED rows with their error, and a requirement that fails is
-    reported FAIL with the runs that break it.
+    reported FAIL with the runs that break it; `--resume` runs timed-out runs again and keeps
+    the others;
+  - on a real Dask cluster started the README's way (scripts/adcs_dask_scheduler and
+    scripts/adcs_dask_worker on 127.0.0.1, a plain environment, a private TMPDIR): a worker
+    that cannot import adcs_campaign, no worker, and the scheduler gone are engine failures
+    (exit 3, the engine's reason, FAILED rows of kind engine that no requirement counts);
+    `--resume` runs them; a worker killed mid-run leaves the table equal to the local pool's;
+    every listener is on 127.0.0.1; nothing is left in TMPDIR.
 The verdict statistics (Clopper-Pearson) are tested on synthetic rows in test_requirements.py.
 """
 
@@ -16,6 +23,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -24,6 +32,7 @@ import time
 import unittest
 
 import numpy as np
+import psutil
 import yaml
 
 import adcs_campaign
@@ -79,8 +88,8 @@ def write_spec(directory, doc, name='spec.yaml'):
     return path
 
 
-def cli(*args, check=True):
-    p = subprocess.run([sys.executable, CLI] + [str(a) for a in args], env=ENV,
+def cli(*args, check=True, env=ENV):
+    p = subprocess.run([sys.executable, CLI] + [str(a) for a in args], env=env,
                        stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                        stderr=subprocess.PIPE, universal_newlines=True, timeout=300)
     if check and p.returncode != 0:
@@ -334,8 +343,12 @@ class TestReproducible(CampaignTest):
         spec_path = write_spec(self.tmp, SMALL, 'small.yaml')
         run(spec_path, 6, self.dir('w1'), workers=1)
         run(spec_path, 6, self.dir('w2'), workers=2)
+        tmp = self.dir('dask_tmp')  # its TMPDIR: nothing may be left there
+        os.makedirs(tmp)
         cli('run', '--spec', spec_path, '--runs', 6, '--out', self.dir('dask'), '--cluster',
-            'local', '--workers', 2, '--no-report', '--quiet')
+            'local', '--workers', 2, '--no-report', '--quiet', env=dict(ENV, TMPDIR=tmp))
+        self.assertEqual(os.listdir(tmp), [])
+        self.assertEqual(os.listdir(self.dir('dask')), ['campaign.sqlite'])
         tables = [Store(self.dir(d)).table() for d in ('w1', 'w2', 'dask')]
         self.assertEqual(len(tables[0]), 6)
         self.assertTrue(all(r['status'] == 'OK' for r in tables[0].values()))
@@ -457,15 +470,274 @@ class TestFailures(CampaignTest):
         self.assertIn('adcs_campaign rerun %s' % self.out, self.report)
         self.assertTrue(os.path.exists(os.path.join(self.out, 'fig_propellant_total_g.png')))
 
-    def test_timeout_is_a_failed_row(self):
+    def test_timeout_is_a_failed_row_that_resume_runs_again(self):
         out = os.path.join(self.tmp, 'timeout')
-        run(write_spec(self.tmp, dict(SMALL, mission={'duration_s': 5000}), 'slow.yaml'), 2,
-            out, run_timeout=0.02)
-        store = Store(out)
-        rows = store.rows()
-        store.close()
-        self.assertEqual([r['status'] for r in rows], ['FAILED', 'FAILED'])
+        spec_path = write_spec(self.tmp, dict(SMALL, mission={'duration_s': 5000}), 'slow.yaml')
+        run(spec_path, 2, out, run_timeout=0.02)
+        rows = rows_of(out)
+        self.assertEqual([(r['status'], r['failure']) for r in rows], [('FAILED', 'timeout')] * 2)
         self.assertIn('timed out', rows[0]['error'])
+        run(spec_path, 2, out, run_timeout=300, resume=True)
+        self.assertEqual([r['status'] for r in rows_of(out)], ['OK', 'OK'])
+
+    def test_resume_keeps_the_mission_failures(self):
+        p = cli('run', '--out', self.out, '--runs', 8, '--resume', '--no-report')
+        self.assertIn('all 8 runs are stored; nothing to run', p.stderr)
+        self.assertEqual(rows_of(self.out), self.rows)
+
+
+def rows_of(out):
+    store = Store(out)
+    try:
+        return store.rows()
+    finally:
+        store.close()
+
+
+DASK_SCHEDULER = os.path.join(paths.SOURCE_ROOT, 'scripts', 'adcs_dask_scheduler')
+DASK_WORKER = os.path.join(paths.SOURCE_ROOT, 'scripts', 'adcs_dask_worker')
+# Runs of ~0.5-2 s wall: long enough to kill a worker while it runs one.
+DASK_SPEC = dict(SMALL, mission={'duration_s': 3000},
+                 requirements={'detumble_time_s': {'max': '< 100000'}})
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def wait_for(condition, what, timeout=180.0, proc=None):
+    """Poll condition() until it is true; fails naming `what` (or when proc ends first)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        if proc is not None and proc.poll() is not None:
+            raise AssertionError('%s: the campaign ended first (exit %d)' % (what,
+                                                                          proc.returncode))
+        time.sleep(0.05)
+    raise AssertionError('%s: not within %.0f s' % (what, timeout))
+
+
+def descendants(proc):
+    try:
+        return psutil.Process(proc.pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        return []
+
+
+def running_sims(proc):
+    return [q for q in descendants(proc) if q.name() == 'adcs_sim']
+
+
+class DaskCluster(object):
+    """A scheduler and workers started the README's way, each in a plain environment (PATH,
+    HOME) with TMPDIR = DIR/tmp, and campaigns driven from the same environment."""
+
+    def __init__(self, directory):
+        self.dir, self.tmp = directory, os.path.join(directory, 'tmp')
+        os.makedirs(self.tmp)
+        self.env = {'PATH': '/usr/bin:/bin', 'HOME': os.environ.get('HOME', '/root'),
+                    'LANG': 'C.UTF-8', 'TMPDIR': self.tmp}
+        port = free_port()
+        self.address = 'tcp://127.0.0.1:%d' % port
+        self.procs = []
+        self.scheduler = self.start('scheduler', [DASK_SCHEDULER, '--host', '127.0.0.1',
+                                                  '--port', str(port)])
+
+    def start(self, name, cmd, env=None):
+        with open(os.path.join(self.dir, name + '.log'), 'w') as log:
+            p = subprocess.Popen(cmd, env=env or self.env, cwd=self.dir,
+                                 stdin=subprocess.DEVNULL, stdout=log,
+                                 stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs.append(p)
+        return p
+
+    def worker(self, name):
+        return self.start(name, [DASK_WORKER, self.address, '--nworkers', '1', '--nthreads',
+                                 '1'])
+
+    def campaign(self, *args):
+        """The driver, running (stderr piped)."""
+        return subprocess.Popen([CLI, 'run'] + [str(a) for a in args] + [
+            '--scheduler', self.address, '--run-timeout', '300', '--quiet'], env=self.env,
+            cwd=self.dir, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE, universal_newlines=True)
+
+    def kill_worker(self, wrapper):
+        """SIGKILL to the process group of the wrapper's dask worker (nanny and worker)."""
+        os.killpg(psutil.Process(wrapper.pid).children()[0].pid, signal.SIGKILL)
+        return wrapper.wait(timeout=60)
+
+    def stop(self, proc):
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)
+        try:
+            return proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            return proc.wait()
+
+    def close(self):
+        for p in reversed(self.procs):
+            self.stop(p)
+
+    def listeners(self):
+        """(process name, ip, port) of every listening socket of the cluster's processes."""
+        out = []
+        for p in self.procs:
+            if p.poll() is None:
+                for q in [psutil.Process(p.pid)] + descendants(p):
+                    out += [(q.name(), c.laddr.ip, c.laddr.port) for c in q.connections('inet')
+                            if c.status == psutil.CONN_LISTEN]
+        return out
+
+
+def finish(proc, timeout=300):
+    _, err = proc.communicate(timeout=timeout)
+    return proc.returncode, err
+
+
+class TestDaskCluster(CampaignTest):
+    """A worker that cannot import adcs_campaign (Debian's dask-worker from a plain shell):
+    exit 3 with the reason, 4 runs FAILED of kind engine; then `--resume` to 12 runs on two
+    adcs_dask_worker workers, one killed (SIGKILL) while it runs adcs_sim."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.cluster = c = DaskCluster(os.path.join(cls.tmp, 'cluster'))
+        cls.out = os.path.join(c.dir, 'campaign')
+        spec_path = write_spec(c.dir, DASK_SPEC, 'dask.yaml')
+        try:
+            broken = c.start('plain_worker', ['/usr/bin/dask-worker', c.address, '--nthreads',
+                                              '1', '--host', '127.0.0.1', '--no-dashboard',
+                                              '--local-directory', os.path.join(c.dir, 'plain')],
+                             env=dict(c.env, TMPDIR=c.dir))
+            cls.broken = finish(c.campaign('--spec', spec_path, '--runs', 4, '--out', cls.out))
+            cls.broken_rows = rows_of(cls.out)
+            with open(os.path.join(cls.out, 'summary.json')) as f:
+                cls.broken_summary = json.load(f)
+            c.stop(broken)
+            workers = [c.worker('worker_a'), c.worker('worker_b')]
+            cls.resumed = c.campaign('--out', cls.out, '--runs', 12, '--resume', '--no-report')
+            sims = wait_for(lambda: all(running_sims(w) for w in workers) and running_sims(
+                workers[1]), 'both workers running adcs_sim', proc=cls.resumed)
+            cls.listeners = c.listeners()
+            cmd = running_sims(workers[1])[0].cmdline()
+            cls.killed_seed = int(cmd[cmd.index('--seed') + 1])  # the run it was running
+            cls.killed_status = c.kill_worker(workers[1])
+            cls.resumed_result = finish(cls.resumed)
+            cls.orphans = [q.pid for q in sims if q.is_running() and q.status() != 'zombie']
+            run(spec_path, 12, os.path.join(cls.tmp, 'pool'), workers=2, run_timeout=300)
+        finally:
+            c.close()
+
+    def test_an_import_failure_is_an_engine_failure_not_a_verdict(self):
+        status, err = self.broken
+        self.assertEqual(status, 3, err)
+        self.assertIn('4 of 4 runs did not run: engine failure', err)
+        self.assertIn("No module named 'adcs_campaign'", err)
+        self.assertIn('scripts/adcs_dask_worker', err)
+        self.assertNotIn('violate', err)
+        self.assertEqual([(r['status'], r['failure']) for r in self.broken_rows],
+                         [('FAILED', 'engine')] * 4)
+        verdict, = self.broken_summary['requirements']
+        self.assertEqual((verdict['runs'], verdict['runs_violating'], verdict['verdict']),
+                         (0, 0, 'INSUFFICIENT RUNS'))
+        self.assertEqual(self.broken_summary['runs_not_run'], 4)
+
+    def test_resume_with_a_worker_killed_mid_run_gives_the_local_pool_table(self):
+        status, err = self.resumed_result
+        self.assertEqual(status, 0, err)
+        self.assertIn('running again 4 FAILED runs: 4 did not run (engine failure)', err)
+        self.assertIn('12 runs to go of 12', err)
+        self.assertEqual(self.killed_status, 128 + signal.SIGKILL)
+        self.assertEqual(self.orphans, [], 'adcs_sim of the killed worker still running')
+        table, pool = Store(self.out).table(), Store(self.dir('pool')).table()
+        self.assertEqual(sorted(table), list(range(1, 13)))
+        self.assertTrue(all(r['status'] == 'OK' for r in table.values()))
+        self.assertEqual(table, pool, 'Dask cluster with a worker killed vs local pool')
+        killed_run = [i for i, r in table.items() if r['seed'] == self.killed_seed]
+        self.assertEqual(len(killed_run), 1, 'the run the killed worker was running')
+
+    def test_every_listener_is_on_the_host_given(self):
+        names = [n for n, _, _ in self.listeners]
+        self.assertGreaterEqual(len(self.listeners), 8, self.listeners)  # 2 + 2 x 3
+        self.assertGreaterEqual(names.count('dask'), 2, self.listeners)  # scheduler, nannies
+        self.assertEqual([l for l in self.listeners if l[1] != '127.0.0.1'], [])
+
+    def test_no_temporary_files_are_left(self):
+        self.assertEqual(os.listdir(self.cluster.tmp), [])
+        self.assertFalse(os.path.exists(os.path.join(self.out, '.scratch')))
+
+
+class TestDaskEngineLost(CampaignTest):
+    """The only worker killed for good: after --engine-wait the rest are engine failures;
+    then the scheduler killed during `--resume`: the same, with its reason."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.cluster = c = DaskCluster(os.path.join(cls.tmp, 'lost'))
+        cls.out = os.path.join(c.dir, 'campaign')
+        spec_path = write_spec(c.dir, DASK_SPEC, 'dask.yaml')
+        try:
+            worker = c.worker('worker')
+            driver = c.campaign('--spec', spec_path, '--runs', 8, '--out', cls.out,
+                                '--engine-wait', 5, '--no-report')
+            wait_for(lambda: count_rows(cls.out) >= 1, 'a first run', proc=driver)
+            c.kill_worker(worker)
+            cls.no_worker = finish(driver)
+            cls.no_worker_rows = rows_of(cls.out)
+            c.worker('worker_2')
+            driver = c.campaign('--out', cls.out, '--runs', 8, '--resume', '--engine-wait', 5,
+                                '--no-report')
+            ok = sum(r['status'] == 'OK' for r in cls.no_worker_rows)
+            wait_for(lambda: count_ok(cls.out) > ok, 'a resumed run', proc=driver)
+            os.killpg(c.scheduler.pid, signal.SIGKILL)
+            cls.no_scheduler = finish(driver)
+            cls.no_scheduler_rows = rows_of(cls.out)
+        finally:
+            c.close()
+
+    def test_a_worker_lost_for_good(self):
+        status, err = self.no_worker
+        self.assertEqual(status, 3, err)
+        self.assertIn('no worker connected to the scheduler %s for 5 s' % self.cluster.address,
+                      err)
+        kinds = [r['failure'] for r in self.no_worker_rows]
+        self.assertEqual(len(kinds), 8)
+        self.assertIn(None, kinds)
+        self.assertEqual(set(kinds), {None, 'engine'})
+
+    def test_the_scheduler_gone(self):
+        status, err = self.no_scheduler
+        self.assertEqual(status, 3, err)
+        self.assertIn('connection to the scheduler %s was lost' % self.cluster.address, err)
+        self.assertNotIn('violate', err)
+        self.assertGreater(sum(r['status'] == 'OK' for r in self.no_scheduler_rows),
+                           sum(r['status'] == 'OK' for r in self.no_worker_rows))
+        self.assertEqual(os.listdir(self.cluster.tmp), [])
+
+
+def count_rows(out, where=''):
+    if not os.path.exists(os.path.join(out, 'campaign.sqlite')):
+        return 0
+    try:
+        db = sqlite3.connect(os.path.join(out, 'campaign.sqlite'), timeout=1.0)
+        try:
+            return db.execute('SELECT count(*) FROM runs ' + where).fetchone()[0]
+        finally:
+            db.close()
+    except sqlite3.OperationalError:  # not created yet
+        return 0
+
+
+def count_ok(out):
+    return count_rows(out, "WHERE status = 'OK'")
 
 
 if __name__ == '__main__':
