@@ -220,6 +220,7 @@ def _execute(spec, store, runs, sim, sim_sha, timeout, engine_opts, quiet, log, 
         _store_results(engine.run(tasks, spec.base.files), inputs, spec, store, sim_sha,
                        progress, finished)
         clean = True
+        engine_text = engine.describe()  # with the workers that joined meanwhile
     except KeyboardInterrupt:
         progress.finish()
         log('interrupted: %d runs stored; continue with: adcs_campaign run --out %s --runs %d '

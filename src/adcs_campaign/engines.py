@@ -104,7 +104,7 @@ class DaskEngine(object):
                                 '(Debian: python3-distributed)')
         self._distributed, self._cluster, self._client = distributed, None, None
         self.wait_s, self._log = wait_s, log or (lambda msg: None)
-        self._pending, self._base = {}, None
+        self._pending, self._base, self.seen = {}, None, set()
         if scheduler is None:  # its worker directories under DIR/.scratch, removed at the end
             self._cluster = distributed.LocalCluster(
                 n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
@@ -118,11 +118,16 @@ class DaskEngine(object):
             raise CampaignError('--scheduler %s: cannot connect: %s' % (self.address, e))
 
     def describe(self):
+        """The cluster and its workers: those connected now and those that have been."""
+        self.seen.update(self._workers() or ())
         kind = 'local Dask cluster' if self._cluster else 'Dask cluster'
-        return '%s at %s, %d workers' % (kind, self.address, len(self._workers() or ()))
+        return '%s at %s, %d workers' % (kind, self.address, len(self.seen))
 
     def _workers(self):
-        """The scheduler's workers (address -> info), or None if it does not answer."""
+        """The scheduler's workers (address -> info), or None if it does not answer (not
+        asked while the client reconnects: that would wait for the connect timeout)."""
+        if self._client.status != 'running':
+            return None
         try:
             return self._client.scheduler_info()['workers']
         except Exception:  # connection lost or closed: the client's status says which
@@ -164,16 +169,13 @@ class DaskEngine(object):
                 yield outcome
 
     def _outcome(self, run_id, fut):
-        if fut.status == 'finished':
-            try:
-                return fut.result(timeout=self.wait_s)
-            except Exception as e:  # its worker died before the result was fetched
-                return runner.engine_outcome(run_id, 'Dask: the result was lost: %s' % (
-                    _exception_text(e)))
         if fut.status == 'cancelled':
             return runner.engine_outcome(run_id, 'Dask: the connection to the scheduler %s '
                                          'was lost (its runs were cancelled)' % self.address)
-        return runner.engine_outcome(run_id, 'Dask: ' + _exception_text(fut.exception()))
+        try:  # finished; or lost since (its worker died first) and computed again
+            return fut.result(timeout=self.wait_s)
+        except Exception as e:  # raised on the worker, or Dask gave up on it
+            return runner.engine_outcome(run_id, 'Dask: ' + _exception_text(e))
 
     def _cancel(self):
         futures = [f for _, f in self._pending.values()] + [f for f in (self._base,) if f]
@@ -236,6 +238,7 @@ class _Watch(object):
             else None
 
     def _report(self, now):
+        self.engine.seen.update(now)
         for w in sorted(self.known - now):
             self.log('Dask worker %s left (%d connected); Dask reruns its runs elsewhere'
                      % (w, len(now)))

@@ -192,9 +192,14 @@ def _load(out_dir):
     return spec, meta, rows
 
 
+def runs_that_ran(stored):
+    """The stored runs but those that did not run (engine failures)."""
+    return [r for r in stored if r.get('failure') != runner.ENGINE]
+
+
 def analyse(spec, stored):
     """The numbers of the report (what summary.json holds), over the runs that ran."""
-    rows = [r for r in stored if r['failure'] != runner.ENGINE]
+    rows = runs_that_ran(stored)
     verdicts = [req_mod.evaluate(r, rows) for r in spec.requirements]
     present = set(k for r in rows for k, v in r.items() if v is not None)
     metrics = list(dict.fromkeys([r.metric for r in spec.requirements] +
@@ -209,7 +214,7 @@ def analyse(spec, stored):
         'failed_runs': [{'run_id': r['run_id'], 'error': r['error'], 'kind': r['failure']}
                         for r in rows if r['status'] != 'OK'],
         'not_run': [{'run_id': r['run_id'], 'error': r['error']} for r in stored
-                    if r['failure'] == runner.ENGINE],
+                    if r.get('failure') == runner.ENGINE],
         'metrics': {m: metric_stats(rows, m) for m in metrics},
         'sensitivities': {m: sensitivities(rows, m, inputs) for m in metrics},
         'violation_drivers': {v['requirement']: violation_drivers(rows, v, inputs)
@@ -222,7 +227,7 @@ def write_report(out_dir, log=_log, figures=True):
     spec, meta, stored = _load(out_dir)
     summary = analyse(spec, stored)
     summary['meta'] = meta
-    rows = [r for r in stored if r['failure'] != runner.ENGINE]
+    rows = runs_that_ran(stored)
     figs = {}
     if figures:
         for m in summary['metrics']:

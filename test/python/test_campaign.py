@@ -30,13 +30,14 @@ import sys
 import tempfile
 import time
 import unittest
+import unittest.mock
 
 import numpy as np
 import psutil
 import yaml
 
 import adcs_campaign
-from adcs_campaign import campaign, paths, rotations
+from adcs_campaign import campaign, paths, rotations, runner
 from adcs_campaign import spec as spec_mod
 from adcs_campaign.baseconfig import BaseConfig
 from adcs_campaign.errors import SpecError
@@ -484,6 +485,32 @@ class TestFailures(CampaignTest):
         p = cli('run', '--out', self.out, '--runs', 8, '--resume', '--no-report')
         self.assertIn('all 8 runs are stored; nothing to run', p.stderr)
         self.assertEqual(rows_of(self.out), self.rows)
+
+
+class TestWorkerHost(CampaignTest):
+    """What a worker host runs for the driver's adcs_sim path: the path, else $ADCS_SIM; a
+    host that cannot run it, or runs another build, gives an engine failure."""
+
+    def outcome(self, sim_path, env):
+        spec = spec_mod.load(write_spec(self.tmp, SMALL, 'host.yaml'))
+        inputs = spec.sample(1)
+        task = runner.make_task(1, inputs.seed, runner.overrides_yaml(inputs), spec.mission,
+                                sim_path, 60.0, scratch=self.dir('host'))
+        with unittest.mock.patch.dict(os.environ, env):
+            raw = runner.execute(task, spec.base.files)
+        row, _ = runner.evaluate(raw, inputs, spec.base, spec.required_metrics(),
+                                 runner.file_sha256(paths.find_adcs_sim()))
+        return row
+
+    def test_adcs_sim_on_the_worker_host(self):
+        missing, sim = os.path.join(self.tmp, 'elsewhere', 'adcs_sim'), paths.find_adcs_sim()
+        row = self.outcome(missing, {'ADCS_SIM': ''})
+        self.assertEqual((row['status'], row['failure']), ('FAILED', 'engine'))
+        self.assertIn('cannot run %s' % missing, row['error'])
+        self.assertEqual(self.outcome(missing, {'ADCS_SIM': sim})['status'], 'OK')
+        row = self.outcome(missing, {'ADCS_SIM': '/bin/true'})
+        self.assertEqual(row['failure'], 'engine')
+        self.assertIn('ran a different adcs_sim build', row['error'])
 
 
 def rows_of(out):
