@@ -582,9 +582,17 @@ class DaskCluster(object):
         self.procs.append(p)
         return p
 
-    def worker(self, name):
-        return self.start(name, [DASK_WORKER, self.address, '--nworkers', '1', '--nthreads',
-                                 '1'])
+    def workers(self, *names):
+        """adcs_dask_workers, once registered with the scheduler."""
+        procs = [self.start(n, [DASK_WORKER, self.address, '--nworkers', '1', '--nthreads',
+                                '1']) for n in names]
+        for n in names:
+            wait_for(lambda: self.registered(n), '%s registered' % n)
+        return procs
+
+    def registered(self, name):
+        with open(os.path.join(self.dir, name + '.log')) as f:
+            return 'Registered to:' in f.read()
 
     def campaign(self, *args):
         """The driver, running (stderr piped)."""
@@ -648,7 +656,7 @@ class TestDaskCluster(CampaignTest):
             with open(os.path.join(cls.out, 'summary.json')) as f:
                 cls.broken_summary = json.load(f)
             c.stop(broken)
-            workers = [c.worker('worker_a'), c.worker('worker_b')]
+            workers = c.workers('worker_a', 'worker_b')
             cls.resumed = c.campaign('--out', cls.out, '--runs', 12, '--resume', '--no-report')
             sims = wait_for(lambda: all(running_sims(w) for w in workers) and running_sims(
                 workers[1]), 'both workers running adcs_sim', proc=cls.resumed)
@@ -712,14 +720,14 @@ class TestDaskEngineLost(CampaignTest):
         cls.out = os.path.join(c.dir, 'campaign')
         spec_path = write_spec(c.dir, DASK_SPEC, 'dask.yaml')
         try:
-            worker = c.worker('worker')
+            worker, = c.workers('worker')
             driver = c.campaign('--spec', spec_path, '--runs', 8, '--out', cls.out,
                                 '--engine-wait', 5, '--no-report')
             wait_for(lambda: count_rows(cls.out) >= 1, 'a first run', proc=driver)
             c.kill_worker(worker)
             cls.no_worker = finish(driver)
             cls.no_worker_rows = rows_of(cls.out)
-            c.worker('worker_2')
+            c.workers('worker_2')
             driver = c.campaign('--out', cls.out, '--runs', 8, '--resume', '--engine-wait', 5,
                                 '--no-report')
             ok = sum(r['status'] == 'OK' for r in cls.no_worker_rows)
