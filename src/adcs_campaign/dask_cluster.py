@@ -6,7 +6,7 @@ adcs_dask_scheduler --host HOST [--port 8786] [dask scheduler options]
     HOST:8787 unless --dashboard-address or --no-dashboard is given (Dask's own default
     is every interface). Then it is the Dask scheduler (exec).
 
-adcs_dask_worker SCHEDULER [dask worker options]
+adcs_dask_worker SCHEDULER [dask worker options]     (the options: dask worker --help)
     A Dask worker that can run the campaign's tasks, from a plain shell:
       * PYTHONPATH starts with the directory this adcs_campaign package is in, and ADCS_SIM
         is this checkout's adcs_sim (used where the driver's adcs_sim path does not exist
