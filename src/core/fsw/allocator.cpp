@@ -66,6 +66,36 @@ JetSelection JetSelector::select(const Vec3& T_request_B, unsigned required_mask
   return s;
 }
 
+JetSelection JetSelector::selectDamping(const Vec3& T_request_B, const Vec3& H_B,
+                                        unsigned required_mask) const {
+  if (!T_request_B.allFinite()) throw std::invalid_argument("T_request_B: must be finite");
+  if (!H_B.allFinite()) throw std::invalid_argument("H_B: must be finite");
+  if (required_mask > 15U) invalid("required_mask", "must be 0..15", required_mask);
+  // The fewest-jets order breaks ties, as in select(); 0 is never worse than a combination
+  // that does not reduce the residual.
+  const double tie_Nm = tie_relative_tolerance_ * (T_request_B.norm() + max_torque_norm_Nm_);
+  unsigned chosen = required_mask, least_adding = required_mask;
+  double best = std::numeric_limits<double>::infinity();
+  double least = std::numeric_limits<double>::infinity();
+  for (unsigned mask : order_) {
+    if ((mask & required_mask) != required_mask) continue;
+    const double adds = torque_B_[mask].dot(H_B);
+    if (adds < least) {
+      least = adds;
+      least_adding = mask;
+    }
+    const double residual = (T_request_B - torque_B_[mask]).norm();
+    if (adds <= 0.0 && residual < best - tie_Nm) {
+      best = residual;
+      chosen = mask;
+    }
+  }
+  if (!std::isfinite(best)) chosen = least_adding;
+  JetSelection s = selection(chosen);
+  s.residual_Nm = (T_request_B - torque_B_[chosen]).norm();
+  return s;
+}
+
 JetSelection JetSelector::selection(unsigned mask) const {
   if (mask > 15U) invalid("mask", "must be 0..15", mask);
   JetSelection s;
@@ -153,9 +183,11 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
   const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
   AllocatorOutput out;
   if (in.config == ActuatorConfig::kJets || !wheels_usable_) {
-    // Jets only: they deliver T_c; the wheels hold.
+    // Jets only: they deliver T_c; the wheels hold. A damping law's jets never add momentum
+    // to the body's (I w + A h: what the jets must remove).
     out.T_jets_request_B = in.T_c_B;
-    selectJets(out, out.T_jets_request_B);
+    const Vec3 H_B = inertia_B_ * w + Ah;
+    selectJets(out, out.T_jets_request_B, in.damping ? &H_B : nullptr);
   } else {
     const bool dump = in.desaturating;
     if (dump) {
@@ -198,8 +230,9 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
   return out;
 }
 
-void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B) const {
-  const JetSelection sel = selector_.select(T_select_B, required_jets_mask_);
+void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* H_B) const {
+  const JetSelection sel = H_B ? selector_.selectDamping(T_select_B, *H_B, required_jets_mask_)
+                               : selector_.select(T_select_B, required_jets_mask_);
   out.jet_on = sel.on;
   out.jets_open = sel.count;
   out.T_jets_B = sel.torque_B;

@@ -31,11 +31,16 @@ bool actuatorFault(const GuardContext& c) { return c.in.actuator_fault; }
 bool attitudeLost(const GuardContext& c) {
   return c.attitude_lost_s > c.params.attitude_loss_timeout_s;
 }
+// A detumbling phase hands over only what the next one can take: the fine phase's jets
+// remove 1 deg/s of roll in about 40 s at best (their pure roll couple is 15 uN m), and the
+// slew starts from a spacecraft at rest (docs/results.md "Detumbling that stalls").
 bool coarseDone(const GuardContext& c) {
-  return c.time_in_mode_s >= c.params.detumble_coarse_duration_s;
+  return c.time_in_mode_s >= c.params.detumble_coarse_duration_s &&
+         c.in.omega_norm_rad_s < c.params.detumble_coarse_done_rad_s;
 }
 bool fineDone(const GuardContext& c) {
-  return c.time_in_mode_s >= c.params.detumble_fine_duration_s;
+  return c.time_in_mode_s >= c.params.detumble_fine_duration_s &&
+         c.in.omega_norm_rad_s < c.params.detumble_fine_done_rad_s;
 }
 bool slewSettled(const GuardContext& c) { return c.slew_settled_s >= c.params.slew_settle_s; }
 bool slewSettledSunlit(const GuardContext& c) { return slewSettled(c) && c.in.sunlit; }
@@ -97,10 +102,13 @@ const std::vector<TransitionRow> kTable = {
     {Mode::EARTH_POINTING, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
     {Mode::DESATURATION, Mode::SAFE, attitudeLost, kLostLabel, kLostReason},
     {Mode::DETUMBLE_COARSE, Mode::DETUMBLE_FINE, coarseDone,
-     "time in mode >= detumble_coarse_duration_s",
-     "coarse detumbling done (time in mode >= detumble_coarse_duration_s)"},
-    {Mode::DETUMBLE_FINE, Mode::SLEW, fineDone, "time in mode >= detumble_fine_duration_s",
-     "fine detumbling done (time in mode >= detumble_fine_duration_s)"},
+     "time in mode >= detumble_coarse_duration_s, |w| < coarse_cutoff",
+     "coarse detumbling done (time in mode >= detumble_coarse_duration_s, |w| below the "
+     "coarse law's cut-off)"},
+    {Mode::DETUMBLE_FINE, Mode::SLEW, fineDone,
+     "time in mode >= detumble_fine_duration_s, |w| < fine_cutoff",
+     "fine detumbling done (time in mode >= detumble_fine_duration_s, |w| below the fine "
+     "law's cut-off)"},
     {Mode::SLEW, Mode::SUN_POINTING, slewSettledSunlit,
      "error < slew_done_deg for slew_settle_s, sunlit",
      "slew done (error below slew_done_deg for slew_settle_s), sunlit: Sun pointing"},
@@ -234,6 +242,10 @@ void requireTime(double t_s, double t_last_s, const char* where) {
 }
 
 }  // namespace
+
+bool dampsRate(Mode mode) {
+  return mode == Mode::DETUMBLE_COARSE;
+}
 
 const char* modeName(Mode mode) {
   switch (mode) {

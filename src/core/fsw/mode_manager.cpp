@@ -14,11 +14,20 @@ const Vec3& targetRateOf(const GuidanceSample& g, PointingTarget t) {
 }
 }  // namespace
 
+namespace {
+/// The mode machine ends each detumbling phase at its law's cut-off (ModeParams).
+ModeParams withDetumbleCutoffs(ModeParams modes, const DetumbleParams& detumble) {
+  modes.detumble_coarse_done_rad_s = detumble.coarse_cutoff_rad_s;
+  modes.detumble_fine_done_rad_s = detumble.fine_cutoff_rad_s;
+  return modes;
+}
+}  // namespace
+
 ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
                          const Mat3& inertia_B, const JetSet& jets, const WheelSet& wheels,
                          ActuatorConfig actuators, const FaultDetectionParams& faults, double dt_s,
                          OnboardGuidance guidance, Mode initial, double t0_s)
-    : machine_(modes, initial, t0_s),
+    : machine_(withDetumbleCutoffs(modes, control.detumble), initial, t0_s),
       control_(control),
       gains_(makePointingGains(control.pointing, actuators, inertia_B)),
       wheels_(wheels),

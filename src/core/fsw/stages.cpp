@@ -119,6 +119,7 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   AllocatorInput in;
   in.config = command.actuators;
   in.desaturating = command.desaturate;
+  in.damping = dampsRate(command.mode);
   in.T_c_B = command.T_c_B;
   in.omega_BN_B = estimate.omega_BN_B;
   in.h_rw_Nms = wheels.h_rw_Nms;

@@ -46,6 +46,14 @@ class JetSelector {
   /// Best combination for the requested torque T_request_B [N m, BODY] among those that
   /// open every jet of required_mask (a jet known to be stuck open).
   JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
+  /// The same among the combinations that remove angular momentum H_B [N m s, BODY], or at
+  /// least add none: T_thr u . H_B <= 0, so d|H|^2/dt = 2 H . T <= 0 whatever the request.
+  /// A rate-damping law asks for more torque than the jets have (detumbling: up to 100
+  /// times), and the combination nearest such a request in the residual's sense can pump
+  /// momentum into another axis (docs/results.md "Detumbling that stalls"). When no
+  /// allowed combination qualifies (a stuck-open jet), the one adding the least.
+  JetSelection selectDamping(const Vec3& T_request_B, const Vec3& H_B,
+                             unsigned required_mask = 0U) const;
   /// The combination `mask` (0..15) as a selection (residual 0: nothing was requested).
   JetSelection selection(unsigned mask) const;
   /// T_thr u for the combination `mask` (0..15) [N m, BODY].
@@ -102,6 +110,9 @@ bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double d
 struct AllocatorInput {
   ActuatorConfig config = ActuatorConfig::kJets;
   bool desaturating = false;       ///< desaturation window active (ignored for kJets)
+  /// T_c is a rate-damping law's (detumbling, the SAFE rate hold; dampsRate): the jets
+  /// never fire a combination that adds angular momentum (JetSelector::selectDamping).
+  bool damping = false;
   Vec3 T_c_B = Vec3::Zero();       ///< commanded control torque, BODY [N m]
   Vec3 omega_BN_B = Vec3::Zero();  ///< estimated body rate, BODY [rad/s]
   Vec4 h_rw_Nms = Vec4::Zero();    ///< measured wheel momenta [N m s]
@@ -163,7 +174,7 @@ class Allocator {
   Mat3 inertia_B_;
   AllocationParams params_;
   JetSelector selector_;
-  void selectJets(AllocatorOutput& out, const Vec3& T_select_B) const;
+  void selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* H_B = nullptr) const;
 
   Mat43 A_rw_pinv_ = Mat43::Zero();     ///< pseudo-inverse over the healthy wheels
   Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW

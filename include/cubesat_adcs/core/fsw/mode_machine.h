@@ -51,6 +51,9 @@ constexpr int kModeCount = 7;
 
 /// Upper-case name of a mode, e.g. "SUN_POINTING".
 const char* modeName(Mode mode);
+/// True in the modes whose law damps the body rate (both detumbling phases and the SAFE rate
+/// hold): their jets never add angular momentum (AllocatorInput::damping).
+bool dampsRate(Mode mode);
 /// Inverse of modeName (exact spelling); throws std::invalid_argument on unknown names.
 Mode modeFromName(const std::string& name);
 /// All modes in integer order.
@@ -65,8 +68,13 @@ PointingTarget pointingTarget(Mode mode, bool sunlit);
 
 /// Thresholds and durations of the transitions (config/control.yaml, "control/modes").
 struct ModeParams {
-  double detumble_coarse_duration_s = 0.0;      ///< time in DETUMBLE_COARSE [s]
-  double detumble_fine_duration_s = 0.0;        ///< time in DETUMBLE_FINE [s]
+  double detumble_coarse_duration_s = 0.0;      ///< least time in DETUMBLE_COARSE [s]
+  double detumble_fine_duration_s = 0.0;        ///< least time in DETUMBLE_FINE [s]
+  /// A detumbling phase ends once its law is done, |w| below the law's own cut-off
+  /// (control/detumble/coarse_cutoff_rad_s, fine_cutoff_rad_s; the mode manager copies them
+  /// from ControlParams), and not before its duration [rad/s]
+  double detumble_coarse_done_rad_s = 0.0;
+  double detumble_fine_done_rad_s = 0.0;
   double slew_done_rad = 0.0;                   ///< slew done below this error angle [rad]
   double slew_settle_s = 0.0;                   ///< ... held continuously this long [s]
   double slew_max_rate_rad_s = 0.0;             ///< commanded SLEW needs |w| below [rad/s]
