@@ -6,11 +6,10 @@
 #include <string>
 
 #include "cli.h"
-#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/sun.h"
 #include "cubesat_adcs/core/plant/atmosphere.h"
 #include "cubesat_adcs/core/plant/igrf.h"
-#include "cubesat_adcs/core/common/sun.h"
-#include "cubesat_adcs/core/common/epoch.h"
 
 namespace {
 
@@ -89,7 +88,7 @@ int main(int argc, char** argv) {
     }
     if (pos.size() != want) throw cli::UsageError(command + ": wrong number of arguments");
     if (args.has("degree") && command != "field") throw cli::UsageError("--degree: only for field");
-    const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
+    const MapParamSource config = cli::loadConfiguration(args, ADCS_CONFIG_DIR);
     const ParamReader env(config, "environment");
     if (command == "field") return runField(args, env);
     if (command == "density") {

@@ -8,10 +8,9 @@
 #include <memory>
 
 #include "cli.h"
-#include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/plant/truth_dynamics.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
 
 namespace {
 
@@ -40,7 +39,7 @@ void writeRow(std::FILE* f, const TruthState& s, const Vec3& H) {
 }
 
 int run(const cli::Args& args) {
-  const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
+  const MapParamSource config = cli::loadConfiguration(args, ADCS_CONFIG_DIR);
   PlantConfig plant = loadPlantConfig(config);
   if (args.has("inertia")) {
     const auto I = args.numbers("inertia", 3);

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "cli.h"
-#include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/mission/desaturation_log.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/mission/statistics.h"
@@ -91,7 +90,7 @@ int run(const cli::Args& args) {
     std::fputs(ModeMachine::toDot().c_str(), stdout);
     return 0;
   }
-  const MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
+  const MapParamSource config = cli::loadConfiguration(args, ADCS_CONFIG_DIR);
   PlantConfig plant = loadPlantConfig(config);
   OnboardConfig onboard = loadOnboardConfig(config);
   if (args.has("estimator")) {

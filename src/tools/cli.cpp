@@ -6,7 +6,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/fsw/onboard_config.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 
 namespace adcs::cli {
 
@@ -131,6 +134,14 @@ std::string configDirectory(const Args& args, const char* compiled_default) {
   if (args.has("config")) return args.text("config", "");
   if (const char* env = std::getenv("ADCS_CONFIG_DIR")) return env;
   return compiled_default;
+}
+
+MapParamSource loadConfiguration(const Args& args, const char* compiled_default) {
+  MapParamSource config = loadConfigDirectory(configDirectory(args, compiled_default));
+  loadPlantConfig(config);
+  loadOnboardConfig(config);
+  requireKnownKeys(config);
+  return config;
 }
 
 }  // namespace adcs::cli

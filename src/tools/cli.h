@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs::cli {
@@ -60,5 +61,11 @@ int runFlagTool(const char* tool, const std::string& usage, int argc, char** arg
 
 /// The configuration directory: --config, else $ADCS_CONFIG_DIR, else the build's.
 std::string configDirectory(const Args& args, const char* compiled_default);
+
+/// The configuration in configDirectory, checked whole as the node graph's simulator checks
+/// it: the plant's and the flight software's loaders accept it, and every leaf is a key one of
+/// them reads (an unknown key or a misspelt override is a ConfigError naming it, with the
+/// closest known key: requireKnownKeys).
+MapParamSource loadConfiguration(const Args& args, const char* compiled_default);
 
 }  // namespace adcs::cli

@@ -1,6 +1,9 @@
 // Unit tests of the shipped configuration (config/*.yaml): every loader accepts the real
 // files, a few values per file are the docs/model.md defaults converted to SI, and broken files
-// give a ConfigError that names the file and line, or the key.
+// give a ConfigError that names the file and line, or the key. Strict configuration: a key no
+// loader reads (a typo in a file, a misspelt override) is refused naming it with the closest
+// known key, and each kind of error is worded the same whether the value came from a YAML file
+// (adcs_sim) or from the parameter server (the node graph).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,8 +16,9 @@
 #include <vector>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/mission/simulation.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 
 namespace adcs {
 namespace {
@@ -97,6 +101,26 @@ int replaceLine(const fs::path& path, const std::string& prefix, const std::stri
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
+}
+
+void writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+// A directory's configuration checked as the tools check it (tools/cli.cpp loadConfiguration):
+// both loaders, then no leaf that neither read.
+void loadChecked(const fs::path& dir) {
+  const MapParamSource config = loadConfigDirectory(dir.string());
+  loadAll(config);
+  requireKnownKeys(config);
+}
+
+// The ConfigError of loading and checking `dir` with `overrides` as its last file.
+std::string errorWithOverrides(const std::string& name, const std::string& overrides) {
+  const ScratchConfig scratch(name);
+  writeFile(scratch.dir() / "zz_overrides.yaml", overrides);
+  return configErrorOf([&] { loadChecked(scratch.dir()); });
 }
 
 // ---------------------------------------------------------------- the shipped files
@@ -335,6 +359,212 @@ TEST(BrokenConfig, EveryRequiredKeyIsNamedWhenMissing) {
     const std::string what = configErrorOf([&] { loadAll(config); });
     EXPECT_TRUE(contains(what, key + ": missing")) << "removed " << key << ", got: " << what;
   }
+}
+
+// ---------------------------------------------------------------- unknown keys
+
+TEST(UnknownKeys, EveryShippedKeyIsOneALoaderReads) {
+  const MapParamSource config = shippedConfig();
+  loadAll(config);
+  EXPECT_NO_THROW(requireKnownKeys(config));
+}
+
+TEST(UnknownKeys, AKeyNoLoaderReadsIsNamedWithTheClosestKnownKey) {
+  const MapParamSource config = shippedConfig();
+  loadAll(config);
+  MapParamSource typo = config;  // a copy keeps the keys the loaders read
+  typo.set("spacecraft/mass_kgg", 8.4);
+  EXPECT_EQ(configErrorOf([&] { requireKnownKeys(typo); }),
+            "spacecraft/mass_kgg: unknown key (did you mean spacecraft/mass_kg?)");
+  // Nothing read yet: every leaf is unknown, listed up to ten with a count of the rest.
+  const std::string none = configErrorOf([&] { requireKnownKeys(shippedConfig()); });
+  EXPECT_TRUE(contains(none, "actuators/jets/isp_s: unknown key;")) << none;
+  EXPECT_TRUE(contains(none, "more unknown keys")) << none;
+}
+
+TEST(UnknownKeys, ATypoInAFileStopsTheLoad) {
+  const ScratchConfig scratch("unknown_in_file");
+  ASSERT_GT(replaceLine(scratch.dir() / "spacecraft.yaml",
+                        "  mass_kg:", "  mass_kg: 8.0\n  drag_coefficent: 2.2"),
+            0);
+  EXPECT_EQ(configErrorOf([&] { loadChecked(scratch.dir()); }),
+            "spacecraft/drag_coefficent: unknown key (did you mean spacecraft/drag_coefficient?)");
+}
+
+TEST(UnknownKeys, AMisspeltOverrideIsNamedAsWritten) {
+  // Before the check the truth ran with 8 kg and said nothing.
+  const ScratchConfig scratch("misspelt_override");
+  writeFile(scratch.dir() / "zz_overrides.yaml", "plant: {spacecraft: {mass_kgg: 8.4}}\n");
+  const MapParamSource config = loadConfigDirectory(scratch.dir().string());
+  EXPECT_DOUBLE_EQ(loadPlantConfig(config).spacecraft.mass_kg, 8.0);
+  EXPECT_EQ(configErrorOf([&] { loadChecked(scratch.dir()); }),
+            "plant/spacecraft/mass_kgg: unknown key (did you mean plant/spacecraft/mass_kg?)");
+  EXPECT_EQ(errorWithOverrides("misspelt_onboard", "onboard: {estimator: {k_a_1s: 0.1}}\n"),
+            "onboard/estimator/k_a_1s: unknown key (did you mean onboard/estimator/k_a_1_s?)");
+  EXPECT_EQ(errorWithOverrides("misspelt_top", "plnt: {spacecraft: {mass_kg: 8.4}}\n"),
+            "plnt/spacecraft/mass_kg: unknown key (did you mean plant/spacecraft/mass_kg?)");
+}
+
+TEST(UnknownKeys, AnOverrideIsKnownOnlyWhereItsSideReadsTheKey) {
+  // The truth never reads the flight software's tuning, nor the flight software the run seed.
+  EXPECT_TRUE(contains(errorWithOverrides("plant_control",
+                                          "plant: {control: {modes: "
+                                          "{slew_done_deg: 3.0}}}\n"),
+                       "plant/control/modes/slew_done_deg: unknown key"));
+  EXPECT_TRUE(contains(errorWithOverrides("onboard_seed", "onboard: {mission: {seed: 3}}\n"),
+                       "onboard/mission/seed: unknown key"));
+  // What each side reads may be overridden on that side, nominal keys anywhere.
+  const ScratchConfig scratch("good_overrides");
+  writeFile(scratch.dir() / "zz_overrides.yaml",
+            "plant: {spacecraft: {mass_kg: 8.4}, mission: {seed: 3}}\n"
+            "onboard: {estimator: {k_a_1_s: 0.1}, spacecraft: {mass_kg: 8.2}}\n"
+            "control: {modes: {slew_done_deg: 3.0}}\n");
+  EXPECT_NO_THROW(loadChecked(scratch.dir()));
+}
+
+TEST(UnknownKeys, AnOptionalKeyIsKnownWhenAbsent) {
+  // environment/atmosphere/density_scale is asked for (has) and defaults to 1 when absent.
+  const std::string optional = "plant: {environment: {atmosphere: {density_scale: 1.2}}}\n";
+  const ScratchConfig scratch("optional");
+  writeFile(scratch.dir() / "zz_overrides.yaml", optional);
+  EXPECT_NO_THROW(loadChecked(scratch.dir()));
+  EXPECT_EQ(errorWithOverrides("optional_typo",
+                               "plant: {environment: {atmosphere: {density_scal: 1.2}}}\n"),
+            "plant/environment/atmosphere/density_scal: unknown key (did you mean "
+            "plant/environment/atmosphere/density_scale?)");
+}
+
+TEST(UnknownKeys, EveryUnknownKeyIsListedAndSubtreesLimitTheCheck) {
+  MapParamSource config = shippedConfig();
+  config.set("onboard/control/modes/slew_done_dg", 3.0);
+  config.set("spacecraft/mas_kg", 8.0);
+  loadAll(config);
+  EXPECT_EQ(configErrorOf([&] { requireKnownKeys(config); }),
+            "onboard/control/modes/slew_done_dg: unknown key (did you mean "
+            "onboard/control/modes/slew_done_deg?); spacecraft/mas_kg: unknown key (did you mean "
+            "spacecraft/mass_kg?)");
+  // A flight-software node checks what only the flight software reads.
+  EXPECT_EQ(configErrorOf([&] {
+              requireKnownKeys(config, {"onboard", "control"});
+            }),
+            "onboard/control/modes/slew_done_dg: unknown key (did you mean "
+            "onboard/control/modes/slew_done_deg?)");
+  EXPECT_NO_THROW(requireKnownKeys(config, {"plant", "estimator"}));
+}
+
+// ---------------------------------------------------------------- one wording per error
+
+// The ConfigError of loading the shipped configuration with `file_text` as an overrides file
+// (adcs_sim's way) and with the leaf `key` set to `graph_value` in memory (what the parameter
+// server gives the nodes); both must be `expected`.
+void expectSameWording(const std::string& name, const std::string& file_text,
+                       const std::string& key, const MapParamSource::Value& graph_value,
+                       const std::string& expected) {
+  EXPECT_EQ(errorWithOverrides(name, file_text), expected) << file_text;
+  MapParamSource graph = shippedConfig();
+  graph.set(key, graph_value);
+  EXPECT_EQ(configErrorOf([&] {
+              loadAll(graph);
+              requireKnownKeys(graph);
+            }),
+            expected)
+      << key;
+}
+
+TEST(Wording, EachKindOfErrorReadsTheSameFromAFileAndFromTheParameterServer) {
+  const double nan = std::nan("");
+  // YAML's NaN (.nan) is a number that is not finite, as rosparam reads it.
+  expectSameWording("nan", "plant: {spacecraft: {mass_kg: .nan}}\n", "plant/spacecraft/mass_kg",
+                    nan, "plant/spacecraft/mass_kg: must be a finite number");
+  expectSameWording("inf_list", "spacecraft: {com_m: [-.inf, 0.0, 0.0]}\n", "spacecraft/com_m",
+                    std::vector<double>{-HUGE_VAL, 0.0, 0.0},
+                    "spacecraft/com_m: all elements must be finite numbers");
+  expectSameWording("type", "spacecraft: {mass_kg: heavy}\n", "spacecraft/mass_kg",
+                    std::string("heavy"), "spacecraft/mass_kg: must be a number, got 'heavy'");
+  expectSameWording("type_bool", "mission: {seed: yes}\n", "mission/seed", true,
+                    "mission/seed: must be a number, got true");
+  expectSameWording("range", "spacecraft: {mass_kg: -8.0}\n", "spacecraft/mass_kg", -8.0,
+                    "spacecraft/mass_kg: must be positive, got -8");
+  expectSameWording("unknown", "plant: {spacecraft: {mass_kgg: 8.4}}\n",
+                    "plant/spacecraft/mass_kgg", 8.4,
+                    "plant/spacecraft/mass_kgg: unknown key (did you mean "
+                    "plant/spacecraft/mass_kg?)");
+  // Missing: the first key a loader reads and does not find.
+  const ScratchConfig scratch("missing_wording");
+  ASSERT_GT(replaceLine(scratch.dir() / "spacecraft.yaml", "  mass_kg:", ""), 0);
+  MapParamSource graph = shippedConfig();
+  graph.erase("spacecraft/mass_kg");
+  const std::string expected = "spacecraft/mass_kg: missing (expected a number)";
+  EXPECT_EQ(configErrorOf([&] { loadChecked(scratch.dir()); }), expected);
+  EXPECT_EQ(configErrorOf([&] { loadAll(graph); }), expected);
+}
+
+TEST(Wording, BadListsAndDatesReadTheSameFromBothReaders) {
+  // RosParamSource builds lists and refuses dates with the same two functions.
+  EXPECT_EQ(configErrorOf([&] {
+              makeList("k", {1.0, std::string("a")});
+            }),
+            "k: a list must hold only numbers or only strings");
+  EXPECT_EQ(configErrorOf([&] {
+              makeList("k", {1.0, std::nullopt});
+            }),
+            "k: a list must hold only numbers or only strings");
+  EXPECT_EQ(configErrorOf([&] { makeList("k", {true}); }),
+            "k: a list must hold only numbers or only strings");
+  EXPECT_EQ(errorWithOverrides("mixed_list", "spacecraft: {com_m: [0.0, a, 0.0]}\n"),
+            "spacecraft/com_m: a list must hold only numbers or only strings");
+  EXPECT_EQ(errorWithOverrides("nested_list", "spacecraft: {com_m: [[0.0], 0.0, 0.0]}\n"),
+            "spacecraft/com_m: a list must hold only numbers or only strings");
+  EXPECT_EQ(errorWithOverrides("date", "mission: {epoch_utc: 2024-09-22T12:44:00}\n"),
+            "mission/epoch_utc: a date or time is not a configuration value (quote it to make it "
+            "a string)");
+}
+
+// ---------------------------------------------------------------- YAML 1.1 scalars
+
+// The value `text` has as the YAML value of a leaf (adcs_sim's reader).
+MapParamSource::Value yamlValue(const std::string& text) {
+  const fs::path path = fs::path(::testing::TempDir()) / "adcs_test_config_scalar.yaml";
+  writeFile(path, "k: " + text + "\n");
+  MapParamSource out;
+  loadYamlFile(path.string(), out);
+  fs::remove(path);
+  return out.values().at("k");
+}
+
+// Each as PyYAML's SafeLoader (rosparam, roslaunch) types it: python3 -c "import yaml;
+// print(repr(yaml.safe_load('k: 1e-3')['k']))" gives '1e-3', for 0x10 gives 16, and so on.
+TEST(YamlScalars, PlainScalarsAreTypedAsRosparamTypesThem) {
+  using V = MapParamSource::Value;
+  EXPECT_EQ(yamlValue("1.0e-3"), V(1.0e-3));
+  EXPECT_EQ(yamlValue("1.5"), V(1.5));
+  EXPECT_EQ(yamlValue("-2"), V(-2.0));
+  EXPECT_EQ(yamlValue("1_000"), V(1000.0));
+  EXPECT_EQ(yamlValue("0x10"), V(16.0));
+  EXPECT_EQ(yamlValue("017"), V(15.0));
+  EXPECT_EQ(yamlValue("0b101"), V(5.0));
+  EXPECT_EQ(yamlValue("1:30"), V(90.0));
+  EXPECT_EQ(yamlValue(".inf"), V(HUGE_VAL));
+  EXPECT_EQ(yamlValue("-.Inf"), V(-HUGE_VAL));
+  EXPECT_TRUE(std::isnan(std::get<double>(yamlValue(".nan"))));
+  EXPECT_TRUE(std::isnan(std::get<double>(yamlValue(".NaN"))));
+  EXPECT_EQ(yamlValue("yes"), V(true));
+  EXPECT_EQ(yamlValue("Off"), V(false));
+  EXPECT_EQ(yamlValue("true"), V(true));
+  // Strings: YAML 1.1 floats need a '.' and a signed exponent; "nan" and quoted text stay text.
+  EXPECT_EQ(yamlValue("1e-3"), V(std::string("1e-3")));
+  EXPECT_EQ(yamlValue("1.0e3"), V(std::string("1.0e3")));
+  EXPECT_EQ(yamlValue("nan"), V(std::string("nan")));
+  EXPECT_EQ(yamlValue("\"8.4\""), V(std::string("8.4")));
+  EXPECT_EQ(yamlValue("'yes'"), V(std::string("yes")));
+  EXPECT_EQ(yamlValue("!!str 5"), V(std::string("5")));
+  EXPECT_EQ(yamlValue("!!float 5"), V(5.0));
+  EXPECT_EQ(yamlValue("[1, 2.5]"), V(std::vector<double>{1.0, 2.5}));
+  EXPECT_EQ(yamlValue("[a, b]"), V(std::vector<std::string>{"a", "b"}));
+  // The exponent form that is text says why where a number belongs.
+  const std::string exponent = errorWithOverrides("exponent", "spacecraft: {mass_kg: 8e0}\n");
+  EXPECT_TRUE(contains(exponent, "spacecraft/mass_kg: must be a number, got '8e0' (YAML 1.1"))
+      << exponent;
 }
 
 }  // namespace
