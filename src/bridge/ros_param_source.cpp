@@ -1,6 +1,7 @@
 #include "cubesat_adcs/bridge/ros_param_source.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "cubesat_adcs/bridge/names.h"
 
@@ -21,18 +22,11 @@ double toDouble(const XmlRpc::XmlRpcValue& v) {
 
 RosParamSource::RosParamSource(const ros::NodeHandle& nh,
                                const std::vector<std::string>& namespaces,
-                               const std::string& base_directory,
-                               const std::vector<std::string>& optional)
+                               const std::string& base_directory)
     : MapParamSource(base_directory) {
+  // An absent namespace is left to the loaders, which name the first key they miss, as they
+  // do for the YAML files.
   for (const std::string& ns : namespaces) {
-    XmlRpc::XmlRpcValue tree;
-    if (!nh.getParam(ns, tree)) {
-      throw ConfigError(nh.resolveName(ns) + ": missing parameter namespace (load config/" + ns +
-                        ".yaml)");
-    }
-    add(ns, tree);
-  }
-  for (const std::string& ns : optional) {
     XmlRpc::XmlRpcValue tree;
     if (nh.getParam(ns, tree)) add(ns, tree);
   }
@@ -55,27 +49,21 @@ void RosParamSource::add(const std::string& key, const XmlRpc::XmlRpcValue& valu
       set(key, static_cast<std::string>(v));
       return;
     case XmlRpc::XmlRpcValue::TypeArray: {
-      std::vector<double> numbers;
-      std::vector<std::string> texts;
+      std::vector<std::optional<Value>> items;
       for (int i = 0; i < v.size(); ++i) {
         if (isNumber(v[i])) {
-          numbers.push_back(toDouble(v[i]));
+          items.emplace_back(toDouble(v[i]));
         } else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeString) {
-          texts.push_back(static_cast<std::string>(v[i]));
+          items.emplace_back(static_cast<std::string>(v[i]));
         } else {
-          throw ConfigError(key + ": lists may hold only numbers or only strings");
+          items.emplace_back(std::nullopt);
         }
       }
-      if (!numbers.empty() && !texts.empty()) {
-        throw ConfigError(key + ": a list must hold only numbers or only strings");
-      }
-      if (texts.empty()) {
-        set(key, numbers);
-      } else {
-        set(key, texts);
-      }
+      set(key, makeList(key, items));
       return;
     }
+    case XmlRpc::XmlRpcValue::TypeDateTime:
+      refuseDateTime(key);
     default:
       throw ConfigError(key + ": unsupported parameter type");
   }
@@ -87,7 +75,7 @@ MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboar
     throw ConfigError(std::string(names::kConfigDirParam) +
                       ": missing (the directory of config/*.yaml; launch/config.launch sets it)");
   }
-  std::vector<std::string> ns, optional;
+  std::vector<std::string> ns;
   auto add = [&](const auto& list) {
     for (const char* n : list) {
       if (std::find(ns.begin(), ns.end(), n) == ns.end()) ns.emplace_back(n);
@@ -95,13 +83,13 @@ MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboar
   };
   if (plant) {
     add(names::kPlantNamespaces);
-    optional.emplace_back(configSideName(ConfigSide::kPlant));
+    ns.emplace_back(configSideName(ConfigSide::kPlant));
   }
   if (onboard) {
     add(names::kOnboardNamespaces);
-    optional.emplace_back(configSideName(ConfigSide::kOnboard));
+    ns.emplace_back(configSideName(ConfigSide::kOnboard));
   }
-  return RosParamSource(nh, ns, dir, optional);
+  return RosParamSource(nh, ns, dir);
 }
 
 }  // namespace adcs

@@ -16,10 +16,11 @@ namespace adcs {
 /// (the package's config directory).
 class RosParamSource : public MapParamSource {
  public:
-  /// Throws ConfigError naming the first missing namespace or unsupported value. The
-  /// `optional` namespaces (the side's override tree, plant/ or onboard/) may be absent.
+  /// An absent namespace adds nothing (the loaders then name the first key they miss, as for
+  /// the YAML files). Throws ConfigError naming the key of an unsupported value, worded as the
+  /// YAML reader words it (makeList, refuseDateTime).
   RosParamSource(const ros::NodeHandle& nh, const std::vector<std::string>& namespaces,
-                 const std::string& base_directory, const std::vector<std::string>& optional = {});
+                 const std::string& base_directory);
 
  private:
   void add(const std::string& key, const XmlRpc::XmlRpcValue& value);
