@@ -34,19 +34,21 @@ constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
 void requireKnownConfigKeys(const ros::NodeHandle& nh, NodeSide side,
                             const MapParamSource& params) {
   std::vector<std::string> subtrees;
-  MapParamSource config = side == NodeSide::kPlant ? loadSideParams(nh, true, true) : params;
+  MapParamSource config = params;
   if (side == NodeSide::kOnboard) {
     subtrees.emplace_back(configSideName(ConfigSide::kOnboard));
+    const auto& plant = names::kPlantNamespaces;
     for (const char* ns : names::kOnboardNamespaces) {
-      const auto& plant = names::kPlantNamespaces;
       if (std::find(plant.begin(), plant.end(), std::string(ns)) == plant.end()) {
         subtrees.emplace_back(ns);
       }
     }
   } else if (side == NodeSide::kPlant) {
-    loadPlantConfig(config);
     try {
-      loadOnboardConfig(config);
+      MapParamSource all = loadSideParams(nh, true, true);
+      loadPlantConfig(all);
+      loadOnboardConfig(all);
+      config = std::move(all);
     } catch (const std::exception&) {
       subtrees.emplace_back(configSideName(ConfigSide::kPlant));
     }
@@ -68,6 +70,13 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
   ROS_FATAL("%s: cannot start: %s", node.c_str(), reason.c_str());
   if (ros::isInitialized() && ros::master::check()) {
     ros::param::set(std::string("/adcs/failures/") + node, reason);
+    // Under the process's name too when it hosts several nodes (adcs_graph), as adcs_launch
+    // looks the reason up by the process that died.
+    const std::string& name = ros::this_node::getName();
+    const std::string process = name.substr(name.rfind('/') + 1);
+    if (!process.empty() && process != node) {
+      ros::param::set("/adcs/failures/" + process, node + ": " + reason);
+    }
   }
 }
 

@@ -11,19 +11,29 @@ view (the epoch and tick of mission, orbit, the Sun keys of environment, spacecr
 actuators, sensors, estimator, control, allocation). The curated cases add signs, ranges and
 types. Control cases start each node with the intact copy, and simulator nodes with a broken
 flight-software key they never read, and expect them to keep running, so the harness cannot
-pass vacuously."""
+pass vacuously.
+
+Strict configuration: an unknown key or a misspelt override (an overrides file loaded as
+roslaunch loads it) stops the nodes that own it, and one mistake of each kind (unknown, NaN,
+wrong type, out of range, missing, bad list) gives the node exactly adcs_sim's message for the
+same mistake. adcs_launch, in both layouts, exits non-zero with that message on its last line."""
 import copy
 import math
 import os
+import re
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 import unittest
 
 import roslib.packages
 import rosgraph
+import rosparam  # noqa: F401 (yaml's rosparam constructors, as roslaunch loads files)
 import rospy
 import rostest
+import yaml
 
 SECTIONS = ["mission", "orbit", "environment", "spacecraft", "actuators", "sensors",
             "estimator", "control", "allocation"]
@@ -83,17 +93,81 @@ def replaced(tree, key, value):
     return t
 
 
-def executable(node):
-    paths = roslib.packages.find_node("cubesat_adcs", node + "_node")
+def executable(node, suffix="_node"):
+    paths = roslib.packages.find_node("cubesat_adcs", node + suffix)
     if not paths:
-        raise RuntimeError("cannot find %s_node (build the workspace)" % node)
+        raise RuntimeError("cannot find %s%s (build the workspace)" % (node, suffix))
     return paths[0]
 
 
+def yaml_leaves(text):
+    """The leaves of an overrides file as roslaunch's <rosparam command="load"> sets them."""
+    return dict(leaves(yaml.safe_load(text) or {}))
+
+
+# One mistake of each kind as an overrides file, the node that must refuse it, and the message
+# (adcs_sim's, which the node must give word for word).
+UNKNOWN = ": unknown key (did you mean %s?)"
+SAME_MESSAGE = [
+    ("truth_dynamics", "plant: {spacecraft: {mass_kgg: 8.4}}\n",
+     "plant/spacecraft/mass_kgg" + UNKNOWN % "plant/spacecraft/mass_kg"),
+    ("gyro", "spacecraft: {drag_coefficent: 2.2}\n",
+     "spacecraft/drag_coefficent" + UNKNOWN % "spacecraft/drag_coefficient"),
+    ("estimator", "onboard: {estimator: {k_a_1s: 0.1}}\n",
+     "onboard/estimator/k_a_1s" + UNKNOWN % "onboard/estimator/k_a_1_s"),
+    ("mode_manager", "control: {modes: {slew_done_dg: 3.0}}\n",
+     "control/modes/slew_done_dg" + UNKNOWN % "control/modes/slew_done_deg"),
+    ("truth_dynamics", "plant: {spacecraft: {mass_kg: .nan}}\n",
+     "plant/spacecraft/mass_kg: must be a finite number"),
+    ("star_tracker", "spacecraft: {mass_kg: heavy}\n",
+     "spacecraft/mass_kg: must be a number, got 'heavy'"),
+    ("allocator", "mission: {control_period_s: yes}\n",
+     "mission/control_period_s: must be a number, got true"),
+    ("truth_dynamics", "mission: {physics_substeps: 0}\n",
+     "mission/physics_substeps: must be an integer in [1, 1000], got 0"),
+    ("estimator", "estimator: {wahba_weights: [0.5, a, 0.5]}\n",
+     "estimator/wahba_weights: a list must hold only numbers or only strings"),
+]
+MISSING = ("truth_dynamics", "orbit/mu_km3_s2", "orbit/mu_km3_s2: missing (expected a number)")
+ANSI = re.compile(r"\x1b\[[0-9;]*m")
+
+
+def startup_failure(output):
+    """The reason a node gave for not starting (reportStartupFailure's FATAL line)."""
+    for line in ANSI.sub("", output).splitlines():
+        if "cannot start: " in line:
+            return line.split("cannot start: ", 1)[1].strip()
+    return None
+
+
+def adcs_sim_message(config_dir, overrides=None, section_files=None):
+    """adcs_sim's exit status and error on a copy of config_dir with an overrides file or
+    some sections rewritten ({section: tree})."""
+    scratch = tempfile.mkdtemp(prefix="adcs_bad_params_")
+    try:
+        shutil.copytree(config_dir, scratch, dirs_exist_ok=True)
+        if overrides is not None:
+            with open(os.path.join(scratch, "zz_overrides.yaml"), "w") as f:
+                f.write(overrides)
+        for section, tree in (section_files or {}).items():
+            with open(os.path.join(scratch, section + ".yaml"), "w") as f:
+                yaml.safe_dump({section: tree}, f)
+        run = subprocess.run([executable("adcs_sim", suffix=""), "--config", scratch,
+                              "--duration", "1", "--quiet"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, timeout=120)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    lines = [ln for ln in run.stderr.decode(errors="replace").splitlines()
+             if ln.startswith("adcs_sim: ")]
+    return run.returncode, lines[0][len("adcs_sim: "):] if lines else None
+
+
 class Case:
-    def __init__(self, name, node, config, expect, private=None):
+    def __init__(self, name, node, config, expect, private=None, overrides=None, exact=False):
         self.name, self.node, self.config, self.expect = name, node, config, expect
         self.private = private or {}
+        self.overrides = overrides  # YAML text loaded on top, as launch's overrides:=
+        self.exact = exact  # expect is the whole reason the node gives, not a part of it
 
 
 class BadParameters(unittest.TestCase):
@@ -183,24 +257,23 @@ class BadParameters(unittest.TestCase):
                                else replaced(config[section], rest, case.config[2]))
         for section, tree in config.items():
             rospy.set_param(ns + "/" + section, tree)
+        for key, value in yaml_leaves(case.overrides or "").items():
+            rospy.set_param(ns + "/" + key, value)
         for k, v in case.private.items():
             rospy.set_param(ns + "/" + case.node + "/" + k, v)
         return subprocess.Popen([executable(case.node), "__ns:=" + ns, "__name:=" + case.node],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 stdin=subprocess.DEVNULL)
 
-    def test_every_node_refuses_every_bad_parameter(self):
-        cases = self.cases()
-        self.assertGreater(len(cases), 100)
-        failures = []
-        running = []
-        index = 0
-        pending = list(cases)
+    def run_cases(self, cases, first_index=0):
+        """Start every case's node (PARALLEL at a time); (case, exit status or None when it was
+        still running after EXIT_WITHIN_S, output) for each."""
+        results, running = [], []
+        pending = list(enumerate(cases, first_index))
         while pending or running:
             while pending and len(running) < PARALLEL:
-                case = pending.pop(0)
+                index, case = pending.pop(0)
                 running.append((case, self.start(index, case), time.monotonic()))
-                index += 1
             time.sleep(0.05)
             still = []
             for case, proc, t0 in running:
@@ -211,18 +284,80 @@ class BadParameters(unittest.TestCase):
                 if code is None:
                     proc.kill()
                     proc.wait()
-                    failures.append("%s (%s): still running after %.0f s" % (
-                        case.name, case.node, EXIT_WITHIN_S))
-                    continue
-                out = proc.stdout.read().decode(errors="replace")
-                if code == 0:
-                    failures.append("%s (%s): exit status 0" % (case.name, case.node))
-                elif case.expect not in out:
-                    failures.append("%s (%s): message does not name %s: %s" % (
-                        case.name, case.node, case.expect, out.strip()[-300:]))
+                results.append((case, code, proc.stdout.read().decode(errors="replace")))
             running = still
+        return results
+
+    @staticmethod
+    def refusal_failures(results):
+        failures = []
+        for case, code, out in results:
+            reason = startup_failure(out)
+            if code is None:
+                failures.append("%s (%s): still running after %.0f s" % (
+                    case.name, case.node, EXIT_WITHIN_S))
+            elif code == 0:
+                failures.append("%s (%s): exit status 0" % (case.name, case.node))
+            elif case.exact and reason != case.expect:
+                failures.append("%s (%s): reason %r, adcs_sim says %r" % (
+                    case.name, case.node, reason, case.expect))
+            elif case.expect not in out:
+                failures.append("%s (%s): message does not name %s: %s" % (
+                    case.name, case.node, case.expect, out.strip()[-300:]))
+        return failures
+
+    def test_every_node_refuses_every_bad_parameter(self):
+        cases = self.cases()
+        self.assertGreater(len(cases), 100)
+        failures = self.refusal_failures(self.run_cases(cases))
         self.assertEqual(failures, [], "\n".join(failures))
         rospy.loginfo("bad_params: %d cases, every node refused every one", len(cases))
+
+    def test_unknown_keys_and_every_kind_of_error_read_as_adcs_sim_reads_them(self):
+        config_dir = rospy.get_param("/adcs/config_dir")
+        cases = []
+        for node, overrides, message in SAME_MESSAGE:
+            code, sim = adcs_sim_message(config_dir, overrides=overrides)
+            self.assertEqual((code, sim), (1, message), overrides)
+            cases.append(Case("overrides " + overrides.strip(), node, None, message,
+                              overrides=overrides, exact=True))
+        node, key, message = MISSING
+        section, rest = key.split("/", 1)
+        code, sim = adcs_sim_message(
+            config_dir, section_files={section: without(self.config[section], rest)})
+        self.assertEqual((code, sim), (1, message), key)
+        cases.append(Case("missing " + key, node, ("del", key), message, exact=True))
+        # Every simulator node refuses a misspelt override; a flight-software node is not
+        # concerned with the plant's overrides.
+        misspelt = SAME_MESSAGE[0]
+        cases += [Case("misspelt override", n, None, misspelt[2], overrides=misspelt[1],
+                       exact=True) for n in PLANT_NODES + ["mission_monitor"]]
+        failures = self.refusal_failures(self.run_cases(cases, first_index=2000))
+        self.assertEqual(failures, [], "\n".join(failures))
+        # A misspelt top level of an overrides file: adcs_sim reads the whole file; on the
+        # parameter server it is a namespace of its own, which the nodes do not read.
+        code, sim = adcs_sim_message(config_dir, overrides="plnt: {spacecraft: {mass_kg: 8.4}}\n")
+        self.assertEqual((code, sim), (1, "plnt/spacecraft/mass_kg" + UNKNOWN
+                                       % "plant/spacecraft/mass_kg"))
+
+    def test_adcs_launch_stops_on_a_misspelt_override_in_every_layout(self):
+        _, overrides, message = SAME_MESSAGE[0]
+        launcher = os.path.join(roslib.packages.get_pkg_dir("cubesat_adcs"), "scripts",
+                                "adcs_launch")
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+            f.write(overrides)
+            f.flush()
+            for layout in ([], ["one_process:=true"], ["in_process:=true"]):
+                run = subprocess.run(
+                    [sys.executable, launcher, "--timeout", "150", "mission.launch",
+                     "overrides:=" + f.name, "duration:=10"] + layout,
+                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                    timeout=300)
+                out = ANSI.sub("", run.stdout.decode(errors="replace")).strip()
+                last = out.splitlines()[-1] if out else ""
+                self.assertEqual(run.returncode, 1, "%s: %s" % (layout, out[-800:]))
+                self.assertTrue(last.startswith("adcs_launch: FAILED: ") and
+                                last.endswith(": " + message), "%s: %s" % (layout, last))
 
     def test_control_intact_configuration_keeps_each_node_running(self):
         procs = [(n, self.start(1000 + i, Case("control", n, None, ""))) for i, n in
