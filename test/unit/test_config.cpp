@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -380,6 +381,24 @@ TEST(UnknownKeys, AKeyNoLoaderReadsIsNamedWithTheClosestKnownKey) {
   const std::string none = configErrorOf([&] { requireKnownKeys(shippedConfig()); });
   EXPECT_TRUE(contains(none, "actuators/jets/isp_s: unknown key;")) << none;
   EXPECT_TRUE(contains(none, "more unknown keys")) << none;
+}
+
+TEST(UnknownKeys, ViewsRecordIntoTheirConfigurationAndCopiesApart) {
+  MapParamSource config;
+  config.set("a/b", 1.0);
+  config.set("plant/a/c", 2.0);
+  {
+    const MapParamSource plant = sideView(config, ConfigSide::kPlant);
+    EXPECT_EQ(ParamReader(plant, "a").number("c"), 2.0);
+  }
+  EXPECT_EQ(config.knownKeys(), (std::set<std::string>{"a/c", "plant/a/c"}));
+  MapParamSource copy = config;
+  EXPECT_EQ(ParamReader(copy, "a").number("b"), 1.0);
+  EXPECT_EQ(copy.knownKeys().count("a/b"), 1u);
+  EXPECT_EQ(config.knownKeys().count("a/b"), 0u);
+  EXPECT_EQ(configErrorOf([&] { requireKnownKeys(config); }),
+            "a/b: unknown key (did you mean a/c?)");
+  EXPECT_NO_THROW(requireKnownKeys(copy));
 }
 
 TEST(UnknownKeys, ATypoInAFileStopsTheLoad) {

@@ -78,7 +78,14 @@ MapParamSource::MapParamSource(const MapParamSource& other)
       base_(other.base_),
       origin_(other.origin_),
       view_side_(other.view_side_),
-      reads_(other.reads_ ? std::make_shared<Reads>(*other.reads_) : nullptr) {}
+      reads_(other.reads_ ? std::make_shared<Reads>(*other.reads_) : std::make_shared<Reads>()) {}
+
+MapParamSource::Reads::Reads(const Reads& other) {
+  const std::lock_guard<std::mutex> lock(other.mutex);
+  direct = other.direct;
+  plant = other.plant;
+  onboard = other.onboard;
+}
 
 MapParamSource& MapParamSource::operator=(const MapParamSource& other) {
   if (this != &other) *this = MapParamSource(other);
@@ -86,7 +93,8 @@ MapParamSource& MapParamSource::operator=(const MapParamSource& other) {
 }
 
 void MapParamSource::noteRead(const std::string& key) const {
-  if (!reads_) reads_ = std::make_shared<Reads>();
+  if (!reads_) return;
+  const std::lock_guard<std::mutex> lock(reads_->mutex);
   if (!view_side_) {
     reads_->direct.insert(key);
   } else if (*view_side_ == ConfigSide::kPlant) {
@@ -98,6 +106,7 @@ void MapParamSource::noteRead(const std::string& key) const {
 
 std::set<std::string> MapParamSource::knownKeys() const {
   if (!reads_) return {};
+  const std::lock_guard<std::mutex> lock(reads_->mutex);
   std::set<std::string> known = reads_->direct;
   for (const auto* side : {&reads_->plant, &reads_->onboard}) {
     const std::string prefix =
@@ -229,7 +238,6 @@ const char* configSideName(ConfigSide side) {
 MapParamSource sideView(const MapParamSource& all, ConfigSide side) {
   const std::string own = configSideName(side);
   MapParamSource view(all.baseDirectory());
-  if (!all.reads_) all.reads_ = std::make_shared<MapParamSource::Reads>();
   view.reads_ = all.reads_;
   view.view_side_ = side;
   for (const auto& [key, value] : all.values_) {

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -30,6 +31,7 @@ class MapParamSource : public ParamSource {
   using Value = std::variant<double, bool, std::string, std::vector<double>, std::vector<std::string>>;
 
   explicit MapParamSource(std::string base_directory = ".") : base_(std::move(base_directory)) {}
+  /// A copy starts with a copy of the keys read so far and records apart from the original.
   MapParamSource(const MapParamSource& other);
   MapParamSource& operator=(const MapParamSource& other);
   MapParamSource(MapParamSource&&) = default;
@@ -59,7 +61,13 @@ class MapParamSource : public ParamSource {
 
  private:
   friend MapParamSource sideView(const MapParamSource& all, ConfigSide side);
+  // The keys asked for, per side; guarded, as a const configuration may be read from several
+  // threads.
   struct Reads {
+    Reads() = default;
+    Reads(const Reads& other);
+    Reads& operator=(const Reads&) = delete;
+    mutable std::mutex mutex;
     std::set<std::string> direct, plant, onboard;
   };
 
@@ -70,7 +78,8 @@ class MapParamSource : public ParamSource {
   std::map<std::string, std::string> origin_;  ///< key -> where it was written (overrides)
   /// The side of a view (sideView), whose reads go to the configuration it was made from.
   std::optional<ConfigSide> view_side_;
-  mutable std::shared_ptr<Reads> reads_;  ///< created on the first read; shared with views
+  /// Shared with the views; null only in a moved-from configuration, which records nothing.
+  std::shared_ptr<Reads> reads_ = std::make_shared<Reads>();
 };
 
 const char* configSideName(ConfigSide side);  ///< "plant" | "onboard"
