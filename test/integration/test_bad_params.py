@@ -9,16 +9,16 @@ when numeric, non-finite, each with one of the nodes that read it in turn: the s
 nodes read the plant's view (mission ... sensors), the flight-software nodes the on-board
 view (the epoch and tick of mission, orbit, the Sun keys of environment, spacecraft,
 actuators, sensors, estimator, control, allocation). The curated cases add signs, ranges and
-types. Control cases start each node with the intact copy, and simulator nodes with a broken
-flight-software key they never read, and expect them to keep running, so the harness cannot
-pass vacuously.
+types. Control cases start each node with the intact copy, simulator nodes with a broken
+flight-software key they never read and a flight-software node with a misspelt plant override,
+and expect them to keep running, so the harness cannot pass vacuously.
 
 Strict configuration: an unknown key or a misspelt override (an overrides file loaded as
 roslaunch loads it) stops the nodes that own it, and one mistake of each kind (unknown, NaN,
 wrong type, out of range, missing, bad list) gives the node exactly adcs_sim's message for the
-same mistake. adcs_launch, in both layouts, exits non-zero with that message on its last line."""
+same mistake (adcs_propagate and adcs_env refuse it too). adcs_launch, in all three layouts,
+exits non-zero with that message on its last line."""
 import copy
-import math
 import os
 import re
 import shutil
@@ -29,7 +29,6 @@ import time
 import unittest
 
 import roslib.packages
-import rosgraph
 import rosparam  # noqa: F401 (yaml's rosparam constructors, as roslaunch loads files)
 import rospy
 import rostest
@@ -140,9 +139,15 @@ def startup_failure(output):
     return None
 
 
-def adcs_sim_message(config_dir, overrides=None, section_files=None):
-    """adcs_sim's exit status and error on a copy of config_dir with an overrides file or
-    some sections rewritten ({section: tree})."""
+# Each tool that loads a configuration: (command, flags) of a short run.
+TOOLS = {"adcs_sim": ([], ["--duration", "1", "--quiet"]),
+         "adcs_propagate": ([], ["--duration", "1", "--out", os.devnull]),
+         "adcs_env": (["gmst", "2024-09-22T12:44:00"], [])}
+
+
+def tool_message(config_dir, overrides=None, section_files=None, tool="adcs_sim"):
+    """A tool's exit status and first "<tool>: " line of stderr (its error when it fails) on
+    a copy of config_dir with an overrides file or some sections rewritten ({section: tree})."""
     scratch = tempfile.mkdtemp(prefix="adcs_bad_params_")
     try:
         shutil.copytree(config_dir, scratch, dirs_exist_ok=True)
@@ -152,14 +157,15 @@ def adcs_sim_message(config_dir, overrides=None, section_files=None):
         for section, tree in (section_files or {}).items():
             with open(os.path.join(scratch, section + ".yaml"), "w") as f:
                 yaml.safe_dump({section: tree}, f)
-        run = subprocess.run([executable("adcs_sim", suffix=""), "--config", scratch,
-                              "--duration", "1", "--quiet"], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, timeout=120)
+        command, flags = TOOLS[tool]
+        run = subprocess.run([executable(tool, suffix="")] + command + ["--config", scratch]
+                             + flags, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+    prefix = tool + ": "
     lines = [ln for ln in run.stderr.decode(errors="replace").splitlines()
-             if ln.startswith("adcs_sim: ")]
-    return run.returncode, lines[0][len("adcs_sim: "):] if lines else None
+             if ln.startswith(prefix)]
+    return run.returncode, lines[0][len(prefix):] if lines else None
 
 
 class Case:
@@ -317,13 +323,13 @@ class BadParameters(unittest.TestCase):
         config_dir = rospy.get_param("/adcs/config_dir")
         cases = []
         for node, overrides, message in SAME_MESSAGE:
-            code, sim = adcs_sim_message(config_dir, overrides=overrides)
+            code, sim = tool_message(config_dir, overrides=overrides)
             self.assertEqual((code, sim), (1, message), overrides)
             cases.append(Case("overrides " + overrides.strip(), node, None, message,
                               overrides=overrides, exact=True))
         node, key, message = MISSING
         section, rest = key.split("/", 1)
-        code, sim = adcs_sim_message(
+        code, sim = tool_message(
             config_dir, section_files={section: without(self.config[section], rest)})
         self.assertEqual((code, sim), (1, message), key)
         cases.append(Case("missing " + key, node, ("del", key), message, exact=True))
@@ -336,9 +342,14 @@ class BadParameters(unittest.TestCase):
         self.assertEqual(failures, [], "\n".join(failures))
         # A misspelt top level of an overrides file: adcs_sim reads the whole file; on the
         # parameter server it is a namespace of its own, which the nodes do not read.
-        code, sim = adcs_sim_message(config_dir, overrides="plnt: {spacecraft: {mass_kg: 8.4}}\n")
+        code, sim = tool_message(config_dir, overrides="plnt: {spacecraft: {mass_kg: 8.4}}\n")
         self.assertEqual((code, sim), (1, "plnt/spacecraft/mass_kg" + UNKNOWN
                                        % "plant/spacecraft/mass_kg"))
+        # The other tools check the configuration as adcs_sim does, and run on the intact one.
+        for tool in ("adcs_propagate", "adcs_env"):
+            self.assertEqual(tool_message(config_dir, overrides=SAME_MESSAGE[0][1],
+                                              tool=tool), (1, SAME_MESSAGE[0][2]), tool)
+            self.assertEqual(tool_message(config_dir, tool=tool)[0], 0, tool)
 
     def test_adcs_launch_stops_on_a_misspelt_override_in_every_layout(self):
         _, overrides, message = SAME_MESSAGE[0]
@@ -368,6 +379,9 @@ class BadParameters(unittest.TestCase):
                                       ("star_tracker", "allocation/desaturation_tau_s")]):
             procs.append((n + " with a broken " + key,
                           self.start(1100 + i, Case("ignored", n, ("set", key, float("nan")), ""))))
+        # Nor does the flight software own the plant's overrides (the simulator refuses them).
+        procs.append(("allocator with a misspelt plant override", self.start(1200, Case(
+            "ignored", "allocator", None, "", overrides=SAME_MESSAGE[0][1]))))
         time.sleep(5.0)
         try:
             for n, p in procs:
