@@ -9,8 +9,10 @@
 
 namespace adcs {
 
-/// Parse one YAML file and add its leaves (keys joined with '/') to `out`. Throws
-/// ConfigError naming the file (and line) on a syntax error or an unsupported value type.
+/// Parse one YAML file and add its leaves (keys joined with '/') to `out`, plain scalars typed
+/// the YAML 1.1 way as rosparam (PyYAML) types them, so the graph reads the same values:
+/// ".nan" is a NaN, "1e-3" text, "yes" true. Throws ConfigError naming the file (and line) on a
+/// syntax error or an unsupported value type.
 void loadYamlFile(const std::string& path, MapParamSource& out);
 
 /// Every *.yaml file in `dir` (sorted by name), base directory `dir`. Throws ConfigError
