@@ -27,8 +27,11 @@ build: setup
 	fi
 	@echo "build: ok"
 
+# make passes SIGTERM on to a recipe but not SIGINT or SIGHUP, and nothing when it is killed:
+# run_default watches make (ADCS_WATCH_PID) and dies with it (pdeathsig), so any of these stops
+# the mission cleanly (scripts/run_default, "Stopping").
 run: build
-	@$(ROOT)/scripts/run_default
+	@ADCS_WATCH_PID=$$PPID setpriv --pdeathsig TERM $(ROOT)/scripts/run_default
 
 # The default Monte Carlo campaign (config/campaigns/default.yaml): RUNS dispersed missions in
 # CAMPAIGN_DIR on a local process pool (WORKERS), then its report. A new run of the target
