@@ -2,9 +2,11 @@
   <!-- The whole mission: simulator and flight software, lockstep on the truth's /clock.
        `adcs_launch mission.launch ...` runs it with a private master, ends it quietly when the
        mission ends and exits with the mission's status (plain roslaunch always exits 0). -->
+  <!-- An optional argument has a non-empty default (none, config): roslaunch's argument list
+       (its ros-args option, roslaunch/arg_dump.py) shows one with an empty default as required. -->
   <arg name="actuators" default="wheels_and_jets" doc="jets | wheels_and_jets"/>
   <arg name="config_dir" default="$(eval optenv('ADCS_CONFIG_DIR', find('cubesat_adcs') + '/config'))" doc="configuration directory (default: the environment variable ADCS_CONFIG_DIR, else the package's config/)"/>
-  <arg name="overrides" default="" doc="YAML file of parameter overrides, loaded after config_dir's files"/>
+  <arg name="overrides" default="none" doc="YAML file of parameter overrides, loaded after config_dir's files; none: no overrides"/>
   <arg name="duration" default="0" doc="simulated time [s]; 0: detumbling plus two orbits"/>
   <arg name="seed" default="1" doc="run seed"/>
   <arg name="realtime_factor" default="0" doc="0: lockstep, as fast as the graph allows; r > 0: paced to r x wall clock"/>
@@ -18,10 +20,10 @@
   <arg name="end_on_completion" default="true" doc="truth_dynamics ends the ROS graph when the mission ends (adcs_launch sets false and ends the launch itself)"/>
   <arg name="required" default="true" doc="end the launch when a node dies or the mission ends"/>
   <arg name="monitor" default="true" doc="progress lines, transitions and the end-of-mission summary"/>
-  <arg name="estimator" default="" doc="mekf | wahba (empty: estimator/type of the configuration, mekf)"/>
+  <arg name="estimator" default="config" doc="mekf | wahba | config (estimator/type of the configuration, mekf)"/>
   <arg name="faults" default="[]" doc="injected faults as in config mission/faults, e.g. &quot;[star_tracker_blackout start=3000 duration=600]&quot;"/>
   <arg name="respawn" default="false" doc="restart flight-software processes that die (standalone only)"/>
-  <arg name="summary_file" default="" doc="the monitor also writes its summary to this file"/>
+  <arg name="summary_file" default="none" doc="the monitor also writes its summary to this file; none: no file"/>
   <arg name="required_nodes" default="$(eval '[gyro, star_tracker, estimator, mode_manager, allocator' + (', mission_monitor' if arg('monitor') else '') + (', mission_recorder' if arg('record') else '') + ']')"
        doc="nodes the truth waits for before the first tick"/>
 

@@ -3,8 +3,10 @@
        rviz/mission.rviz (fixed frame lvlh, camera on the spacecraft). Included by
        mission.launch when rviz:=true; alone, it attaches to a running mission (it needs the
        mission's parameters from config.launch and /use_sim_time). -->
+  <!-- An optional argument has a non-empty default (none, config): roslaunch's argument list
+       (its ros-args option, roslaunch/arg_dump.py) shows one with an empty default as required. -->
   <arg name="config" default="$(find cubesat_adcs)/rviz/mission.rviz" doc="rviz display config"/>
-  <arg name="rviz_args" default="" doc="extra rviz command-line arguments"/>
+  <arg name="rviz_args" default="none" doc="extra rviz command-line arguments; none: no extra arguments"/>
 
   <node pkg="cubesat_adcs" type="viz_markers" name="viz_markers">
     <!-- [Hz] marker updates per WALL second (the sim runs up to ~100x real time) -->
@@ -58,6 +60,6 @@
        on stderr. No parameter or environment variable skips the lookup, so rviz's stderr
        passes through sed, which drops exactly that pair of lines (exec: the node's process is
        still rviz itself, roslaunch signals it directly). -->
-  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config) $(arg rviz_args)"
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config) $(eval '' if arg('rviz_args') in ('', 'none') else arg('rviz_args'))"
         launch-prefix="bash -c 'exec &quot;$0&quot; &quot;$@&quot; 2&gt; &gt;(exec sed -u -e &quot;/^\[rospack\] Error: no such package media_export$/{N;/\n\[librospack\]: error while executing command$/d}&quot; &gt;&amp;2)'"/>
 </launch>

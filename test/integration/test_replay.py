@@ -25,12 +25,13 @@ class Replay(unittest.TestCase):
         cls.bag, cls.record = record_mission(cls.dir, "duration:=%g" % DURATION_S, "monitor:=false",
                                              "record_profile:=full",
                                              timeout_s=600)
-        # Replay on a fresh master; this test process listens to replay/attitude there.
+        # Replay through adcs_launch (as the README shows) on a fresh master at a known port;
+        # this test process listens to replay/attitude there.
         port = free_port()
         os.environ.update(ros_env(port, log))
         replay = subprocess.Popen(
-            ["roslaunch", "-p", str(port), "--no-summary", os.path.join(ROOT, "launch", "replay.launch"),
-             "bag:=" + cls.bag, "rate:=10"],
+            ["/usr/bin/python3", os.path.join(ROOT, "scripts", "adcs_launch"), "--port", str(port),
+             "replay.launch", "bag:=" + cls.bag, "rate:=10"],
             env=ros_env(port, log), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT)
         import rospy
@@ -57,6 +58,15 @@ class Replay(unittest.TestCase):
 
     def test_recording_worked(self):
         self.assertEqual(self.record.returncode, 0, self.record.stdout.decode()[-3000:])
+
+    def test_replay_ends_without_error_lines(self):
+        text = self.replay_output.decode(errors="replace")
+        self.assertEqual(self.replay_code, 0, text[-3000:])
+        errors = [l for l in text.splitlines() if "[ERROR]" in l or "REQUIRED process" in l
+                  or "has died" in l]
+        self.assertEqual(errors, [], text[-3000:])
+        self.assertEqual(text.splitlines()[-1],
+                         "adcs_launch: replay complete: the player has played the bag")
 
     def test_replayed_estimate_equals_the_recorded_one(self):
         self.assertEqual(self.replay_code, 0, self.replay_output.decode()[-3000:])
