@@ -180,6 +180,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_nosetests(test/integration/test_replay.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The README's hardware-in-the-loop recipe: sim.launch and fsw.launch on one master.
   catkin_add_nosetests(test/integration/test_hil_split.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  # Clean stops: SIGINT / SIGTERM to adcs_launch and to `make run`, make killed; attaching and
+  # the master's URI file; every short shell block of README.md as printed.
+  catkin_add_nosetests(test/integration/test_signals.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  catkin_add_nosetests(test/integration/test_attach.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  catkin_add_nosetests(test/integration/test_readme_blocks.py
+    DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_sim adcs_env adcs_propagate)
   # rviz with the mission config under xvfb (software GL): it stays up, loads the config
   # without errors, and renders a non-blank view.
   catkin_run_tests_target(integration rviz_screenshot rviz_screenshot.xml
