@@ -58,30 +58,29 @@ class Attach(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(run_dir, "ros_master_uri")))
 
     def test_uri_file_only_while_the_master_answers(self):
-        """The flight software attaches first and waits; the simulator then starts the master
-        on that port. Each URI file, whenever seen, names a master that answers; both are gone
-        at the end, and a late attach is refused."""
+        # The flight software attaches first and waits; the simulator then starts the master
+        # on that port. Neither URI file exists before the master answers, both are gone at
+        # the end, and a late attach is refused.
         uri = "http://127.0.0.1:%d" % self.port
         sim_dir, fsw_dir = os.path.join(self.dir, "sim"), os.path.join(self.dir, "fsw")
         out = {name: open(os.path.join(self.dir, name + ".txt"), "w") for name in ("sim", "fsw")}
-        fsw = subprocess.Popen(["/usr/bin/python3", LAUNCH, "--attach", "--attach-timeout", "300",
-                                "--run-dir", fsw_dir, "fsw.launch"], env=self.env,
-                               stdin=subprocess.DEVNULL, stdout=out["fsw"], stderr=subprocess.STDOUT)
+        fsw = self.launch(out["fsw"], "--attach", "--attach-timeout", "300", "--run-dir",
+                          fsw_dir, "fsw.launch")
         deadline = time.monotonic() + 60
         while "waiting up to 300 s" not in self.read("fsw"):
             self.assertLess(time.monotonic(), deadline, self.read("fsw"))
             time.sleep(0.1)
         self.assertFalse(os.path.exists(os.path.join(fsw_dir, "ros_master_uri")))
-        sim = subprocess.Popen(["/usr/bin/python3", LAUNCH, "--port", str(self.port), "--run-dir",
-                                sim_dir, "sim.launch", "duration:=200"], env=self.env,
-                               stdin=subprocess.DEVNULL, stdout=out["sim"], stderr=subprocess.STDOUT)
+        sim = self.launch(out["sim"], "--port", str(self.port), "--run-dir", sim_dir,
+                          "sim.launch", "duration:=200")
         # The simulator's file names its own master: it must answer whenever the file is
         # there. The flight software's names a master it does not own: it must answer when
         # the file appears.
         seen = set()
         while sim.poll() is None or fsw.poll() is None:
             for d in (sim_dir, fsw_dir):
-                if os.path.exists(os.path.join(d, "ros_master_uri")) and (d == sim_dir or d not in seen):
+                there = os.path.exists(os.path.join(d, "ros_master_uri"))
+                if there and (d == sim_dir or d not in seen):
                     self.assertTrue(master_answers(uri), "%s/ros_master_uri without a master" % d)
                     seen.add(d)
             time.sleep(0.05)
@@ -96,6 +95,10 @@ class Attach(unittest.TestCase):
         self.assertEqual(code, 1)
         self.assertIn("ros_env: --attach needs the run directory of a running mission", err)
 
+    def launch(self, out, *argv):
+        return subprocess.Popen(["/usr/bin/python3", LAUNCH] + list(argv), env=self.env,
+                                stdin=subprocess.DEVNULL, stdout=out, stderr=subprocess.STDOUT)
+
     def read(self, name):
         with open(os.path.join(self.dir, name + ".txt")) as f:
             return f.read()
@@ -105,8 +108,8 @@ class Attach(unittest.TestCase):
             f.write("http://127.0.0.1:%d\n" % self.port)
         env = dict(self.env)
         env.pop("ROS_MASTER_URI")
-        code, out, err = bash('source scripts/ros_env --attach %s; echo "rc=$? uri=${ROS_MASTER_URI-unset}"'
-                              % self.dir, env)
+        code, out, err = bash('source scripts/ros_env --attach %s; '
+                              'echo "rc=$? uri=${ROS_MASTER_URI-unset}"' % self.dir, env)
         self.assertIn("ros_env: --attach: no ROS master answers at http://127.0.0.1:%d" % self.port,
                       err)
         self.assertEqual(out.strip(), "rc=1 uri=unset")

@@ -82,7 +82,8 @@ class Plan:
             self._sort(b)
         for name, group in self.groups.items():
             if group["background"] is None:
-                self.errors.append("alongside %s: no block is marked 'background %s'" % (name, name))
+                self.errors.append("alongside %s: no block is marked 'background %s'"
+                                   % (name, name))
 
     def _sort(self, b):
         m = b.marker

@@ -142,7 +142,8 @@ class AdcsLaunchStops(StopCase):
         self.assertEqual(text.splitlines()[-1], "adcs_launch: STOPPED by %s before the mission "
                          "ended" % signal.Signals(sig).name)
         self.assert_clean_end(bag, uri)
-        print("adcs_launch %s: exit %d after %.1f s" % (signal.Signals(sig).name, p.returncode, took))
+        print("adcs_launch %s: exit %d after %.1f s"
+              % (signal.Signals(sig).name, p.returncode, took))
 
     def test_sigint_standalone(self):
         self.run_and_stop(signal.SIGINT)
