@@ -20,7 +20,7 @@ import rosbag
 from adcs_analysis.launching import ROOT, ros_env
 
 STOP_LIMIT_S = 10.0
-START_TIMEOUT_S = 180.0  # until the mission records, on a loaded machine
+START_TIMEOUT_S = 180.0  # until the mission ticks, on a loaded machine
 LONG = "duration:=100000"  # never ends on its own during a test
 
 
@@ -68,9 +68,20 @@ def wait_until(condition, timeout_s, what, poll_s=0.1):
         time.sleep(poll_s)
 
 
-def recording(bag_glob):
-    """True once a bag matching bag_glob holds more than 100 kB (the ticks are running)."""
-    return any(os.path.getsize(p) > 100000 for p in glob.glob(bag_glob) if os.path.isfile(p))
+def wait_for_ticks(uri_glob, env, timeout_s):
+    """Waits until the run's master is up (its URI file) and the truth ticks (the latched
+    sim/mission_status says RUNNING, not WAITING)."""
+    deadline = time.monotonic() + timeout_s
+    wait_until(lambda: glob.glob(uri_glob), timeout_s, "the master's URI file (%s)" % uri_glob)
+    with open(glob.glob(uri_glob)[0]) as f:
+        env = dict(env, ROS_MASTER_URI=f.read().strip())
+    state = ""
+    while state.split()[:1] != ["1"]:
+        if time.monotonic() > deadline:
+            raise AssertionError("sim/mission_status is not RUNNING: %s" % state)
+        state = subprocess.run(["rostopic", "echo", "-n", "1", "/sim/mission_status/state"],
+                               env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, timeout=timeout_s).stdout.decode()
 
 
 class StopCase(unittest.TestCase):
@@ -100,11 +111,10 @@ class StopCase(unittest.TestCase):
         with open(self.out, errors="replace") as f:
             return f.read()
 
-    def stop(self, process, send, uri_glob, bag_glob):
-        """Waits until the mission records, calls send(); returns the seconds until the top
+    def stop(self, process, send, uri_glob):
+        """Waits until the mission ticks, calls send(); returns the seconds until the top
         process ended."""
-        wait_until(lambda: glob.glob(uri_glob) and recording(bag_glob), START_TIMEOUT_S,
-                   "the mission to record (%s)" % bag_glob)
+        wait_for_ticks(uri_glob, self.env, START_TIMEOUT_S)
         self.assertIsNone(process.poll(), self.output()[-3000:])
         self.tree = descendants(process.pid)
         t0 = time.monotonic()
@@ -135,7 +145,7 @@ class AdcsLaunchStops(StopCase):
         p = self.start(["/usr/bin/python3", os.path.join(ROOT, "scripts", "adcs_launch"),
                         "--run-dir", os.path.dirname(uri), "mission.launch", LONG,
                         "record:=true", "bag:=" + bag] + list(layout))
-        took = self.stop(p, lambda: p.send_signal(sig), uri, bag)
+        took = self.stop(p, lambda: p.send_signal(sig), uri)
         text = self.output()
         self.assertEqual(p.returncode, 128 + sig, text[-3000:])
         self.assertLess(took, STOP_LIMIT_S, text[-3000:])
@@ -161,7 +171,7 @@ class MakeRunStops(StopCase):
         p = self.start(["make", "-s", "-C", ROOT, "-o", "build", "-o", "setup", "run"])
         bag = os.path.join(runs, "*", "wheels_and_jets.bag")
         uri = os.path.join(runs, "*", "ros_master_uri")
-        took = self.stop(p, lambda: send(p), uri, bag)
+        took = self.stop(p, lambda: send(p), uri)
         t0 = time.monotonic()
         self.assert_clean_end(bag, uri)
         took += time.monotonic() - t0
