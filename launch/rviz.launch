@@ -60,6 +60,6 @@
        on stderr. No parameter or environment variable skips the lookup, so rviz's stderr
        passes through sed, which drops exactly that pair of lines (exec: the node's process is
        still rviz itself, roslaunch signals it directly). -->
-  <node pkg="rviz" type="rviz" name="rviz" args="-d $(arg config) $(eval '' if arg('rviz_args') in ('', 'none') else arg('rviz_args'))"
+  <node pkg="rviz" type="rviz" name="rviz" args="$(eval '-d ' + arg('config') + ('' if arg('rviz_args') in ('', 'none') else ' ' + arg('rviz_args')))"
         launch-prefix="bash -c 'exec &quot;$0&quot; &quot;$@&quot; 2&gt; &gt;(exec sed -u -e &quot;/^\[rospack\] Error: no such package media_export$/{N;/\n\[librospack\]: error while executing command$/d}&quot; &gt;&amp;2)'"/>
 </launch>

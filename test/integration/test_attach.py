@@ -114,17 +114,19 @@ class Attach(unittest.TestCase):
                       err)
         self.assertEqual(out.strip(), "rc=1 uri=unset")
 
-    def test_ros_env_keeps_an_exported_master_uri(self):
+    def test_ros_env_keeps_an_exported_master_uri_unless_private(self):
         env = dict(self.env, ROS_MASTER_URI="http://10.1.2.3:4567")
         code, out, err = bash('source scripts/ros_env; echo "$ROS_MASTER_URI $ADCS_PORT"', env)
         self.assertEqual((code, out.strip()), (0, "http://10.1.2.3:4567 4567"), err)
         self.assertIn("ros_env: keeping ROS_MASTER_URI=http://10.1.2.3:4567 from your environment",
                       err)
-        env.pop("ROS_MASTER_URI")
-        code, out, err = bash('source scripts/ros_env; echo "$ROS_MASTER_URI $ADCS_PORT"', env)
-        uri, port = out.split()
-        self.assertEqual((code, uri), (0, "http://127.0.0.1:" + port), err)
-        self.assertNotEqual(port, "11311")
+        for option, env in (("--private", env), ("", dict(env, ROS_MASTER_URI=""))):
+            code, out, err = bash('source scripts/ros_env %s; echo "$ROS_MASTER_URI $ADCS_PORT"'
+                                  % option, env)
+            uri, port = out.split()
+            self.assertEqual((code, uri), (0, "http://127.0.0.1:" + port), option + err)
+            self.assertNotEqual(port, "11311")
+            self.assertNotIn("keeping", err)
 
     def test_rviz_without_a_display_is_refused_before_anything_starts(self):
         env = dict(self.env, RVIZ="1", RUNS_DIR=os.path.join(self.dir, "runs"))

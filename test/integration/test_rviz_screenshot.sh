@@ -144,7 +144,7 @@ done
 
 set +u  # the catkin setup scripts use unset variables
 # shellcheck disable=SC1091
-source "$ROOT/scripts/ros_env" || fail "cannot source $ROOT/scripts/ros_env"
+source "$ROOT/scripts/ros_env" --private || fail "cannot source $ROOT/scripts/ros_env"
 set -u
 export ROS_LOG_DIR="$TMP/ros_log" LIBGL_ALWAYS_SOFTWARE=1
 
