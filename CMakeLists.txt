@@ -69,7 +69,8 @@ target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 # ParamSource and the graph's names (names.h; the recorder's plan of topics per bag profile).
 # Tested without a master (test_msg_conversions).
 add_library(adcs_bridge
-  src/bridge/msg_conversions.cpp src/bridge/record_plan.cpp src/bridge/ros_param_source.cpp
+  src/bridge/mission_bag.cpp src/bridge/msg_conversions.cpp src/bridge/record_plan.cpp
+  src/bridge/ros_param_source.cpp
   src/bridge/tick_clock.cpp)
 target_link_libraries(adcs_bridge PUBLIC adcs_mission ${catkin_LIBRARIES})
 add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})

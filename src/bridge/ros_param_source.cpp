@@ -1,9 +1,12 @@
 #include "cubesat_adcs/bridge/ros_param_source.h"
 
 #include <algorithm>
+#include <array>
 #include <optional>
 
 #include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/core/fsw/onboard_config.h"
+#include "cubesat_adcs/core/plant/plant_config.h"
 
 namespace adcs {
 
@@ -90,6 +93,43 @@ MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboar
     ns.emplace_back(configSideName(ConfigSide::kOnboard));
   }
   return RosParamSource(nh, ns, dir);
+}
+
+namespace {
+// The private parameters of the node named "estimator" (NodeBase's ~stale_after_s and its own
+// ~command_wait_ticks): its private namespace <ns>/estimator is also the configuration namespace
+// estimator, so they sit among the configuration's leaves without being configuration keys.
+constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
+                                                                "command_wait_ticks"};
+
+}  // namespace
+
+void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
+                          const MapParamSource& params) {
+  std::vector<std::string> subtrees;
+  MapParamSource config = params;
+  if (reach == NodeConfigReach::kFlightSoftware) {
+    subtrees.emplace_back(configSideName(ConfigSide::kOnboard));
+    const auto& plant = names::kPlantNamespaces;
+    for (const char* ns : names::kOnboardNamespaces) {
+      if (std::find(plant.begin(), plant.end(), std::string(ns)) == plant.end()) {
+        subtrees.emplace_back(ns);
+      }
+    }
+  } else if (reach == NodeConfigReach::kSimulator) {
+    try {
+      MapParamSource all = loadSideParams(nh, true, true);
+      loadPlantConfig(all);
+      loadOnboardConfig(all);
+      config = std::move(all);
+    } catch (const std::exception&) {
+      subtrees.emplace_back(configSideName(ConfigSide::kPlant));
+    }
+  }
+  for (const char* p : kEstimatorPrivateParams) {
+    config.erase(std::string(names::kEstimator) + "/" + p);
+  }
+  requireKnownKeys(config, subtrees);
 }
 
 }  // namespace adcs

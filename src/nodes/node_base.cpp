@@ -2,8 +2,6 @@
 
 #include <std_msgs/String.h>
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <map>
 
@@ -15,51 +13,6 @@ namespace adcs::nodes {
 double wallNow_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-
-namespace {
-
-// The private parameters of the node named "estimator" (NodeBase's ~stale_after_s and its own
-// ~command_wait_ticks): its private namespace <ns>/estimator is also the configuration namespace
-// estimator, so they sit among the configuration's leaves without being configuration keys.
-constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
-                                                                "command_wait_ticks"};
-
-// Refuses the configuration keys no loader reads (an unknown key, a misspelt override) with the
-// message adcs_sim gives (requireKnownKeys after both loaders). A flight-software node checks what
-// only the flight software reads: its overrides (onboard/...) and its own sections (estimator,
-// control, allocation), as on a separate computer. Simulator and ground nodes see the whole
-// configuration and check all of it; a simulator node loads the flight software's view for this,
-// and when that view does not load (the flight-software nodes report why) it checks only its own
-// overrides (plant/...). `params` is the node's configuration with its loaders' reads.
-void requireKnownConfigKeys(const ros::NodeHandle& nh, NodeSide side,
-                            const MapParamSource& params) {
-  std::vector<std::string> subtrees;
-  MapParamSource config = params;
-  if (side == NodeSide::kOnboard) {
-    subtrees.emplace_back(configSideName(ConfigSide::kOnboard));
-    const auto& plant = names::kPlantNamespaces;
-    for (const char* ns : names::kOnboardNamespaces) {
-      if (std::find(plant.begin(), plant.end(), std::string(ns)) == plant.end()) {
-        subtrees.emplace_back(ns);
-      }
-    }
-  } else if (side == NodeSide::kPlant) {
-    try {
-      MapParamSource all = loadSideParams(nh, true, true);
-      loadPlantConfig(all);
-      loadOnboardConfig(all);
-      config = std::move(all);
-    } catch (const std::exception&) {
-      subtrees.emplace_back(configSideName(ConfigSide::kPlant));
-    }
-  }
-  for (const char* p : kEstimatorPrivateParams) {
-    config.erase(std::string(names::kEstimator) + "/" + p);
-  }
-  requireKnownKeys(config, subtrees);
-}
-
-}  // namespace
 
 std::map<std::string, NodeFactory>& nodeFactories() {
   static std::map<std::string, NodeFactory> factories;
@@ -91,7 +44,11 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
   params_ = loadSideParams(nh_, side != NodeSide::kOnboard, side != NodeSide::kPlant);
   if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
   if (side != NodeSide::kPlant) onboard_ = loadOnboardConfig(params_);
-  requireKnownConfigKeys(nh_, side, params_);
+  requireKnownNodeKeys(nh_,
+                       side == NodeSide::kOnboard ? NodeConfigReach::kFlightSoftware
+                       : side == NodeSide::kPlant ? NodeConfigReach::kSimulator
+                                                  : NodeConfigReach::kGround,
+                       params_);
   const std::string epoch = plant_ ? plant_->mission.epoch_utc : onboard_->epoch_utc;
   const double dt = plant_ ? plant_->mission.control_period_s : onboard_->control_period_s;
   clock_.emplace(MissionClock::fromIso8601(epoch).epochUnixSeconds(), dt);
@@ -123,8 +80,7 @@ std::string NodeBase::trustedPublisher(const std::string& topic) const {
   return ros::names::resolve(publisher);
 }
 
-void publishTf(const ros::Publisher& pub,
-               std::vector<geometry_msgs::TransformStamped> transforms) {
+void publishTf(const ros::Publisher& pub, std::vector<geometry_msgs::TransformStamped> transforms) {
   tf2_msgs::TFMessage m;
   m.transforms = std::move(transforms);
   publishShared(pub, std::move(m));

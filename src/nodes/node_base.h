@@ -148,6 +148,28 @@ class NodeBase {
     watchConnection(sub.get());
     return *sub;
   }
+  /// An event input (not per tick) that one node publishes in every layout: deliver(core
+  /// struct) for each message from `publisher` (any with /adcs/trusted_publisher "*") whose
+  /// fields are valid (fromMsg), with the node's mutex held; the others are counted.
+  template <class Msg, class F>
+  ros::Subscriber& subscribeFrom(const std::string& topic, const char* publisher, F&& deliver) {
+    auto sub = std::make_shared<ros::Subscriber>(nh_.subscribe<Msg>(
+        topic, 100,
+        [this, topic, from = ros::names::resolve(publisher),
+         deliver = std::forward<F>(deliver)](const ros::MessageEvent<const Msg>& event) {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          if (!acceptsAnyPublisher() && event.getPublisherName() != from) {
+            return untrusted(topic, event.getPublisherName());
+          }
+          try {
+            deliver(fromMsg(*event.getConstMessage()));
+          } catch (const std::invalid_argument& e) {
+            reject(topic, e);
+          }
+        }));
+    owned_.push_back(sub);
+    return *sub;
+  }
   /// Gated inputs on `topics` (one message type each, in order) joined by tick: callback(k,
   /// core structs...) once every input of tick k has arrived.
   template <class... Msgs, class F>

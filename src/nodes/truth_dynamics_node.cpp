@@ -43,9 +43,12 @@ class TruthDynamicsNode : public NodeBase {
                                                    const std::lock_guard<std::mutex> lock(mutex());
                                                    lockstep_.ready(m->data);
                                                  });
-    if (lockstep_.recorded()) {
-      recorder_sub_ = nh_.subscribe(names::kRecorderStatus, 100,
-                                    &TruthDynamicsNode::onRecorderStatus, this);
+    if (lockstep_.recorded()) {  // the recorder's progress lets a held tick (or the end) go
+      subscribeFrom<cubesat_adcs::RecorderStatus>(
+          names::kRecorderStatus, names::kMissionRecorder, [this](const RecordProgress& p) {
+            if (!lockstep_.finished())
+              go(lockstep_.recorderProgress(p, stage_.tick(), wallNow_s()));
+          });
     }
     inject_srv_ =
         nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
@@ -135,26 +138,19 @@ class TruthDynamicsNode : public NodeBase {
     publishShared(applied_pub_, toMsg(applied, clock().stamp(k)));
     diagnostics_.update();
     const TruthState& s = stage_.sample().state;
-    const Lockstep::Next next = lockstep_.afterStep(
-        stage_.tick(), s.omega_BN_B.allFinite() && s.A_BN.allFinite(), wallNow_s());
-    if (next == Lockstep::Next::kAbort) {  // the bad state is not published
-      return finish(RunState::kAborted,
-                    "the truth state became non-finite at tick " + std::to_string(k));
-    }
-    if (next == Lockstep::Next::kComplete) {
-      publishTick();  // the final state, for the monitor and the bag
-      // Complete now, or once the bag holds the final tick (onRecorderStatus).
-      if (lockstep_.mayComplete(wallNow_s())) finish(RunState::kComplete, "mission complete");
-      return;
-    }
-    go(next);
+    go(lockstep_.afterStep(stage_.tick(), s.omega_BN_B.allFinite() && s.A_BN.allFinite(),
+                           wallNow_s()));
   }
 
-  /// Start the next tick as `next` says (kRecorder: it waits for onRecorderStatus).
+  /// Go on as `next` says (kRecorder: wait for the recorder's progress).
   void go(Lockstep::Next next) {
     switch (next) {
-      case Lockstep::Next::kAbort:
-        return finish(RunState::kAborted, lockstep_.recorderFailure(wallNow_s()));
+      case Lockstep::Next::kAbort:  // a bad state is not published
+        return finish(RunState::kAborted, lockstep_.abortReason());
+      case Lockstep::Next::kFinalState:  // for the monitor and the bag; complete once in it
+        publishTick();
+        return go(lockstep_.mayComplete(wallNow_s()) ? Lockstep::Next::kComplete
+                                                     : Lockstep::Next::kRecorder);
       case Lockstep::Next::kComplete:
         return finish(RunState::kComplete, "mission complete");
       case Lockstep::Next::kPaced:  // the pacing thread starts it when it is due
@@ -163,23 +159,6 @@ class TruthDynamicsNode : public NodeBase {
         return publishTick();
       case Lockstep::Next::kRecorder:
         return;
-    }
-  }
-
-  // ---- recorded runs: the recorder's progress lets the held tick (or the completion) go
-  void onRecorderStatus(const ros::MessageEvent<const cubesat_adcs::RecorderStatus>& event) {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (lockstep_.finished()) return;
-    // Only the recorder publishes its status, whatever the layout.
-    if (!acceptsAnyPublisher() &&
-        event.getPublisherName() != ros::names::resolve(names::kMissionRecorder)) {
-      return untrusted(names::kRecorderStatus, event.getPublisherName());
-    }
-    try {
-      go(lockstep_.recorderProgress(fromMsg(*event.getConstMessage()), stage_.tick(),
-                                    wallNow_s()));
-    } catch (const std::invalid_argument& e) {
-      reject(names::kRecorderStatus, e);
     }
   }
 
@@ -219,8 +198,9 @@ class TruthDynamicsNode : public NodeBase {
 
   TruthStage stage_;
   Lockstep lockstep_;
-  ros::Publisher clock_pub_, tf_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_, status_pub_;
-  ros::Subscriber ready_sub_, recorder_sub_;
+  ros::Publisher clock_pub_, tf_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_,
+      status_pub_;
+  ros::Subscriber ready_sub_;
   ros::ServiceServer inject_srv_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::WallTimer start_timer_, timeout_timer_;

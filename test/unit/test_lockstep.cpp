@@ -75,8 +75,9 @@ TEST(Lockstep, WhatFollowsAStep) {
   Lockstep l({}, 100, unpaced());
   l.start(0.0);
   EXPECT_EQ(l.afterStep(5, true, 0.0), Lockstep::Next::kNow);
-  EXPECT_EQ(l.afterStep(100, true, 0.0), Lockstep::Next::kComplete);
+  EXPECT_EQ(l.afterStep(100, true, 0.0), Lockstep::Next::kFinalState);
   EXPECT_EQ(l.afterStep(5, false, 0.0), Lockstep::Next::kAbort);  // before completion too
+  EXPECT_EQ(l.abortReason(), "the truth state became non-finite at tick 4");
   EXPECT_EQ(l.afterStep(100, false, 0.0), Lockstep::Next::kAbort);
   // Paced at realtime_factor 2 and 0.1 s ticks: tick k is due 0.05 k s after the start.
   MissionParams m = unpaced();
@@ -186,7 +187,7 @@ TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
   EXPECT_DOUBLE_EQ(l.status(15, 1.5, 4.0, InputHealth{}).record_wait_s, 2.0);
   EXPECT_EQ(l.status(15, 1.5, 4.0, InputHealth{}).ticks_recorded, 6);  // ticks 0..5
   // The end: the final tick (100) is out; the run completes once the bag holds it.
-  EXPECT_EQ(l.afterStep(100, true, 5.0), Lockstep::Next::kComplete);
+  EXPECT_EQ(l.afterStep(100, true, 5.0), Lockstep::Next::kFinalState);
   EXPECT_FALSE(l.mayComplete(5.0));
   EXPECT_EQ(l.recorderProgress(through(99), 100, 6.0), Lockstep::Next::kRecorder);
   EXPECT_EQ(l.recorderProgress(through(100), 100, 7.0), Lockstep::Next::kComplete);
@@ -199,6 +200,7 @@ TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
   // A failure aborts whether or not the truth waits, with the recorder's reason and what
   // the bag holds.
   EXPECT_EQ(l.recorderProgress(through(6, RecordState::kFailed), 8, 2.0), Lockstep::Next::kAbort);
+  EXPECT_EQ(l.abortReason(), l.recorderFailure(2.0));
   EXPECT_EQ(l.recorderFailure(2.0),
             "recording failed: cannot write the bag /x.bag: disk full (the bag holds ticks 0 to "
             "6 of 0 to 100)");

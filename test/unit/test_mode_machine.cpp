@@ -45,17 +45,24 @@ MapParamSource modeSource() {
   return s;
 }
 
+// The detumbling laws' cut-offs (config/control.yaml control/detumble), which the mode
+// manager copies into ModeParams: 0.02 and 0.0007 rad/s.
+constexpr double kCoarseCutoff = 0.02, kFineCutoff = 0.0007;
+
 ModeParams params() {
   const MapParamSource s = modeSource();
-  return loadModeParams(ParamReader(s, "control"));
+  ModeParams p = loadModeParams(ParamReader(s, "control"));
+  p.detumble_coarse_done_rad_s = kCoarseCutoff;
+  p.detumble_fine_done_rad_s = kFineCutoff;
+  return p;
 }
 
-// A quiet tick: low rate, valid attitude, 10 deg error (no slew end), no pericenter, low
-// wheel momentum, wheels fitted.
+// A quiet tick: low rate (below both detumbling cut-offs), valid attitude, 10 deg error (no
+// slew end), no pericenter, low wheel momentum, wheels fitted.
 ModeInputs tick(double t_s, bool sunlit = true) {
   ModeInputs in;
   in.t_s = t_s;
-  in.omega_norm_rad_s = 0.001;
+  in.omega_norm_rad_s = 0.0005;
   in.attitude_valid = true;
   in.error_angle_rad = 10.0 * kDegToRad;
   in.sunlit = sunlit;
@@ -416,11 +423,11 @@ std::optional<Mode> expectedAutomatic(Mode m, const ModeInputs& in, double tm) {
   const bool desat =
       in.actuators == kWJ && (in.pericenter_crossed || in.wheel_momentum_fraction > 0.8);
   switch (m) {
-    case DC:
-      if (tm >= 2500.0) return DF;
+    case DC:  // each detumbling phase ends once its law's cut-off is reached, not before
+      if (tm >= 2500.0 && in.omega_norm_rad_s < kCoarseCutoff) return DF;
       break;
     case DF:
-      if (tm >= 60.0) return SLEW;
+      if (tm >= 60.0 && in.omega_norm_rad_s < kFineCutoff) return SLEW;
       break;
     case SLEW:
       if (below && tm >= 20.0) return in.sunlit ? SUN : EARTH;
@@ -446,7 +453,7 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
   const ModeParams P = params();
   int cases = 0, transitions = 0;
   for (Mode mode : allModes())
-    for (double omega : {0.001, 0.1})
+    for (double omega : {0.0005, 0.001, 0.1})  // below both cut-offs, between them, above
       for (bool valid : {true, false})
         for (double err_deg : {1.0, 10.0, kNaN})
           for (bool sunlit : {true, false})
@@ -493,7 +500,7 @@ TEST(ModeTable, ExhaustiveOverModesAndRepresentativeInputs) {
                           EXPECT_EQ(m.mode(), mode) << what;
                         }
                       }
-  EXPECT_EQ(cases, 7 * 2 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 2 * 5);
+  EXPECT_EQ(cases, 7 * 3 * 2 * 3 * 2 * 2 * 2 * 2 * 2 * 2 * 5);
   EXPECT_GT(transitions, 0);
 }
 

@@ -31,4 +31,20 @@ class RosParamSource : public MapParamSource {
 /// tree; relative file names resolve in /adcs/config_dir. Throws ConfigError naming the key.
 MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboard);
 
+/// What a node's configuration check covers: the flight software's own keys only (as on a
+/// separate computer), the whole configuration from the simulator side, or (ground support,
+/// which loads both sides) all of it.
+enum class NodeConfigReach { kFlightSoftware, kSimulator, kGround };
+
+/// Refuses the configuration keys no loader reads (an unknown key, a misspelt override) with
+/// the message adcs_sim gives (requireKnownKeys after both loaders). A flight-software node
+/// checks what only the flight software reads: its overrides (onboard/...) and its own
+/// sections (estimator, control, allocation). Simulator and ground nodes check the whole
+/// configuration; a simulator node loads the flight software's view for this, and when that
+/// view does not load (the flight-software nodes report why) it checks only its own overrides
+/// (plant/...). `params` is the node's configuration with its loaders' reads. Throws
+/// ConfigError.
+void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
+                          const MapParamSource& params);
+
 }  // namespace adcs

@@ -54,8 +54,11 @@ bool Lockstep::commandOverdue(double wall_s) const {
 }
 
 Lockstep::Next Lockstep::afterStep(long next, bool state_finite, double wall_s) {
-  if (!state_finite) return Next::kAbort;
-  if (next >= ticks_) return Next::kComplete;
+  if (!state_finite) {
+    abort_reason_ = "the truth state became non-finite at tick " + std::to_string(next - 1);
+    return Next::kAbort;
+  }
+  if (next >= ticks_) return Next::kFinalState;
   if (behindRecorder(next)) {
     waitForRecorder(wall_s);
     return Next::kRecorder;
@@ -80,7 +83,10 @@ Lockstep::Next Lockstep::recorderProgress(const RecordProgress& p, long next, do
     recorded_through_ = p.through;
     record_last_progress_s_ = wall_s;
   }
-  if (p.state == RecordState::kFailed) return Next::kAbort;
+  if (p.state == RecordState::kFailed) {
+    abort_reason_ = recorderFailure(wall_s);
+    return Next::kAbort;
+  }
   if (!waiting_for_recorder_ || behindRecorder(next)) return Next::kRecorder;
   waiting_for_recorder_ = false;
   record_wait_s_ += wall_s - record_wait_since_s_;

@@ -70,11 +70,14 @@ class Lockstep {
   /// The truth stepped: no command is awaited until the next tick starts.
   void stepped() { awaiting_ = false; }
   /// What follows a step to tick `next`: kAbort when the new state is not finite (nothing
-  /// sensible can follow), kComplete after the run's last tick, kRecorder when a recorded
-  /// run is a window ahead of the bag (the tick waits: recorderProgress then says when it
-  /// may go), kPaced when a paced run must wait for the tick's wall time, else kNow.
-  enum class Next { kAbort, kComplete, kPaced, kNow, kRecorder };
+  /// sensible can follow; abortReason says so), kFinalState after the run's last tick (publish
+  /// it, then complete when mayComplete), kRecorder when a recorded run is a window ahead of
+  /// the bag (the tick waits: recorderProgress then says when it may go), kPaced when a paced
+  /// run must wait for the tick's wall time, else kNow. kComplete: the run is complete.
+  enum class Next { kAbort, kFinalState, kComplete, kPaced, kNow, kRecorder };
   Next afterStep(long next, bool state_finite, double wall_s);
+  /// Why the run aborts after a kAbort.
+  const std::string& abortReason() const { return abort_reason_; }
   /// Paced runs: the wall time tick k is due (0 for an unpaced run).
   double due_s(long k) const { return pacer_ ? pacer_->due_s(k) : 0.0; }
   bool paced() const { return pacer_.has_value(); }
@@ -83,9 +86,9 @@ class Lockstep {
   // ---- recording
   bool recorded() const { return recorded_; }
   /// The recorder's progress arrived at wall_s. While the truth waits for the bag, says what
-  /// follows for tick `next` now: kAbort when the recorder failed (finish with
-  /// recorderFailure()), kRecorder to wait on, else as afterStep (kComplete: the bag holds
-  /// the final tick). Not waiting: kAbort on a failure, else kRecorder (nothing to do).
+  /// follows for tick `next` now: kAbort when the recorder failed (abortReason says why),
+  /// kRecorder to wait on, kComplete when the bag holds the final tick, else kPaced or kNow.
+  /// Not waiting: kAbort on a failure, else kRecorder (nothing to do).
   Next recorderProgress(const RecordProgress& p, long next, double wall_s);
   /// The run ended its last tick; true when it may complete now, false when it waits for the
   /// bag to hold the final tick (recorderProgress then says kComplete).
@@ -127,6 +130,7 @@ class Lockstep {
   std::optional<Pacer> pacer_;
   RunState state_ = RunState::kWaiting;
   std::string reason_ = "waiting for the graph";
+  std::string abort_reason_;
   bool awaiting_ = false;  ///< a tick is out and its command not yet in
   double tick_wall_s_ = 0.0, start_wall_s_ = 0.0;
   long held_ = 0;
