@@ -72,7 +72,7 @@ add_library(adcs_bridge
   src/bridge/mission_bag.cpp src/bridge/msg_conversions.cpp src/bridge/record_plan.cpp
   src/bridge/ros_param_source.cpp
   src/bridge/tick_clock.cpp)
-target_link_libraries(adcs_bridge PUBLIC adcs_mission ${catkin_LIBRARIES})
+target_link_libraries(adcs_bridge PUBLIC adcs_mission adcs_config ${catkin_LIBRARIES})
 add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----

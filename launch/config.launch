@@ -26,6 +26,9 @@
   <rosparam command="load" file="$(arg config_dir)/control.yaml"/>
   <rosparam command="load" file="$(arg config_dir)/allocation.yaml"/>
   <rosparam if="$(eval arg('overrides') not in ('', 'none'))" command="load" file="$(arg overrides)"/>
+  <!-- The simulator side checks the file's top-level names too (a misspelt `plnt:` lands
+       outside every configuration namespace the nodes read). -->
+  <param if="$(eval arg('overrides') not in ('', 'none'))" name="adcs/overrides_file" value="$(arg overrides)"/>
   <param name="mission/duration_s" type="double" value="$(arg duration)"/>
   <param name="mission/seed" type="int" value="$(arg seed)"/>
   <param name="mission/realtime_factor" type="double" value="$(arg realtime_factor)"/>

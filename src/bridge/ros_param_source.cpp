@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <optional>
+#include <set>
 
 #include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/fsw/onboard_config.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
 
@@ -102,6 +104,22 @@ namespace {
 constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
                                                                 "command_wait_ticks"};
 
+// The leaves of the overrides file (kOverridesFileParam) under a top-level name that no side
+// loads (a misspelt `plnt:`), added to `config` so that requireKnownKeys names them.
+void addOverridesOutsideTheNamespaces(const ros::NodeHandle& nh, MapParamSource& config) {
+  std::string path;
+  if (!nh.getParam(names::kOverridesFileParam, path) || path.empty()) return;
+  std::set<std::string> loaded = {configSideName(ConfigSide::kPlant),
+                                  configSideName(ConfigSide::kOnboard)};
+  loaded.insert(names::kPlantNamespaces.begin(), names::kPlantNamespaces.end());
+  loaded.insert(names::kOnboardNamespaces.begin(), names::kOnboardNamespaces.end());
+  MapParamSource file;
+  loadYamlFile(path, file);
+  for (const auto& [key, value] : file.values()) {
+    if (loaded.count(key.substr(0, key.find('/'))) == 0) config.set(key, value);
+  }
+}
+
 }  // namespace
 
 void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
@@ -125,6 +143,7 @@ void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
     } catch (const std::exception&) {
       subtrees.emplace_back(configSideName(ConfigSide::kPlant));
     }
+    addOverridesOutsideTheNamespaces(nh, config);
   }
   for (const char* p : kEstimatorPrivateParams) {
     config.erase(std::string(names::kEstimator) + "/" + p);

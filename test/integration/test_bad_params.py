@@ -353,12 +353,23 @@ class BadParameters(unittest.TestCase):
 
     def test_adcs_launch_stops_on_a_misspelt_override_in_every_layout(self):
         _, overrides, message = SAME_MESSAGE[0]
+        self.check_adcs_launch(overrides, message,
+                               ([], ["one_process:=true"], ["in_process:=true"]))
+
+    def test_adcs_launch_stops_on_a_misspelt_top_level_name(self):
+        # The simulator side reads the overrides file's top-level names (config.launch sets
+        # /adcs/overrides_file): the same message as adcs_sim's above.
+        self.check_adcs_launch("plnt: {spacecraft: {mass_kg: 8.4}}\n",
+                               "plnt/spacecraft/mass_kg" + UNKNOWN % "plant/spacecraft/mass_kg",
+                               ([],))
+
+    def check_adcs_launch(self, overrides, message, layouts):
         launcher = os.path.join(roslib.packages.get_pkg_dir("cubesat_adcs"), "scripts",
                                 "adcs_launch")
         with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
             f.write(overrides)
             f.flush()
-            for layout in ([], ["one_process:=true"], ["in_process:=true"]):
+            for layout in layouts:
                 run = subprocess.run(
                     [sys.executable, launcher, "--timeout", "150", "mission.launch",
                      "overrides:=" + f.name, "duration:=10"] + layout,

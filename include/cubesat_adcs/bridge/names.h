@@ -94,6 +94,9 @@ inline constexpr const char* kFrameWheelPrefix = "rw_";  ///< rw_1 .. rw_4
 // ---- parameters
 /// Directory of config/*.yaml (relative file names such as the IGRF file resolve there).
 inline constexpr const char* kConfigDirParam = "/adcs/config_dir";
+/// The overrides file config.launch loaded (absent: none); the simulator side checks its
+/// top-level names, which no node reads when misspelt.
+inline constexpr const char* kOverridesFileParam = "/adcs/overrides_file";
 /// Set by launch/mission.launch in_process:=true or one_process:=true: the process every
 /// publisher of the graph lives in (nodelet manager or adcs_graph; all messages then carry its
 /// caller id).
