@@ -2,12 +2,16 @@
 # (report section 6, docs/model.md "Actuators"). Vectors are in BODY axes.
 actuators:
   # Constant-thrust jets, report section 6.1, table 6 (Micro Aerospace Solutions M005).
-  # Every child map other than the three scalar keys is one jet; exactly 4 are required and
+  # Every child map other than the four scalar keys is one jet; exactly 4 are required and
   # their sorted names (jet_1..jet_4) fix the column order of T_thr (report eq. 12).
   jets:
     thrust_n: 0.005  # [N] thrust of one open jet; report table 6
     isp_s: 150.0  # [s] specific impulse, mass flow F / (Isp g0); report table 6
     min_impulse_bit_ns: 1.7e-4  # [N s] smallest deliverable impulse; report table 6
+    # A latch valve upstream of the four jets (beyond the report, as in most propulsion
+    # systems): the flight software closes it when a jet is stuck open, which stops that
+    # jet too (docs/model.md "Modes", SAFE). false: no valve; a stuck jet is then balanced.
+    latch_valve: true
     # position_m: [m] nozzle position from the GEOMETRIC centre (the loader subtracts the
     # CoM), [-Lx/2, -/+Ly/4, -/+Lz/4] with L = [0.3, 0.2, 0.1] m; report table 7.
     # inclination_deg: [deg] angle delta from -Y in the y-z plane, thrust direction

@@ -5,6 +5,15 @@ allocation:
   # [s] time constant tau_d of the desaturation law h_dot = -h / tau_d (each wheel rate then
   # clamped to its torque limit); docs/model.md "Actuators".
   desaturation_tau_s: 5.0
+  # [N m] a square wave of this torque in the four wheels' null space, which the body never
+  # sees: every wheel is then commanded at every tick, so a failed one is found within the
+  # failure detector's persistence (1 s) even in quiet pointing, where the commands are
+  # below fault_detection/wheel_min_torque_nm (measured: a wheel failed at 3000 s was
+  # declared at 3103.5 s without it). 2e-5 N m moves the null-space momentum by 1e-5 N m s
+  # (0.05 % of h_max); 0 turns it off. With three wheels left there is no null space.
+  wheel_probe_torque_nm: 2.0e-5
+  # [s] period of the square wave
+  wheel_probe_period_s: 2.0
   # Actuator fault detection (beyond the report; include/.../allocation/fault_detection.h).
   # The allocator accommodates what it isolates (stuck-open jet, failed wheel) and the mode
   # manager enters SAFE on a stuck-open jet.
@@ -27,3 +36,11 @@ allocation:
     # config/campaigns/default.yaml (+-5 % moments, 2 deg axes); a stuck jet (>= 4.9e-4 N m)
     # is then isolated only below |w| of about 0.2 rad/s (11 deg/s).
     inertia_uncertainty_kgm2: 0.008
+    # [-] bound on the error of the delivered torque the flight software knows, as a fraction
+    # of it: jet thrust +-5 %, direction 1.5 deg (3 x 0.5 deg), the lever arms' CoM +-5 mm on
+    # 0.05-0.15 m, about 3 sigma of config/campaigns/default.yaml together
+    torque_uncertainty_fraction: 0.1
+    # [1/s] bandwidth of the momentum residual (time constant 0.5 s): a stuck jet shows within
+    # about 1 s, and the gyro noise it passes (K J sigma_w ~ 2.4e-5 N m) stays far below the
+    # 1.5e-4 N m threshold
+    residual_gain_1_s: 2.0

@@ -5,3 +5,4 @@ float64[4] h_dot_rw         # commanded wheel momentum rates (wheel torques) [N 
 geometry_msgs/Vector3 jet_torque_B        # torque of the open jets, BODY [N m]
 geometry_msgs/Vector3 delivered_torque_B  # T_p = T_jets - A h_dot - w x A h, BODY [N m]
 float64 propellant_rate     # open jets x F / (Isp g0) [kg/s]
+bool latch_valve_open       # the propulsion latch valve upstream of every jet; false: closed, no jet fires (a stuck-open one included)

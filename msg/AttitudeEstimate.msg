@@ -14,3 +14,5 @@ geometry_msgs/Vector3 disturbance_B    # observer disturbance-torque estimate, B
 float64 time_since_fix      # since the last valid star fix [s] (-1 before any)
 geometry_msgs/Vector3 gyro_bias_B      # estimated gyro bias, BODY [rad/s] (mekf; zero for wahba)
 float64[9] attitude_covariance         # attitude-error covariance, BODY, row-major [rad^2] (mekf; zeros for wahba)
+geometry_msgs/Vector3 torque_residual_B  # momentum residual: the torque the on-board model does not explain, BODY [N m] (fault detection)
+float64 torque_residual_bound          # bound of the residual's model error (inertia and torque uncertainty) [N m]

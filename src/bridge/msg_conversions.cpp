@@ -330,6 +330,7 @@ cubesat_adcs::ActuatorCommand toMsg(const ActuatorCommand& c, const ros::Time& s
   m.jet_torque_B = toMsg(c.T_jets_B);
   m.delivered_torque_B = toMsg(c.T_p_B);
   m.propellant_rate = c.propellant_rate_kg_s;
+  m.latch_valve_open = c.latch_valve_open;
   return m;
 }
 
@@ -343,6 +344,7 @@ ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m) {
     throw BadMessage("propellant_rate: must be finite and non-negative");
   }
   c.propellant_rate_kg_s = m.propellant_rate;
+  c.latch_valve_open = m.latch_valve_open;
   return c;
 }
 
@@ -360,6 +362,8 @@ cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time&
   m.time_since_fix = std::isfinite(e.time_since_fix_s) ? e.time_since_fix_s : -1.0;
   m.gyro_bias_B = toMsg(e.gyro_bias_B);
   m.attitude_covariance = toArray(e.attitude_covariance_rad2);
+  m.torque_residual_B = toMsg(e.torque_residual_B);
+  m.torque_residual_bound = e.torque_residual_bound_Nm;
   return m;
 }
 
@@ -396,6 +400,9 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickCloc
       e.attitude_covariance_rad2.diagonal().minCoeff() < 0.0) {
     throw BadMessage("attitude_covariance: not symmetric with a non-negative diagonal");
   }
+  e.torque_residual_B = fromMsg(m.torque_residual_B, "torque_residual_B");
+  e.torque_residual_bound_Nm = finite(m.torque_residual_bound, "torque_residual_bound");
+  if (e.torque_residual_bound_Nm < 0.0) throw BadMessage("torque_residual_bound: negative");
   return e;
 }
 

@@ -153,7 +153,10 @@ class NodeBase {
   /// fields are valid (fromMsg), with the node's mutex held; the others are counted.
   template <class Msg, class F>
   ros::Subscriber& subscribeFrom(const std::string& topic, const char* publisher, F&& deliver) {
-    auto sub = std::make_shared<ros::Subscriber>(nh_.subscribe<Msg>(
+    ros::SubscribeOptions options;
+    // The full callback type: a callback of the message alone would build its event without
+    // the connection header, so without the publisher's name.
+    options.template initByFullCallbackType<const ros::MessageEvent<const Msg>&>(
         topic, 100,
         [this, topic, from = ros::names::resolve(publisher),
          deliver = std::forward<F>(deliver)](const ros::MessageEvent<const Msg>& event) {
@@ -166,7 +169,8 @@ class NodeBase {
           } catch (const std::invalid_argument& e) {
             reject(topic, e);
           }
-        }));
+        });
+    auto sub = std::make_shared<ros::Subscriber>(nh_.subscribe(options));
     owned_.push_back(sub);
     return *sub;
   }

@@ -47,7 +47,7 @@ void writeHeader(std::FILE* f) {
                "h1,h2,h3,h4,propellant_g,lit_fraction,st_valid,sun_in_fov,"
                "gg_x,gg_y,gg_z,ad_x,ad_y,ad_z,mf_x,mf_y,mf_z,srp_x,srp_y,srp_z,"
                "H_N_x,H_N_y,H_N_z,bias_x,bias_y,bias_z,est_bias_x,est_bias_y,est_bias_z,"
-               "sigma_x_deg,sigma_y_deg,sigma_z_deg\n");
+               "sigma_x_deg,sigma_y_deg,sigma_z_deg,res_x,res_y,res_z,res_bound\n");
 }
 
 void writeRow(std::FILE* f, const TickRecord& r) {
@@ -82,6 +82,8 @@ void writeRow(std::FILE* f, const TickRecord& r) {
   v3(r.estimate.gyro_bias_B);
   const Vec3 sigma_deg = r.estimate.attitude_covariance_rad2.diagonal().cwiseSqrt() * kRadToDeg;
   std::fprintf(f, ",%.6e,%.6e,%.6e", sigma_deg.x(), sigma_deg.y(), sigma_deg.z());
+  v3(r.estimate.torque_residual_B);
+  std::fprintf(f, ",%.6e", r.estimate.torque_residual_bound_Nm);
   std::fputc('\n', f);
 }
 

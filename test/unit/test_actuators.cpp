@@ -48,6 +48,7 @@ MapParamSource actuatorSource() {
   s.set("actuators/jets/thrust_n", kThrust_N);
   s.set("actuators/jets/isp_s", kIsp_s);
   s.set("actuators/jets/min_impulse_bit_ns", kMinImpulseBit_Ns);
+  s.set("actuators/jets/latch_valve", true);
   for (int j = 0; j < 4; ++j) {
     const std::string p = "actuators/jets/jet_" + std::to_string(j + 1) + "/";
     const Vec3& r = kJetPositions_G[j];
@@ -218,6 +219,8 @@ TEST(Loaders, ReproduceDirectConstruction) {
   EXPECT_EQ(loaded.thrust_N, kThrust_N);
   EXPECT_EQ(loaded.isp_s, kIsp_s);
   EXPECT_EQ(loaded.min_impulse_bit_Ns, kMinImpulseBit_Ns);
+  EXPECT_TRUE(loaded.latch_valve);   // config/actuators.yaml (beyond the report)
+  EXPECT_FALSE(direct.latch_valve);  // makeJetSet: none unless the configuration says so
   const WheelSet w = loadWheelSet(r);
   // The loader normalises [-1,-1,1] to [-1,-1,1]/sqrt(3) (report section 6.2).
   EXPECT_LE((Vec3(w.A_rw.col(0)) - Vec3(-1, -1, 1) / std::sqrt(3.0)).norm(), 1e-15);

@@ -48,6 +48,8 @@ Mat3 reportInertia() { return Vec3(1.0 / 30.0, 1.0 / 15.0, 13.0 / 150.0).asDiago
 AllocationParams defaultParams() {
   AllocationParams p;
   p.desaturation_tau_s = 5.0;
+  p.wheel_probe_torque_Nm = 0.0;  // the probe off: the commands below are eq. (14)'s alone
+  p.wheel_probe_period_s = 2.0;
   return p;
 }
 
@@ -547,6 +549,8 @@ MapParamSource allocationSource() {
   // config/allocation.yaml defaults (docs/model.md "Actuators").
   MapParamSource s;
   s.set("allocation/desaturation_tau_s", 5.0);
+  s.set("allocation/wheel_probe_torque_nm", 2e-5);
+  s.set("allocation/wheel_probe_period_s", 2.0);
   return s;
 }
 
@@ -563,13 +567,17 @@ TEST(AllocationParams, LoaderReadsAndValidates) {
   const MapParamSource good = allocationSource();
   const AllocationParams p = loadAllocationParams(ParamReader(good, "allocation"));
   EXPECT_EQ(p.desaturation_tau_s, 5.0);
+  EXPECT_EQ(p.wheel_probe_torque_Nm, 2e-5);
+  EXPECT_EQ(p.wheel_probe_period_s, 2.0);
   {
     MapParamSource src = allocationSource();
     src.erase("allocation/desaturation_tau_s");
     expectConfigErrorNaming(src, "allocation/desaturation_tau_s");
   }
   const std::pair<std::string, double> bad[] = {{"allocation/desaturation_tau_s", 0.0},
-                                                {"allocation/desaturation_tau_s", -5.0}};
+                                                {"allocation/desaturation_tau_s", -5.0},
+                                                {"allocation/wheel_probe_torque_nm", -1e-5},
+                                                {"allocation/wheel_probe_period_s", 0.0}};
   for (const auto& [key, value] : bad) {
     MapParamSource src = allocationSource();
     src.set(key, value);
@@ -591,6 +599,12 @@ TEST(AllocationParams, ConstructorRejectsInvalidParams) {
   expectNaming(p, "desaturation_tau_s");
   p.desaturation_tau_s = std::nan("");
   expectNaming(p, "desaturation_tau_s");
+  p = defaultParams();
+  p.wheel_probe_torque_Nm = -1e-5;
+  expectNaming(p, "wheel_probe_torque_nm");
+  p = defaultParams();
+  p.wheel_probe_period_s = 0.0;
+  expectNaming(p, "wheel_probe_period_s");
   EXPECT_NO_THROW(validate(defaultParams()));
 }
 

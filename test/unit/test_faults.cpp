@@ -159,22 +159,38 @@ TEST(Accommodation, FailedWheelIsNeverCommandedAndTheOthersDeliverEq14Exactly) {
   expectThrowsNaming([&] { a.setJetStuckOn(5); }, "unit");
 }
 
-TEST(Accommodation, StuckOpenJetIsCountedInTheDeliveredTorque) {
+TEST(Accommodation, AStuckOpenJetClosesTheLatchValveOrIsBalanced) {
   const Configured& c = config();
-  Allocator a(c.plant.jets, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
-  a.setJetStuckOn(3);
   AllocatorInput in;
-  in.config = ActuatorConfig::kWheelsAndJets;  // wheels work; jets were not needed
+  in.config = ActuatorConfig::kJets;  // jets asked for a torque: with the valve shut, wheels
   in.T_c_B = Vec3(1e-5, 0, 0);
   in.dt_s = 0.1;
+  ASSERT_TRUE(c.plant.jets.latch_valve);  // config/actuators.yaml
+  Allocator a(c.plant.jets, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
+  a.setJetStuckOn(3);
+  EXPECT_TRUE(a.latchValveClosed());
   const AllocatorOutput out = a.allocate(in);
-  EXPECT_TRUE(out.jet_on[2]);
-  EXPECT_GE(out.jets_open, 1);
-  EXPECT_NEAR(out.propellant_rate_kg_s, out.jets_open * c.plant.jets.massFlowPerJet_kg_s(), 1e-18);
+  EXPECT_FALSE(out.latch_valve_open);
+  EXPECT_EQ(out.jets_open, 0);
+  EXPECT_EQ(out.propellant_rate_kg_s, 0.0);
+  // The wheels deliver the torque instead (eq. 14 at rest: A h_dot = -T_c).
+  EXPECT_LT((c.plant.wheels.A_rw * out.h_dot_rw_Nm + in.T_c_B).norm(), 1e-12);
+  // Without a latch valve the stuck jet is counted in every selection, balanced by others.
+  JetSet no_valve = c.plant.jets;
+  no_valve.latch_valve = false;
+  Allocator b(no_valve, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
+  b.setJetStuckOn(3);
+  EXPECT_FALSE(b.latchValveClosed());
+  in.config = ActuatorConfig::kWheelsAndJets;  // wheels work; jets were not needed
+  const AllocatorOutput open = b.allocate(in);
+  EXPECT_TRUE(open.latch_valve_open);
+  EXPECT_TRUE(open.jet_on[2]);
+  EXPECT_NEAR(open.propellant_rate_kg_s, open.jets_open * c.plant.jets.massFlowPerJet_kg_s(),
+              1e-18);
 }
 
 // ------------------------------------------------------------------ detection
-TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallDisturbances) {
+TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallResiduals) {
   const Configured& c = config();
   const FaultDetectionParams& p = c.flight.fault_detection;
   const double dt = c.plant.mission.control_period_s;
@@ -183,58 +199,105 @@ TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallDisturba
   double smallest = kInf;
   for (int j = 0; j < 4; ++j) smallest = std::min(smallest, c.plant.jets.torque_B.col(j).norm());
   EXPECT_DOUBLE_EQ(d.threshold_Nm(), p.stuck_jet_torque_fraction * smallest);
-  // Nominal missions peak at |d_est| = 3.5e-5 N m (adcs_sim seed 1, jets-only slews): 4x
-  // below the threshold, so the detector must stay quiet there.
-  EXPECT_GT(d.threshold_Nm(), 4.0 * 3.5e-5);
-  for (int k = 0; k < 1000; ++k)
-    EXPECT_FALSE(d.update(Vec3(3.5e-5, -2e-5, 1e-5), Vec3::Zero()).has_value());
+  // A residual within its bound plus the threshold is quiet, however long.
+  for (int k = 0; k < 1000; ++k) {
+    EXPECT_FALSE(d.update(Vec3(3.5e-4, -2e-5, 1e-5), 3.0e-4).has_value());
+  }
   EXPECT_FALSE(d.faultDetected());
+  // Jet 4's torque (90 % of it): isolated after exactly persistence_s.
   const Vec3 T4 = c.plant.jets.torque_B.col(3);
-  const Vec3 w_slow(1e-3, -1e-3, 5e-4);  // pointing rates: the inertia margin is ~1e-8 N m
-  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9, w_slow).has_value()) << k;
-  const auto isolated = d.update(T4 * 0.9, w_slow);
+  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9, 1e-6).has_value()) << k;
+  const auto isolated = d.update(T4 * 0.9, 1e-6);
   ASSERT_TRUE(isolated.has_value());
   EXPECT_EQ(*isolated, 4);
   EXPECT_TRUE(d.faultDetected());
-  EXPECT_FALSE(d.update(T4, w_slow).has_value());  // reported once
-  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), w_slow), std::invalid_argument);
-  EXPECT_THROW(d.update(T4, Vec3(0, std::nan(""), 0)), std::invalid_argument);
+  EXPECT_FALSE(d.update(T4, 1e-6).has_value());  // reported once
+  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), 0.0), std::invalid_argument);
+  EXPECT_THROW(d.update(T4, -1.0), std::invalid_argument);
 }
 
-TEST(StuckJetDetector, AnUnmatchedLargeDisturbanceIsAFaultWithoutIsolation) {
+TEST(StuckJetDetector, AnUnmatchedLargeResidualIsAFaultWithoutIsolation) {
   const Configured& c = config();
   StuckJetDetector d(c.plant.jets, c.flight.fault_detection, 0.1);
   const Vec3 big = c.plant.jets.torque_B.col(0).cross(c.plant.jets.torque_B.col(1)).normalized() *
                    2.0 * d.threshold_Nm();
-  for (int k = 0; k < 100; ++k) d.update(big, Vec3::Zero());
+  for (int k = 0; k < 100; ++k) d.update(big, 0.0);
   EXPECT_TRUE(d.faultDetected());
   EXPECT_EQ(d.stuckJet(), 0);
 }
 
-// The observer of a spacecraft whose true inertia differs from the on-board one by dJ sees
-// w x dJ w as a disturbance (Euler's equation with the wrong J; closed form). With the
-// principal axes misknown by 4 deg about y (dJ = R J R^T - J, J of the report) at the
-// 20 deg/s of a tumble this is 2.4e-4 N m, above the bare threshold (1.47e-4 N m) and below
-// the widened one; the same torque at pointing rates is far above the widened threshold.
-TEST(StuckJetDetector, InertiaUncertaintyWidensTheThresholdWithTheRate) {
+// The momentum residual of a rigid body (closed forms, Euler's equation
+// J w_dot = T_p + T_u - w x J w): a constant unmodelled torque T_u on a body at rest shows
+// through the first-order lag, r(t) = T_u (1 - exp(-K t)) in continuous time; with the
+// explicit tick it is r_k = T_u (1 - (1 - K dt)^k). Nothing unmodelled: r stays 0 to round-off
+// even while the body spins and the delivered torque changes.
+TEST(MomentumResidual, ShowsAnUnmodelledTorqueThroughItsLagAndNothingElse) {
+  const Configured& c = config();
+  FaultDetectionParams p = c.flight.fault_detection;
+  const Mat3 J = c.plant.spacecraft.inertia_B;
+  const double dt = 0.1, K = p.residual_gain_1_s;
+  const Vec3 T_u(2e-4, -1e-4, 5e-4);
+  // The truth steps with the residual's own rule (the gyroscopic term at the tick's mean rate,
+  // solved by fixed point), so that the model is exactly the residual's and only T_u is not.
+  const auto step = [&J, dt](const Vec3& w0, const Vec3& T) {
+    Vec3 w1 = w0;
+    for (int i = 0; i < 30; ++i) {
+      const Vec3 wm = 0.5 * (w0 + w1);
+      w1 = w0 + dt * J.inverse() * (T - wm.cross(J * wm));
+    }
+    return w1;
+  };
+  MomentumResidual r(J, p);
+  Vec3 w = Vec3::Zero();
+  r.update(w, Vec3::Zero(), dt);
+  for (int k = 1; k <= 30; ++k) {
+    w = step(w, T_u);
+    r.update(w, Vec3::Zero(), dt);
+    const Vec3 expected = T_u * (1.0 - std::pow(1.0 - K * dt, k));
+    EXPECT_LT((r.residual_B() - expected).norm(), 1e-9 + 1e-6 * T_u.norm()) << k;
+  }
+  // A spinning body driven by a known torque: exact Euler steps of the on-board model.
+  MomentumResidual quiet(J, p);
+  Vec3 omega(0.2, -0.1, 0.15);
+  quiet.update(omega, Vec3::Zero(), dt);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 T_p(1e-3 * std::sin(0.1 * k), 5e-4, -2e-4 * (k % 7));
+    omega = step(omega, T_p);
+    quiet.update(omega, T_p, dt);
+  }
+  EXPECT_LT(quiet.residual_B().norm(), 1e-12);
+  EXPECT_THROW(MomentumResidual(-J, p), std::invalid_argument);
+  EXPECT_THROW(r.update(Vec3(std::nan(""), 0, 0), Vec3::Zero(), dt), std::invalid_argument);
+}
+
+// The bound is the model error the on-board inertia and torque can carry (fault_detection.h):
+// ||dJ|| |w|^2 + (f + ||dJ|| / J_min) |T_p|, through the residual's lag. Held inputs: it
+// converges to that value. Checked against a true inertia whose principal axes are misknown
+// by 4 deg about y (dJ = R J R^T - J, J of the report): the residual it sees stays inside.
+TEST(MomentumResidual, TheBoundCoversAnInertiaMisknownByItsUncertainty) {
   const Configured& c = config();
   const FaultDetectionParams& p = c.flight.fault_detection;
   ASSERT_GT(p.inertia_uncertainty_kgm2, 0.0);
   const Mat3 J = c.plant.spacecraft.inertia_B;
-  const double a = 4.0 * M_PI / 180.0;
+  const double a = 4.0 * M_PI / 180.0, dt = 0.01;
   Mat3 R;
   R << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  const Mat3 dJ = R * J * R.transpose() - J;
-  ASSERT_LE(dJ.norm(), p.inertia_uncertainty_kgm2);  // Frobenius >= spectral norm
-  const Vec3 w_tumble(20.0 * M_PI / 180.0, 0.0, 0.0);
-  const Vec3 d_seen = w_tumble.cross(dJ * w_tumble);
-  StuckJetDetector d(c.plant.jets, p, 0.1);
-  EXPECT_GT(d_seen.norm(), d.threshold_Nm());
-  for (int k = 0; k < 100; ++k) EXPECT_FALSE(d.update(d_seen, w_tumble).has_value());
-  EXPECT_FALSE(d.faultDetected()) << "|d| " << d_seen.norm();
-  StuckJetDetector slow(c.plant.jets, p, 0.1);
-  for (int k = 0; k < 100; ++k) slow.update(d_seen, Vec3(1e-3, 0.0, 1e-3));
-  EXPECT_TRUE(slow.faultDetected());
+  const Mat3 J_true = R * J * R.transpose();
+  ASSERT_LE((J_true - J).norm(), p.inertia_uncertainty_kgm2);  // Frobenius >= spectral norm
+  MomentumResidual r(J, p);
+  Vec3 w(0.35, -0.1, 0.2);  // 20 deg/s of a tumble
+  const Vec3 T_p(1.5e-3, 0.0, -7e-4);  // jets firing
+  r.update(w, Vec3::Zero(), dt);
+  double worst = 0.0;
+  for (int k = 0; k < 1000; ++k) {  // 10 s of the true dynamics, RK4
+    auto f = [&](const Vec3& x) { return Vec3(J_true.inverse() * (T_p - x.cross(J_true * x))); };
+    const Vec3 k1 = f(w), k2 = f(w + 0.5 * dt * k1), k3 = f(w + 0.5 * dt * k2), k4 = f(w + dt * k3);
+    w += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    r.update(w, T_p, dt);
+    if (k > 300) worst = std::max(worst, r.residual_B().norm() / r.bound_Nm());
+  }
+  EXPECT_LT(worst, 1.0) << "the residual leaves its bound";
+  EXPECT_GT(worst, 0.05) << "the model error is not seen at all";
 }
 
 TEST(WheelFailureDetector, FollowsTheCommandOrDeclaresTheWheelFailed) {
@@ -299,41 +362,54 @@ TEST(MissionFaults, NoFaultMeansNoDetection) {
   for (const auto& r : run.ticks) ASSERT_NE(r.command.mode, Mode::SAFE) << r.t_s;
 }
 
-TEST(MissionFaults, StuckOpenJetGoesSafeIsolatesTheJetAndHoldsTheRate) {
-  const FaultRun run = runWithFaults({"jet_stuck_on unit=2 start=2800"}, 3600.0);
+TEST(MissionFaults, StuckOpenJetGoesSafeClosesTheValveAndPointsAtTheSun) {
+  const FaultRun run = runWithFaults({"jet_stuck_on unit=2 start=2800"}, 4000.0);
   double t_safe = kInf;
   for (const auto& r : run.ticks) {
-    if (r.command.mode == Mode::SAFE) {
-      t_safe = std::min(t_safe, r.t_s);
-    }
+    if (r.command.mode == Mode::SAFE) t_safe = std::min(t_safe, r.t_s);
   }
-  // Detection needs persistence_s (1 s) of |d_est| above the threshold, and the observer a
-  // few seconds to see the jet: SAFE within 10 s of the fault.
+  // The momentum residual follows the jet's torque with its 0.5 s lag and needs persistence_s
+  // (1 s) above the threshold: SAFE within 2 s of the fault (measured 1.1 s), the jet
+  // isolated within 2 s too (measured 1.5 s), and the latch valve closed with it.
   EXPECT_GT(t_safe, 2800.0);
-  EXPECT_LT(t_safe, 2810.0);
+  EXPECT_LT(t_safe, 2802.0);
   ASSERT_EQ(run.events.size(), 1U);
-  EXPECT_NE(run.events[0].second.find("jet_2"), std::string::npos);
-  EXPECT_LT(run.events[0].first, 2810.0);
-  // Before it is balanced the jet spins the body up at most at |T_2| / I_min for the ~6 s
-  // detection and isolation take (measured peak 2.02 deg/s at 2803.5 s).
-  const Configured c;
-  const double I_min =
-      Eigen::SelfAdjointEigenSolver<Mat3>(c.plant.spacecraft.inertia_B).eigenvalues()(0);
-  const double spin_up_bound_deg_s = c.plant.jets.torque_B.col(1).norm() / I_min * 6.0 * kRadToDeg;
-  // SAFE rate hold on the wheels with the jet balanced by the three others: the rate is damped
-  // below 0.1 deg/s within 200 s and stays there (measured: 0.006-0.036 deg/s from 3000 s on).
+  EXPECT_NE(run.events[0].second.find("jet_2 isolated"), std::string::npos);
+  EXPECT_NE(run.events[0].second.find("latch valve closed"), std::string::npos);
+  EXPECT_LT(run.events[0].first, 2802.0);
+  const double t_closed = run.events[0].first;
+  const double burnt_at_close = run.ticks[std::lround(t_closed * 10.0)].truth.propellant_used_kg;
   for (const auto& r : run.ticks) {
-    if (r.t_s > 2800.0) {
-      ASSERT_LT(r.truth.omega_BN_B.norm() * kRadToDeg, spin_up_bound_deg_s) << r.t_s;
+    if (r.t_s > t_closed + 0.1) {
+      // No jet fires again, the stuck one included: not one gram more.
+      ASSERT_FALSE(r.actuators.latch_valve_open) << r.t_s;
+      for (bool on : r.applied.jet_on) ASSERT_FALSE(on) << r.t_s;
+      ASSERT_EQ(r.truth.propellant_used_kg, burnt_at_close) << r.t_s;
     }
-    if (r.t_s > t_safe + 200.0) {
-      ASSERT_LT(r.truth.omega_BN_B.norm() * kRadToDeg, 0.1) << r.t_s;
+    // Sun on the panel normal within one degree from 300 s after the fault (measured 0.073
+    // deg at +300 s), the wheels well below their limit.
+    if (r.t_s > 3100.0) {
+      ASSERT_EQ(r.command.target, PointingTarget::SUN) << r.t_s;
+      ASSERT_LT(r.true_error_angle_rad * kRadToDeg, 1.0) << r.t_s;
+      ASSERT_LT(r.truth.h_rw_Nms.cwiseAbs().maxCoeff(), 0.5 * config().plant.wheels.max_momentum_Nms)
+          << r.t_s;
     }
   }
-  // The stuck jet burns propellant: one jet flows F / (Isp g0) = 3.4e-6 kg/s at least.
-  const double burnt =
-      run.ticks.back().truth.propellant_used_kg - run.ticks[28000].truth.propellant_used_kg;
-  EXPECT_GT(burnt, 0.9 * (3600.0 - 2800.0) * config().plant.jets.massFlowPerJet_kg_s());
+}
+
+// The README's two injections at once (a wheel failure and a gyro bias step at 3000 s): the
+// bias step used to hide the failure for 600-700 s. The null-space probe (allocation.yaml)
+// keeps every wheel commanded, so rw_2 is declared within persistence_s either way.
+TEST(MissionFaults, AWheelFailureIsDeclaredWithinSecondsEvenWithABiasStep) {
+  for (const auto& specs : {std::vector<std::string>{"wheel_failed unit=2 start=3000"},
+                            std::vector<std::string>{"wheel_failed unit=2 start=3000",
+                                                     "gyro_bias_step start=3000 "
+                                                     "bias_deg_s=0.05,0,0"}}) {
+    const FaultRun run = runWithFaults(specs, 3020.0);
+    ASSERT_EQ(run.events.size(), 1U) << specs.size();
+    EXPECT_NE(run.events[0].second.find("rw_2 declared failed"), std::string::npos);
+    EXPECT_LT(run.events[0].first, 3002.0) << specs.size();  // measured 3001.0 s in both
+  }
 }
 
 TEST(MissionFaults, FailedWheelIsDeclaredAndTheThreeOthersKeepThePointing) {

@@ -152,7 +152,9 @@ TEST(Modes, PointingTargets) {
     EXPECT_EQ(pointingTarget(m, true), PointingTarget::SUN);
     EXPECT_EQ(pointingTarget(m, false), PointingTarget::LVLH);
   }
-  for (Mode m : {DC, DF, SAFE}) EXPECT_EQ(pointingTarget(m, true), PointingTarget::NONE);
+  for (Mode m : {DC, DF}) EXPECT_EQ(pointingTarget(m, true), PointingTarget::NONE);
+  // SAFE is power-safe: the panel normal to the Sun, in eclipse too (no re-pointing).
+  for (bool sunlit : {true, false}) EXPECT_EQ(pointingTarget(SAFE, sunlit), PointingTarget::SUN);
 }
 
 // ---------------------------------------------------------------------------------------

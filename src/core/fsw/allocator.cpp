@@ -66,10 +66,10 @@ JetSelection JetSelector::select(const Vec3& T_request_B, unsigned required_mask
   return s;
 }
 
-JetSelection JetSelector::selectDamping(const Vec3& T_request_B, const Vec3& H_B,
+JetSelection JetSelector::selectDamping(const Vec3& T_request_B, const Vec3& p_B,
                                         unsigned required_mask) const {
   if (!T_request_B.allFinite()) throw std::invalid_argument("T_request_B: must be finite");
-  if (!H_B.allFinite()) throw std::invalid_argument("H_B: must be finite");
+  if (!p_B.allFinite()) throw std::invalid_argument("p_B: must be finite");
   if (required_mask > 15U) invalid("required_mask", "must be 0..15", required_mask);
   // The fewest-jets order breaks ties, as in select(); 0 is never worse than a combination
   // that does not reduce the residual.
@@ -79,7 +79,7 @@ JetSelection JetSelector::selectDamping(const Vec3& T_request_B, const Vec3& H_B
   double least = std::numeric_limits<double>::infinity();
   for (unsigned mask : order_) {
     if ((mask & required_mask) != required_mask) continue;
-    const double adds = torque_B_[mask].dot(H_B);
+    const double adds = torque_B_[mask].dot(p_B);  // d|p|^2/dt / 2
     if (adds < least) {
       least = adds;
       least_adding = mask;
@@ -114,13 +114,34 @@ void validate(const AllocationParams& p) {
   if (!(std::isfinite(p.desaturation_tau_s) && p.desaturation_tau_s > 0.0)) {
     invalid("desaturation_tau_s", "must be a positive finite number", p.desaturation_tau_s);
   }
+  if (!(std::isfinite(p.wheel_probe_torque_Nm) && p.wheel_probe_torque_Nm >= 0.0)) {
+    invalid("wheel_probe_torque_nm", "must be non-negative", p.wheel_probe_torque_Nm);
+  }
+  if (!(std::isfinite(p.wheel_probe_period_s) && p.wheel_probe_period_s > 0.0)) {
+    invalid("wheel_probe_period_s", "must be positive", p.wheel_probe_period_s);
+  }
 }
 
 AllocationParams loadAllocationParams(const ParamReader& r) {
   AllocationParams p;
   p.desaturation_tau_s = r.positive("desaturation_tau_s");
+  p.wheel_probe_torque_Nm = r.inRange("wheel_probe_torque_nm", 0.0, 1.0);
+  p.wheel_probe_period_s = r.positive("wheel_probe_period_s");
   return p;
 }
+
+namespace {
+/// The unit vector spanning the null space of P (a projector onto a 1-D space), 0 when P is
+/// zero: its largest column, normalised, with the first non-zero entry positive.
+Vec4 nullDirection(const Mat4& P) {
+  int best = 0;
+  for (int i = 1; i < 4; ++i) {
+    if (P.col(i).norm() > P.col(best).norm()) best = i;
+  }
+  const Vec4 v = P.col(best);
+  return v.norm() > 1e-9 ? Vec4(v / v.norm()) : Vec4::Zero();
+}
+}  // namespace
 
 bool wheelMomentumHigh(const Vec4& h_rw_Nms, const WheelSet& wheels, double fraction) {
   return (h_rw_Nms.array().abs() > fraction * wheels.max_momentum_Nms).any();
@@ -142,12 +163,17 @@ Allocator::Allocator(JetSet jets, WheelSet wheels, const Mat3& inertia_B, Alloca
   }
   A_rw_pinv_ = wheels_.A_rw_pinv;
   null_projector_ = Mat4::Identity() - A_rw_pinv_ * wheels_.A_rw;
+  null_B_ = nullDirection(null_projector_);
 }
 
 void Allocator::setJetStuckOn(int unit) {
   if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
   jet_stuck_on_[static_cast<std::size_t>(unit - 1)] = true;
-  required_jets_mask_ |= 1U << static_cast<unsigned>(unit - 1);
+  if (jets_.latch_valve) {
+    latch_valve_closed_ = true;  // it stops the stuck jet, and every other
+  } else {
+    required_jets_mask_ |= 1U << static_cast<unsigned>(unit - 1);
+  }
 }
 
 void Allocator::setWheelFailed(int unit) {
@@ -171,6 +197,7 @@ void Allocator::setWheelFailed(int unit) {
   for (int i = 0; i < 4; ++i)
     healthy(i, i) = wheel_failed_[static_cast<std::size_t>(i)] ? 0.0 : 1.0;
   null_projector_ = wheels_usable_ ? Mat4(healthy - A_rw_pinv_ * A_m) : Mat4::Zero();
+  null_B_ = nullDirection(null_projector_);  // three wheels left: none, and no probe
 }
 
 AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
@@ -182,14 +209,19 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
   const Vec3& w = in.omega_BN_B;
   const Vec3 Ah = wheels_.A_rw * in.h_rw_Nms;
   AllocatorOutput out;
-  if (in.config == ActuatorConfig::kJets || !wheels_usable_) {
-    // Jets only: they deliver T_c; the wheels hold. A damping law's jets never add momentum
-    // to the body's (I w + A h: what the jets must remove).
+  out.latch_valve_open = !latch_valve_closed_;
+  if (latch_valve_closed_ && !wheels_usable_) {
+    // No actuator left: nothing is commanded (T_p = -w x A h).
+  } else if ((in.config == ActuatorConfig::kJets && !latch_valve_closed_) || !wheels_usable_) {
+    // Jets only: they deliver T_c; the wheels hold. A damping law's jets never add to the
+    // body's momentum.
     out.T_jets_request_B = in.T_c_B;
-    const Vec3 H_B = inertia_B_ * w + Ah;
-    selectJets(out, out.T_jets_request_B, in.damping ? &H_B : nullptr);
+    const Vec3 p_B = inertia_B_ * w;
+    selectJets(out, out.T_jets_request_B, in.damping ? &p_B : nullptr);
   } else {
-    const bool dump = in.desaturating;
+    // With the latch valve closed the wheels do what the jets were asked for, and nothing
+    // can be dumped.
+    const bool dump = in.desaturating && !latch_valve_closed_;
     if (dump) {
       // Desaturation (docs/model.md "Actuators"): each tick the jets fire the combination
       // that removes the most stored momentum A h for the impulse it spends
@@ -222,6 +254,8 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
         if (bleed(i) != 0.0) scale = std::min(scale, std::max(0.0, room / bleed(i)));
       }
       cmd += scale * bleed;
+    } else {
+      cmd += probe(in.dt_s);
     }
     out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
   }
@@ -230,8 +264,14 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
   return out;
 }
 
-void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* H_B) const {
-  const JetSelection sel = H_B ? selector_.selectDamping(T_select_B, *H_B, required_jets_mask_)
+Vec4 Allocator::probe(double dt_s) {
+  const long half = std::max(1L, std::lround(0.5 * params_.wheel_probe_period_s / dt_s));
+  const double sign = (probe_ticks_++ / half) % 2 == 0 ? 1.0 : -1.0;
+  return sign * params_.wheel_probe_torque_Nm * null_B_;
+}
+
+void Allocator::selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* p_B) const {
+  const JetSelection sel = p_B ? selector_.selectDamping(T_select_B, *p_B, required_jets_mask_)
                                : selector_.select(T_select_B, required_jets_mask_);
   out.jet_on = sel.on;
   out.jets_open = sel.count;

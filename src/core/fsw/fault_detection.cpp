@@ -31,6 +31,11 @@ void validate(const FaultDetectionParams& p) {
         "must be positive");
   check(std::isfinite(p.inertia_uncertainty_kgm2) && p.inertia_uncertainty_kgm2 >= 0.0,
         "inertia_uncertainty_kgm2", "must be non-negative");
+  check(std::isfinite(p.torque_uncertainty_fraction) && p.torque_uncertainty_fraction >= 0.0 &&
+            p.torque_uncertainty_fraction < 1.0,
+        "torque_uncertainty_fraction", "must be in [0, 1)");
+  check(std::isfinite(p.residual_gain_1_s) && p.residual_gain_1_s > 0.0, "residual_gain_1_s",
+        "must be positive");
 }
 
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation) {
@@ -41,14 +46,47 @@ FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation) {
   p.wheel_min_torque_Nm = r.positive("wheel_min_torque_nm");
   p.persistence_s = r.positive("persistence_s");
   p.inertia_uncertainty_kgm2 = r.inRange("inertia_uncertainty_kgm2", 0.0, 1.0);
+  p.torque_uncertainty_fraction = r.inRange("torque_uncertainty_fraction", 0.0, 0.99);
+  p.residual_gain_1_s = r.inRange("residual_gain_1_s", 1e-3, 1e3);
   return p;
+}
+
+MomentumResidual::MomentumResidual(const Mat3& inertia_B, const FaultDetectionParams& params)
+    : J_(inertia_B),
+      dJ_(params.inertia_uncertainty_kgm2),
+      fraction_(params.torque_uncertainty_fraction),
+      K_(params.residual_gain_1_s) {
+  validate(params);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(J_, Eigen::EigenvaluesOnly);
+  J_min_ = eig.eigenvalues()(0);
+  if (!(J_.allFinite() && (J_ - J_.transpose()).norm() <= 1e-12 * J_.norm() && J_min_ > 0.0)) {
+    throw std::invalid_argument("inertia_B: must be symmetric positive definite");
+  }
+}
+
+void MomentumResidual::update(const Vec3& omega_B, const Vec3& T_p_B, double dt_s) {
+  if (!omega_B.allFinite()) throw std::invalid_argument("omega_B: must be finite");
+  if (!T_p_B.allFinite()) throw std::invalid_argument("T_p_B: must be finite");
+  if (!started_) {
+    started_ = true;
+    p0_ = J_ * omega_B;
+    omega_prev_ = omega_B;
+    return;
+  }
+  if (!(std::isfinite(dt_s) && dt_s > 0.0)) throw std::invalid_argument("dt_s: must be positive");
+  // The integral over the tick: T_p held, the gyroscopic term at the mean rate, r as it was.
+  const Vec3 w_mean = 0.5 * (omega_prev_ + omega_B);
+  integral_ += (T_p_B - w_mean.cross(J_ * w_mean) + r_B_) * dt_s;
+  r_B_ = K_ * (J_ * omega_B - p0_ - integral_);
+  const double b = dJ_ * omega_B.squaredNorm() + (fraction_ + dJ_ / J_min_) * T_p_B.norm();
+  bound_Nm_ += std::min(1.0, K_ * dt_s) * (b - bound_Nm_);
+  omega_prev_ = omega_B;
 }
 
 StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParams& params,
                                    double dt_s)
     : torque_B_(jets.torque_B),
       fraction_(params.stuck_jet_torque_fraction),
-      inertia_uncertainty_kgm2_(params.inertia_uncertainty_kgm2),
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {
   validate(params);
   double smallest = std::numeric_limits<double>::infinity();
@@ -57,19 +95,19 @@ StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParam
   threshold_Nm_ = fraction_ * smallest;
 }
 
-std::optional<int> StuckJetDetector::update(const Vec3& d_est_B, const Vec3& omega_BN_B) {
-  if (!d_est_B.allFinite()) throw std::invalid_argument("d_est_B: must be finite");
-  if (!omega_BN_B.allFinite()) throw std::invalid_argument("omega_BN_B: must be finite");
-  // What the observer may see from the on-board inertia's error at this rate.
-  const double margin_Nm = inertia_uncertainty_kgm2_ * omega_BN_B.squaredNorm();
-  const bool high = d_est_B.norm() > threshold_Nm_ + margin_Nm;
+std::optional<int> StuckJetDetector::update(const Vec3& residual_B, double bound_Nm) {
+  if (!residual_B.allFinite()) throw std::invalid_argument("residual_B: must be finite");
+  if (!(std::isfinite(bound_Nm) && bound_Nm >= 0.0)) {
+    throw std::invalid_argument("bound_Nm: must be non-negative");
+  }
+  const bool high = residual_B.norm() > threshold_Nm_ + bound_Nm;
   high_ticks_ = high ? high_ticks_ + 1 : 0;
   if (high_ticks_ >= needed_ticks_) detected_ = true;
   if (stuck_jet_ != 0) return std::nullopt;
   for (int j = 0; j < 4; ++j) {
     const Vec3 t = torque_B_.col(j);
     auto& n = match_ticks_[static_cast<std::size_t>(j)];
-    n = high && (d_est_B - t).norm() < fraction_ * t.norm() + margin_Nm ? n + 1 : 0;
+    n = high && (residual_B - t).norm() < fraction_ * t.norm() + bound_Nm ? n + 1 : 0;
     if (n >= needed_ticks_) {
       stuck_jet_ = j + 1;
       detected_ = true;
@@ -112,18 +150,30 @@ void WheelFailureDetector::commanded(const Vec4& h_dot_cmd_Nm) {
 }
 
 AllocatorFdir::AllocatorFdir(const JetSet& jets, const FaultDetectionParams& params, double dt_s)
-    : jets_(jets, params, dt_s), wheels_(params, dt_s) {}
+    : jets_(jets, params, dt_s),
+      wheels_(params, dt_s),
+      needed_ticks_(ticksFor(params.persistence_s, dt_s)) {}
 
-std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& d_est_B,
-                                                         const Vec3& omega_BN_B,
+std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& residual_B, double bound_Nm,
                                                          const Vec4& h_rw_Nms,
                                                          Allocator& allocator) {
   std::vector<std::string> events;
-  if (const auto j = jets_.update(d_est_B, omega_BN_B)) {
+  if (const auto j = jets_.update(residual_B, bound_Nm)) {
     allocator.setJetStuckOn(*j);
-    events.push_back("jet_" + std::to_string(*j) + " isolated as stuck open (|d_est| " +
-                     std::to_string(d_est_B.norm()) +
-                     " N m): always opened, balanced by the others");
+    events.push_back("jet_" + std::to_string(*j) + " isolated as stuck open (|residual| " +
+                     std::to_string(residual_B.norm()) + " N m): " +
+                     (allocator.latchValveClosed()
+                          ? "latch valve closed, no jet fires, the wheels control"
+                          : "always opened, balanced by the others"));
+  }
+  // A jet fault that the residual does not match to one jet within another persistence_s:
+  // the latch valve closes all the same.
+  unisolated_ticks_ = jets_.faultDetected() && jets_.stuckJet() == 0 ? unisolated_ticks_ + 1 : 0;
+  if (unisolated_ticks_ >= needed_ticks_ && !allocator.latchValveClosed() &&
+      allocator.jets().latch_valve) {
+    allocator.closeLatchValve();
+    events.push_back("jet fault not isolated (|residual| " + std::to_string(residual_B.norm()) +
+                     " N m): latch valve closed, no jet fires, the wheels control");
   }
   if (const auto i = wheels_.update(h_rw_Nms)) {
     allocator.setWheelFailed(*i);

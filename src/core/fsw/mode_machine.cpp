@@ -288,9 +288,10 @@ PointingTarget pointingTarget(Mode mode, bool sunlit) {
     case Mode::SLEW:
     case Mode::DESATURATION:
       return sunlit ? PointingTarget::SUN : PointingTarget::LVLH;
+    case Mode::SAFE:  // power-safe: the panel normal to the Sun, in eclipse too (no re-pointing)
+      return PointingTarget::SUN;
     case Mode::DETUMBLE_COARSE:
     case Mode::DETUMBLE_FINE:
-    case Mode::SAFE:
       return PointingTarget::NONE;
   }
   throw std::invalid_argument("pointingTarget: invalid Mode value " +

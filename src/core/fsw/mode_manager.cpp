@@ -30,11 +30,13 @@ ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
     : machine_(withDetumbleCutoffs(modes, control.detumble), initial, t0_s),
       control_(control),
       gains_(makePointingGains(control.pointing, actuators, inertia_B)),
+      wheel_gains_(makePointingGains(control.pointing, ActuatorConfig::kWheelsAndJets, inertia_B)),
       wheels_(wheels),
       actuators_(actuators),
       guidance_(std::move(guidance)),
       stuck_jet_(jets, faults, dt_s),
       jets_(jets),
+      jets_latch_valve_(jets.latch_valve),
       dt_s_(dt_s) {
   last_inputs_.t_s = t0_s;
   last_inputs_.actuators = actuators;
@@ -72,7 +74,7 @@ TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nm
   null_bleeding_ = null_now > 0.01 * wheels_.max_momentum_Nms &&
                    null_previous_Nms_ - null_now > 0.005 * null_previous_Nms_;
   null_previous_Nms_ = null_now;
-  stuck_jet_.update(e.d_est_B, e.omega_BN_B);
+  stuck_jet_.update(e.torque_residual_B, e.torque_residual_bound_Nm);
   last_inputs_ = inputs(e, g, h_rw_Nms);
   TorqueCommand c;
   c.t_s = e.t_s;
@@ -91,10 +93,7 @@ TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nm
       c.T_c_B = detumbleFineTorque(control_.detumble, e.omega_BN_B, e.d_est_B);
       break;
     case Mode::SAFE:
-      // Rate hold with the mission's actuators: with wheels fitted they damp the rate
-      // smoothly while the jets stay closed (or, with a jet stuck open, balance it).
-      c.T_c_B = safeRateHoldTorque(control_.detumble, e.omega_BN_B, e.d_est_B);
-      c.actuators = actuators_;
+      safe(c, e, g);
       break;
     case Mode::SLEW:
     case Mode::SUN_POINTING:
@@ -113,6 +112,33 @@ TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nm
     }
   }
   return c;
+}
+
+void ModeManager::safe(TorqueCommand& c, const AttitudeEstimate& e, const GuidanceSample& g) {
+  // Power-safe: the panel normal to the Sun. A jet fault closes the latch valve (allocator):
+  // the wheels then point and nothing can be dumped; otherwise the mission's actuators point
+  // and, with wheels, the jets dump their momentum whenever it is high, until removed, so no
+  // wheel saturates. Without an attitude: the rate hold (phase-2 law).
+  const bool jets_isolated = stuck_jet_.faultDetected() && jets_latch_valve_;
+  c.actuators = jets_isolated ? ActuatorConfig::kWheelsAndJets : actuators_;
+  const bool wheels = c.actuators == ActuatorConfig::kWheelsAndJets;
+  if (!wheels || jets_isolated) {
+    safe_desaturating_ = false;
+  } else if (last_inputs_.wheel_momentum_fraction > machine_.params().desaturation_momentum_fraction) {
+    safe_desaturating_ = true;
+  } else if (last_inputs_.momentum_removed) {
+    safe_desaturating_ = false;
+  }
+  c.desaturate = safe_desaturating_;
+  c.A_TN = targetOf(g, c.target);
+  if (!e.attitude_valid) {
+    c.T_c_B = safeRateHoldTorque(control_.detumble, e.omega_BN_B, e.d_est_B);
+    return;
+  }
+  const PointingResult p = pointingTorque(wheels ? wheel_gains_ : gains_, e.A_BN, c.A_TN,
+                                          e.omega_BN_B, targetRateOf(g, c.target));
+  c.T_c_B = p.T_c_B;
+  c.error_angle_rad = p.error_angle_rad;
 }
 
 Transition ModeManager::resume(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {

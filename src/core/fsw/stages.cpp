@@ -15,15 +15,19 @@ void requireAdvance(long k, long last, const char* stage) {
 }  // namespace
 
 EstimatorStage::EstimatorStage(const OnboardConfig& onboard)
-    : dt_(onboard.control_period_s), estimator_(onboard.estimator, onboard.spacecraft.inertia_B) {}
+    : dt_(onboard.control_period_s),
+      estimator_(onboard.estimator, onboard.spacecraft.inertia_B),
+      residual_(onboard.spacecraft.inertia_B, onboard.fault_detection) {}
 
 AttitudeEstimate EstimatorStage::update(long k, const GyroMeasurement& gyro,
                                         const StarTrackerMeasurement& star,
                                         const Vec3& T_p_previous_B) {
   requireAdvance(k, last_tick_, "estimator");
   const double dt = last_tick_ < 0 ? 0.0 : (k - last_tick_) * dt_;
-  const AttitudeEstimate e =
-      estimator_.update(k * dt_, dt, gyro.omega_B_rad_s, &star, T_p_previous_B);
+  AttitudeEstimate e = estimator_.update(k * dt_, dt, gyro.omega_B_rad_s, &star, T_p_previous_B);
+  residual_.update(gyro.omega_B_rad_s - e.gyro_bias_B, T_p_previous_B, dt);
+  e.torque_residual_B = residual_.residual_B();
+  e.torque_residual_bound_Nm = residual_.bound_Nm();
   last_tick_ = k;
   return e;
 }
@@ -126,7 +130,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   in.dt_s = dt_;
   AllocatorStageOutput out;
   out.fault_events =
-      fdir_.beforeAllocation(estimate.d_est_B, estimate.omega_BN_B, wheels.h_rw_Nms, allocator_);
+      fdir_.beforeAllocation(estimate.torque_residual_B, estimate.torque_residual_bound_Nm,
+                             wheels.h_rw_Nms, allocator_);
   out.detail = allocator_.allocate(in);
   fdir_.afterAllocation(out.detail);
   out.command.jet_on = out.detail.jet_on;
@@ -134,6 +139,7 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   out.command.T_jets_B = out.detail.T_jets_B;
   out.command.T_p_B = out.detail.T_p_B;
   out.command.propellant_rate_kg_s = out.detail.propellant_rate_kg_s;
+  out.command.latch_valve_open = out.detail.latch_valve_open;
   propellant_kg_ += out.detail.propellant_rate_kg_s * dt_;
   last_tick_ = k;
   for (const std::string& event : out.fault_events) {

@@ -41,10 +41,12 @@ ActuatorCommand TruthStage::step(const ActuatorCommand& commanded) {
   const double t = time_s();
   const Vec3 omega_B = state_.omega_BN_B;
   const Vec4 h = state_.h_rw_Nms;
-  const ActuatorCommand u = faults_.applyToActuators(commanded, t);
+  ActuatorCommand u = faults_.applyToActuators(commanded, t);
+  if (plant_.jets.latch_valve && !u.latch_valve_open) u.jet_on.fill(false);  // none can fire
   const ActuatorEffect effect = truth_->step(state_, dt_, u);
   ActuatorCommand applied;
   applied.jet_on = u.jet_on;
+  applied.latch_valve_open = !plant_.jets.latch_valve || u.latch_valve_open;
   applied.h_dot_rw_Nm = effect.h_dot_rw_Nm;
   applied.T_jets_B = effect.T_jets_B;
   const Vec3 Ah = plant_.wheels.A_rw * h;

@@ -18,6 +18,9 @@ struct JetSet {
   std::array<Vec3, 4> direction_B{};  ///< unit thrust direction, BODY
   Mat34 force_B = Mat34::Zero();      ///< column j: force of jet j when open, BODY [N]
   Mat34 torque_B = Mat34::Zero();     ///< T_thr, column j: torque of jet j about CoM, BODY [N m]
+  /// A latch valve upstream of every jet is fitted (beyond the report): closing it stops
+  /// every jet, one stuck open included (actuators/jets/latch_valve)
+  bool latch_valve = false;
 
   /// Propellant mass flow of one open jet, F / (Isp g0) [kg/s].
   double massFlowPerJet_kg_s() const { return thrust_N / (isp_s * kStandardGravity_m_s2); }

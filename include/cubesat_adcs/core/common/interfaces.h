@@ -47,6 +47,9 @@ struct ActuatorCommand {
   /// "Attitude determination": the T_p of the extended state observer)
   Vec3 T_p_B = Vec3::Zero();
   double propellant_rate_kg_s = 0.0;  ///< open jets x F / (Isp g0) [kg/s]
+  /// The propulsion latch valve upstream of every jet (JetSet::latch_valve): closed, no jet
+  /// fires, one stuck open included. The flight software closes it on a jet stuck open.
+  bool latch_valve_open = true;
 };
 
 }  // namespace adcs

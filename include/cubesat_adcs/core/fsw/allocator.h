@@ -46,13 +46,14 @@ class JetSelector {
   /// Best combination for the requested torque T_request_B [N m, BODY] among those that
   /// open every jet of required_mask (a jet known to be stuck open).
   JetSelection select(const Vec3& T_request_B, unsigned required_mask = 0U) const;
-  /// The same among the combinations that remove angular momentum H_B [N m s, BODY], or at
-  /// least add none: T_thr u . H_B <= 0, so d|H|^2/dt = 2 H . T <= 0 whatever the request.
-  /// A rate-damping law asks for more torque than the jets have (detumbling: up to 100
-  /// times), and the combination nearest such a request in the residual's sense can pump
-  /// momentum into another axis (docs/results.md "Detumbling that stalls"). When no
-  /// allowed combination qualifies (a stuck-open jet), the one adding the least.
-  JetSelection selectDamping(const Vec3& T_request_B, const Vec3& H_B,
+  /// The same among the combinations that take angular momentum from the body, or at least
+  /// add none: T_thr u . p_B <= 0 for the body's momentum p_B = J w [N m s, BODY] (with no
+  /// momentum in the wheels, d|p|^2/dt = 2 p . T: |p| cannot grow), whatever the request. A
+  /// rate-damping law asks for more torque than the jets have (detumbling: up to 100 times),
+  /// and the combination nearest such a request in the residual's sense can pump momentum
+  /// into another axis (docs/results.md "Detumbling that stalls"). When no allowed
+  /// combination qualifies (a stuck-open jet), the one adding the least.
+  JetSelection selectDamping(const Vec3& T_request_B, const Vec3& p_B,
                              unsigned required_mask = 0U) const;
   /// The combination `mask` (0..15) as a selection (residual 0: nothing was requested).
   JetSelection selection(unsigned mask) const;
@@ -75,6 +76,11 @@ JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B);
 /// how long to desaturate is the mode machine's decision (ModeParams, config/control.yaml).
 struct AllocationParams {
   double desaturation_tau_s = 0.0;  ///< tau_d in h_dot = -h / tau_d [s]
+  /// A square wave of this torque in the healthy wheels' null space (no torque on the body):
+  /// every wheel is commanded at every tick, so a failed one shows within the failure
+  /// detector's persistence however quiet the pointing (0: off) [N m]
+  double wheel_probe_torque_Nm = 0.0;
+  double wheel_probe_period_s = 0.0;  ///< ... and its period [s]
 };
 
 /// Throws std::invalid_argument naming the field when a value is not physical.
@@ -128,6 +134,7 @@ struct AllocatorOutput {
   Vec3 T_jets_request_B = Vec3::Zero();  ///< torque the jets were asked for, BODY [N m]
   Vec3 T_p_B = Vec3::Zero();             ///< delivered torque T_jets - A h_dot - w x A h [N m]
   double propellant_rate_kg_s = 0.0;     ///< jets_open * F / (Isp g0) [kg/s]
+  bool latch_valve_open = true;          ///< false once closed on a jet fault
 };
 
 /// The allocator of the flight software. Modes:
@@ -141,6 +148,8 @@ struct AllocatorOutput {
 ///    h_dot = -A+ (T_c - T_jets + w x I w + w x A h), plus a null-space bleed of the wheels'
 ///    internal momentum. The body still sees T_c while the momentum leaves the system.
 ///    T_p as in the file comment (eq. 16).
+///  - kWheelsAndJets, both: plus the null-space probe (AllocationParams), which the body never
+///    sees.
 /// The fault accommodation below changes the wheels used and the jet combinations allowed.
 class Allocator {
  public:
@@ -153,12 +162,17 @@ class Allocator {
   AllocatorOutput allocate(const AllocatorInput& in);
 
   /// Fault accommodation (from the flight software's fault detection). A jet stuck open
-  /// (unit 1..4): every later selection includes it, so the others can balance it and the
-  /// reported T_p counts it, even when the jets were not needed. A failed wheel: eq. (14)
-  /// and the desaturation use the remaining wheels only; when they no longer span 3-D, the
-  /// jets take over. Throws std::invalid_argument on a unit outside 1..4.
+  /// (unit 1..4): with a latch valve (JetSet::latch_valve) the valve is closed, which stops
+  /// it, and no jet fires again (the wheels do what the jets did; no desaturation); without
+  /// one every later selection includes the jet, so the others can balance it and the
+  /// reported T_p counts it. A failed wheel: eq. (14) and the desaturation use the remaining
+  /// wheels only; when they no longer span 3-D, the jets take over. Throws
+  /// std::invalid_argument on a unit outside 1..4.
   void setJetStuckOn(int unit);
   void setWheelFailed(int unit);
+  /// Closes the latch valve (a jet fault that could not be isolated); no-op without one.
+  void closeLatchValve() { latch_valve_closed_ = jets_.latch_valve; }
+  bool latchValveClosed() const { return latch_valve_closed_; }
   const std::array<bool, 4>& jetsStuckOn() const { return jet_stuck_on_; }
   const std::array<bool, 4>& wheelsFailed() const { return wheel_failed_; }
   bool wheelsUsable() const { return wheels_usable_; }
@@ -174,7 +188,10 @@ class Allocator {
   Mat3 inertia_B_;
   AllocationParams params_;
   JetSelector selector_;
-  void selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* H_B = nullptr) const;
+  /// p_B: a damping selection for that body momentum (selectDamping), else the nearest.
+  void selectJets(AllocatorOutput& out, const Vec3& T_select_B, const Vec3* p_B = nullptr) const;
+  /// The null-space probe for this tick (advances its square wave).
+  Vec4 probe(double dt_s);
 
   Mat43 A_rw_pinv_ = Mat43::Zero();     ///< pseudo-inverse over the healthy wheels
   Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW
@@ -182,6 +199,9 @@ class Allocator {
   std::array<bool, 4> wheel_failed_{};
   unsigned required_jets_mask_ = 0U;
   bool wheels_usable_ = true;
+  bool latch_valve_closed_ = false;
+  Vec4 null_B_ = Vec4::Zero();  ///< unit vector of the healthy wheels' null space (0: none)
+  long probe_ticks_ = 0;        ///< allocations made with the wheels (the probe's clock)
 };
 
 }  // namespace adcs

@@ -49,6 +49,10 @@ struct AttitudeEstimate {
   Vec3 gyro_bias_B = Vec3::Zero();  ///< estimated gyro bias, BODY [rad/s] (MEKF; 0 for Wahba)
   /// Attitude-error covariance, BODY [rad^2] (MEKF); zero when the estimator has none.
   Mat3 attitude_covariance_rad2 = Mat3::Zero();
+  /// The momentum residual: the torque the on-board model does not explain, BODY [N m]
+  /// (MomentumResidual; fault detection), and the bound of its model error [N m]
+  Vec3 torque_residual_B = Vec3::Zero();
+  double torque_residual_bound_Nm = 0.0;
 };
 
 class AttitudeEstimator {

@@ -59,19 +59,24 @@ class ModeManager {
 
  private:
   ModeInputs inputs(const AttitudeEstimate& e, const GuidanceSample& g, const Vec4& h) const;
+  /// SAFE's command: Sun pointing (docs/model.md "Modes").
+  void safe(TorqueCommand& c, const AttitudeEstimate& e, const GuidanceSample& g);
 
   ModeMachine machine_;
   ControlParams control_;
   PointingGains gains_;
+  PointingGains wheel_gains_;  ///< SAFE with the jets isolated points with the wheels
   WheelSet wheels_;
   ActuatorConfig actuators_;
   OnboardGuidance guidance_;
   ModeInputs last_inputs_;
   StuckJetDetector stuck_jet_;
   JetSelector jets_;
+  bool jets_latch_valve_;
   double dt_s_;
   double null_previous_Nms_ = 0.0;  ///< |null-space part of h| at the previous tick
   bool null_bleeding_ = false;      ///< it shrank since then (a desaturation bleeds it)
+  bool safe_desaturating_ = false;  ///< SAFE is dumping wheel momentum with the jets
 };
 
 }  // namespace adcs

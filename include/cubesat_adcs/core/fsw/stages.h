@@ -35,12 +35,14 @@ class EstimatorStage {
 
   long lastTick() const { return last_tick_; }
   const AttitudeEstimator& estimator() const { return estimator_; }
+  const MomentumResidual& residual() const { return residual_; }
   /// The "attitude" diagnostic: the source of the latest estimate, rejected fixes.
   StatusReport report() const;
 
  private:
   double dt_;
   AttitudeEstimator estimator_;
+  MomentumResidual residual_;  ///< from the gyro (bias removed) and T_p, for fault detection
   long last_tick_ = -1;
 };
 
