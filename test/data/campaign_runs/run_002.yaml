@@ -1,0 +1,45 @@
+# Run 2 of `adcs_campaign run --spec config/campaigns/default.yaml --runs 200` (campaign
+# seed 20240922): coarse detumbling stalled near 9.5 deg/s for 2,400 s (17.8 g) before the damping selection
+# (docs/results.md "The flight software in its own Monte Carlo"). Its stored inputs,
+# as the campaign wrote them; test_monte_carlo_cases runs it.
+mission: {seed: 121338885, epoch_utc: '2025-08-24T07:09:08'}
+plant:
+  actuators:
+    jets:
+      jet_1: {inclination_deg: -24.557273680125867}
+      jet_2: {inclination_deg: -155.34410092583084}
+      jet_3: {inclination_deg: 154.09141636531973}
+      jet_4: {inclination_deg: 25.21285972656166}
+      thrust_n: 0.005051099663993045
+    wheels: {max_momentum_nms: 0.019845249953696607, max_torque_nm: 0.0031723109612455096}
+  environment:
+    atmosphere: {density_scale: 1.3546340774662042}
+  mission:
+    initial_attitude_A_BN: [-0.9930004369885039, -0.024906624958372106, 0.11545471914921202, -0.10345703013515982,
+      0.6550041529830029, -0.7485093202429958, -0.056980479607081774, -0.7552146844495291, -0.6529961755902902]
+    initial_rate_deg_s: [12.105502108047878, -9.532286898468415, -11.606634638573942]
+  sensors:
+    gyro:
+      arw_deg_sqrt_h: 0.1451512145609306
+      initial_bias_deg_h: [-0.17645621365990682, -1.1320923992546161, -1.0440525989919924]
+      rrw_deg_h_sqrt_h: 0.3093070874088837
+    star_tracker:
+      a_b_s: [-0.0002122560550263826, 0.9999999769786162, 3.1466396341059554e-05, -0.9999999208176951,
+        -0.00021224545072615636, -0.00033662512147013377, -0.0003366184351210861, -3.153784456975672e-05,
+        0.9999999428466951]
+      accuracy_deg: 0.002666207371858817
+  spacecraft:
+    com_m: [0.017886436031018662, 0.015919662973711928, 0.015902239119254112]
+    drag_coefficient: 2.058337813381236
+    inertia_kgm2: [0.03380657218183168, -0.00012810882664509828, 0.0012384106234520009, -0.00012810882664509828,
+      0.06539211260898174, -0.0010281672186199364, 0.0012384106234520009, -0.0010281672186199364, 0.0881080122832619]
+    residual_dipole_am2: [0.0014456445971017962, 0.006547533449526455, 0.0014303053135004096]
+    surfaces:
+      panel_minus: {rho_s: 0.8059379259041461}
+      panel_plus: {rho_s: 0.7843608534941687}
+      x_minus: {rho_s: 0.4628500477234256}
+      x_plus: {rho_s: 0.48787962422698733}
+      y_minus: {rho_s: 0.4899320943955414}
+      y_plus: {rho_s: 0.5497432472896016}
+      z_minus: {rho_s: 0.4779701284365387}
+      z_plus: {rho_s: 0.4745321495596944}

@@ -1,0 +1,44 @@
+# Run 75 of `adcs_campaign run --spec config/campaigns/default.yaml --runs 200` (campaign
+# seed 20240922): the 60 s fine phase handed over 0.40 deg/s of roll before the phases ended at their cut-offs
+# (docs/results.md "The flight software in its own Monte Carlo"). Its stored inputs,
+# as the campaign wrote them; test_monte_carlo_cases runs it.
+mission: {seed: 218148963, epoch_utc: '2025-03-18T05:52:47'}
+plant:
+  actuators:
+    jets:
+      jet_1: {inclination_deg: -25.845402964752452}
+      jet_2: {inclination_deg: -155.48570905464413}
+      jet_3: {inclination_deg: 153.80966880672975}
+      jet_4: {inclination_deg: 24.513654870907786}
+      thrust_n: 0.00502408590738015
+    wheels: {max_momentum_nms: 0.020318361786859168, max_torque_nm: 0.003162971568770625}
+  environment:
+    atmosphere: {density_scale: 1.9476711422792565}
+  mission:
+    initial_attitude_A_BN: [-0.11739131339343145, 0.6189714586462614, 0.7765910203711375, -0.9729695649597006,
+      0.08491348046019087, -0.21475550399993837, -0.19887057399699903, -0.7808098579151369, 0.5922722858454951]
+    initial_rate_deg_s: [13.069103035076001, -9.417906308302223, -11.449692843732016]
+  sensors:
+    gyro:
+      arw_deg_sqrt_h: 0.15089255187553813
+      initial_bias_deg_h: [-0.04477709654164043, 0.3102752059903645, -0.23840362067013418]
+      rrw_deg_h_sqrt_h: 0.29190426949338694
+    star_tracker:
+      a_b_s: [-0.0001377783830359586, 0.999999989053018, 5.395443385529884e-05, -0.9999999727261308, -0.00013778855546151957,
+        0.0001885790322675868, 0.0001885864645067309, -5.3928450269564455e-05, 0.9999999807634337]
+      accuracy_deg: 0.0027050410214412286
+  spacecraft:
+    com_m: [0.01788001728890728, 0.01589794192951759, 0.011945121388959454]
+    drag_coefficient: 2.1453504798962344
+    inertia_kgm2: [0.0332226930622912, 0.00019860370348431366, 0.001668829716269441, 0.00019860370348431366,
+      0.06773148115031921, -6.469653511820003e-05, 0.001668829716269441, -6.469653511820003e-05, 0.0859534090732279]
+    residual_dipole_am2: [0.0009340575831268337, 0.008281050715974467, 0.0013956043370545556]
+    surfaces:
+      panel_minus: {rho_s: 0.837215742324168}
+      panel_plus: {rho_s: 0.8828539217240212}
+      x_minus: {rho_s: 0.5195655328300538}
+      x_plus: {rho_s: 0.5292191507466636}
+      y_minus: {rho_s: 0.4925990184158036}
+      y_plus: {rho_s: 0.4874858567047541}
+      z_minus: {rho_s: 0.513578589658218}
+      z_plus: {rho_s: 0.46646427278677466}

@@ -1,0 +1,44 @@
+# Run 150 of `adcs_campaign run --spec config/campaigns/default.yaml --runs 200` (campaign
+# seed 20240922): a false stuck-jet alarm at 25 s and 100 g burnt in SAFE before the momentum residual
+# (docs/results.md "The flight software in its own Monte Carlo"). Its stored inputs,
+# as the campaign wrote them; test_monte_carlo_cases runs it.
+mission: {seed: 924518560, epoch_utc: '2024-12-21T02:37:49'}
+plant:
+  actuators:
+    jets:
+      jet_1: {inclination_deg: -24.816611706935593}
+      jet_2: {inclination_deg: -155.4158449250507}
+      jet_3: {inclination_deg: 155.55271662276644}
+      jet_4: {inclination_deg: 25.304411277887887}
+      thrust_n: 0.004894982344111484
+    wheels: {max_momentum_nms: 0.019933997202471375, max_torque_nm: 0.003260105886935266}
+  environment:
+    atmosphere: {density_scale: 1.0462556194308479}
+  mission:
+    initial_attitude_A_BN: [-0.656689102582714, -0.16124784758327415, 0.7367214902518261, 0.3376066492378855,
+      -0.9363807379315072, 0.09598366538747154, 0.6743746532451212, 0.31175350083135867, 0.6693493719873909]
+    initial_rate_deg_s: [11.577792176816871, -10.092538887500712, -11.542613947279044]
+  sensors:
+    gyro:
+      arw_deg_sqrt_h: 0.14953575749729892
+      initial_bias_deg_h: [-0.20709783611442042, -0.29744152325594647, 0.8369081029346084]
+      rrw_deg_h_sqrt_h: 0.26486328135302656
+    star_tracker:
+      a_b_s: [1.9798273375687314e-07, 0.99999999996438, -8.43804766125832e-06, -0.9999999944003743, 1.9887570025394025e-07,
+        0.00010582632744628233, 0.00010582632912063545, 8.43802666222271e-06, 0.9999999943647938]
+      accuracy_deg: 0.002952979544259439
+  spacecraft:
+    com_m: [0.01510168651778552, 0.014516750729892051, 0.012164277391939033]
+    drag_coefficient: 2.1415457951173873
+    inertia_kgm2: [0.03300831072309784, -0.0010677517451474895, -0.005218039919725007, -0.0010677517451474895,
+      0.06621169312508846, -0.001156837389454917, -0.005218039919725007, -0.001156837389454917, 0.0874793581361402]
+    residual_dipole_am2: [0.0012374333264573553, 0.008843822309112428, 0.0014565912150267463]
+    surfaces:
+      panel_minus: {rho_s: 0.7795411014743919}
+      panel_plus: {rho_s: 0.829997172921565}
+      x_minus: {rho_s: 0.48733205779082406}
+      x_plus: {rho_s: 0.5203781791323605}
+      y_minus: {rho_s: 0.5153903603168467}
+      y_plus: {rho_s: 0.4974122759749083}
+      z_minus: {rho_s: 0.527443996268378}
+      z_plus: {rho_s: 0.4660622702947671}
