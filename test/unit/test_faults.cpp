@@ -433,6 +433,48 @@ TEST(MissionFaults, FailedWheelIsDeclaredAndTheThreeOthersKeepThePointing) {
   for (double e : errors) ASSERT_LT(e, 0.2);
 }
 
+// SAFE by ground command (fsw/set_mode) during Sun pointing, no fault: the panel stays on the
+// Sun and the propellant is bounded per orbit. With the wheels the jets fire only to dump
+// momentum above 80 % of h_max (none in one orbit here); with the jets alone SAFE is Sun
+// pointing with the jets' gains and no SUN <-> EARTH re-pointing (jets-only pointing costs
+// 8.45 g per orbit of which 5.4 g are those re-pointings, docs/results.md (a)).
+TEST(MissionFaults, CommandedSafeHoldsTheSunWithBoundedPropellant) {
+  for (const ActuatorConfig act : {ActuatorConfig::kWheelsAndJets, ActuatorConfig::kJets}) {
+    const Configured c;
+    MissionSimulation sim(c.plant, c.flight, act);
+    const double orbit = sim.orbitPeriod_s(), t_cmd = 3000.0;
+    double burnt_at_cmd = 0.0, worst_late = 0.0, t = 0.0;
+    bool commanded = false;
+    while (t < t_cmd + orbit) {
+      const TickRecord r = sim.tick();
+      t = r.t_s;
+      if (!commanded && t >= t_cmd) {
+        ASSERT_EQ(r.command.mode, Mode::SUN_POINTING);
+        ASSERT_TRUE(sim.modeStage().command(Mode::SAFE).accepted);
+        commanded = true;
+        burnt_at_cmd = r.truth.propellant_used_kg;
+      }
+      if (commanded && t > t_cmd + 600.0) {
+        worst_late = std::max(worst_late, r.true_error_angle_rad * kRadToDeg);
+      }
+      if (commanded && t > t_cmd + 1.0) {
+        ASSERT_EQ(r.command.mode, Mode::SAFE) << t;
+      }
+      if (t + sim.controlPeriod_s() >= t_cmd + orbit) {
+        const double per_orbit_g = (r.truth.propellant_used_kg - burnt_at_cmd) * 1e3;
+        RecordProperty(act == ActuatorConfig::kJets ? "jets_g_per_orbit" : "wheels_g_per_orbit",
+                       std::to_string(per_orbit_g));
+        // Bounds: wheels, no dump needed (measured 0 g); jets, the Sun-pointing limit cycle
+        // without the re-pointings (measured 0.46 g): 1 g per orbit.
+        EXPECT_LT(per_orbit_g, act == ActuatorConfig::kJets ? 1.0 : 0.01) << per_orbit_g;
+      }
+    }
+    // Power-safe: the Sun within 15 deg of the panel normal (the report's power margin is
+    // not stated; 15 deg keeps cos >= 0.97) 600 s after the command, in eclipse too.
+    EXPECT_LT(worst_late, act == ActuatorConfig::kJets ? 15.0 : 1.0) << worst_late;
+  }
+}
+
 TEST(MissionFaults, StarTrackerBlackoutPropagatesOnTheGyroAndRecovers) {
   const double t0 = 2700.0, T = 300.0;
   const FaultRun run = runWithFaults({"star_tracker_blackout start=2700 duration=300"}, 3100.0);
