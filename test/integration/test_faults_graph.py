@@ -4,8 +4,10 @@ sim/inject_fault during Sun pointing, and the test checks that the simulator app
 the flight software reacts as documented, in the data and in /diagnostics.
 
 One mission carries the faults one after another (a blackout, a gyro bias step, a failed
-wheel, a jet stuck open, a jet stuck closed), each well clear of the one before; all checks
-are on sim time, so they hold at any speed the machine manages."""
+wheel, a jet stuck open), each well clear of the one before; all checks are on sim time, so
+they hold at any speed the machine manages. A jet stuck closed shows only while the jets fire,
+which in pointing on the wheels they do not: test_record_and_analyze injects it during
+detumbling."""
 import math
 import sys
 import time
@@ -116,12 +118,19 @@ class FaultsThroughTheGraph(unittest.TestCase):
             if e is not None:
                 self.assertLess(e, 0.3, "tick %d" % k)
 
-    def test_d_stuck_open_jet_goes_safe_and_is_balanced(self):
+    def test_d_stuck_open_jet_goes_safe_and_closes_the_latch_valve(self):
         obs = self.obs
         t0 = self.schedule(F.JET_STUCK_ON, obs.now() + 20.0, unit=1)
         obs.wait_sim(t0 + 260.0)
-        for k in self.ticks(t0, t0 + 260.0):
+        obs.wait_ticks("applied", self.ticks(t0, t0 + 260.0))
+        # Open from the fault until the valve closes: the residual's 0.5 s lag and 1 s of
+        # persistence (MissionFaults.StuckOpenJetGoesSafeClosesTheValveAndPointsAtTheSun:
+        # isolated 1.5 s after the fault); then no jet fires, the stuck one included.
+        for k in self.ticks(t0, t0 + 1.0):
             self.assertTrue(obs.applied[k].jet_on[0], "jet_1 closed at tick %d" % k)
+        for k in self.ticks(t0 + 3.0, t0 + 260.0):
+            self.assertFalse(obs.applied[k].latch_valve_open, "valve open at tick %d" % k)
+            self.assertFalse(any(obs.applied[k].jet_on), "a jet fired at tick %d" % k)
         safe = [m for m in obs.modes if m.mode == ModeStatus.MODE_SAFE]
         self.assertTrue(safe, "never went SAFE")
         t_safe = gh.sim_time(safe[0].header.stamp)
@@ -129,30 +138,15 @@ class FaultsThroughTheGraph(unittest.TestCase):
         self.assertLess(t_safe, t0 + 10.0)
         self.assertIn("actuator fault", safe[0].reason)
         self.assertTrue([s for s in obs.statuses("allocator: actuator health")
-                         if "jet_1" in s.message], "allocator never isolated jet_1")
-        # Balanced by the three others, the wheels damp the rate (adcs_sim: < 0.04 deg/s
-        # from 200 s after SAFE).
+                         if "stuck open: jet_1" in s.message],
+                        "allocator never isolated jet_1")
+        # The wheels damp the rate and hold the Sun (the same test: Sun within 1 deg from
+        # 300 s after the fault; here 0.1 deg/s from 200 s after SAFE).
         for k in self.ticks(t_safe + 200.0, t0 + 260.0):
             w = obs.states[k].omega_BN_B
             self.assertLess(math.degrees(math.sqrt(w.x ** 2 + w.y ** 2 + w.z ** 2)), 0.1, k)
 
-    def test_e_stuck_closed_jet_is_applied(self):
-        # While SAFE balances jet_1 with all four jets open, jet_2 stuck closed shows as a
-        # command the truth did not carry out; it is not isolated (fault_detection.h).
-        obs = self.obs
-        t0 = self.schedule(F.JET_STUCK_OFF, obs.now() + 20.0, 30.0, unit=2)
-        obs.wait_sim(t0 + 31.0)
-        obs.wait_ticks("applied", self.ticks(t0, t0 + 30.0))
-        obs.wait_ticks("commands", self.ticks(t0, t0 + 30.0))
-        refused = 0
-        for k in self.ticks(t0, t0 + 30.0):
-            self.assertFalse(obs.applied[k].jet_on[1], "jet_2 opened at tick %d" % k)
-            refused += obs.commands[k].jet_on[1]
-        self.assertGreater(refused, 0, "jet_2 was never commanded during the fault")
-        self.assertTrue([s for s in obs.statuses("truth_dynamics: faults", DiagnosticStatus.WARN)
-                         if "jet_stuck_off jet_2" in s.message])
-
-    def test_f_bad_requests_are_refused_naming_the_field(self):
+    def test_e_bad_requests_are_refused_naming_the_field(self):
         res = gh.inject(F.WHEEL_FAILED, self.obs.now() + 10.0, unit=9)
         self.assertFalse(res.accepted)
         self.assertIn("unit", res.reason)

@@ -118,26 +118,31 @@ class RecordDefaultProfile(unittest.TestCase):
 
 
 class RecordFaults(unittest.TestCase):
-    """Faults from the configuration during detumbling: a star tracker blackout and then a
-    jet stuck open. The bag must hold the faults as applied and the reactions."""
+    """Faults from the configuration during detumbling: a star tracker blackout, a jet stuck
+    closed while the jets fire, then a jet stuck open. The bag must hold the faults as
+    applied and the flight software's reactions."""
 
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="adcs_record_faults_")
         cls.bag, cls.launch = record_mission(
             cls.dir, "duration:=300", "monitor:=false", "record_profile:=full",
-            "faults:=[star_tracker_blackout start=50 duration=40, jet_stuck_on unit=1 start=150]")
+            "faults:=[star_tracker_blackout start=50 duration=40, "
+            "jet_stuck_off unit=2 start=100 duration=20, jet_stuck_on unit=1 start=150]")
         cls.diag = []
-        cls.modes, cls.attitude, cls.applied = [], {}, {}
+        cls.modes, cls.attitude, cls.applied, cls.commanded = [], {}, {}, {}
         with rosbag.Bag(cls.bag) as bag:
             for topic, m, _ in bag.read_messages(topics=[
-                    "/diagnostics", "/fsw/mode", "/fsw/attitude", "/sim/applied_command"]):
+                    "/diagnostics", "/fsw/mode", "/fsw/attitude", "/sim/applied_command",
+                    "/actuators/command"]):
                 if topic == "/diagnostics":
                     cls.diag.extend(m.status)
                 elif topic == "/fsw/mode":
                     cls.modes.append(m)
                 elif topic == "/fsw/attitude":
                     cls.attitude[tick_of(m)] = m
+                elif topic == "/actuators/command":
+                    cls.commanded[tick_of(m)] = m
                 else:
                     cls.applied[tick_of(m)] = m
 
@@ -160,11 +165,35 @@ class RecordFaults(unittest.TestCase):
             self.assertEqual(self.attitude[k].source, 2, k)  # SOURCE_GYRO_PROPAGATION
         self.assertEqual(self.attitude[905].source, 1)  # SOURCE_STAR_TRACKER again
 
-    def test_stuck_jet_and_safe_mode_are_in_the_bag(self):
-        for k in range(1500, 3000):
+    def test_stuck_closed_jet_is_applied_and_isolated(self):
+        # Jet 2 commanded during coarse detumbling (adcs_sim, same faults: the momentum
+        # residual detects the missing torque 1.2 s after the fault, SAFE stops the jets and
+        # the hypotheses part: jet_2 isolated as stuck closed at 101.9 s; the look-alike, jet 4
+        # stuck open, is not).
+        refused = 0
+        for k in range(1000, 1200):
+            self.assertFalse(self.applied[k].jet_on[1], k)
+            refused += self.commanded[k].jet_on[1]
+        self.assertGreater(refused, 0, "jet_2 was never commanded during the fault")
+        self.assertTrue(any("jet_stuck_off jet_2" in m for m in self.messages("truth_dynamics: faults")))
+        health = self.messages("allocator: actuator health")
+        self.assertTrue(any("stuck closed: jet_2" in m for m in health), set(health))
+        self.assertFalse(any("jet_4" in m for m in health))
+        for k in range(1030, 1500):  # never selected again; the latch valve stays open
+            self.assertFalse(self.commanded[k].jet_on[1], k)
+            self.assertTrue(self.commanded[k].latch_valve_open, k)
+
+    def test_stuck_open_jet_closes_the_latch_valve_and_safe_mode_is_in_the_bag(self):
+        # Jet 1 open from the fault (tick 1500) until the valve closes: isolated within 2 s
+        # (adcs_sim: 151.4 s); from then on no jet fires, the stuck one included.
+        for k in range(1500, 1510):
             self.assertTrue(self.applied[k].jet_on[0], k)
+        for k in range(1520, 3000):
+            self.assertFalse(self.commanded[k].latch_valve_open, k)
+            self.assertFalse(any(self.applied[k].jet_on), k)
         self.assertTrue(any("jet_stuck_on jet_1" in m for m in self.messages("truth_dynamics: faults")))
-        self.assertTrue(any("jet_1" in m for m in self.messages("allocator: actuator health")))
+        self.assertTrue(any("stuck open: jet_1" in m
+                            for m in self.messages("allocator: actuator health")))
         safe = [m for m in self.modes if m.mode_name == "SAFE"]
         self.assertTrue(safe)
         self.assertIn("actuator fault", safe[0].reason)

@@ -4,9 +4,11 @@
 // gyro noise), stated next to each check.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -189,8 +191,51 @@ TEST(Accommodation, AStuckOpenJetClosesTheLatchValveOrIsBalanced) {
               1e-18);
 }
 
+TEST(Accommodation, AStuckClosedJetIsNeverSelectedAgain) {
+  const Configured& c = config();
+  Allocator a(c.plant.jets, c.plant.wheels, c.plant.spacecraft.inertia_B, c.flight.allocation);
+  a.setJetStuckOff(2);
+  EXPECT_TRUE(a.jetsStuckOff()[1]);
+  EXPECT_FALSE(a.latchValveClosed());
+  AllocatorInput in;
+  in.dt_s = 0.1;
+  int fired = 0;
+  // Jets-only requests (nearest and damping selections) and desaturations over a grid of
+  // torques, rates and wheel momenta: jet 2 never opens, the others still do.
+  for (int i = 0; i < 27; ++i) {
+    const Vec3 v(i % 3 - 1.0, (i / 3) % 3 - 1.0, i / 9 - 1.0);
+    in.T_c_B = 6e-4 * v;
+    in.omega_BN_B = -0.05 * v;
+    in.h_rw_Nms = 5e-3 * Vec4(v(0), v(1), v(2), -v(0));
+    for (const bool damping : {false, true}) {
+      in.config = ActuatorConfig::kJets;
+      in.damping = damping;
+      in.desaturating = false;
+      const AllocatorOutput jets = a.allocate(in);
+      EXPECT_FALSE(jets.jet_on[1]) << i;
+      fired += jets.jets_open;
+      in.config = ActuatorConfig::kWheelsAndJets;
+      in.desaturating = true;
+      EXPECT_FALSE(a.allocate(in).jet_on[1]) << i;
+    }
+  }
+  EXPECT_GT(fired, 0);
+  expectThrowsNaming([&] { a.setJetStuckOff(0); }, "unit");
+}
+
 // ------------------------------------------------------------------ detection
-TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallResiduals) {
+// The residual a constant unmodelled torque leaves through the momentum residual's lag
+// (MomentumResidual: r_k = r_{k-1} + K dt (T_u - r_{k-1}), K dt = 0.2 with the configured
+// gain of 2 /s and the 0.1 s tick).
+struct LaggedResidual {
+  double a;
+  Vec3 r = Vec3::Zero();
+  const Vec3& step(const Vec3& T_u) { return r += a * (T_u - r); }
+};
+
+constexpr std::array<bool, 4> kNoJets{};
+
+TEST(StuckJetDetector, IsolatesAStuckOpenJetAfterExactlyThePersistenceAndIgnoresSmallResiduals) {
   const Configured& c = config();
   const FaultDetectionParams& p = c.flight.fault_detection;
   const double dt = c.plant.mission.control_period_s;
@@ -201,19 +246,64 @@ TEST(StuckJetDetector, IsolatesAfterExactlyThePersistenceAndIgnoresSmallResidual
   EXPECT_DOUBLE_EQ(d.threshold_Nm(), p.stuck_jet_torque_fraction * smallest);
   // A residual within its bound plus the threshold is quiet, however long.
   for (int k = 0; k < 1000; ++k) {
-    EXPECT_FALSE(d.update(Vec3(3.5e-4, -2e-5, 1e-5), 3.0e-4).has_value());
+    EXPECT_FALSE(d.update(Vec3(3.5e-4, -2e-5, 1e-5), 3.0e-4, kNoJets, true).has_value());
   }
   EXPECT_FALSE(d.faultDetected());
-  // Jet 4's torque (90 % of it): isolated after exactly persistence_s.
+  // Jet 4's torque (90 % of it) with no jet commanded: isolated as stuck open after exactly
+  // persistence_s, the first tick above the threshold included.
   const Vec3 T4 = c.plant.jets.torque_B.col(3);
-  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9, 1e-6).has_value()) << k;
-  const auto isolated = d.update(T4 * 0.9, 1e-6);
+  for (long k = 1; k < n; ++k) EXPECT_FALSE(d.update(T4 * 0.9, 1e-6, kNoJets, true)) << k;
+  const auto isolated = d.update(T4 * 0.9, 1e-6, kNoJets, true);
   ASSERT_TRUE(isolated.has_value());
-  EXPECT_EQ(*isolated, 4);
+  EXPECT_EQ(isolated->unit, 4);
+  EXPECT_EQ(isolated->kind, JetFaultKind::kStuckOpen);
+  EXPECT_FALSE(d.pending());
   EXPECT_TRUE(d.faultDetected());
-  EXPECT_FALSE(d.update(T4, 1e-6).has_value());  // reported once
-  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), 0.0), std::invalid_argument);
-  EXPECT_THROW(d.update(T4, -1.0), std::invalid_argument);
+  EXPECT_FALSE(d.update(T4, 1e-6, kNoJets, true).has_value());  // reported once
+  EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), 0.0, kNoJets, true), std::invalid_argument);
+  EXPECT_THROW(d.update(T4, -1.0, kNoJets, true), std::invalid_argument);
+}
+
+// The report's jets come in pairs whose torques are opposite but for the small roll part
+// (table 7: jet 4 = jet 2 mirrored through the x axis, T_4 = (T_2x, -T_2y, -T_2z)), so while
+// jet 2 fires, jet 2 stuck closed (-T_2) and jet 4 stuck open (+T_4) leave the same residual
+// within the match tolerance. Detected at once, isolated only when the commands tell them
+// apart: once the jets stop (SAFE), a stuck-closed jet's residual decays through the lag,
+// a stuck-open one's stays.
+TEST(StuckJetDetector, AStuckClosedJetIsToldFromItsMirrorStuckOpenByTheCommands) {
+  const Configured& c = config();
+  const FaultDetectionParams& p = c.flight.fault_detection;
+  const double dt = c.plant.mission.control_period_s;
+  const Mat34& T = c.plant.jets.torque_B;
+  ASSERT_LT((-T.col(1) - T.col(3)).norm(), p.stuck_jet_torque_fraction * T.col(3).norm());
+  const std::array<bool, 4> jet2{false, true, false, false};
+  for (const bool stuck_open_4 : {false, true}) {
+    StuckJetDetector d(c.plant.jets, p, dt);
+    LaggedResidual r{p.residual_gain_1_s * dt};
+    for (int k = 0; k < 100; ++k) d.update(r.step(Vec3::Zero()), 1e-6, jet2, true);  // healthy
+    // 5 s of jet 2 commanded with the fault: detected, not isolated (ambiguous).
+    const Vec3 T_u = stuck_open_4 ? Vec3(T.col(3)) : Vec3(-T.col(1));
+    for (int k = 0; k < 50; ++k) {
+      EXPECT_FALSE(d.update(r.step(T_u), 1e-6, jet2, true).has_value()) << k;
+    }
+    EXPECT_TRUE(d.faultDetected());
+    // The jets stop: within 1 s plus the lag the commands decide.
+    std::optional<JetFault> f;
+    for (int k = 0; k < 30 && !f; ++k) {
+      f = d.update(r.step(stuck_open_4 ? Vec3(T.col(3)) : Vec3::Zero()), 1e-6, kNoJets, true);
+    }
+    ASSERT_TRUE(f.has_value()) << stuck_open_4;
+    EXPECT_EQ(f->unit, stuck_open_4 ? 4 : 2);
+    EXPECT_EQ(f->kind, stuck_open_4 ? JetFaultKind::kStuckOpen : JetFaultKind::kStuckClosed);
+    if (stuck_open_4) continue;
+    // A second fault later, jet 1 stuck open with no jet commanded: found in the same way.
+    for (int k = 0; k < 50; ++k) d.update(r.step(Vec3::Zero()), 1e-6, kNoJets, true);
+    std::optional<JetFault> g;
+    for (int k = 0; k < 30 && !g; ++k) g = d.update(r.step(T.col(0)), 1e-6, kNoJets, true);
+    ASSERT_TRUE(g.has_value());
+    EXPECT_EQ(g->unit, 1);
+    EXPECT_EQ(g->kind, JetFaultKind::kStuckOpen);
+  }
 }
 
 TEST(StuckJetDetector, AnUnmatchedLargeResidualIsAFaultWithoutIsolation) {
@@ -221,9 +311,13 @@ TEST(StuckJetDetector, AnUnmatchedLargeResidualIsAFaultWithoutIsolation) {
   StuckJetDetector d(c.plant.jets, c.flight.fault_detection, 0.1);
   const Vec3 big = c.plant.jets.torque_B.col(0).cross(c.plant.jets.torque_B.col(1)).normalized() *
                    2.0 * d.threshold_Nm();
-  for (int k = 0; k < 100; ++k) d.update(big, 0.0);
+  for (int k = 0; k < 100; ++k) d.update(big, 0.0, kNoJets, true);
   EXPECT_TRUE(d.faultDetected());
-  EXPECT_EQ(d.stuckJet(), 0);
+  EXPECT_EQ(d.fault().unit, 0);
+  // Detection alone (the mode manager's) latches on the same tick as the allocator's.
+  StuckJetDetector m(c.plant.jets, c.flight.fault_detection, 0.1);
+  for (int k = 0; k < 100; ++k) m.detect(big, 0.0);
+  EXPECT_TRUE(m.faultDetected());
 }
 
 // The momentum residual of a rigid body (closed forms, Euler's equation

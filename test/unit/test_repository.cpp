@@ -174,8 +174,10 @@ TEST(Repository, EveryReferencedDocumentExists) {
       // The section name may continue on the next comment line ("... \n// rest").
       std::string name =
           std::regex_replace((*it)[2].str(), std::regex(R"(\s*\n\s*(///|//|#)\s*)"), " ");
-      const std::string heading = "\n## " + name + "\n";
-      EXPECT_NE(readFile(target).find(heading), std::string::npos)
+      // A section or a subsection ("## " or "### ").
+      const std::string doc_text = readFile(target);
+      EXPECT_TRUE(doc_text.find("\n## " + name + "\n") != std::string::npos ||
+                  doc_text.find("\n### " + name + "\n") != std::string::npos)
           << where << " refers to section \"" << name << "\" of docs/" << (*it)[1]
           << ".md, which has no such heading";
     }

@@ -176,6 +176,16 @@ void Allocator::setJetStuckOn(int unit) {
   }
 }
 
+void Allocator::setJetStuckOff(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
+  jet_stuck_off_[static_cast<std::size_t>(unit - 1)] = true;
+  JetSet usable = jets_;
+  for (int j = 0; j < 4; ++j) {
+    if (jet_stuck_off_[static_cast<std::size_t>(j)]) usable.torque_B.col(j).setZero();
+  }
+  selector_ = JetSelector(usable);
+}
+
 void Allocator::setWheelFailed(int unit) {
   if (unit < 1 || unit > 4) invalid("unit", "wheel number must be 1..4", unit);
   wheel_failed_[static_cast<std::size_t>(unit - 1)] = true;

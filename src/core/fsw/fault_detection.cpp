@@ -83,38 +83,73 @@ void MomentumResidual::update(const Vec3& omega_B, const Vec3& T_p_B, double dt_
   omega_prev_ = omega_B;
 }
 
+const char* toString(JetFaultKind kind) {
+  return kind == JetFaultKind::kStuckOpen ? "stuck open" : "stuck closed";
+}
+
 StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParams& params,
                                    double dt_s)
     : torque_B_(jets.torque_B),
       fraction_(params.stuck_jet_torque_fraction),
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {
   validate(params);
+  lag_ = std::min(1.0, params.residual_gain_1_s * dt_s);
   double smallest = std::numeric_limits<double>::infinity();
   for (int j = 0; j < 4; ++j) smallest = std::min(smallest, torque_B_.col(j).norm());
   if (!(smallest > 0.0)) throw std::invalid_argument("jets.torque_B: every jet needs a torque");
   threshold_Nm_ = fraction_ * smallest;
 }
 
-std::optional<int> StuckJetDetector::update(const Vec3& residual_B, double bound_Nm) {
+void StuckJetDetector::detect(const Vec3& residual_B, double bound_Nm) {
   if (!residual_B.allFinite()) throw std::invalid_argument("residual_B: must be finite");
   if (!(std::isfinite(bound_Nm) && bound_Nm >= 0.0)) {
     throw std::invalid_argument("bound_Nm: must be non-negative");
   }
   const bool high = residual_B.norm() > threshold_Nm_ + bound_Nm;
   high_ticks_ = high ? high_ticks_ + 1 : 0;
-  if (high_ticks_ >= needed_ticks_) detected_ = true;
-  if (stuck_jet_ != 0) return std::nullopt;
-  for (int j = 0; j < 4; ++j) {
-    const Vec3 t = torque_B_.col(j);
-    auto& n = match_ticks_[static_cast<std::size_t>(j)];
-    n = high && (residual_B - t).norm() < fraction_ * t.norm() + bound_Nm ? n + 1 : 0;
-    if (n >= needed_ticks_) {
-      stuck_jet_ = j + 1;
-      detected_ = true;
-      return stuck_jet_;
+  if (high_ticks_ >= needed_ticks_) detected_ = pending_ = true;
+}
+
+std::optional<JetFault> StuckJetDetector::update(const Vec3& residual_B, double bound_Nm,
+                                                 const std::array<bool, 4>& jets_commanded,
+                                                 bool valve_open) {
+  detect(residual_B, bound_Nm);
+  const bool high = high_ticks_ > 0;
+  // Each hypothesis's unmodelled torque over the tick, through the residual's lag.
+  for (std::size_t h = 0; h < predicted_.size(); ++h) {
+    const std::size_t j = h % 4;
+    const bool open_hypothesis = h < 4;
+    const bool commanded = jets_commanded[j];
+    Vec3 T_u = Vec3::Zero();
+    if (valve_open && open_hypothesis && !commanded) T_u = torque_B_.col(static_cast<int>(j));
+    if (valve_open && !open_hypothesis && commanded) T_u = -torque_B_.col(static_cast<int>(j));
+    predicted_[h] += lag_ * (T_u - predicted_[h]);
+    const double tolerance = fraction_ * torque_B_.col(static_cast<int>(j)).norm() + bound_Nm;
+    const bool match = (residual_B - predicted_[h]).norm() < tolerance;
+    // A run of matches starts on a tick with the residual up (evidence) and goes on for as
+    // long as the hypothesis keeps explaining the residual, up or down.
+    auto& n = match_ticks_[h];
+    n = match && (high || n > 0) ? n + 1 : 0;
+  }
+  if (!pending_) return std::nullopt;
+  // Exactly one hypothesis still explaining the residual, for at least persistence_s.
+  int running = 0;
+  std::size_t best = 0;
+  for (std::size_t h = 0; h < match_ticks_.size(); ++h) {
+    if (match_ticks_[h] > 0) {
+      ++running;
+      best = h;
     }
   }
-  return std::nullopt;
+  if (running != 1 || match_ticks_[best] < needed_ticks_) return std::nullopt;
+  fault_.unit = static_cast<int>(best % 4) + 1;
+  fault_.kind = best < 4 ? JetFaultKind::kStuckOpen : JetFaultKind::kStuckClosed;
+  // A later fault needs evidence of its own: a new rise above the threshold for
+  // persistence_s and a new run of matches.
+  pending_ = false;
+  high_ticks_ = 0;
+  match_ticks_.fill(0);
+  return fault_;
 }
 
 WheelFailureDetector::WheelFailureDetector(const FaultDetectionParams& params, double dt_s)
@@ -158,17 +193,24 @@ std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& residual_B,
                                                          const Vec4& h_rw_Nms,
                                                          Allocator& allocator) {
   std::vector<std::string> events;
-  if (const auto j = jets_.update(residual_B, bound_Nm)) {
-    allocator.setJetStuckOn(*j);
-    events.push_back("jet_" + std::to_string(*j) + " isolated as stuck open (|residual| " +
-                     std::to_string(residual_B.norm()) + " N m): " +
-                     (allocator.latchValveClosed()
-                          ? "latch valve closed, no jet fires, the wheels control"
-                          : "always opened, balanced by the others"));
+  if (const auto f = jets_.update(residual_B, bound_Nm, jets_commanded_, valve_open_)) {
+    const std::string jet = "jet_" + std::to_string(f->unit);
+    const std::string size = " (|residual| " + std::to_string(residual_B.norm()) + " N m): ";
+    if (f->kind == JetFaultKind::kStuckOpen) {
+      allocator.setJetStuckOn(f->unit);
+      events.push_back(jet + " isolated as stuck open" + size +
+                       (allocator.latchValveClosed()
+                            ? "latch valve closed, no jet fires, the wheels control"
+                            : "always opened, balanced by the others"));
+    } else {
+      allocator.setJetStuckOff(f->unit);
+      events.push_back(jet + " isolated as stuck closed" + size +
+                       "no longer selected, the other jets go on");
+    }
   }
-  // A jet fault that the residual does not match to one jet within another persistence_s:
-  // the latch valve closes all the same.
-  unisolated_ticks_ = jets_.faultDetected() && jets_.stuckJet() == 0 ? unisolated_ticks_ + 1 : 0;
+  // A jet fault that the residual does not match to one hypothesis while it stays up for
+  // another persistence_s: the latch valve closes all the same.
+  unisolated_ticks_ = jets_.pending() && jets_.residualHigh() ? unisolated_ticks_ + 1 : 0;
   if (unisolated_ticks_ >= needed_ticks_ && !allocator.latchValveClosed() &&
       allocator.jets().latch_valve) {
     allocator.closeLatchValve();

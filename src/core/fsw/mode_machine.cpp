@@ -85,8 +85,8 @@ bool slewCommandAllowed(const GuardContext& c) {
 
 constexpr const char* kFaultLabel = "actuator fault detected";
 constexpr const char* kFaultReason =
-    "actuator fault: disturbance estimate above the stuck-jet threshold for persistence_s "
-    "(a jet stuck open)";
+    "actuator fault: momentum residual above the stuck-jet threshold for persistence_s "
+    "(a jet stuck open or closed)";
 constexpr const char* kLostLabel = "attitude invalid > attitude_loss_timeout_s";
 constexpr const char* kLostReason = "attitude lost for longer than attitude_loss_timeout_s";
 

@@ -74,7 +74,7 @@ TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nm
   null_bleeding_ = null_now > 0.01 * wheels_.max_momentum_Nms &&
                    null_previous_Nms_ - null_now > 0.005 * null_previous_Nms_;
   null_previous_Nms_ = null_now;
-  stuck_jet_.update(e.torque_residual_B, e.torque_residual_bound_Nm);
+  stuck_jet_.detect(e.torque_residual_B, e.torque_residual_bound_Nm);
   last_inputs_ = inputs(e, g, h_rw_Nms);
   TorqueCommand c;
   c.t_s = e.t_s;

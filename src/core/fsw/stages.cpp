@@ -149,21 +149,30 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
 }
 
 StatusReport AllocatorStage::healthReport() const {
-  std::string jets, wheels;
+  std::string open, closed, wheels;
   for (std::size_t i = 0; i < 4; ++i) {
-    if (allocator_.jetsStuckOn()[i]) jets += " jet_" + std::to_string(i + 1);
+    if (allocator_.jetsStuckOn()[i]) open += " jet_" + std::to_string(i + 1);
+    if (allocator_.jetsStuckOff()[i]) closed += " jet_" + std::to_string(i + 1);
     if (allocator_.wheelsFailed()[i]) wheels += " rw_" + std::to_string(i + 1);
   }
   StatusReport r;
-  if (jets.empty() && wheels.empty()) {
+  if (open.empty() && closed.empty() && wheels.empty() && !allocator_.latchValveClosed()) {
     r = StatusReport(StatusReport::Level::kOk, "all actuators healthy");
   } else {
+    std::string what;
+    if (!open.empty()) what += " stuck open:" + open;
+    if (!closed.empty()) what += " stuck closed:" + closed;
+    if (!wheels.empty()) what += " failed:" + wheels;
+    if (allocator_.latchValveClosed()) what += " (latch valve closed)";
     r = StatusReport(
         allocator_.wheelsUsable() ? StatusReport::Level::kWarn : StatusReport::Level::kError,
-        "accommodating actuator faults:" + jets + wheels);
+        "accommodating actuator faults:" + what);
   }
-  r.add("jets stuck open", jets.empty() ? "none" : jets.substr(1))
-      .add("wheels failed", wheels.empty() ? "none" : wheels.substr(1))
+  const auto list = [](const std::string& s) { return s.empty() ? std::string("none") : s.substr(1); };
+  r.add("jets stuck open", list(open))
+      .add("jets stuck closed", list(closed))
+      .add("latch valve", allocator_.latchValveClosed() ? "closed" : "open")
+      .add("wheels failed", list(wheels))
       .add("wheels usable", allocator_.wheelsUsable())
       .add("stuck-jet threshold [N m]", fdir_.jets().threshold_Nm());
   for (std::size_t i = 0; i < event_log_.size(); ++i) {

@@ -169,11 +169,16 @@ class Allocator {
   /// wheels only; when they no longer span 3-D, the jets take over. Throws
   /// std::invalid_argument on a unit outside 1..4.
   void setJetStuckOn(int unit);
+  /// A jet stuck closed (unit 1..4): no selection opens it again (its torque is taken out of
+  /// the combination table, so every combination with it ties with the one without and the
+  /// fewer jets win).
+  void setJetStuckOff(int unit);
   void setWheelFailed(int unit);
   /// Closes the latch valve (a jet fault that could not be isolated); no-op without one.
   void closeLatchValve() { latch_valve_closed_ = jets_.latch_valve; }
   bool latchValveClosed() const { return latch_valve_closed_; }
   const std::array<bool, 4>& jetsStuckOn() const { return jet_stuck_on_; }
+  const std::array<bool, 4>& jetsStuckOff() const { return jet_stuck_off_; }
   const std::array<bool, 4>& wheelsFailed() const { return wheel_failed_; }
   bool wheelsUsable() const { return wheels_usable_; }
 
@@ -196,6 +201,7 @@ class Allocator {
   Mat43 A_rw_pinv_ = Mat43::Zero();     ///< pseudo-inverse over the healthy wheels
   Mat4 null_projector_ = Mat4::Zero();  ///< onto the healthy wheels' null space of A_RW
   std::array<bool, 4> jet_stuck_on_{};
+  std::array<bool, 4> jet_stuck_off_{};
   std::array<bool, 4> wheel_failed_{};
   unsigned required_jets_mask_ = 0U;
   bool wheels_usable_ = true;

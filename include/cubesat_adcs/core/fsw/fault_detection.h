@@ -2,19 +2,24 @@
 // flight software measures: the extended state observer's disturbance estimate and the
 // wheel tachometers. Used by the allocator (accommodation) and the mode manager (SAFE).
 //
-//  - Jet stuck open: an open jet gives a torque of order |T_thr_j| ~ 5e-4 N m, three orders
-//    of magnitude above the environment (gravity gradient, drag, magnetic and SRP together
-//    stay below 1e-6 N m for this spacecraft). The momentum residual (MomentumResidual: the
+//  - Jet faults: an open jet gives a torque of order |T_thr_j| ~ 5e-4 N m, three orders of
+//    magnitude above the environment (gravity gradient, drag, magnetic and SRP together stay
+//    below 1e-6 N m for this spacecraft). The momentum residual (MomentumResidual: the
 //    unmodelled torque, from the measured rate and the delivered torque only) above
 //    stuck_jet_torque_fraction x min_j |T_thr_j| plus its model-error bound for
-//    persistence_s means an actuator fault; the jet is isolated as the one whose torque
-//    matches the residual within that same fraction of its own magnitude plus the bound.
+//    persistence_s is an actuator fault. It is isolated by hypothesis test against the
+//    commands: jet j stuck open adds +T_thr_j on every tick j was not commanded, jet j stuck
+//    closed removes T_thr_j on every tick it was; each of the eight hypotheses predicts the
+//    residual through the residual's own lag, and the fault is the one hypothesis whose
+//    prediction has stayed within that fraction of |T_thr_j| plus the bound since the
+//    residual rose (docs/results.md "Fault handling in numbers": with these jets, jet 2 stuck
+//    closed while it fires looks like jet 4 stuck open, -T_2 = T_4 but for roll; the two
+//    part once the commands change, as they do when SAFE stops the jets).
 //    (It used the extended state observer's d_est, which at detumbling rates carries the
 //    observer's own lag, several 1e-4 N m: docs/results.md "False alarms".)
 //  - Wheel failed: the measured momentum change over a tick differs from the commanded
 //    h_dot dt by more than wheel_residual_fraction of it, on every tick with a testable
 //    command (|h_dot| >= wheel_min_torque_nm) for persistence_s.
-// A jet stuck closed shows only while that jet is needed and is not isolated here.
 #pragma once
 
 #include <array>
@@ -48,7 +53,7 @@ struct FaultDetectionParams {
 
 /// The body's generalized-momentum residual (the momentum observer of De Luca and Mattone,
 /// ICRA 2003, for a rigid body): with p = J w and the delivered torque T_p (docs/model.md
-/// "Estimation"),
+/// "Attitude determination"),
 ///   r(t) = K (p(t) - p(0) - integral of (T_p - w x J w + r) dt),
 /// so that dr/dt = K (T_u - r): r is the unmodelled torque T_u seen through a first-order
 /// lag 1/K, from the measured rate and the delivered torque alone (no estimated state). What
@@ -83,30 +88,55 @@ void validate(const FaultDetectionParams& params);
 /// Load "allocation/fault_detection/..." (reader at `allocation`); ConfigError names the key.
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation);
 
+/// What the jet fault isolation found.
+enum class JetFaultKind { kStuckOpen, kStuckClosed };
+struct JetFault {
+  int unit = 0;  ///< jet number 1..4
+  JetFaultKind kind = JetFaultKind::kStuckOpen;
+};
+const char* toString(JetFaultKind kind);
+
 class StuckJetDetector {
  public:
   /// Throws std::invalid_argument on invalid params, dt_s <= 0 or a jet without torque.
   StuckJetDetector(const JetSet& jets, const FaultDetectionParams& params, double dt_s);
 
-  /// One tick with the momentum residual (BODY, N m) and its model-error bound [N m]
-  /// (MomentumResidual). Returns the jet number 1..4 on the tick it is isolated.
-  std::optional<int> update(const Vec3& residual_B, double bound_Nm);
+  /// Detection only, one tick with the momentum residual (BODY, N m) and its model-error
+  /// bound [N m] (MomentumResidual): faultDetected() once the residual has stayed above the
+  /// threshold plus the bound for persistence_s (latched). The mode manager's use.
+  void detect(const Vec3& residual_B, double bound_Nm);
+  /// Detection and isolation: also the jets commanded over the tick the residual covers
+  /// (the previous allocation) and whether the latch valve was open then. Returns the fault
+  /// on the tick it is isolated (once); the allocator's use. A fault isolated, a later one
+  /// is looked for in the same way (a stuck-closed jet, then a stuck-open one).
+  std::optional<JetFault> update(const Vec3& residual_B, double bound_Nm,
+                                 const std::array<bool, 4>& jets_commanded, bool valve_open);
 
-  /// |d_est| has been above the threshold for persistence_s (latched).
+  /// The residual has been above the threshold for persistence_s (latched).
   bool faultDetected() const { return detected_; }
-  /// Isolated jet 1..4, 0 while none.
-  int stuckJet() const { return stuck_jet_; }
+  /// Detected and not yet isolated: the residual rose for persistence_s since the latest
+  /// isolation.
+  bool pending() const { return pending_; }
+  /// The residual is above the threshold plus its bound on the latest tick.
+  bool residualHigh() const { return high_ticks_ > 0; }
+  /// The latest isolated fault (unit 0 while none).
+  const JetFault& fault() const { return fault_; }
   double threshold_Nm() const { return threshold_Nm_; }
 
  private:
   Mat34 torque_B_;
   double fraction_;
   double threshold_Nm_;
+  double lag_;  ///< the residual's first-order step per tick, min(1, K dt)
   long needed_ticks_;
   long high_ticks_ = 0;
-  std::array<long, 4> match_ticks_{};
   bool detected_ = false;
-  int stuck_jet_ = 0;
+  bool pending_ = false;
+  JetFault fault_;
+  /// Hypotheses 0..3 jet j+1 stuck open, 4..7 jet j-3 stuck closed: the residual each one
+  /// predicts, and how many ticks in a row it has matched since the residual rose.
+  std::array<Vec3, 8> predicted_{};
+  std::array<long, 8> match_ticks_{};
 };
 
 class WheelFailureDetector {
@@ -137,12 +167,16 @@ class AllocatorFdir {
   AllocatorFdir(const JetSet& jets, const FaultDetectionParams& params, double dt_s);
 
   /// Before allocating a tick: the estimate's momentum residual and its bound, and the
-  /// measured momenta. A newly isolated fault is applied to `allocator` (setJetStuckOn /
-  /// setWheelFailed) and described in the returned lines (empty when nothing new).
+  /// measured momenta. A newly isolated fault is applied to `allocator` (setJetStuckOn,
+  /// setJetStuckOff, setWheelFailed) and described in the returned lines (empty when nothing new).
   std::vector<std::string> beforeAllocation(const Vec3& residual_B, double bound_Nm,
                                             const Vec4& h_rw_Nms, Allocator& allocator);
-  /// After allocating: the wheel command now in force.
-  void afterAllocation(const AllocatorOutput& out) { wheels_.commanded(out.h_dot_rw_Nm); }
+  /// After allocating: the command now in force (the next residual covers it).
+  void afterAllocation(const AllocatorOutput& out) {
+    wheels_.commanded(out.h_dot_rw_Nm);
+    jets_commanded_ = out.jet_on;
+    valve_open_ = out.latch_valve_open;
+  }
 
   const StuckJetDetector& jets() const { return jets_; }
   const WheelFailureDetector& wheels() const { return wheels_; }
@@ -151,7 +185,9 @@ class AllocatorFdir {
   StuckJetDetector jets_;
   WheelFailureDetector wheels_;
   long needed_ticks_;
-  long unisolated_ticks_ = 0;  ///< detected, no jet isolated, for this many ticks
+  long unisolated_ticks_ = 0;  ///< detected and still high, no jet isolated, this many ticks
+  std::array<bool, 4> jets_commanded_{};
+  bool valve_open_ = true;
 };
 
 }  // namespace adcs
