@@ -55,8 +55,22 @@ dispersions:
     {dist: normal, sigma_fraction: 0.01667, truncate: 3}
   epoch_window_s:                # launch any time within a year of the nominal epoch
     {dist: uniform, low: 0, high: 31557600}
+# What a flight review asks of each phase (docs/results.md "The flight software in its own
+# Monte Carlo"); percentiles at the default confidence (90 %), max/min over every run.
 requirements:
-  detumble_time_s: {p99: "< 3000"}                   # at the default confidence (90 %)
-  sun_pointing_error_steady_deg: {p95_of_p95: "< 0.2"}  # SUN_POINTING_steady_error_p95_deg
+  # Detumbling: the report's requirement, |w| < 1 deg/s within 2500 s (3000 s allowed here),
+  # and its fine phase, which ends near 0.03 deg/s (report section 7): |w| at the first SLEW
+  # tick below 0.1 deg/s in every run, and the fine phase done within 10 minutes.
+  detumble_time_s: {p99: "< 3000"}
+  rate_after_fine_deg_s: {max: "< 0.1"}
+  DETUMBLE_FINE_time_s: {p99: "< 600"}
+  # Detumbling propellant: at most twice the nominal mission's 3.19 g (report table 9).
+  propellant_detumble_g: {max: "< 6.4"}
+  # No fault is injected: no SAFE entry in any run (a false alarm).
+  safe_entries: {max: "< 1"}
+  # Pointing: the Sun-pointing steady error, p95 over runs of each run's p95.
+  sun_pointing_error_steady_deg: {p95_of_p95: "< 0.2"}
+  # Propellant per orbit of pointing: the report's jets-only figure (12.9 g) with margin.
   propellant_per_orbit_g: {max: "< 15"}
-  peak_wheel_momentum_fraction: {max: "< 0.8"}       # peak |h_i| / the run's own h_max
+  # Wheels: no wheel above the desaturation trigger (0.8 h_max, config/allocation.yaml).
+  peak_wheel_momentum_fraction: {max: "< 0.8"}   # peak |h_i| / the run's own h_max

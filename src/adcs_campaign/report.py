@@ -16,6 +16,7 @@ import sys
 
 import numpy as np
 
+from . import faults as faults_mod
 from . import requirements as req_mod
 from . import runner
 from . import spec as spec_mod
@@ -61,9 +62,16 @@ def metric_stats(rows, metric):
     return out
 
 
+def _numeric(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def input_columns(rows):
+    """The numeric in_* columns that vary (a fault's kind is a name: not correlated)."""
     cols = sorted(set(k for r in rows for k in r if k.startswith('in_')))
-    return [c for c in cols if len(set(r.get(c) for r in rows if r.get(c) is not None)) > 1]
+    return [c for c in cols
+            if all(_numeric(r[c]) for r in rows if r.get(c) is not None)
+            and len(set(r.get(c) for r in rows if r.get(c) is not None)) > 1]
 
 
 def sensitivities(rows, metric, inputs):
@@ -96,6 +104,8 @@ def violation_drivers(rows, verdict, inputs):
 
 def worst_runs(rows, req, n=WORST_RUNS):
     """The n runs farthest on the wrong side of (or closest to) the bound, FAILED first."""
+    if req.fault_kind is not None:
+        rows = [r for r in rows if r.get('in_fault_kind') == req.fault_kind]
     vals = req_mod.metric_values(rows, req.metric)
     sign = 1.0 if req.op in ('<', '<=') else -1.0
     keyed = []
@@ -219,7 +229,64 @@ def analyse(spec, stored):
         'sensitivities': {m: sensitivities(rows, m, inputs) for m in metrics},
         'violation_drivers': {v['requirement']: violation_drivers(rows, v, inputs)
                               for v in verdicts},
+        'ended_unpointed': ended_unpointed(rows),
+        'false_alarms': false_alarms(rows, spec.confidence),
+        'faults': fault_table(rows),
     }
+
+
+def ended_unpointed(rows):
+    """Runs that ended in SAFE or failed: id, final mode and its reason."""
+    return [{'run_id': r['run_id'], 'final_mode': r.get('final_mode'),
+             'reason': r.get('final_mode_reason') or r.get('error') or ''}
+            for r in rows if r.get('final_mode') == 'SAFE' or r['status'] != 'OK']
+
+
+def false_alarms(rows, confidence):
+    """Runs without an injected fault that declared one or entered SAFE: the count, the rate
+    per run and its one-sided Clopper-Pearson upper bound at the campaign's confidence."""
+    clean = [r for r in rows if r.get('in_fault_kind') is None and req_mod.has_metrics(r)]
+    if not clean:
+        return None
+    alarms = [r['run_id'] for r in clean
+              if (r.get('fault_declaration_count') or 0) > 0 or (r.get('safe_entries') or 0) > 0]
+    n, k = len(clean), len(alarms)
+    upper = req_mod.clopper_pearson(k, n, confidence)[1]
+    return {'runs': n, 'alarms': k, 'rate': k / n, 'upper_bound': upper,
+            'confidence': confidence, 'run_ids': alarms[:50]}
+
+
+def fault_table(rows):
+    """Per injected fault kind: runs, detection and correct-isolation rates, latency
+    p50 / p99, wrong isolations, pointing restored within an orbit, propellant after."""
+    out = []
+    for kind in faults_mod.KINDS:
+        runs = [r for r in rows if r.get('in_fault_kind') == kind]
+        if not runs:
+            continue
+
+        def rate(key):
+            v = [r[key] for r in runs if r.get(key) is not None]
+            return (float(np.mean(v)), len(v)) if v else (None, 0)
+
+        lat = np.array([r['fault_latency_s'] for r in runs
+                        if r.get('fault_latency_s') is not None], dtype=float)
+        prop = np.array([r['propellant_after_fault_g'] for r in runs
+                         if r.get('propellant_after_fault_g') is not None], dtype=float)
+        out.append({
+            'kind': kind, 'runs': len(runs),
+            'detection_rate': rate('fault_detected')[0],
+            'isolation_rate': rate('fault_isolated')[0],
+            'latency_p50_s': float(np.quantile(lat, 0.5)) if lat.size else None,
+            'latency_p99_s': float(np.quantile(lat, 0.99)) if lat.size else None,
+            'latency_max_s': float(lat.max()) if lat.size else None,
+            'wrong_isolations': int(sum(r.get('fault_wrong_isolations') or 0 for r in runs)),
+            'restored_rate': rate('fault_restored_within_orbit')[0],
+            'propellant_after_p50_g': float(np.quantile(prop, 0.5)) if prop.size else None,
+            'propellant_after_max_g': float(prop.max()) if prop.size else None,
+            'safe_rate': float(np.mean([(r.get('safe_entries') or 0) > 0 for r in runs])),
+        })
+    return out
 
 
 def write_report(out_dir, log=_log, figures=True):
@@ -246,8 +313,28 @@ def write_report(out_dir, log=_log, figures=True):
             'the %d runs that ran' % (summary['runs_not_run'], summary['runs']))
     for v in summary['requirements']:
         log('%-18s %s: %s' % (v['verdict'], v['requirement'], v['detail']))
+    for e in summary['ended_unpointed'][:10]:
+        log('run %d ended in %s: %s' % (e['run_id'], e['final_mode'] or 'no mode',
+                                        (e['reason'] or '').split(' [')[0]))
+    if len(summary['ended_unpointed']) > 10:
+        log('... %d more runs ended in SAFE or failed (report.md)'
+            % (len(summary['ended_unpointed']) - 10))
+    fa = summary['false_alarms']
+    if fa is not None:
+        log('false alarms: %d of %d runs without an injected fault declared one or entered '
+            'SAFE (rate %.4f per run, < %.4f at %g %% confidence)'
+            % (fa['alarms'], fa['runs'], fa['rate'], fa['upper_bound'], 100 * fa['confidence']))
+    for f in summary['faults']:
+        log('fault %-27s %3d runs: detected %s, isolated %s, latency p50 %s / p99 %s s, '
+            'restored within an orbit %s' % (
+                f['kind'], f['runs'], _pct(f['detection_rate']), _pct(f['isolation_rate']),
+                _g(f['latency_p50_s']), _g(f['latency_p99_s']), _pct(f['restored_rate'])))
     log('report: %s' % os.path.join(out_dir, 'report.md'))
     return summary
+
+
+def _pct(x):
+    return 'n/a' if x is None else '%.1f %%' % (100 * x)
 
 
 def _finite_json(x):
@@ -276,6 +363,9 @@ def markdown(out_dir, spec, meta, rows, summary, figs):
     lines += _requirements_section(out_dir, spec, rows, summary)
     lines += _not_run_section(out_dir, summary)
     lines += _failed_section(summary)
+    lines += _unpointed_section(summary)
+    lines += _false_alarm_section(summary)
+    lines += _fault_section(summary)
     lines += _metrics_section(summary)
     lines += _worst_section(out_dir, spec, rows)
     lines += _figures_section(figs)
@@ -360,6 +450,49 @@ def _failed_section(s):
     if not s['failed_runs']:
         return []
     return ['## FAILED runs', ''] + _run_table(s['failed_runs'], kinds=True)
+
+
+def _unpointed_section(s):
+    if not s['ended_unpointed']:
+        return []
+    out = ['## Runs that ended in SAFE or failed', '', '| run | final mode | reason |',
+           '|---|---|---|']
+    for e in s['ended_unpointed'][:50]:
+        out.append('| %d | %s | %s |' % (e['run_id'], e['final_mode'] or '-',
+                                         (e['reason'] or '').replace('|', '/')[:300]))
+    return out + ['']
+
+
+def _false_alarm_section(s):
+    fa = s['false_alarms']
+    if fa is None:
+        return []
+    return ['## False alarms', '',
+            '%d of %d runs without an injected fault declared a fault or entered SAFE: %.4f '
+            'per run, below %.4f at %g %% confidence (one-sided Clopper-Pearson)%s.'
+            % (fa['alarms'], fa['runs'], fa['rate'], fa['upper_bound'], 100 * fa['confidence'],
+               ('; runs ' + ', '.join(str(i) for i in fa['run_ids'])) if fa['run_ids'] else ''),
+            '']
+
+
+def _fault_section(s):
+    if not s['faults']:
+        return []
+    out = ['## Fault handling (one injected fault per run)', '',
+           'Detected: a fault declaration, SAFE, or (blackout, bias step) the estimator on the '
+           'gyro alone, after the start; isolated: the declaration names the injected unit and '
+           'kind (n/a: nothing to isolate); restored: the pointing error stays below 1 deg '
+           '(the mission\'s own re-pointings aside) within one orbit of the start.', '',
+           '| fault | runs | detected | isolated | latency p50 / p99 / max [s] | wrong '
+           'isolations | restored within an orbit | entered SAFE | propellant after p50 / max '
+           '[g] |', '|---|---|---|---|---|---|---|---|---|']
+    for f in s['faults']:
+        out.append('| %s | %d | %s | %s | %s / %s / %s | %d | %s | %s | %s / %s |' % (
+            f['kind'], f['runs'], _pct(f['detection_rate']), _pct(f['isolation_rate']),
+            _g(f['latency_p50_s']), _g(f['latency_p99_s']), _g(f['latency_max_s']),
+            f['wrong_isolations'], _pct(f['restored_rate']), _pct(f['safe_rate']),
+            _g(f['propellant_after_p50_g']), _g(f['propellant_after_max_g'])))
+    return out + ['']
 
 
 def _run_table(runs, kinds=False):

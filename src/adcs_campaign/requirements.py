@@ -10,7 +10,9 @@ METRIC is a metric of adcs_sim's --summary-json (e.g. detumble_time_s, SUN_POINT
 propellant_per_orbit_g), the derived peak_wheel_momentum_fraction (peak wheel momentum / the
 run's own h_max), or an alias <mode>_error_steady_deg / <mode>_error_deg (mode in lower
 case) / pointing_error_deg / estimation_error_deg; sun_pointing_error_steady_deg with p95_of_p95
-is the 95th percentile over runs of SUN_POINTING_steady_error_p95_deg.
+is the 95th percentile over runs of SUN_POINTING_steady_error_p95_deg. METRIC@KIND (KIND an
+injected fault kind of faults.py, e.g. fault_latency_s@jet_stuck_on) is the requirement over
+the runs that injected that fault only.
 
 Percentile verdicts are statements about the population, not the sample. For "pNN < X" a
 run meets it when its value is < X; the population meets it when more than q = NN/100 of
@@ -32,6 +34,7 @@ import re
 import numpy as np
 
 from .errors import SpecError
+from .faults import KINDS as FAULT_KINDS
 
 MODES = ('DETUMBLE_COARSE', 'DETUMBLE_FINE', 'SLEW', 'SUN_POINTING', 'EARTH_POINTING',
          'DESATURATION', 'SAFE')
@@ -44,8 +47,14 @@ FIXED_METRICS = (
     'peak_wheel_momentum_nms', 'peak_wheel_momentum_after_first_day_nms',
     'star_tracker_availability', 'estimation_error_mean_deg', 'estimation_error_p95_deg',
     'estimation_error_max_deg', 'H_N_start_nms', 'H_N_end_nms', 'desaturations',
-    'transitions')
-DERIVED_METRICS = ('peak_wheel_momentum_fraction',)
+    'transitions', 'safe_entries', 'first_safe_entry_s', 'fault_declaration_count',
+    'fault_start_s', 'gyro_propagation_after_fault_s', 'pointing_restored_after_fault_s',
+    'propellant_after_fault_g')
+# peak wheel momentum / the run's own h_max; the fault outcome of faults.outcome (1 / 0 for
+# yes / no, latency in s): detected, latency, correctly isolated, wrong isolations, pointing
+# restored within one orbit.
+DERIVED_METRICS = ('peak_wheel_momentum_fraction', 'fault_detected', 'fault_latency_s',
+                   'fault_isolated', 'fault_wrong_isolations', 'fault_restored_within_orbit')
 NEVER_SENTINEL = ('detumble_time_s', 'rate_after_fine_deg_s')  # -1: never reached
 OPS = {'<': operator.lt, '<=': operator.le, '>': operator.gt, '>=': operator.ge}
 DEFAULT_CONFIDENCE = 0.9
@@ -107,7 +116,13 @@ def _confidence(key, value):
 class Requirement(object):
     def __init__(self, name, stat_key, bound, confidence):
         key = 'requirements.%s.%s' % (name, stat_key)
-        self.name, self.stat_key = name, stat_key
+        full_name = name
+        name, _, self.fault_kind = name.partition('@')
+        if self.fault_kind and self.fault_kind not in FAULT_KINDS:
+            raise SpecError('requirements.' + full_name, 'unknown fault kind %r after @ '
+                            '(known: %s)' % (self.fault_kind, ', '.join(FAULT_KINDS)))
+        self.fault_kind = self.fault_kind or None
+        self.name, self.stat_key = full_name, stat_key
         self.statistic, self.q, run_stat = _parse_stat(key, stat_key)
         alias = alias_metric(name, run_stat or 'p95')
         if alias is not None:
@@ -126,7 +141,7 @@ class Requirement(object):
             self.metric = name
         self.op, self.threshold = _parse_bound(key, bound)
         self.confidence = confidence
-        self.text = '%s %s %s %s' % (name, stat_key, self.op, '%g' % self.threshold)
+        self.text = '%s %s %s %s' % (full_name, stat_key, self.op, '%g' % self.threshold)
 
     def meets(self, values):
         return OPS[self.op](values, self.threshold)
@@ -193,7 +208,10 @@ def runs_needed(f, c):
 
 
 def evaluate(req, rows):
-    """The verdict of one requirement over every run (dicts with run_id, status, metrics)."""
+    """The verdict of one requirement over every run (dicts with run_id, status, metrics), or
+    over the runs that injected its fault kind."""
+    if req.fault_kind is not None:
+        rows = [r for r in rows if r.get('in_fault_kind') == req.fault_kind]
     ids = [r['run_id'] for r in rows]
     ok = np.array([has_metrics(r) for r in rows], dtype=bool)
     v = metric_values(rows, req.metric)

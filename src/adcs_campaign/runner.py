@@ -33,6 +33,7 @@ import time
 import yaml
 
 from .baseconfig import OVERRIDES_FILE
+from . import faults
 from .dispersions import suffixes
 
 LOG_HEAD_CHARS, LOG_TAIL_CHARS = 12000, 4000  # of adcs_sim's stderr, kept in run_blobs
@@ -393,6 +394,10 @@ def evaluate(raw, run_inputs, base, required_metrics, expected_sha):
         peak = row.get('peak_wheel_momentum_nms')
         if h_max and peak is not None:
             row['peak_wheel_momentum_fraction'] = peak / float(h_max)
+        row['final_mode'] = summary.get('final_mode')
+        row['final_mode_reason'] = summary.get('final_mode_reason')
+        row.update(faults.outcome(row, summary.get('fault_declarations') or [],
+                                  row.get('orbit_period_s') or 0.0))
         if not errors:
             errors += _missing_metrics(row, required_metrics)
             if errors:
@@ -430,6 +435,10 @@ def _safe_entries(log):
 def _missing_metrics(row, required):
     out, missing = [], []
     for m in required:
+        if isinstance(m, tuple):  # required of the runs that injected that fault kind only
+            if row.get('in_fault_kind') != m[1]:
+                continue
+            m = m[0]
         v = row.get(m)
         if v is None:
             missing.append(m)

@@ -25,6 +25,7 @@ import re
 import yaml
 
 from . import dispersions as dispersions_mod
+from . import faults as faults_mod
 from . import paths
 from . import requirements as requirements_mod
 from .baseconfig import BaseConfig
@@ -32,7 +33,7 @@ from .distributions import is_number
 from .errors import CampaignError, SpecError
 
 TOP_KEYS = ('name', 'description', 'seed', 'confidence', 'run_timeout_s', 'mission',
-            'dispersions', 'requirements')
+            'dispersions', 'faults', 'requirements')
 MISSION_KEYS = ('duration_s', 'actuators', 'estimator', 'config_dir')
 ACTUATORS = ('wheels_and_jets', 'jets')
 ESTIMATORS = ('mekf', 'wahba')
@@ -81,6 +82,8 @@ class Spec(object):
         self.mission = _mission(raw.get('mission') or {})
         self.base = base or BaseConfig.from_directory(self.mission['config_dir'])
         self.dispersions = dispersions_mod.parse(raw.get('dispersions'), self.base)
+        self.faults = faults_mod.FaultSpec(raw['faults']) if raw.get('faults') is not None \
+            else None
         self.requirements = requirements_mod.parse(raw.get('requirements'), self.confidence)
         self.raw = dict(raw, mission=dict(raw.get('mission') or {},
                                           config_dir=self.mission['config_dir']))
@@ -89,10 +92,19 @@ class Spec(object):
         return json.dumps(self.raw, sort_keys=True)
 
     def sample(self, run_id):
-        return dispersions_mod.sample_run(self.dispersions, self.base, self.seed, run_id)
+        run = dispersions_mod.sample_run(self.dispersions, self.base, self.seed, run_id)
+        if self.faults is not None:  # the truth's only: the flight software is not told
+            event = self.faults.draw(self.seed, run_id)
+            run.inputs.update(event.inputs())
+            run.plant['mission/faults'] = event.specs()
+        return run
 
     def required_metrics(self):
-        return sorted(set(r.metric for r in self.requirements))
+        """The metrics every run must have, and (metric, fault kind) for those required of
+        the runs that injected that kind only."""
+        plain = sorted(set(r.metric for r in self.requirements if r.fault_kind is None))
+        return plain + sorted(set((r.metric, r.fault_kind) for r in self.requirements
+                                  if r.fault_kind is not None and r.metric not in plain))
 
 
 def _check_keys(prefix, node, allowed):
@@ -154,6 +166,18 @@ def load(path):
     except OSError as e:
         raise CampaignError('--spec: cannot read %s: %s' % (path, e))
     raw = load_yaml(text, path)
+    if 'dispersions_from' in raw:  # another spec's dispersions (stored resolved)
+        if 'dispersions' in raw:
+            raise SpecError('dispersions_from', 'give dispersions or dispersions_from, not both')
+        other = raw.pop('dispersions_from')
+        if not isinstance(other, str):
+            raise SpecError('dispersions_from', 'must be a spec file, got %r' % (other,))
+        other = os.path.join(os.path.dirname(os.path.abspath(path)), other)
+        try:
+            with open(other) as f:
+                raw['dispersions'] = load_yaml(f.read(), other).get('dispersions')
+        except OSError as e:
+            raise SpecError('dispersions_from', 'cannot read %s: %s' % (other, e))
     mission = raw.get('mission')
     if isinstance(mission, dict) and isinstance(mission.get('config_dir'), str):
         d = mission['config_dir']

@@ -25,8 +25,8 @@ class AllocatorNode : public NodeBase {
  private:
   void tick(long k, const TorqueCommand& c, const AttitudeEstimate& e, const WheelMeasurement& w) {
     const AllocatorStageOutput out = stage_.update(k, c, e, w);
-    for (const std::string& event : out.fault_events) {
-      ROS_WARN("allocator: t=%.1f s fault detection: %s", clock().time_s(k), event.c_str());
+    for (const FaultDeclaration& event : out.fault_events) {
+      ROS_WARN("allocator: t=%.1f s fault detection: %s", clock().time_s(k), event.text.c_str());
       diagnostics_.force_update();
     }
     publishShared(pub_, toMsg(out.command, clock().stamp(k)));

@@ -156,6 +156,11 @@ int run(const cli::Args& args) {
   if (out != nullptr) writeHeader(out);
   MissionStatistics stats(sim.orbitPeriod_s(), dt,
                           starTrackerTicksPerSample(plant.star_tracker, dt));
+  if (!plant.mission.faults.faults().empty()) {
+    double first = plant.mission.faults.faults().front().start_s;
+    for (const Fault& f : plant.mission.faults.faults()) first = std::min(first, f.start_s);
+    stats.setFaultStart(first);
+  }
   const bool quiet = args.has("quiet");
   DesaturationLog desat(plant.wheels.A_rw, dt);
   const std::string desat_path = args.text("desat-log", "");
@@ -175,9 +180,11 @@ int run(const cli::Args& args) {
                    modeName(r.command.transition->from), modeName(r.command.transition->to),
                    r.command.transition->reason.c_str());
     }
-    for (const std::string& event : r.fault_events) {
-      if (!quiet)
-        std::fprintf(stderr, "adcs_sim: t=%9.1f s  fault detection: %s\n", r.t_s, event.c_str());
+    for (const FaultDeclaration& event : r.fault_events) {
+      if (!quiet) {
+        std::fprintf(stderr, "adcs_sim: t=%9.1f s  fault detection: %s\n", r.t_s,
+                     event.text.c_str());
+      }
     }
     if ((k & 1023) == 0 && !quiet) {
       const auto now = std::chrono::steady_clock::now();

@@ -441,7 +441,7 @@ FaultRun runWithFaults(const std::vector<std::string>& specs, double duration_s,
   const long ticks = std::lround(duration_s / sim.controlPeriod_s());
   for (long k = 0; k < ticks; ++k) {
     TickRecord r = sim.tick();
-    for (const auto& e : r.fault_events) run.events.emplace_back(r.t_s, e);
+    for (const auto& e : r.fault_events) run.events.emplace_back(r.t_s, e.text);
     r.fault_events.clear();
     run.ticks.push_back(std::move(r));
   }

@@ -35,11 +35,19 @@ class MissionBag {
              const boost::shared_ptr<ros::M_string>& header = {}) {
     return guard([&] { bag_.write(topic, t, m, header); });
   }
-  /// Writes `last` (once) and the index; a failure to close is recorded in failure().
+  /// Writes `last` (once) and the index; a failure to close is recorded in failure(). After
+  /// the file system fell below min_free_bytes `last` still goes in (that margin is kept for
+  /// it and the index); after a failed write it does not.
   template <class M>
   void close(const std::string& topic, const ros::Time& t, const M& last) {
     if (!bag_.isOpen()) return;
-    if (failure_.empty()) write(topic, t, last);
+    if (!write_failed_) {
+      try {
+        bag_.write(topic, t, last);
+      } catch (const rosbag::BagException& e) {
+        fail(e.what());
+      }
+    }
     try {
       bag_.close();
     } catch (const rosbag::BagException& e) {
@@ -54,6 +62,7 @@ class MissionBag {
     try {
       f();
     } catch (const rosbag::BagException& e) {
+      write_failed_ = true;
       fail(e.what());
       return false;
     }
@@ -67,6 +76,7 @@ class MissionBag {
   std::string path_, min_free_key_, failure_;
   double min_free_bytes_;
   std::size_t unchecked_bytes_ = 0;
+  bool write_failed_ = false;  ///< a write threw (not merely the free-space guard)
 };
 
 }  // namespace adcs::bridge

@@ -83,6 +83,20 @@ void MomentumResidual::update(const Vec3& omega_B, const Vec3& T_p_B, double dt_
   omega_prev_ = omega_B;
 }
 
+const char* toString(FaultDeclaration::Kind kind) {
+  switch (kind) {
+    case FaultDeclaration::Kind::kJetStuckOpen:
+      return "jet_stuck_on";
+    case FaultDeclaration::Kind::kJetStuckClosed:
+      return "jet_stuck_off";
+    case FaultDeclaration::Kind::kJetNotIsolated:
+      return "jet_fault";
+    case FaultDeclaration::Kind::kWheelFailed:
+      return "wheel_failed";
+  }
+  return "unknown";
+}
+
 const char* toString(JetFaultKind kind) {
   return kind == JetFaultKind::kStuckOpen ? "stuck open" : "stuck closed";
 }
@@ -189,23 +203,27 @@ AllocatorFdir::AllocatorFdir(const JetSet& jets, const FaultDetectionParams& par
       wheels_(params, dt_s),
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {}
 
-std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& residual_B, double bound_Nm,
-                                                         const Vec4& h_rw_Nms,
-                                                         Allocator& allocator) {
-  std::vector<std::string> events;
+std::vector<FaultDeclaration> AllocatorFdir::beforeAllocation(const Vec3& residual_B,
+                                                              double bound_Nm,
+                                                              const Vec4& h_rw_Nms,
+                                                              Allocator& allocator) {
+  using Kind = FaultDeclaration::Kind;
+  std::vector<FaultDeclaration> events;
   if (const auto f = jets_.update(residual_B, bound_Nm, jets_commanded_, valve_open_)) {
     const std::string jet = "jet_" + std::to_string(f->unit);
     const std::string size = " (|residual| " + std::to_string(residual_B.norm()) + " N m): ";
     if (f->kind == JetFaultKind::kStuckOpen) {
       allocator.setJetStuckOn(f->unit);
-      events.push_back(jet + " isolated as stuck open" + size +
-                       (allocator.latchValveClosed()
-                            ? "latch valve closed, no jet fires, the wheels control"
-                            : "always opened, balanced by the others"));
+      events.push_back({Kind::kJetStuckOpen, f->unit,
+                        jet + " isolated as stuck open" + size +
+                            (allocator.latchValveClosed()
+                                 ? "latch valve closed, no jet fires, the wheels control"
+                                 : "always opened, balanced by the others")});
     } else {
       allocator.setJetStuckOff(f->unit);
-      events.push_back(jet + " isolated as stuck closed" + size +
-                       "no longer selected, the other jets go on");
+      events.push_back({Kind::kJetStuckClosed, f->unit,
+                        jet + " isolated as stuck closed" + size +
+                            "no longer selected, the other jets go on"});
     }
   }
   // A jet fault that the residual does not match to one hypothesis while it stays up for
@@ -214,15 +232,17 @@ std::vector<std::string> AllocatorFdir::beforeAllocation(const Vec3& residual_B,
   if (unisolated_ticks_ >= needed_ticks_ && !allocator.latchValveClosed() &&
       allocator.jets().latch_valve) {
     allocator.closeLatchValve();
-    events.push_back("jet fault not isolated (|residual| " + std::to_string(residual_B.norm()) +
-                     " N m): latch valve closed, no jet fires, the wheels control");
+    events.push_back({Kind::kJetNotIsolated, 0,
+                      "jet fault not isolated (|residual| " + std::to_string(residual_B.norm()) +
+                          " N m): latch valve closed, no jet fires, the wheels control"});
   }
   if (const auto i = wheels_.update(h_rw_Nms)) {
     allocator.setWheelFailed(*i);
-    events.push_back("rw_" + std::to_string(*i) +
-                     " declared failed (momentum does not follow the command): " +
-                     (allocator.wheelsUsable() ? "allocating over the remaining wheels"
-                                               : "too few wheels left, jets take over"));
+    events.push_back({Kind::kWheelFailed, *i,
+                      "rw_" + std::to_string(*i) +
+                          " declared failed (momentum does not follow the command): " +
+                          (allocator.wheelsUsable() ? "allocating over the remaining wheels"
+                                                    : "too few wheels left, jets take over")});
   }
   return events;
 }

@@ -142,8 +142,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   out.command.latch_valve_open = out.detail.latch_valve_open;
   propellant_kg_ += out.detail.propellant_rate_kg_s * dt_;
   last_tick_ = k;
-  for (const std::string& event : out.fault_events) {
-    event_log_.push_back("t=" + std::to_string(k * dt_) + " s: " + event);
+  for (const FaultDeclaration& event : out.fault_events) {
+    event_log_.push_back("t=" + std::to_string(k * dt_) + " s: " + event.text);
   }
   return out;
 }

@@ -44,6 +44,8 @@ MissionStatistics::MissionStatistics(double orbit_period_s, double control_perio
   s_.control_period_s = control_period_s;
 }
 
+void MissionStatistics::setFaultStart(double t_s) { s_.fault_start_s = t_s; }
+
 void MissionStatistics::add(const TickRecord& r) {
   const Mode mode = r.command.mode;
   const int m = static_cast<int>(mode);
@@ -84,6 +86,35 @@ void MissionStatistics::add(const TickRecord& r) {
       s_.rate_after_fine_deg_s = w;
     }
     if (mode == Mode::DESATURATION) ++s_.desaturations;
+    if (mode == Mode::SAFE) {
+      if (s_.safe_entries++ == 0) s_.first_safe_entry_s = r.t_s;
+    }
+    s_.final_mode_reason = r.command.transition ? r.command.transition->reason : std::string();
+    const auto pointed = [](Mode x) {
+      return x == Mode::SLEW || x == Mode::SUN_POINTING || x == Mode::EARTH_POINTING ||
+             x == Mode::DESATURATION;
+    };
+    if (pointed(*from) && pointed(mode)) last_nominal_switch_s_ = r.t_s;
+  }
+  s_.final_mode = modeName(mode);
+  for (const FaultDeclaration& d : r.fault_events) {
+    s_.fault_declarations.push_back({r.t_s, toString(d.kind), d.unit});
+  }
+  const bool after_fault = s_.fault_start_s >= 0.0 && r.t_s >= s_.fault_start_s;
+  if (after_fault) {
+    if (propellant_at_fault_kg_ < 0.0) propellant_at_fault_kg_ = r.truth.propellant_used_kg;
+    if (s_.gyro_propagation_after_fault_s < 0.0 &&
+        r.estimate.attitude_source == AttitudeSource::GYRO_PROPAGATION) {
+      s_.gyro_propagation_after_fault_s = r.t_s;
+    }
+    // The mission's own re-pointings (Sun <-> Earth at the eclipse, a desaturation) are not
+    // the fault's: their first steady_after_s do not count; SAFE's re-pointing does.
+    const bool own_repointing =
+        mode != Mode::SAFE && r.t_s - last_nominal_switch_s_ <= s_.steady_after_s;
+    if (std::isfinite(r.true_error_angle_rad) && !own_repointing &&
+        r.true_error_angle_rad * kRadToDeg >= 1.0) {
+      last_bad_after_fault_s_ = r.t_s;
+    }
   }
   if (mode == Mode::SLEW && propellant_at_slew_kg_ < 0.0) {
     propellant_at_slew_kg_ = r.truth.propellant_used_kg;
@@ -143,6 +174,11 @@ MissionSummary MissionStatistics::summary() const {
     }
   }
   s.star_tracker_availability = st_samples_ ? static_cast<double>(st_valid_) / st_samples_ : 0.0;
+  if (s.fault_start_s >= 0.0 && propellant_at_fault_kg_ >= 0.0) {
+    s.propellant_after_fault_kg = s.propellant_total_kg - propellant_at_fault_kg_;
+    s.pointing_restored_after_fault_s =
+        last_bad_after_fault_s_ < 0.0 ? 0.0 : last_bad_after_fault_s_ + dt_ - s.fault_start_s;
+  }
   return s;
 }
 
@@ -230,6 +266,27 @@ std::string formatSummary(const MissionSummary& s, const std::string& title) {
 
 namespace adcs {
 
+namespace {
+// A JSON string literal (RFC 8259: quote, backslash and control characters escaped).
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
+      out += esc;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+}  // namespace
+
 std::string toJson(const MissionSummary& s) {
   std::string out = "{";
   char buf[128];
@@ -276,7 +333,26 @@ std::string toJson(const MissionSummary& s) {
   num("H_N_start_nms", s.H_N_start_Nms);
   num("H_N_end_nms", s.H_N_end_Nms);
   num("desaturations", static_cast<double>(s.desaturations));
-  num("transitions", static_cast<double>(s.transitions), false);
+  num("transitions", static_cast<double>(s.transitions));
+  num("safe_entries", static_cast<double>(s.safe_entries));
+  num("first_safe_entry_s", s.first_safe_entry_s >= 0.0 ? s.first_safe_entry_s : NAN);
+  num("fault_declaration_count", static_cast<double>(s.fault_declarations.size()));
+  const bool fault = s.fault_start_s >= 0.0;
+  num("fault_start_s", fault ? s.fault_start_s : NAN);
+  num("gyro_propagation_after_fault_s",
+      s.gyro_propagation_after_fault_s >= 0.0 ? s.gyro_propagation_after_fault_s : NAN);
+  num("pointing_restored_after_fault_s", fault ? s.pointing_restored_after_fault_s : NAN);
+  num("propellant_after_fault_g", fault ? s.propellant_after_fault_kg * 1e3 : NAN, false);
+  out += ", \"final_mode\": " + jsonString(s.final_mode);
+  out += ", \"final_mode_reason\": " + jsonString(s.final_mode_reason);
+  out += ", \"fault_declarations\": [";
+  for (std::size_t i = 0; i < s.fault_declarations.size(); ++i) {
+    const MissionSummary::Declaration& d = s.fault_declarations[i];
+    std::snprintf(buf, sizeof(buf), "%s{\"t_s\": %.9g, \"kind\": ", i ? ", " : "", d.t_s);
+    out += buf;
+    out += jsonString(d.kind) + ", \"unit\": " + std::to_string(d.unit) + "}";
+  }
+  out += "]";
   out += ", \"days\": [";
   for (std::size_t i = 0; i < s.days.size(); ++i) {
     const MissionSummary::Day& d = s.days[i];

@@ -96,6 +96,17 @@ struct JetFault {
 };
 const char* toString(JetFaultKind kind);
 
+/// A fault the flight software declared, as the allocator's FDIR reports it.
+struct FaultDeclaration {
+  enum class Kind { kJetStuckOpen, kJetStuckClosed, kJetNotIsolated, kWheelFailed };
+  Kind kind = Kind::kJetStuckOpen;
+  int unit = 0;      ///< jet or wheel number 1..4 (0: not isolated)
+  std::string text;  ///< one line for logs and diagnostics
+};
+/// "jet_stuck_on", "jet_stuck_off", "jet_fault", "wheel_failed" (the injection names where
+/// there is one).
+const char* toString(FaultDeclaration::Kind kind);
+
 class StuckJetDetector {
  public:
   /// Throws std::invalid_argument on invalid params, dt_s <= 0 or a jet without torque.
@@ -169,7 +180,7 @@ class AllocatorFdir {
   /// Before allocating a tick: the estimate's momentum residual and its bound, and the
   /// measured momenta. A newly isolated fault is applied to `allocator` (setJetStuckOn,
   /// setJetStuckOff, setWheelFailed) and described in the returned lines (empty when nothing new).
-  std::vector<std::string> beforeAllocation(const Vec3& residual_B, double bound_Nm,
+  std::vector<FaultDeclaration> beforeAllocation(const Vec3& residual_B, double bound_Nm,
                                             const Vec4& h_rw_Nms, Allocator& allocator);
   /// After allocating: the command now in force (the next residual covers it).
   void afterAllocation(const AllocatorOutput& out) {

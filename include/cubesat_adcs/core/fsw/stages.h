@@ -119,7 +119,7 @@ class ModeStage {
 struct AllocatorStageOutput {
   ActuatorCommand command;                ///< actuators/command of the tick
   AllocatorOutput detail;                 ///< with the torque the jets were asked for
-  std::vector<std::string> fault_events;  ///< faults the allocator's FDIR isolated this tick
+  std::vector<FaultDeclaration> fault_events;  ///< faults the allocator's FDIR declared this tick
 };
 
 /// The allocator node's stage: fault detection and isolation on the measurements, then the

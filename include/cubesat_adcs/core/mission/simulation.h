@@ -32,7 +32,7 @@ struct TickRecord {
   ActuatorCommand applied;                ///< what the hardware did over the tick
   double true_error_angle_rad = 0.0;      ///< truth attitude vs target (NaN without target)
   double estimation_error_rad = 0.0;      ///< estimated vs true attitude (NaN before a fix)
-  std::vector<std::string> fault_events;  ///< faults the flight software declared this tick
+  std::vector<FaultDeclaration> fault_events;  ///< faults the flight software declared this tick
 };
 
 /// The record of one tick from the truth at t_k and the flight software's outputs of that

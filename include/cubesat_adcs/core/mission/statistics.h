@@ -71,6 +71,29 @@ struct MissionSummary {
   std::vector<Day> days;
   double peak_wheel_momentum_after_first_day_Nms = 0.0;  ///< 0 for runs of a day or less
   double H_N_start_Nms = 0.0, H_N_end_Nms = 0.0;         ///< |H_N| at the first and last tick
+  /// SAFE: how often the mode machine entered it, and when first (-1: never).
+  long safe_entries = 0;
+  double first_safe_entry_s = -1.0;
+  /// The mode at the last tick, and the reason of the transition into it ("" when the
+  /// records carry no reasons, as the graph monitor's do, or the run never left its first).
+  std::string final_mode;
+  std::string final_mode_reason;
+  /// Faults the flight software declared (the allocator's FDIR), in order.
+  struct Declaration {
+    double t_s = 0.0;
+    std::string kind;  ///< toString(FaultDeclaration::Kind)
+    int unit = 0;
+  };
+  std::vector<Declaration> fault_declarations;
+  /// With an injected fault (MissionStatistics::setFaultStart; -1 otherwise): its start, the
+  /// first tick from it on with the attitude propagated on the gyro alone (-1: none), the
+  /// time from the start until the pointing error last was at or above 1 deg (0: never; the
+  /// first steady_after_s of the mission's own re-pointings between pointed modes do not
+  /// count, SAFE's do), and the propellant spent from the start on.
+  double fault_start_s = -1.0;
+  double gyro_propagation_after_fault_s = -1.0;
+  double pointing_restored_after_fault_s = -1.0;
+  double propellant_after_fault_kg = 0.0;
 };
 
 /// The summary as one JSON object (adcs_sim --summary-json, the campaign's metrics).
@@ -84,6 +107,8 @@ class MissionStatistics {
                     long star_tracker_ticks_per_sample = 1);
   void add(const TickRecord& r);
   MissionSummary summary() const;
+  /// The start of the first injected fault [s] (the fault statistics of MissionSummary).
+  void setFaultStart(double t_s);
 
  private:
   double orbit_period_s_, dt_;
@@ -96,6 +121,9 @@ class MissionStatistics {
   double day_H_sum_ = 0.0;
   long day_ticks_ = 0;
   double propellant_at_slew_kg_ = -1.0;
+  double propellant_at_fault_kg_ = -1.0;
+  double last_bad_after_fault_s_ = -1.0;  ///< last tick >= 1 deg from the fault on
+  double last_nominal_switch_s_ = -1e300;  ///< last change between pointed modes
   double slew_start_s_ = -1.0;
   long st_ticks_per_sample_ = 1, st_samples_ = 0, st_valid_ = 0;
 };
