@@ -109,9 +109,23 @@ list(INSERT ADCS_NODE_EXECUTABLES 0 adcs_graph)
 # ---- command-line tools ----
 foreach(tool adcs_env adcs_propagate adcs_sim)
   add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
-  target_link_libraries(${tool} adcs_mission adcs_config)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
+target_link_libraries(adcs_env adcs_mission adcs_config)
+target_link_libraries(adcs_propagate adcs_mission adcs_config)
+# adcs_sim, the Monte Carlo engine, links the same core sources as one static, link-time
+# optimised library (inlined across the layers, no position-independent code): 9 % faster,
+# every number bit for bit the same (no FMA contraction on baseline x86-64; docs/results.md
+# "Throughput", test_graph_matches_sim compares it tick by tick with the graph's nodes).
+include(CheckIPOSupported)
+check_ipo_supported(RESULT ADCS_IPO LANGUAGES CXX)
+add_library(adcs_engine STATIC ${ADCS_COMMON_SOURCES} ${ADCS_PLANT_SOURCES}
+  ${ADCS_FSW_SOURCES} ${ADCS_MISSION_SOURCES} src/config/yaml_config.cpp)
+target_link_libraries(adcs_engine PUBLIC PkgConfig::ERFA ${YAML_CPP_LIBRARIES})
+set_target_properties(adcs_engine PROPERTIES POSITION_INDEPENDENT_CODE OFF
+  INTERPROCEDURAL_OPTIMIZATION ${ADCS_IPO})
+set_target_properties(adcs_sim PROPERTIES INTERPROCEDURAL_OPTIMIZATION ${ADCS_IPO})
+target_link_libraries(adcs_sim adcs_engine)
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -631,12 +631,12 @@ TEST(ModeManagerResume, RestartDuringSunPointingResumesSunPointing) {
   e.attitude_valid = true;
   e.attitude_source = AttitudeSource::STAR_TRACKER;
   e.A_BN = s.A_SN;
-  e.omega_BN_B = Vec3(1e-4, 0, 0);
+  e.omega_BN_B = e.omega_gyro_B = Vec3(1e-4, 0, 0);  // the mode machine reads the gyro's
   const Transition t = m.resume(e, Vec4::Zero());
   EXPECT_EQ(t.to, Mode::SUN_POINTING);
   EXPECT_NE(t.reason.find("restarted"), std::string::npos);
   EXPECT_EQ(m.update(e, Vec4::Zero()).mode, Mode::SUN_POINTING);
-  e.omega_BN_B = Vec3(0.1, 0, 0);  // tumbling: detumble again
+  e.omega_BN_B = e.omega_gyro_B = Vec3(0.1, 0, 0);  // tumbling: detumble again
   EXPECT_EQ(m.resume(e, Vec4::Zero()).to, Mode::DETUMBLE_COARSE);
 }
 

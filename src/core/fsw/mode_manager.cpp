@@ -46,7 +46,11 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
                                const Vec4& h) const {
   ModeInputs in;
   in.t_s = e.t_s;
-  in.omega_norm_rad_s = e.omega_BN_B.norm();
+  // The measured rate (gyro), not the observer's estimate: while the jets kick the body by a
+  // rate quantum each tick, the extended state observer lags the gyro by up to 0.1 deg/s
+  // (docs/results.md "Throughput and the last false passes"), and the phase exits must see
+  // the rate the body has.
+  in.omega_norm_rad_s = e.omega_gyro_B.norm();
   in.attitude_valid = e.attitude_valid;
   const PointingTarget target = pointingTarget(machine_.mode(), g.sunlit);
   in.error_angle_rad = (e.attitude_valid && target != PointingTarget::NONE)

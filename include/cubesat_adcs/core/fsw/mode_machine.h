@@ -93,7 +93,7 @@ ModeParams loadModeParams(const ParamReader& control);
 /// Inputs of one update (one control tick).
 struct ModeInputs {
   double t_s = 0.0;                      ///< time of the tick (sim seconds) [s]
-  double omega_norm_rad_s = 0.0;         ///< |estimated body rate| [rad/s]
+  double omega_norm_rad_s = 0.0;         ///< |measured body rate| (gyro) [rad/s]
   bool attitude_valid = false;           ///< the estimator has an attitude solution
   double error_angle_rad = 0.0;          ///< error to pointingTarget(mode); NaN without attitude
   bool sunlit = false;                   ///< spacecraft out of the Earth's shadow
