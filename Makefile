@@ -47,6 +47,9 @@ campaign: build
 
 lint: setup
 	@cd $(WS)/src/cubesat_adcs && catkin_lint --strict -W2 . 2>&1 | grep -v -e 'rosdep database' -e 'unknown dependencies will be ignored'
+	@# Google style, 100 columns (.clang-format); `make format` rewrites the files.
+	@cd $(ROOT) && clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h') || { echo "lint: clang-format differs (run make format)"; exit 1; }
+	@echo "lint: clang-format clean"
 
 test: test-setup build lint
 	@rm -rf $(WS)/build/test_results

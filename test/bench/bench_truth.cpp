@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/plant/truth_dynamics.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
 
 namespace adcs {
 namespace {

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 
 namespace adcs {
 namespace {

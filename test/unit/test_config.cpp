@@ -134,8 +134,7 @@ TEST(ShippedConfig, EveryLoaderAcceptsIt) {
   // (gyro rate a whole multiple of the tick rate, inertia shared by every component).
   EXPECT_NO_THROW(makeEnvironment(plant));
   for (ActuatorConfig actuators : {ActuatorConfig::kJets, ActuatorConfig::kWheelsAndJets}) {
-    EXPECT_NO_THROW(MissionSimulation(plant, flight, actuators))
-        << toString(actuators);
+    EXPECT_NO_THROW(MissionSimulation(plant, flight, actuators)) << toString(actuators);
   }
 }
 

@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/plant/truth_dynamics.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/plant/truth_dynamics.h"
 
 using namespace adcs;
 
@@ -181,7 +181,8 @@ TEST_F(TruthTest, TorqueFreeMotionConservesMomentumAndEnergy) {
   // drift below 1e-9 relative.
   TruthDynamics truth(plant_.spacecraft, plant_.jets, plant_.wheels, *env_, TorqueSet::none(), 1,
                       plant_.mission.physics_substeps);
-  TruthState s = truth.initialState(0.0, Mat3::Identity(), Vec3(12, -9, -11) * kDegToRad, Vec4::Zero());
+  TruthState s =
+      truth.initialState(0.0, Mat3::Identity(), Vec3(12, -9, -11) * kDegToRad, Vec4::Zero());
   const Vec3 H0 = truth.angularMomentum_N(s);
   const double E0 = truth.kineticEnergy_J(s);
   for (int k = 0; k < 6000; ++k) truth.step(s, 0.1, ActuatorCommand{});
@@ -235,8 +236,8 @@ TEST_F(TruthTest, WheelLimitsAreEnforcedByTheHardware) {
   EXPECT_DOUBLE_EQ(r(1), -0.0032);
   EXPECT_NEAR(r(2), 1e-3, 1e-15);  // lands exactly on the limit
   EXPECT_NEAR(r(3), -1e-3, 1e-15);
-  const Vec4 at = limitWheelRates(Vec4(1e-3, -1e-3, 0, 0), Vec4(0.02, -0.02, 0, 0), plant_.wheels,
-                                  0.1);
+  const Vec4 at =
+      limitWheelRates(Vec4(1e-3, -1e-3, 0, 0), Vec4(0.02, -0.02, 0, 0), plant_.wheels, 0.1);
   EXPECT_EQ(at(0), 0.0);
   EXPECT_EQ(at(1), 0.0);
 }
@@ -248,8 +249,8 @@ TEST_F(TruthTest, WheelLimitsAreEnforcedByTheHardware) {
 TEST_F(TruthTest, TheHardwareAppliesTheSharedWheelLimit) {
   TruthDynamics truth(plant_.spacecraft, plant_.jets, plant_.wheels, *env_, TorqueSet::none(), 1);
   const double h_max = plant_.wheels.max_momentum_Nms;
-  const std::vector<double> momenta = {0.0, 0.5 * h_max, h_max - 1e-5, h_max, h_max + 2e-3,
-                                       -h_max - 2e-3};
+  const std::vector<double> momenta = {0.0,   0.5 * h_max,  h_max - 1e-5,
+                                       h_max, h_max + 2e-3, -h_max - 2e-3};
   const std::vector<double> commands = {0.0, 1e-4, -1e-4, 3.2e-3, -5e-3, 1.0};
   for (double h0 : momenta) {
     for (double cmd : commands) {

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/fsw/estimator.h"
 #include "cubesat_adcs/core/fsw/wahba.h"
-#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/plant/gyro.h"
 #include "cubesat_adcs/core/plant/star_tracker.h"
 

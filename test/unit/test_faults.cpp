@@ -379,7 +379,7 @@ TEST(MomentumResidual, TheBoundCoversAnInertiaMisknownByItsUncertainty) {
   const Mat3 J_true = R * J * R.transpose();
   ASSERT_LE((J_true - J).norm(), p.inertia_uncertainty_kgm2);  // Frobenius >= spectral norm
   MomentumResidual r(J, p);
-  Vec3 w(0.35, -0.1, 0.2);  // 20 deg/s of a tumble
+  Vec3 w(0.35, -0.1, 0.2);             // 20 deg/s of a tumble
   const Vec3 T_p(1.5e-3, 0.0, -7e-4);  // jets firing
   r.update(w, Vec3::Zero(), dt);
   double worst = 0.0;
@@ -485,7 +485,8 @@ TEST(MissionFaults, StuckOpenJetGoesSafeClosesTheValveAndPointsAtTheSun) {
     if (r.t_s > 3100.0) {
       ASSERT_EQ(r.command.target, PointingTarget::SUN) << r.t_s;
       ASSERT_LT(r.true_error_angle_rad * kRadToDeg, 1.0) << r.t_s;
-      ASSERT_LT(r.truth.h_rw_Nms.cwiseAbs().maxCoeff(), 0.5 * config().plant.wheels.max_momentum_Nms)
+      ASSERT_LT(r.truth.h_rw_Nms.cwiseAbs().maxCoeff(),
+                0.5 * config().plant.wheels.max_momentum_Nms)
           << r.t_s;
     }
   }

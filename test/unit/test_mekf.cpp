@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/fsw/mekf.h"
-#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/plant/gyro.h"
 #include "cubesat_adcs/core/plant/star_tracker.h"
 

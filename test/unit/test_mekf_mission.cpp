@@ -37,7 +37,7 @@ struct Configs {
 };
 
 Configs setup(const std::string& estimator, double duration_s, std::uint64_t seed = 1,
-            const std::vector<std::string>& faults = {}) {
+              const std::vector<std::string>& faults = {}) {
   MapParamSource cfg = loadConfigDirectory(ADCS_CONFIG_DIR);
   cfg.set("estimator/type", estimator);
   cfg.set("mission/faults", faults);
@@ -83,7 +83,8 @@ TEST(MekfMission, KnowledgeNearTheSensorLimitAndTheBiasKnown) {
   RecordProperty("mekf_error_mean_p95_deg", std::to_string(mekf.estimation_error_mean_deg) + " / " +
                                                 std::to_string(mekf.estimation_error_p95_deg));
   RecordProperty("wahba_error_mean_p95_deg", std::to_string(wahba.estimation_error_mean_deg) +
-                                                 " / " + std::to_string(wahba.estimation_error_p95_deg));
+                                                 " / " +
+                                                 std::to_string(wahba.estimation_error_p95_deg));
   EXPECT_LT(mekf.estimation_error_mean_deg, 0.006);
   EXPECT_LT(mekf.estimation_error_p95_deg, 0.015);
   EXPECT_LT(3.0 * mekf.estimation_error_mean_deg, wahba.estimation_error_mean_deg);
@@ -106,7 +107,8 @@ TEST(MekfMission, KnowledgeNearTheSensorLimitAndTheBiasKnown) {
     EXPECT_NEAR(filter(i), predicted(i), 0.3 * predicted(i)) << "axis " << i;
   }
   RecordProperty("farrenkopf_sigma_arcsec", std::to_string(cross * kRadToDeg * 3600) + " across, " +
-                                                std::to_string(about * kRadToDeg * 3600) + " about");
+                                                std::to_string(about * kRadToDeg * 3600) +
+                                                " about");
   for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(bias_error(i)), 0.5 * kDegH) << "axis " << i;
 }
 

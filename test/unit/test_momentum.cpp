@@ -49,14 +49,16 @@ struct MissionRun {
 };
 
 /// Runs `duration_s` and collects every DESATURATION window. `before_tick` may command.
-MissionRun runMission(MapParamSource cfg, double duration_s,
-        const std::function<void(MissionSimulation&, const TickRecord&)>& after_tick = {}) {
+MissionRun runMission(
+    MapParamSource cfg, double duration_s,
+    const std::function<void(MissionSimulation&, const TickRecord&)>& after_tick = {}) {
   MissionRun out;
   out.plant = loadPlantConfig(cfg);
   out.plant.mission.duration_s = duration_s;
   const OnboardConfig onboard = loadOnboardConfig(cfg);
   MissionSimulation sim(out.plant, onboard, ActuatorConfig::kWheelsAndJets);
-  OnboardGuidance guidance(onboard.orbit, onboard.sun, MissionClock::fromIso8601(onboard.epoch_utc));
+  OnboardGuidance guidance(onboard.orbit, onboard.sun,
+                           MissionClock::fromIso8601(onboard.epoch_utc));
   const Mat34& A = out.plant.wheels.A_rw;
   std::optional<Window> open;
   for (long k = 0; k < sim.ticks(); ++k) {
@@ -79,8 +81,8 @@ MissionRun runMission(MapParamSource cfg, double duration_s,
         const GuidanceSample g = guidance.at(r.t_s);
         const Vec3 w_T = r.command.target == PointingTarget::SUN ? g.omega_SN_S : g.omega_LN_L;
         const Vec3 w_T_B = r.truth.A_BN * r.command.A_TN.transpose() * w_T;
-        open->max_rate_error_deg_s = std::max(
-            open->max_rate_error_deg_s, (r.truth.omega_BN_B - w_T_B).norm() * kRadToDeg);
+        open->max_rate_error_deg_s =
+            std::max(open->max_rate_error_deg_s, (r.truth.omega_BN_B - w_T_B).norm() * kRadToDeg);
         open->max_error_deg = std::max(open->max_error_deg, r.true_error_angle_rad * kRadToDeg);
         open->pulse_ticks += std::any_of(r.applied.jet_on.begin(), r.applied.jet_on.end(),
                                          [](bool on) { return on; });
@@ -102,11 +104,12 @@ void expectRemoved(const MissionRun& r, const std::string& what) {
     EXPECT_LT(w.max_error_deg, 0.5) << at;
     EXPECT_LT(w.max_rate_error_deg_s, 0.05) << at;
     testing::Test::RecordProperty(what + "_" + std::to_string(static_cast<int>(w.start_s)),
-                   std::to_string(w.stored_start_Nms) + " -> " + std::to_string(w.stored_end_Nms) +
-                       " N m s in " + std::to_string(w.end_s - w.start_s) + " s, error " +
-                       std::to_string(w.max_error_deg) + " deg, rate error " +
-                       std::to_string(w.max_rate_error_deg_s) + " deg/s, " +
-                       std::to_string(w.pulse_ticks) + " pulse ticks");
+                                  std::to_string(w.stored_start_Nms) + " -> " +
+                                      std::to_string(w.stored_end_Nms) + " N m s in " +
+                                      std::to_string(w.end_s - w.start_s) + " s, error " +
+                                      std::to_string(w.max_error_deg) + " deg, rate error " +
+                                      std::to_string(w.max_rate_error_deg_s) + " deg/s, " +
+                                      std::to_string(w.pulse_ticks) + " pulse ticks");
   }
 }
 
@@ -120,7 +123,8 @@ MapParamSource withWheelMomenta(const std::vector<double>& h, const std::string&
 // The first pericenter desaturation (t = 5677 s) of missions whose wheels start loaded.
 TEST(Momentum, PericenterDesaturationRemovesLoadedMomentum) {
   for (const std::string sun : {"ephemeris", "report"}) {
-    const MissionRun r = runMission(withWheelMomenta({0.004, -0.003, 0.002, -0.001}, sun), 5677.0 + 700.0);
+    const MissionRun r =
+        runMission(withWheelMomenta({0.004, -0.003, 0.002, -0.001}, sun), 5677.0 + 700.0);
     expectRemoved(r, "pericenter, " + sun + " Sun");
     EXPECT_GT(r.windows.front().stored_start_Nms, 1e-3) << "the load must survive to the window";
   }
@@ -141,13 +145,14 @@ TEST(Momentum, HighMomentumTriggersTheSameDesaturation) {
 // Commanded through the mode manager (fsw/set_mode in the graph) during Sun pointing.
 TEST(Momentum, CommandedDesaturationRemovesMomentum) {
   bool commanded = false;
-  const MissionRun r = runMission(withWheelMomenta({0.003, 0.003, -0.003, 0.0}, "ephemeris"), 4000.0,
-                    [&](MissionSimulation& sim, const TickRecord& t) {
-                      if (!commanded && t.t_s >= 3000.0 && t.command.mode == Mode::SUN_POINTING) {
-                        ASSERT_TRUE(sim.modeStage().command(Mode::DESATURATION).accepted);
-                        commanded = true;
-                      }
-                    });
+  const MissionRun r =
+      runMission(withWheelMomenta({0.003, 0.003, -0.003, 0.0}, "ephemeris"), 4000.0,
+                 [&](MissionSimulation& sim, const TickRecord& t) {
+                   if (!commanded && t.t_s >= 3000.0 && t.command.mode == Mode::SUN_POINTING) {
+                     ASSERT_TRUE(sim.modeStage().command(Mode::DESATURATION).accepted);
+                     commanded = true;
+                   }
+                 });
   ASSERT_TRUE(commanded);
   expectRemoved(r, "commanded");
 }

@@ -48,8 +48,8 @@ Outcome run(const std::string& file, double after_s) {
 // (17.8 g), and handed 6.1 deg/s to the slew.
 TEST(MonteCarloCases, Run2DetumblesInsteadOfStalling) {
   const Outcome o = run("run_002.yaml", 10.0);
-  EXPECT_LT(o.rate_at_first_slew_deg_s, 0.1);   // measured 0.016
-  EXPECT_LT(o.detumbling_propellant_g, 6.4);    // measured 1.73
+  EXPECT_LT(o.rate_at_first_slew_deg_s, 0.1);  // measured 0.016
+  EXPECT_LT(o.detumbling_propellant_g, 6.4);   // measured 1.73
   EXPECT_FALSE(o.safe);
 }
 

@@ -42,7 +42,7 @@ TEST(TruthStage, AppliedCommandIsWhatTheHardwareDid) {
   const Vec4 limited = limitWheelRates(u.h_dot_rw_Nm, before.state.h_rw_Nms, w, 0.1);
   EXPECT_EQ(applied.h_dot_rw_Nm, limited);
   EXPECT_LT(applied.h_dot_rw_Nm(0), u.h_dot_rw_Nm(0));  // wheel 1 stopped at its limit
-  EXPECT_FALSE(applied.jet_on[0]);                       // stuck closed
+  EXPECT_FALSE(applied.jet_on[0]);                      // stuck closed
   EXPECT_TRUE(applied.jet_on[1]);
   const Vec3 T_jets = plant.jets.torque_B.col(1);
   EXPECT_EQ(applied.T_jets_B, T_jets);
@@ -117,9 +117,8 @@ TEST(StarTrackerStage, SamplesOnWholeTicksOfAFasterControlRate) {
 // Sensor faults travel with the truth sample, so each sensor applies them on its tick.
 TEST(TruthStage, SensorFaultsTravelWithTheSample) {
   MapParamSource cfg = shipped();
-  cfg.set("mission/faults", std::vector<std::string>{
-                                "star_tracker_blackout start=0.2 duration=0.2",
-                                "gyro_bias_step start=0.3 bias_deg_s=1,0,0"});
+  cfg.set("mission/faults", std::vector<std::string>{"star_tracker_blackout start=0.2 duration=0.2",
+                                                     "gyro_bias_step start=0.3 bias_deg_s=1,0,0"});
   TruthStage truth(loadPlantConfig(cfg));
   std::vector<bool> blackout;
   std::vector<double> bias_x;

@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/common/sun.h"
-#include "cubesat_adcs/core/common/frames.h"
-#include "cubesat_adcs/core/common/rotations.h"
-#include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/frames.h"
+#include "cubesat_adcs/core/common/kepler.h"
+#include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/common/sun.h"
 
 using namespace adcs;
 
@@ -161,7 +161,7 @@ TEST(Frames, LvlhAndSunFramesAreRightHandedAndLvlhRateIsThetaDot) {
     const Mat3 L = A_LN(s.r_N, s.v_N);
     expectRightHandedRotation(L);
     EXPECT_LT((L * s.r_N.normalized() - Vec3::UnitZ()).norm(), 1e-12);  // z radial out
-    EXPECT_GT((L * s.v_N).x(), 0.0);                                      // x along track
+    EXPECT_GT((L * s.v_N).x(), 0.0);                                    // x along track
     const Mat3 S = A_SN(sun.position_N(t).normalized(), L.row(1).transpose());
     expectRightHandedRotation(S);
     EXPECT_LT((S * sun.position_N(t).normalized() - Vec3::UnitZ()).norm(), 1e-12);
@@ -169,7 +169,8 @@ TEST(Frames, LvlhAndSunFramesAreRightHandedAndLvlhRateIsThetaDot) {
     // LVLH rate: dA/dt = -[w x] A, by central differences, equals [0, theta_dot, 0].
     const double h = 0.01;
     const Mat3 Ld = (A_LN(orbit.at(t + h).r_N, orbit.at(t + h).v_N) -
-                     A_LN(orbit.at(t - h).r_N, orbit.at(t - h).v_N)) / (2 * h);
+                     A_LN(orbit.at(t - h).r_N, orbit.at(t - h).v_N)) /
+                    (2 * h);
     const Mat3 W = -Ld * L.transpose();
     const Vec3 w(W(2, 1), W(0, 2), W(1, 0));
     EXPECT_LT((w - omega_LN_L(s.r_N, s.v_N)).norm(), 1e-9);
@@ -259,7 +260,8 @@ TEST(Sun, ReportModelEclipseTableAndWhereTheReportsNumbersComeFrom) {
   const double t_in = timeOf(boundary(kPi / 2, kPi));
   const double t_out = timeOf(kTwoPi - boundary(kPi / 2, kPi));
   SunModel sun = reportSun();
-  const auto kepler = shadowSwitches(sun, orbit.period_s(), [&](double t) { return orbit.at(t).r_N; });
+  const auto kepler =
+      shadowSwitches(sun, orbit.period_s(), [&](double t) { return orbit.at(t).r_N; });
   ASSERT_EQ(kepler.size(), 2u);
   EXPECT_NEAR(kepler[0], t_in, 1.0);
   EXPECT_NEAR(kepler[1], t_out, 1.0);
@@ -270,7 +272,8 @@ TEST(Sun, ReportModelEclipseTableAndWhereTheReportsNumbersComeFrom) {
   const double mu = orbit.mu_m3_s2();
   auto slipped = [&](double th) {
     const double r = p / (1 + e * std::cos(th));
-    return std::pow(1 + e * std::cos(th), 2) / std::pow(1 - e * e, 1.5) * std::sqrt(mu / (r * r * r));
+    return std::pow(1 + e * std::cos(th), 2) / std::pow(1 - e * e, 1.5) *
+           std::sqrt(mu / (r * r * r));
   };
   std::vector<double> theta_of_step{0.0};
   for (int k = 0; k < 2 * 5700; ++k) {
@@ -312,7 +315,7 @@ TEST(Sun, ConicalShadowHasPenumbra) {
   }
   ASSERT_GT(first_partial, 0);
   ASSERT_GT(first_dark, first_partial);
-  EXPECT_GT(first_dark - first_partial, 3.0);   // penumbra lasts seconds in LEO
+  EXPECT_GT(first_dark - first_partial, 3.0);  // penumbra lasts seconds in LEO
   EXPECT_LT(first_dark - first_partial, 30.0);
   EXPECT_NEAR(0.5 * (first_partial + first_dark), 1754.0, 5.0);  // the cylinder's boundary
 }

@@ -83,7 +83,7 @@ TEST(AdcsEnv, SunGmstDensity) {
   ASSERT_EQ(sun.status, 0) << sun.err;
   const auto s = numbers(sun.out);
   ASSERT_EQ(s.size(), 4u);
-  EXPECT_NEAR(s[0], -1.0, 1e-6);  // the September equinox: RA 180 deg
+  EXPECT_NEAR(s[0], -1.0, 1e-6);                  // the September equinox: RA 180 deg
   EXPECT_NEAR(s[3], 1.00346 * 149597870.7, 5e4);  // km
   const Result g = run("adcs_env gmst 2000-01-01T12:00:00");
   ASSERT_EQ(g.status, 0);
@@ -108,7 +108,8 @@ TEST(AdcsEnv, UsageErrorsExitTwo) {
 }
 
 TEST(AdcsPropagate, CsvFormatAndTorqueFreeConservation) {
-  const Result r = run("adcs_propagate --torques none --duration 20 --dt 0.1 --out-every 5 --out -");
+  const Result r =
+      run("adcs_propagate --torques none --duration 20 --dt 0.1 --out-every 5 --out -");
   ASSERT_EQ(r.status, 0) << r.err;
   std::istringstream lines(r.out);
   std::string header;
@@ -133,7 +134,8 @@ TEST(AdcsPropagate, CsvFormatAndTorqueFreeConservation) {
 }
 
 TEST(AdcsPropagate, OverridesAndUsageErrors) {
-  const Result r = run("adcs_propagate --torques gg,mf --inertia 1,2,3 --w0 0,0,1 --duration 1 --dt 0.5");
+  const Result r =
+      run("adcs_propagate --torques gg,mf --inertia 1,2,3 --w0 0,0,1 --duration 1 --dt 0.5");
   ASSERT_EQ(r.status, 0) << r.err;
   std::istringstream lines(r.out);
   std::string header, first;

@@ -49,11 +49,11 @@ inline constexpr const char* kMetadata = "adcs/metadata";
 /// of it. Only the recorder publishes it, in every layout (it always runs in its own process).
 inline constexpr const char* kRecorderStatus = "adcs/recorder_status";
 /// Publisher and subscriber queue of the per-tick topics (/tf and /diagnostics too: the node
-/// base advertises them with it, where tf2_ros and diagnostic_updater would keep 100 and 1). The lockstep loop waits only for
-/// the allocator, so a subscriber in another process (recorder, test checker) can lag the
-/// graph by many ticks at 2,000x real time, and a burst of foreign messages (test_fuzz) can
-/// outrun a node for a moment; roscpp keeps up to this many messages per connection and
-/// subscriber (1,000 sim-s of ticks, a few MB) before it drops the oldest.
+/// base advertises them with it, where tf2_ros and diagnostic_updater would keep 100 and 1). The
+/// lockstep loop waits only for the allocator, so a subscriber in another process (recorder, test
+/// checker) can lag the graph by many ticks at 2,000x real time, and a burst of foreign messages
+/// (test_fuzz) can outrun a node for a moment; roscpp keeps up to this many messages per connection
+/// and subscriber (1,000 sim-s of ticks, a few MB) before it drops the oldest.
 inline constexpr unsigned kTickQueue = 10000;
 /// The node that publishes each per-tick input topic: a node accepts such an input only from
 /// it (unless kManagerParam or kTrustedPublisherParam says otherwise).

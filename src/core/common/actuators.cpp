@@ -129,9 +129,8 @@ JetSet loadJetSet(const ParamReader& actuators, const Vec3& com_G) {
   const double thrust_N = jets.positive("thrust_n");
   const double isp_s = jets.positive("isp_s");
   const double min_impulse_bit_Ns = jets.positive("min_impulse_bit_ns");
-  const std::vector<std::string> names =
-      unitNames(actuators, "jets", {"thrust_n", "isp_s", "min_impulse_bit_ns", "latch_valve"},
-                "jet");
+  const std::vector<std::string> names = unitNames(
+      actuators, "jets", {"thrust_n", "isp_s", "min_impulse_bit_ns", "latch_valve"}, "jet");
   std::array<Vec3, 4> positions_G;
   std::array<double, 4> inclinations_rad{};
   for (int j = 0; j < 4; ++j) {
@@ -139,7 +138,8 @@ JetSet loadJetSet(const ParamReader& actuators, const Vec3& com_G) {
     positions_G[j] = jet.vec3("position_m");
     inclinations_rad[j] = jet.number("inclination_deg") * kDegToRad;
   }
-  JetSet set = makeJetSet(thrust_N, isp_s, min_impulse_bit_Ns, positions_G, inclinations_rad, com_G);
+  JetSet set =
+      makeJetSet(thrust_N, isp_s, min_impulse_bit_Ns, positions_G, inclinations_rad, com_G);
   set.latch_valve = jets.flag("latch_valve");
   return set;
 }

@@ -25,8 +25,8 @@ UtcJd fromCalendar(int y, int mo, int d, int h, int mi, double s, const std::str
 UtcJd parseIso8601(const std::string& text) {
   int y = 0, mo = 0, d = 0, h = 0, mi = 0, consumed = 0;
   double s = 0.0;
-  const int n = std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s,
-                            &consumed);
+  const int n =
+      std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s, &consumed);
   if (n != 6) {
     throw std::invalid_argument("'" + text + "' is not an ISO 8601 UTC time (YYYY-MM-DDTHH:MM:SS)");
   }
@@ -67,7 +67,8 @@ double unixSeconds(const UtcJd& t) {
 UtcJd utcToTt(const UtcJd& utc) {
   double tai1 = 0.0, tai2 = 0.0;
   UtcJd tt;
-  if (eraUtctai(utc.jd1, utc.jd2, &tai1, &tai2) < 0 || eraTaitt(tai1, tai2, &tt.jd1, &tt.jd2) != 0) {
+  if (eraUtctai(utc.jd1, utc.jd2, &tai1, &tai2) < 0 ||
+      eraTaitt(tai1, tai2, &tt.jd1, &tt.jd2) != 0) {
     throw std::invalid_argument("UTC instant out of ERFA's range");
   }
   return tt;

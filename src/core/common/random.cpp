@@ -17,8 +17,9 @@ std::uint64_t stableHash(const std::string& name) {
 
 std::mt19937_64 makeGenerator(std::uint64_t run_seed, const std::string& component) {
   const std::uint64_t h = stableHash(component);
-  std::seed_seq seq{static_cast<std::uint32_t>(run_seed), static_cast<std::uint32_t>(run_seed >> 32),
-                    static_cast<std::uint32_t>(h), static_cast<std::uint32_t>(h >> 32)};
+  std::seed_seq seq{static_cast<std::uint32_t>(run_seed),
+                    static_cast<std::uint32_t>(run_seed >> 32), static_cast<std::uint32_t>(h),
+                    static_cast<std::uint32_t>(h >> 32)};
   return std::mt19937_64(seq);
 }
 

@@ -80,8 +80,8 @@ Vec3 SunModel::ephemerisPosition_N(double t_s) const {
 }
 
 double discVisibleFraction(double a, double b, double c) {
-  if (c >= a + b) return 1.0;               // no overlap
-  if (c <= b - a) return 0.0;               // occulting disc covers the Sun's disc
+  if (c >= a + b) return 1.0;                      // no overlap
+  if (c <= b - a) return 0.0;                      // occulting disc covers the Sun's disc
   if (c <= a - b) return 1.0 - (b * b) / (a * a);  // annular: occulter inside the disc
   // Partial overlap (two circular segments), Montenbruck & Gill eq. 3.87 ff.
   const double x = (c * c + a * a - b * b) / (2.0 * c);

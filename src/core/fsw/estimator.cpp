@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/core/fsw/wahba.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/common/spacecraft.h"
+#include "cubesat_adcs/core/fsw/wahba.h"
 
 namespace adcs {
 
@@ -41,9 +41,7 @@ EstimatorType parseEstimatorType(const std::string& name) {
   throw std::invalid_argument("estimator type: must be 'wahba' or 'mekf', got '" + name + "'");
 }
 
-const char* toString(EstimatorType type) {
-  return type == EstimatorType::kMekf ? "mekf" : "wahba";
-}
+const char* toString(EstimatorType type) { return type == EstimatorType::kMekf ? "mekf" : "wahba"; }
 
 AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& inertia_B_kgm2)
     : params_(params), inertia_B_(inertia_B_kgm2), mekf_(params.mekf) {

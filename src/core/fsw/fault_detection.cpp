@@ -204,8 +204,7 @@ AllocatorFdir::AllocatorFdir(const JetSet& jets, const FaultDetectionParams& par
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {}
 
 std::vector<FaultDeclaration> AllocatorFdir::beforeAllocation(const Vec3& residual_B,
-                                                              double bound_Nm,
-                                                              const Vec4& h_rw_Nms,
+                                                              double bound_Nm, const Vec4& h_rw_Nms,
                                                               Allocator& allocator) {
   using Kind = FaultDeclaration::Kind;
   std::vector<FaultDeclaration> events;
@@ -221,9 +220,9 @@ std::vector<FaultDeclaration> AllocatorFdir::beforeAllocation(const Vec3& residu
                                  : "always opened, balanced by the others")});
     } else {
       allocator.setJetStuckOff(f->unit);
-      events.push_back({Kind::kJetStuckClosed, f->unit,
-                        jet + " isolated as stuck closed" + size +
-                            "no longer selected, the other jets go on"});
+      events.push_back(
+          {Kind::kJetStuckClosed, f->unit,
+           jet + " isolated as stuck closed" + size + "no longer selected, the other jets go on"});
     }
   }
   // A jet fault that the residual does not match to one hypothesis while it stays up for

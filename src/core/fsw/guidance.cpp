@@ -6,7 +6,10 @@ namespace adcs {
 
 OnboardGuidance::OnboardGuidance(const OrbitParams& orbit, const SunParams& sun,
                                  const MissionClock& clock)
-    : orbit_(orbit), sun_(sun, clock), year_rate_rad_s_(kTwoPi / sun.year_length_s), last_t_s_(0.0) {}
+    : orbit_(orbit),
+      sun_(sun, clock),
+      year_rate_rad_s_(kTwoPi / sun.year_length_s),
+      last_t_s_(0.0) {}
 
 GuidanceSample OnboardGuidance::at(double t_s) {
   GuidanceSample g;

@@ -243,9 +243,7 @@ void requireTime(double t_s, double t_last_s, const char* where) {
 
 }  // namespace
 
-bool dampsRate(Mode mode) {
-  return mode == Mode::DETUMBLE_COARSE;
-}
+bool dampsRate(Mode mode) { return mode == Mode::DETUMBLE_COARSE; }
 
 const char* modeName(Mode mode) {
   switch (mode) {

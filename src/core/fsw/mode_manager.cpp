@@ -128,7 +128,8 @@ void ModeManager::safe(TorqueCommand& c, const AttitudeEstimate& e, const Guidan
   const bool wheels = c.actuators == ActuatorConfig::kWheelsAndJets;
   if (!wheels || jets_isolated) {
     safe_desaturating_ = false;
-  } else if (last_inputs_.wheel_momentum_fraction > machine_.params().desaturation_momentum_fraction) {
+  } else if (last_inputs_.wheel_momentum_fraction >
+             machine_.params().desaturation_momentum_fraction) {
     safe_desaturating_ = true;
   } else if (last_inputs_.momentum_removed) {
     safe_desaturating_ = false;

@@ -129,9 +129,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   in.h_rw_Nms = wheels.h_rw_Nms;
   in.dt_s = dt_;
   AllocatorStageOutput out;
-  out.fault_events =
-      fdir_.beforeAllocation(estimate.torque_residual_B, estimate.torque_residual_bound_Nm,
-                             wheels.h_rw_Nms, allocator_);
+  out.fault_events = fdir_.beforeAllocation(
+      estimate.torque_residual_B, estimate.torque_residual_bound_Nm, wheels.h_rw_Nms, allocator_);
   out.detail = allocator_.allocate(in);
   fdir_.afterAllocation(out.detail);
   out.command.jet_on = out.detail.jet_on;
@@ -168,7 +167,9 @@ StatusReport AllocatorStage::healthReport() const {
         allocator_.wheelsUsable() ? StatusReport::Level::kWarn : StatusReport::Level::kError,
         "accommodating actuator faults:" + what);
   }
-  const auto list = [](const std::string& s) { return s.empty() ? std::string("none") : s.substr(1); };
+  const auto list = [](const std::string& s) {
+    return s.empty() ? std::string("none") : s.substr(1);
+  };
   r.add("jets stuck open", list(open))
       .add("jets stuck closed", list(closed))
       .add("latch valve", allocator_.latchValveClosed() ? "closed" : "open")

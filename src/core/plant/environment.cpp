@@ -69,7 +69,8 @@ Environment::Environment(const EnvironmentParams& p, const OrbitParams& orbit,
   if (p.igrf_degree < 1 || p.igrf_degree > igrf_.maxDegree()) {
     throw std::invalid_argument("environment: igrf_degree outside the coefficients file");
   }
-  if (!(p.gust_period_s > 0.0)) throw std::invalid_argument("environment: gust_period must be positive");
+  if (!(p.gust_period_s > 0.0))
+    throw std::invalid_argument("environment: gust_period must be positive");
 }
 
 Vec3 Environment::gust_N(double t_s) const {

@@ -8,7 +8,6 @@ namespace adcs {
 
 namespace {
 
-
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("GyroModel: " + what);
 }

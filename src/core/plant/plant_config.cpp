@@ -63,7 +63,8 @@ PlantConfig loadPlantConfig(const MapParamSource& config) {
   }
   const ParamReader env(source, "environment");
   c.environment = loadEnvironmentParams(env, c.orbit.earth_radius_m);
-  c.atmosphere = std::make_shared<const ExponentialAtmosphere>(loadAtmosphere(env.sub("atmosphere")));
+  c.atmosphere =
+      std::make_shared<const ExponentialAtmosphere>(loadAtmosphere(env.sub("atmosphere")));
   c.spacecraft = loadSpacecraft(ParamReader(source, "spacecraft"));
   const ParamReader act(source, "actuators");
   c.jets = loadJetSet(act, c.spacecraft.com_G);

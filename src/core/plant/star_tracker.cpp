@@ -35,7 +35,8 @@ Mat3 smallAngleError(const Vec3& b) {
 
 StarTrackerModel::StarTrackerModel(const StarTrackerParams& params, std::uint64_t run_seed)
     : params_(params), random_(makeGenerator(run_seed, "star_tracker")) {
-  require(std::isfinite(params.rate_hz) && params.rate_hz > 0.0 && params.rate_hz <= kStarTrackerMaxRate_hz,
+  require(std::isfinite(params.rate_hz) && params.rate_hz > 0.0 &&
+              params.rate_hz <= kStarTrackerMaxRate_hz,
           "rate_hz must be in (0, 10] Hz, got " + std::to_string(params.rate_hz));
   require(std::isfinite(params.fov_half_angle_rad) && params.fov_half_angle_rad > 0.0 &&
               params.fov_half_angle_rad < 0.5 * kPi,

@@ -70,8 +70,9 @@ Vec3 srpTorque(const Spacecraft& sc, double P, const Vec3& s_B) {
   for (const Surface& f : sc.surfaces) {
     const double c = s_B.dot(f.normal_B);
     if (c > 0.0) {
-      const Vec3 F = -P * f.area_m2 * c *
-                     ((1.0 - f.rho_s) * s_B + (2.0 * f.rho_s * c + (2.0 / 3.0) * f.rho_d) * f.normal_B);
+      const Vec3 F =
+          -P * f.area_m2 * c *
+          ((1.0 - f.rho_s) * s_B + (2.0 * f.rho_s * c + (2.0 / 3.0) * f.rho_d) * f.normal_B);
       T += f.lever_B.cross(F);
     }
   }

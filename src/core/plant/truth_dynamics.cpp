@@ -80,7 +80,8 @@ ActuatorEffect TruthDynamics::step(TruthState& s, double dt, const ActuatorComma
   if (sc_.dipole_noise_sigma_Am2 > 0.0) {
     const double phi = std::exp(-dt / sc_.dipole_noise_tau_s);
     const double q = sc_.dipole_noise_sigma_Am2 * std::sqrt(1.0 - phi * phi);
-    for (int i = 0; i < 3; ++i) s.dipole_activity_B(i) = phi * s.dipole_activity_B(i) + q * dipole_noise_.normal();
+    for (int i = 0; i < 3; ++i)
+      s.dipole_activity_B(i) = phi * s.dipole_activity_B(i) + q * dipole_noise_.normal();
   }
   const Vec3 dipole_B = sc_.residual_dipole_B + s.dipole_activity_B;
 
@@ -104,8 +105,10 @@ ActuatorEffect TruthDynamics::step(TruthState& s, double dt, const ActuatorComma
                                 h + 0.5 * h_sub * hd, hd, eff.T_jets_B, dipole_B);
     const Deriv k4 = derivative(eb, A + h_sub * k3.A_dot, w + h_sub * k3.omega_dot, h + h_sub * hd,
                                 hd, eff.T_jets_B, dipole_B);
-    s.A_BN = reorthonormalize(A + (h_sub / 6.0) * (k1.A_dot + 2.0 * k2.A_dot + 2.0 * k3.A_dot + k4.A_dot));
-    s.omega_BN_B = w + (h_sub / 6.0) * (k1.omega_dot + 2.0 * k2.omega_dot + 2.0 * k3.omega_dot + k4.omega_dot);
+    s.A_BN = reorthonormalize(A + (h_sub / 6.0) *
+                                      (k1.A_dot + 2.0 * k2.A_dot + 2.0 * k3.A_dot + k4.A_dot));
+    s.omega_BN_B =
+        w + (h_sub / 6.0) * (k1.omega_dot + 2.0 * k2.omega_dot + 2.0 * k3.omega_dot + k4.omega_dot);
     s.h_rw_Nms = h + h_sub * hd;
   }
   s.t_s += dt;

@@ -1,5 +1,6 @@
 // Time: the mission epoch, UTC <-> Julian dates and UNIX time, and Earth orientation
-// (GMST, obliquity) through ERFA. UT1 = UTC is assumed (docs/model.md "Epoch, time, Earth rotation, Sun").
+// (GMST, obliquity) through ERFA. UT1 = UTC is assumed (docs/model.md "Epoch, time, Earth rotation,
+// Sun").
 #pragma once
 
 #include <string>
@@ -42,7 +43,9 @@ double decimalYear(const UtcJd& utc);
 class MissionClock {
  public:
   explicit MissionClock(const UtcJd& epoch);
-  static MissionClock fromIso8601(const std::string& text) { return MissionClock(parseIso8601(text)); }
+  static MissionClock fromIso8601(const std::string& text) {
+    return MissionClock(parseIso8601(text));
+  }
   const UtcJd& epoch() const { return epoch_; }
   UtcJd utc(double t_s) const { return addSeconds(epoch_, t_s); }
   /// UNIX time of the epoch: the ROS time of sim second 0.

@@ -26,8 +26,10 @@ struct StarTrackerMeasurement {
   bool valid = false;  ///< usable: a sample tick, not blinded by the Sun, the Earth or a blackout
   bool sun_in_fov = false;    ///< Sun-boresight angle below the Sun exclusion half-angle
   bool earth_in_fov = false;  ///< boresight-to-Earth-centre angle below asin(R_E/r) + margin
-  std::array<Vec3, kStarsPerSample> v_N{{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< catalogue star directions, ECI (unit)
-  std::array<Vec3, kStarsPerSample> s_B{{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< measured star directions, BODY (unit)
+  std::array<Vec3, kStarsPerSample> v_N{
+      {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< catalogue star directions, ECI (unit)
+  std::array<Vec3, kStarsPerSample> s_B{
+      {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()}};  ///< measured star directions, BODY (unit)
 };
 
 /// Wheel tachometers (sensors/wheels).
@@ -41,8 +43,8 @@ struct WheelMeasurement {
 /// the hardware actually did (sim/applied_command).
 struct ActuatorCommand {
   std::array<bool, 4> jet_on{{false, false, false, false}};  ///< jet j+1 open
-  Vec4 h_dot_rw_Nm = Vec4::Zero();    ///< wheel momentum rates (wheel torques) [N m]
-  Vec3 T_jets_B = Vec3::Zero();       ///< torque of the open jets about the CoM, BODY [N m]
+  Vec4 h_dot_rw_Nm = Vec4::Zero();  ///< wheel momentum rates (wheel torques) [N m]
+  Vec3 T_jets_B = Vec3::Zero();     ///< torque of the open jets about the CoM, BODY [N m]
   /// Delivered torque T_jets - A_RW h_dot - w x A_RW h, BODY [N m] (docs/model.md
   /// "Attitude determination": the T_p of the extended state observer)
   Vec3 T_p_B = Vec3::Zero();

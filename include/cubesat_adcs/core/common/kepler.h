@@ -9,8 +9,8 @@
 namespace adcs {
 
 struct OrbitParams {
-  double earth_radius_m = 0.0;        ///< equatorial radius, altitude reference [m]
-  double mu_m3_s2 = 0.0;              ///< gravitational parameter [m^3/s^2]
+  double earth_radius_m = 0.0;  ///< equatorial radius, altitude reference [m]
+  double mu_m3_s2 = 0.0;        ///< gravitational parameter [m^3/s^2]
   double pericenter_altitude_m = 0.0;
   double apocenter_altitude_m = 0.0;
   double inclination_rad = 0.0;
@@ -23,8 +23,8 @@ struct OrbitParams {
 OrbitParams loadOrbitParams(const ParamReader& orbit);
 
 struct OrbitState {
-  Vec3 r_N = Vec3::Zero();  ///< position, ECI [m]
-  Vec3 v_N = Vec3::Zero();  ///< velocity, ECI [m/s]
+  Vec3 r_N = Vec3::Zero();        ///< position, ECI [m]
+  Vec3 v_N = Vec3::Zero();        ///< velocity, ECI [m/s]
   double true_anomaly_rad = 0.0;  ///< in [0, 2pi)
   double radius_m = 0.0;
   double true_anomaly_rate_rad_s = 0.0;  ///< theta_dot = |h| / r^2

@@ -28,7 +28,8 @@ enum class ConfigSide { kPlant, kOnboard };
 /// with a copy of the keys read so far.
 class MapParamSource : public ParamSource {
  public:
-  using Value = std::variant<double, bool, std::string, std::vector<double>, std::vector<std::string>>;
+  using Value =
+      std::variant<double, bool, std::string, std::vector<double>, std::vector<std::string>>;
 
   explicit MapParamSource(std::string base_directory = ".") : base_(std::move(base_directory)) {}
   /// A copy starts with a copy of the keys read so far and records apart from the original.

@@ -1,6 +1,6 @@
-// The Sun (docs/model.md "Epoch, time, Earth rotation, Sun"): the ERFA ephemeris or the report's circular model, and the
-// Earth's shadow (cylindrical, or conical with the lit fraction in the penumbra).
-// ECI in this project is the mean equator and equinox of the epoch: the frame GMST is
+// The Sun (docs/model.md "Epoch, time, Earth rotation, Sun"): the ERFA ephemeris or the report's
+// circular model, and the Earth's shadow (cylindrical, or conical with the lit fraction in the
+// penumbra). ECI in this project is the mean equator and equinox of the epoch: the frame GMST is
 // measured in (ECEF = R3(GMST) ECI), so the ephemeris is precessed from ICRS to it once.
 #pragma once
 
@@ -15,12 +15,12 @@ enum class EclipseModelKind { kCylindrical, kConical };
 
 struct SunParams {
   SunModelKind model = SunModelKind::kEphemeris;
-  double report_lambda0_rad = 0.0;   ///< ecliptic longitude of the Sun at t = 0 (report model)
-  double year_length_s = 0.0;        ///< T_year of the report model [s]
+  double report_lambda0_rad = 0.0;  ///< ecliptic longitude of the Sun at t = 0 (report model)
+  double year_length_s = 0.0;       ///< T_year of the report model [s]
   EclipseModelKind eclipse = EclipseModelKind::kCylindrical;
-  double earth_radius_m = 0.0;       ///< shadow radius [m]
-  double sun_radius_m = 0.0;         ///< for the conical model [m]
-  double ephemeris_knot_s = 0.0;     ///< ERFA is evaluated every knot and interpolated [s]
+  double earth_radius_m = 0.0;    ///< shadow radius [m]
+  double sun_radius_m = 0.0;      ///< for the conical model [m]
+  double ephemeris_knot_s = 0.0;  ///< ERFA is evaluated every knot and interpolated [s]
 };
 
 /// Load the Sun and shadow keys of "environment/..." (config/environment.yaml: sun_model,

@@ -115,7 +115,7 @@ bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double d
 /// Inputs of one allocation step (flight-software knowledge only).
 struct AllocatorInput {
   ActuatorConfig config = ActuatorConfig::kJets;
-  bool desaturating = false;       ///< desaturation window active (ignored for kJets)
+  bool desaturating = false;  ///< desaturation window active (ignored for kJets)
   /// T_c is a rate-damping law's (detumbling, the SAFE rate hold; dampsRate): the jets
   /// never fire a combination that adds angular momentum (JetSelector::selectDamping).
   bool damping = false;

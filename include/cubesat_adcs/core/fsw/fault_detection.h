@@ -79,7 +79,8 @@ class MomentumResidual {
   Mat3 J_;
   double dJ_, fraction_, K_, J_min_ = 0.0;
   bool started_ = false;
-  Vec3 p0_ = Vec3::Zero(), integral_ = Vec3::Zero(), r_B_ = Vec3::Zero(), omega_prev_ = Vec3::Zero();
+  Vec3 p0_ = Vec3::Zero(), integral_ = Vec3::Zero(), r_B_ = Vec3::Zero(),
+       omega_prev_ = Vec3::Zero();
   double bound_Nm_ = 0.0;
 };
 
@@ -181,7 +182,7 @@ class AllocatorFdir {
   /// measured momenta. A newly isolated fault is applied to `allocator` (setJetStuckOn,
   /// setJetStuckOff, setWheelFailed) and described in the returned lines (empty when nothing new).
   std::vector<FaultDeclaration> beforeAllocation(const Vec3& residual_B, double bound_Nm,
-                                            const Vec4& h_rw_Nms, Allocator& allocator);
+                                                 const Vec4& h_rw_Nms, Allocator& allocator);
   /// After allocating: the command now in force (the next residual covers it).
   void afterAllocation(const AllocatorOutput& out) {
     wheels_.commanded(out.h_dot_rw_Nm);

@@ -68,8 +68,8 @@ PointingTarget pointingTarget(Mode mode, bool sunlit);
 
 /// Thresholds and durations of the transitions (config/control.yaml, "control/modes").
 struct ModeParams {
-  double detumble_coarse_duration_s = 0.0;      ///< least time in DETUMBLE_COARSE [s]
-  double detumble_fine_duration_s = 0.0;        ///< least time in DETUMBLE_FINE [s]
+  double detumble_coarse_duration_s = 0.0;  ///< least time in DETUMBLE_COARSE [s]
+  double detumble_fine_duration_s = 0.0;    ///< least time in DETUMBLE_FINE [s]
   /// A detumbling phase ends once its law is done, |w| below the law's own cut-off
   /// (control/detumble/coarse_cutoff_rad_s, fine_cutoff_rad_s; the mode manager copies them
   /// from ControlParams), and not before its duration [rad/s]

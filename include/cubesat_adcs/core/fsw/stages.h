@@ -117,8 +117,8 @@ class ModeStage {
 
 /// What the allocator produced in one tick.
 struct AllocatorStageOutput {
-  ActuatorCommand command;                ///< actuators/command of the tick
-  AllocatorOutput detail;                 ///< with the torque the jets were asked for
+  ActuatorCommand command;                     ///< actuators/command of the tick
+  AllocatorOutput detail;                      ///< with the torque the jets were asked for
   std::vector<FaultDeclaration> fault_events;  ///< faults the allocator's FDIR declared this tick
 };
 

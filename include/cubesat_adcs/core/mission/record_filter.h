@@ -69,8 +69,7 @@ class RecordLedger {
   };
   /// `state_topic` and `applied_topic` carry the truth's ticks; `final_tick` is the run's
   /// last; progress is worth publishing every `ack_every` ticks of it (and at the end).
-  RecordLedger(std::string state_topic, std::string applied_topic, long final_tick,
-               long ack_every);
+  RecordLedger(std::string state_topic, std::string applied_topic, long final_tick, long ack_every);
 
   /// A per-tick message of `topic` for tick k arrived from its configured publisher
   /// (tick < 0: not a per-tick message); `kept` when it went into the bag.

@@ -28,10 +28,10 @@ struct TickRecord {
   StarTrackerMeasurement star_tracker;
   AttitudeEstimate estimate;
   TorqueCommand command;
-  ActuatorCommand actuators;              ///< commanded by the flight software
-  ActuatorCommand applied;                ///< what the hardware did over the tick
-  double true_error_angle_rad = 0.0;      ///< truth attitude vs target (NaN without target)
-  double estimation_error_rad = 0.0;      ///< estimated vs true attitude (NaN before a fix)
+  ActuatorCommand actuators;                   ///< commanded by the flight software
+  ActuatorCommand applied;                     ///< what the hardware did over the tick
+  double true_error_angle_rad = 0.0;           ///< truth attitude vs target (NaN without target)
+  double estimation_error_rad = 0.0;           ///< estimated vs true attitude (NaN before a fix)
   std::vector<FaultDeclaration> fault_events;  ///< faults the flight software declared this tick
 };
 

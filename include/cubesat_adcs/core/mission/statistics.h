@@ -122,7 +122,7 @@ class MissionStatistics {
   long day_ticks_ = 0;
   double propellant_at_slew_kg_ = -1.0;
   double propellant_at_fault_kg_ = -1.0;
-  double last_bad_after_fault_s_ = -1.0;  ///< last tick >= 1 deg from the fault on
+  double last_bad_after_fault_s_ = -1.0;   ///< last tick >= 1 deg from the fault on
   double last_nominal_switch_s_ = -1e300;  ///< last change between pointed modes
   double slew_start_s_ = -1.0;
   long st_ticks_per_sample_ = 1, st_samples_ = 0, st_valid_ = 0;

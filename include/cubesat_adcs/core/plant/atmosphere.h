@@ -8,9 +8,9 @@
 namespace adcs {
 
 struct AtmosphereRow {
-  double altitude_m;       ///< reference altitude h(k) [m]
-  double density_kg_m3;    ///< nominal density rho(k) [kg/m^3]
-  double scale_height_m;   ///< H(k) [m]
+  double altitude_m;      ///< reference altitude h(k) [m]
+  double density_kg_m3;   ///< nominal density rho(k) [kg/m^3]
+  double scale_height_m;  ///< H(k) [m]
 };
 
 class ExponentialAtmosphere {

@@ -6,26 +6,26 @@
 #include <cstdint>
 #include <string>
 
+#include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/sun.h"
 #include "cubesat_adcs/core/plant/atmosphere.h"
 #include "cubesat_adcs/core/plant/igrf.h"
-#include "cubesat_adcs/core/common/sun.h"
 #include "cubesat_adcs/core/plant/torques.h"
-#include "cubesat_adcs/core/common/kepler.h"
-#include "cubesat_adcs/core/common/epoch.h"
 
 namespace adcs {
 
 struct EnvironmentParams {
   SunParams sun;
-  double solar_flux_W_m2 = 0.0;           ///< F at 1 AU (eq. 29)
+  double solar_flux_W_m2 = 0.0;            ///< F at 1 AU (eq. 29)
   double earth_rotation_rate_rad_s = 0.0;  ///< |w_E| = 2 pi / T_day
   std::string igrf_file;                   ///< resolved path of the coefficients file
   int igrf_degree = 13;
   double igrf_reference_radius_m = 0.0;
-  double gust_max_speed_m_s = 0.0;         ///< gust magnitude ~ U[0, max]
-  double gust_period_s = 0.0;              ///< a new gust every period
-  TorqueSet torques;                       ///< which torques act on the truth
+  double gust_max_speed_m_s = 0.0;  ///< gust magnitude ~ U[0, max]
+  double gust_period_s = 0.0;       ///< a new gust every period
+  TorqueSet torques;                ///< which torques act on the truth
 };
 
 /// Load "environment/..." (config/environment.yaml). The Earth radius comes from the orbit.
@@ -37,14 +37,14 @@ struct EnvironmentSample {
   OrbitState orbit;
   double altitude_m = 0.0;
   double gmst_rad = 0.0;
-  Vec3 sun_dir_N = Vec3::UnitX();   ///< unit vector to the Sun
+  Vec3 sun_dir_N = Vec3::UnitX();  ///< unit vector to the Sun
   double sun_distance_m = 0.0;
-  double lit_fraction = 1.0;        ///< 0 umbra .. 1 sunlit
+  double lit_fraction = 1.0;  ///< 0 umbra .. 1 sunlit
   double density_kg_m3 = 0.0;
-  Vec3 gust_N = Vec3::Zero();       ///< gust velocity [m/s]
-  Vec3 v_air_N = Vec3::Zero();      ///< w_E x r + gust [m/s]
-  Vec3 b_N_T = Vec3::Zero();        ///< geomagnetic field [T]
-  double srp_pressure_N_m2 = 0.0;   ///< P (1 AU / d)^2 times the lit fraction
+  Vec3 gust_N = Vec3::Zero();      ///< gust velocity [m/s]
+  Vec3 v_air_N = Vec3::Zero();     ///< w_E x r + gust [m/s]
+  Vec3 b_N_T = Vec3::Zero();       ///< geomagnetic field [T]
+  double srp_pressure_N_m2 = 0.0;  ///< P (1 AU / d)^2 times the lit fraction
 };
 
 /// Linear blend of two samples (a at f = 0, b at f = 1), for the integrator's inner stages.

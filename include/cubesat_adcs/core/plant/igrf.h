@@ -1,7 +1,8 @@
 // International Geomagnetic Reference Field (IGRF-14) main-field model: Schmidt
 // semi-normalised spherical harmonics read from the official coefficient table
 // (config/data/igrf14coeffs.txt), interpolated in time between the 5-year epochs and
-// extrapolated with the secular variation after the last one (docs/model.md "Perturbation torques").
+// extrapolated with the secular variation after the last one (docs/model.md "Perturbation
+// torques").
 #pragma once
 
 #include <array>

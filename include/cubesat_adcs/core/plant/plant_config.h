@@ -51,7 +51,7 @@ struct MissionParams {
   /// ... and aborts the run when the recorder has written nothing for this long while the
   /// truth waits for it [wall s]
   double record_timeout_s = 30.0;
-  FaultSchedule faults;            ///< injected faults (optional key mission/faults)
+  FaultSchedule faults;  ///< injected faults (optional key mission/faults)
 };
 
 /// Load "mission/..." (config/mission.yaml).

@@ -6,9 +6,9 @@
 #include <array>
 #include <cstdint>
 
+#include "cubesat_adcs/core/common/interfaces.h"
 #include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/common/sensor_params.h"
-#include "cubesat_adcs/core/common/interfaces.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {

@@ -6,19 +6,19 @@
 #include <array>
 #include <cstdint>
 
-#include "cubesat_adcs/core/common/interfaces.h"
-#include "cubesat_adcs/core/plant/environment.h"
-#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/common/spacecraft.h"
+#include "cubesat_adcs/core/plant/environment.h"
 
 namespace adcs {
 
 struct TruthState {
-  double t_s = 0.0;                       ///< sim time since the epoch [s]
-  Mat3 A_BN = Mat3::Identity();           ///< attitude, ECI -> BODY
-  Vec3 omega_BN_B = Vec3::Zero();         ///< body rate w.r.t. ECI, BODY [rad/s]
-  Vec4 h_rw_Nms = Vec4::Zero();           ///< wheel momenta along their axes [N m s]
+  double t_s = 0.0;                ///< sim time since the epoch [s]
+  Mat3 A_BN = Mat3::Identity();    ///< attitude, ECI -> BODY
+  Vec3 omega_BN_B = Vec3::Zero();  ///< body rate w.r.t. ECI, BODY [rad/s]
+  Vec4 h_rw_Nms = Vec4::Zero();    ///< wheel momenta along their axes [N m s]
   double propellant_used_kg = 0.0;
   Vec3 dipole_activity_B = Vec3::Zero();  ///< Gauss-Markov part of the dipole [A m^2]
 };
