@@ -61,6 +61,15 @@ TEST(MonteCarloCases, Run75FinishesItsFinePhaseBeforeTheSlew) {
   EXPECT_FALSE(o.safe);
 }
 
+// Run 361: the fine phase's exit read the observer's rate, which lagged the gyro by up to
+// 0.14 deg/s while the jets fired a pair on most ticks: it ended on an estimate of 0.038
+// deg/s with the body at 0.142 deg/s. On the measured rate it hands over 0.045 deg/s.
+TEST(MonteCarloCases, Run361LeavesTheFinePhaseOnTheMeasuredRate) {
+  const Outcome o = run("run_361.yaml", 10.0);
+  EXPECT_LT(o.rate_at_first_slew_deg_s, 0.1);  // measured 0.045
+  EXPECT_FALSE(o.safe);
+}
+
 // Run 150: a stuck-open jet declared 25 s after separation (the observer's lag read as a
 // fault), then 100 g burnt in SAFE. Through the first orbit of pointing: no SAFE.
 TEST(MonteCarloCases, Run150RaisesNoFalseAlarm) {
