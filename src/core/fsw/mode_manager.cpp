@@ -48,7 +48,7 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
   in.t_s = e.t_s;
   // The measured rate (gyro), not the observer's estimate: while the jets kick the body by a
   // rate quantum each tick, the extended state observer lags the gyro by up to 0.1 deg/s
-  // (docs/results.md "Throughput and the last false passes"), and the phase exits must see
+  // (docs/results.md "Detumbling that stalls"), and the phase exits must see
   // the rate the body has.
   in.omega_norm_rad_s = e.omega_gyro_B.norm();
   in.attitude_valid = e.attitude_valid;
