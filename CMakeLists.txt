@@ -186,6 +186,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The README's hardware-in-the-loop recipe: sim.launch and fsw.launch on one master.
   catkin_add_nosetests(test/integration/test_hil_split.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  catkin_add_nosetests(test/integration/test_hil_net.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES} test_graph_matches_sim adcs_sim)
   # Clean stops: SIGINT / SIGTERM to adcs_launch and to `make run`, make killed; attaching and
   # the master's URI file; every short shell block of README.md as printed.
   catkin_add_nosetests(test/integration/test_signals.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})

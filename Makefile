@@ -10,7 +10,7 @@ JOBS ?= 2
 CATKIN_MAKE := cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release -j$(JOBS)
 DEVEL := $(WS)/devel/lib/cubesat_adcs
 
-.PHONY: all setup build run campaign test test-setup lint bench docs format clean
+.PHONY: all setup build run campaign test test-setup lint bench docs format clean hil-net
 
 all: build
 
@@ -65,6 +65,12 @@ bench: build
 	@$(CATKIN_MAKE) adcs_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
 	@$(WS)/devel/lib/cubesat_adcs/adcs_bench --benchmark_counters_tabular=true
 	@$(ROOT)/scripts/bench
+
+# The HIL bench over a network (README "Hardware in the loop"; root): scripts/hil_net runs
+# sim.launch and fsw.launch in two network namespaces, the cases into catkin_ws/hil_net.json.
+hil-net: build
+	@$(CATKIN_MAKE) test_graph_matches_sim > $(WS)/hil_net_build.log 2>&1 || { tail -n 40 $(WS)/hil_net_build.log; exit 1; }
+	@$(PY) $(ROOT)/scripts/hil_net
 
 # Regenerate docs/modes.dot from the mode machine's tables (test_mode_machine checks it).
 docs: build
