@@ -3,8 +3,10 @@
 // command from the allocator and integrates the truth over the tick with it (TruthStage).
 // Event-driven: the command callback steps the truth and publishes the next tick, so one
 // thread can carry a whole tick around the graph; a wall-clock timer holds the last command
-// when none comes within mission/command_timeout_s. With realtime_factor r > 0 a pacing
-// thread starts each tick at its paced wall time (PaceThread; the bookkeeping is Lockstep's).
+// when none comes within mission/command_timeout_s, and aborts the mission when none has come
+// for mission/fsw_lost_timeout_s (the flight software is lost). With realtime_factor r > 0
+// a pacing thread starts each tick at its paced wall time (PaceThread; the bookkeeping is
+// Lockstep's).
 // A recorded run (the mission recorder among the required nodes) runs at most
 // mission/record_window_ticks ahead of the bag (adcs/recorder_status) and completes only
 // once the bag holds the final tick, so no tick is lost on the way to the bag.
@@ -120,6 +122,9 @@ class TruthDynamicsNode : public NodeBase {
     const std::lock_guard<std::mutex> lock(mutex());
     if (lockstep_.recorderOverdue(wallNow_s())) {
       return finish(RunState::kAborted, lockstep_.recorderFailure(wallNow_s()));
+    }
+    if (lockstep_.fswLost(wallNow_s())) {
+      return finish(RunState::kAborted, lockstep_.fswLostReason(wallNow_s()));
     }
     if (!lockstep_.commandOverdue(wallNow_s())) return;
     lockstep_.holdCommand();

@@ -56,6 +56,35 @@ TEST(Lockstep, AcceptsOnlyTheCommandOfTheCurrentTickWhileRunning) {
   EXPECT_NE(l.refuse(7, 7), "");
 }
 
+TEST(Lockstep, TheFlightSoftwareIsLostAfterItsTimeoutWithoutACommandHeldTicksIncluded) {
+  MissionParams m = unpaced();
+  m.fsw_lost_timeout_s = 8.0;
+  Lockstep l({}, 100, m);
+  l.start(0.0);
+  EXPECT_FALSE(l.fswLost(100.0));  // no tick out yet
+  l.tickStarted(0, 1.0);
+  l.commandAccepted(0, 1.5);
+  l.stepped();
+  l.tickStarted(1, 2.0);  // from here nothing comes: held at 7 s, the next tick out then
+  l.holdCommand();
+  l.stepped();
+  l.tickStarted(2, 7.0);
+  EXPECT_FALSE(l.fswLost(9.99));
+  EXPECT_TRUE(l.fswLost(10.0));  // 8 s since tick 1 went out
+  EXPECT_NE(l.fswLostReason(10.0).find("no actuator command for 8.0 s "
+                                       "(mission/fsw_lost_timeout_s 8.0 s; 1 held)"),
+            std::string::npos)
+      << l.fswLostReason(10.0);
+  l.commandAccepted(2, 9.0);  // a command again: found
+  l.stepped();
+  EXPECT_FALSE(l.fswLost(50.0));
+  m.fsw_lost_timeout_s = 0.0;  // never
+  Lockstep never({}, 100, m);
+  never.start(0.0);
+  never.tickStarted(0, 0.0);
+  EXPECT_FALSE(never.fswLost(1e6));
+}
+
 TEST(Lockstep, HoldsOnlyAfterTheTimeoutOfAnAwaitedTick) {
   Lockstep l({}, 100, unpaced());
   l.start(0.0);

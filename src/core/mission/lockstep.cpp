@@ -9,6 +9,7 @@ Lockstep::Lockstep(const std::vector<std::string>& required, long ticks,
     : required_(required.begin(), required.end()),
       ticks_(ticks),
       command_timeout_s_(mission.command_timeout_s),
+      fsw_lost_timeout_s_(mission.fsw_lost_timeout_s),
       recorded_(!recorder.empty() && required_.count(recorder) != 0),
       record_window_(mission.record_window_ticks),
       record_timeout_s_(mission.record_timeout_s) {
@@ -37,6 +38,10 @@ void Lockstep::tickStarted(long k, double wall_s) {
   if (pacer_) pacer_->tickStarted(k, wall_s);
   tick_wall_s_ = wall_s;
   awaiting_ = k < ticks_;
+  if (awaiting_ && !unanswered_) {
+    unanswered_ = true;
+    unanswered_since_s_ = wall_s;
+  }
 }
 
 std::string Lockstep::refuse(long k, long at) const {
@@ -47,6 +52,21 @@ std::string Lockstep::refuse(long k, long at) const {
 
 void Lockstep::commandAccepted(long k, double wall_s) {
   if (pacer_) pacer_->commandArrived(k, wall_s);
+  unanswered_ = false;
+}
+
+bool Lockstep::fswLost(double wall_s) const {
+  return running() && awaiting_ && unanswered_ && fsw_lost_timeout_s_ > 0.0 &&
+         wall_s - unanswered_since_s_ >= fsw_lost_timeout_s_;
+}
+
+std::string Lockstep::fswLostReason(double wall_s) const {
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "the flight software is lost: no actuator command for %.1f s "
+                "(mission/fsw_lost_timeout_s %.1f s; %ld held)",
+                wall_s - unanswered_since_s_, fsw_lost_timeout_s_, held_);
+  return line;
 }
 
 bool Lockstep::commandOverdue(double wall_s) const {

@@ -32,6 +32,7 @@ MissionParams loadMissionParams(const ParamReader& r) {
   p.initial_h_rw_Nms = Vec4(h[0], h[1], h[2], h[3]);
   p.realtime_factor = r.inRange("realtime_factor", 0.0, 1e6);
   p.command_timeout_s = r.inRange("command_timeout_s", 1e-3, 3600.0);
+  p.fsw_lost_timeout_s = r.inRange("fsw_lost_timeout_s", 0.0, 86400.0);
   p.pacing_jitter_limit_s = r.inRange("pacing_jitter_limit_us", 1.0, 1e7) * 1e-6;
   p.pacing_late_command_limit = r.integer("pacing_late_command_limit", 0, 2147483647);
   p.pacing_spin_s = r.inRange("pacing_spin_us", 0.0, 1e5) * 1e-6;

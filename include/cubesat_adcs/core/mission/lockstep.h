@@ -67,6 +67,10 @@ class Lockstep {
   /// then holds the last command (holdCommand) and steps with it.
   bool commandOverdue(double wall_s) const;
   void holdCommand() { ++held_; }
+  /// True when no command has been accepted for mission.fsw_lost_timeout_s since a tick
+  /// went out (held ticks go on counting): the caller aborts with fswLostReason.
+  bool fswLost(double wall_s) const;
+  std::string fswLostReason(double wall_s) const;
   /// The truth stepped: no command is awaited until the next tick starts.
   void stepped() { awaiting_ = false; }
   /// What follows a step to tick `next`: kAbort when the new state is not finite (nothing
@@ -132,6 +136,9 @@ class Lockstep {
   std::string reason_ = "waiting for the graph";
   std::string abort_reason_;
   bool awaiting_ = false;  ///< a tick is out and its command not yet in
+  double fsw_lost_timeout_s_;
+  bool unanswered_ = false;        ///< ticks went out since the last accepted command
+  double unanswered_since_s_ = 0;  ///< when the first of them went out
   double tick_wall_s_ = 0.0, start_wall_s_ = 0.0;
   long held_ = 0;
   bool recorded_ = false;
