@@ -13,7 +13,7 @@ mission:
   initial_wheel_momentum_nms: [0.0, 0.0, 0.0, 0.0]   # h_rw(t0) [N m s]
   realtime_factor: 0.0                 # 0: lockstep as fast as the graph allows; r > 0: paced to r x wall clock
   command_timeout_s: 5.0               # wall-clock wait for the tick's actuator command before holding the last one [s]
-  fsw_lost_timeout_s: 8.0              # abort the mission after this long without an accepted actuator command (held ones go on): the flight software is lost, its host, processes or link; 0: never [wall s]
+  fsw_lost_timeout_s: 6.0              # abort the mission after this long without an accepted actuator command (held ones go on): the flight software is lost, its host, processes or link; 0: never [wall s]
   pacing_jitter_limit_us: 200.0        # realtime_factor > 0: a tick starting later than this after its paced wall time is late; a p99 above it marks the run degraded [us]
   pacing_late_command_limit: 0         # realtime_factor > 0: more commands than this after their paced tick mark the run degraded
   pacing_spin_us: 100000.0             # realtime_factor > 0: sleep until this long before a tick is due, then spin on the clock; 100 ms: a 10 Hz tick at realtime_factor 1 never sleeps (one core busy while paced; a wake-up from sleep can be ms late on this VM, docs/results.md "Speed") [us]

@@ -38,7 +38,7 @@ struct MissionParams {
   double command_timeout_s = 5.0;  ///< wall-clock wait for a tick's command [s]
   /// Wall-clock time without an accepted command (held ones go on) after which the truth
   /// aborts: the flight software is lost (its host, its processes or the link) [s]; 0: never
-  double fsw_lost_timeout_s = 8.0;
+  double fsw_lost_timeout_s = 6.0;
   /// realtime_factor > 0: a tick starting later than this after its paced time is late, and
   /// a p99 start delay above it marks the run degraded [s]
   double pacing_jitter_limit_s = 0.0;
