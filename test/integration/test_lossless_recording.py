@@ -148,8 +148,11 @@ class FullDisk(unittest.TestCase):
             status = final_recorder_status(bag)
             states = bag.get_type_and_topic_info().topics["/sim/state"].message_count
         self.assertEqual(status.state, FAILED)
-        self.assertEqual(status.recorded_through + 1, states)  # what it says it holds
-        self.assertGreater(states, 1000)
+        # What it says it holds is there: every tick 0..recorded_through (the states of a few
+        # later ticks may have gone in before the other topics of those ticks).
+        self.assertGreaterEqual(states, status.recorded_through + 1)
+        self.assertLess(states, status.recorded_through + 1 + 2000)  # the record window
+        self.assertGreater(status.recorded_through, 1000)
         # Everything the disk could hold is analysed, and called incomplete.
         analysis = analyse(bag_path, os.path.join(self.dir, "analysis"))
         text = analysis.stdout.decode()
