@@ -97,10 +97,6 @@ const char* toString(FaultDeclaration::Kind kind) {
   return "unknown";
 }
 
-const char* toString(JetFaultKind kind) {
-  return kind == JetFaultKind::kStuckOpen ? "stuck open" : "stuck closed";
-}
-
 StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParams& params,
                                    double dt_s)
     : torque_B_(jets.torque_B),
@@ -109,7 +105,10 @@ StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParam
   validate(params);
   lag_ = std::min(1.0, params.residual_gain_1_s * dt_s);
   double smallest = std::numeric_limits<double>::infinity();
-  for (int j = 0; j < 4; ++j) smallest = std::min(smallest, torque_B_.col(j).norm());
+  for (int j = 0; j < 4; ++j) {
+    torque_norm_Nm_[static_cast<std::size_t>(j)] = torque_B_.col(j).norm();
+    smallest = std::min(smallest, torque_norm_Nm_[static_cast<std::size_t>(j)]);
+  }
   if (!(smallest > 0.0)) throw std::invalid_argument("jets.torque_B: every jet needs a torque");
   threshold_Nm_ = fraction_ * smallest;
 }
@@ -138,7 +137,7 @@ std::optional<JetFault> StuckJetDetector::update(const Vec3& residual_B, double 
     if (valve_open && open_hypothesis && !commanded) T_u = torque_B_.col(static_cast<int>(j));
     if (valve_open && !open_hypothesis && commanded) T_u = -torque_B_.col(static_cast<int>(j));
     predicted_[h] += lag_ * (T_u - predicted_[h]);
-    const double tolerance = fraction_ * torque_B_.col(static_cast<int>(j)).norm() + bound_Nm;
+    const double tolerance = fraction_ * torque_norm_Nm_[j] + bound_Nm;
     const bool match = (residual_B - predicted_[h]).norm() < tolerance;
     // A run of matches starts on a tick with the residual up (evidence) and goes on for as
     // long as the hypothesis keeps explaining the residual, up or down.

@@ -95,7 +95,6 @@ struct JetFault {
   int unit = 0;  ///< jet number 1..4
   JetFaultKind kind = JetFaultKind::kStuckOpen;
 };
-const char* toString(JetFaultKind kind);
 
 /// A fault the flight software declared, as the allocator's FDIR reports it.
 struct FaultDeclaration {
@@ -137,6 +136,7 @@ class StuckJetDetector {
 
  private:
   Mat34 torque_B_;
+  std::array<double, 4> torque_norm_Nm_{};  ///< |T_thr_j|
   double fraction_;
   double threshold_Nm_;
   double lag_;  ///< the residual's first-order step per tick, min(1, K dt)
