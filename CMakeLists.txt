@@ -64,16 +64,32 @@ target_link_libraries(adcs_mission PUBLIC adcs_plant adcs_fsw)
 add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 
+# ---- the graph's names: the registry src/adcs_names/names.yaml (also read by the Python
+# module adcs_names) generates cubesat_adcs/bridge/names.h into the devel space's include
+# directory (ahead of include/ on the include path), again whenever the registry or its
+# generator changes.
+set(ADCS_NAMES_YAML ${PROJECT_SOURCE_DIR}/src/adcs_names/names.yaml)
+set(ADCS_NAMES_H ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}/${PROJECT_NAME}/bridge/names.h)
+add_custom_command(OUTPUT ${ADCS_NAMES_H}
+  COMMAND ${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/src/adcs_names/cpp_header.py
+    ${ADCS_NAMES_YAML} ${ADCS_NAMES_H}
+  DEPENDS ${ADCS_NAMES_YAML} src/adcs_names/cpp_header.py src/adcs_names/registry.py
+  COMMENT "Generating names.h from src/adcs_names/names.yaml" VERBATIM)
+add_custom_target(adcs_names_header DEPENDS ${ADCS_NAMES_H})
+install(FILES ${ADCS_NAMES_H} DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/bridge)
+
 # ---- adcs_bridge: where ROS meets the core, and nothing else: message <-> core struct
 # conversions (validating), the tick clock (sim time <-> ROS stamps), the parameter-server
-# ParamSource and the graph's names (names.h; the recorder's plan of topics per bag profile).
-# Tested without a master (test_msg_conversions).
+# ParamSource and the graph's names (names.h, generated above; the recorder's plan of topics
+# per bag profile). Tested without a master (test_msg_conversions). Everything that includes
+# names.h links adcs_bridge, so it builds after the header.
 add_library(adcs_bridge
   src/bridge/mission_bag.cpp src/bridge/msg_conversions.cpp src/bridge/record_plan.cpp
   src/bridge/ros_param_source.cpp
   src/bridge/tick_clock.cpp)
 target_link_libraries(adcs_bridge PUBLIC adcs_mission adcs_config ${catkin_LIBRARIES})
-add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS}
+  adcs_names_header)
 
 # ---- ROS nodes: one nodelet library, one standalone executable per node ----
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

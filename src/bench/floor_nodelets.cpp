@@ -64,15 +64,15 @@ template <class F>
 auto dispatch(Type t, F&& f) {
   switch (t) {
     case Type::kTruth:
-      return f(Tag<cubesat_adcs::TruthState>{names::kFrameEci});
+      return f(Tag<cubesat_adcs::TruthState>{names::frame::kEci});
     case Type::kImu:
-      return f(Tag<sensor_msgs::Imu>{names::kFrameBody});
+      return f(Tag<sensor_msgs::Imu>{names::frame::kBody});
     case Type::kAttitude:
-      return f(Tag<cubesat_adcs::AttitudeEstimate>{names::kFrameEci});
+      return f(Tag<cubesat_adcs::AttitudeEstimate>{names::frame::kEci});
     case Type::kTorque:
-      return f(Tag<cubesat_adcs::TorqueCommand>{names::kFrameBody});
+      return f(Tag<cubesat_adcs::TorqueCommand>{names::frame::kBody});
     case Type::kActuator:
-      return f(Tag<cubesat_adcs::ActuatorCommand>{names::kFrameBody});
+      return f(Tag<cubesat_adcs::ActuatorCommand>{names::frame::kBody});
     case Type::kEmpty:
       break;
   }

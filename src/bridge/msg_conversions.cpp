@@ -11,16 +11,17 @@
 namespace adcs::bridge {
 
 // The core enums and the message constants are one definition: a change on either side
-// that breaks the correspondence does not compile.
+// that breaks the correspondence does not compile. The modes are the registry's too
+// (names.yaml): each mode of it has the same number in names::mode, adcs::Mode and
+// ModeStatus.msg, and the core has no other mode.
 using ModeMsg = cubesat_adcs::ModeStatus;
-static_assert(static_cast<int>(Mode::DETUMBLE_COARSE) == ModeMsg::MODE_DETUMBLE_COARSE);
-static_assert(static_cast<int>(Mode::DETUMBLE_FINE) == ModeMsg::MODE_DETUMBLE_FINE);
-static_assert(static_cast<int>(Mode::SLEW) == ModeMsg::MODE_SLEW);
-static_assert(static_cast<int>(Mode::SUN_POINTING) == ModeMsg::MODE_SUN_POINTING);
-static_assert(static_cast<int>(Mode::EARTH_POINTING) == ModeMsg::MODE_EARTH_POINTING);
-static_assert(static_cast<int>(Mode::DESATURATION) == ModeMsg::MODE_DESATURATION);
-static_assert(static_cast<int>(Mode::SAFE) == ModeMsg::MODE_SAFE);
-static_assert(kModeCount == ModeMsg::MODE_SAFE + 1);
+#define ADCS_TIE_MODE(NAME, CONSTANT)                                     \
+  static_assert(names::mode::CONSTANT == ModeMsg::MODE_##NAME &&          \
+                    static_cast<int>(Mode::NAME) == ModeMsg::MODE_##NAME, \
+                "mode " #NAME ": names.yaml, adcs::Mode and ModeStatus.msg differ");
+ADCS_NAMES_MODES(ADCS_TIE_MODE)
+#undef ADCS_TIE_MODE
+static_assert(kModeCount == names::mode::kCount && kModeCount == ModeMsg::MODE_SAFE + 1);
 using TorqueMsg = cubesat_adcs::TorqueCommand;
 static_assert(static_cast<int>(PointingTarget::NONE) == TorqueMsg::TARGET_NONE);
 static_assert(static_cast<int>(PointingTarget::SUN) == TorqueMsg::TARGET_SUN);
@@ -129,7 +130,7 @@ geometry_msgs::Quaternion orientationMsg(const Mat3& A_BN) {
 // ------------------------------------------------------------------ plant side
 cubesat_adcs::TruthState toMsg(const TruthSample& t, const ros::Time& stamp) {
   cubesat_adcs::TruthState s;
-  s.header = header(stamp, names::kFrameEci);
+  s.header = header(stamp, names::frame::kEci);
   s.tick = static_cast<std::uint64_t>(t.tick);
   s.A_BN = toArray(t.state.A_BN);
   s.omega_BN_B = toMsg(t.state.omega_BN_B);
@@ -187,7 +188,7 @@ TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock) {
 
 cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& t, const ros::Time& stamp) {
   cubesat_adcs::Disturbances d;
-  d.header = header(stamp, names::kFrameBody);
+  d.header = header(stamp, names::frame::kBody);
   d.gravity_gradient = toMsg(t.disturbances.gg_B);
   d.drag = toMsg(t.disturbances.ad_B);
   d.magnetic = toMsg(t.disturbances.mf_B);
@@ -230,25 +231,25 @@ std::vector<geometry_msgs::TransformStamped> frameTransforms(const TruthSample& 
                                                              const ros::Time& stamp) {
   const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
   const Vec3& r_N = t.environment.orbit.r_N;
-  return {transform(stamp, names::kFrameEci, names::kFrameEcef, A_EN(t.environment.gmst_rad),
+  return {transform(stamp, names::frame::kEci, names::frame::kEcef, A_EN(t.environment.gmst_rad),
                     Vec3::Zero()),
-          transform(stamp, names::kFrameEci, names::kFrameLvlh, L, r_N),
-          transform(stamp, names::kFrameEci, names::kFrameSun,
+          transform(stamp, names::frame::kEci, names::frame::kLvlh, L, r_N),
+          transform(stamp, names::frame::kEci, names::frame::kSun,
                     A_SN(t.environment.sun_dir_N, L.row(1).transpose()), r_N),
-          transform(stamp, names::kFrameEci, names::kFrameBody, t.state.A_BN, r_N)};
+          transform(stamp, names::frame::kEci, names::frame::kBody, t.state.A_BN, r_N)};
 }
 
 std::vector<geometry_msgs::TransformStamped> staticFrameTransforms(const PlantConfig& plant,
                                                                    const ros::Time& stamp) {
   std::vector<geometry_msgs::TransformStamped> frames;
-  frames.push_back(transform(stamp, names::kFrameBody, names::kFrameStarTracker,
+  frames.push_back(transform(stamp, names::frame::kBody, names::frame::kStarTracker,
                              plant.star_tracker.A_BS.transpose(), Vec3::Zero()));
   for (std::size_t j = 0; j < 4; ++j) {
     const std::string n = std::to_string(j + 1);
-    frames.push_back(transform(stamp, names::kFrameBody, names::kFrameJetPrefix + n,
+    frames.push_back(transform(stamp, names::frame::kBody, names::frame::kJetPrefix + n,
                                frameWithX(plant.jets.direction_B[j]), plant.jets.position_B[j]));
     const Vec3 axis = plant.wheels.A_rw.col(static_cast<int>(j));
-    frames.push_back(transform(stamp, names::kFrameBody, names::kFrameWheelPrefix + n,
+    frames.push_back(transform(stamp, names::frame::kBody, names::frame::kWheelPrefix + n,
                                frameWithX(axis), 0.03 * axis));
   }
   return frames;
@@ -257,7 +258,7 @@ std::vector<geometry_msgs::TransformStamped> staticFrameTransforms(const PlantCo
 // ------------------------------------------------------------------ sensors, actuators
 sensor_msgs::Imu toMsg(const GyroMeasurement& g, const ros::Time& stamp, double sigma_rad_s) {
   sensor_msgs::Imu imu;
-  imu.header = header(stamp, names::kFrameBody);
+  imu.header = header(stamp, names::frame::kBody);
   imu.orientation_covariance[0] = -1.0;          // REP 145: no orientation
   imu.linear_acceleration_covariance[0] = -1.0;  // no accelerometer
   imu.angular_velocity = toMsg(g.omega_B_rad_s);
@@ -285,7 +286,7 @@ GyroMeasurement fromMsg(const sensor_msgs::Imu& m) {
 cubesat_adcs::StarTrackerMeasurement toMsg(const StarTrackerMeasurement& s,
                                            const ros::Time& stamp) {
   cubesat_adcs::StarTrackerMeasurement m;
-  m.header = header(stamp, names::kFrameStarTracker);
+  m.header = header(stamp, names::frame::kStarTracker);
   m.valid = s.valid;
   m.sun_in_fov = s.sun_in_fov;
   m.earth_in_fov = s.earth_in_fov;
@@ -311,7 +312,7 @@ StarTrackerMeasurement fromMsg(const cubesat_adcs::StarTrackerMeasurement& m) {
 
 cubesat_adcs::WheelMeasurement toMsg(const WheelMeasurement& w, const ros::Time& stamp) {
   cubesat_adcs::WheelMeasurement m;
-  m.header = header(stamp, names::kFrameBody);
+  m.header = header(stamp, names::frame::kBody);
   m.h_rw = toArray4(w.h_rw_Nms);
   return m;
 }
@@ -324,7 +325,7 @@ WheelMeasurement fromMsg(const cubesat_adcs::WheelMeasurement& m) {
 
 cubesat_adcs::ActuatorCommand toMsg(const ActuatorCommand& c, const ros::Time& stamp) {
   cubesat_adcs::ActuatorCommand m;
-  m.header = header(stamp, names::kFrameBody);
+  m.header = header(stamp, names::frame::kBody);
   for (std::size_t j = 0; j < 4; ++j) m.jet_on[j] = c.jet_on[j];
   m.h_dot_rw = toArray4(c.h_dot_rw_Nm);
   m.jet_torque_B = toMsg(c.T_jets_B);
@@ -351,7 +352,7 @@ ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m) {
 // ------------------------------------------------------------------ flight software
 cubesat_adcs::AttitudeEstimate toMsg(const AttitudeEstimate& e, const ros::Time& stamp) {
   cubesat_adcs::AttitudeEstimate m;
-  m.header = header(stamp, names::kFrameEci);
+  m.header = header(stamp, names::frame::kEci);
   m.attitude_valid = e.attitude_valid;
   m.source = static_cast<std::uint8_t>(e.attitude_source);
   m.A_BN = toArray(e.A_BN);
@@ -408,7 +409,7 @@ AttitudeEstimate fromMsg(const cubesat_adcs::AttitudeEstimate& m, const TickCloc
 
 cubesat_adcs::TorqueCommand toMsg(const TorqueCommand& c, const ros::Time& stamp) {
   cubesat_adcs::TorqueCommand m;
-  m.header = header(stamp, names::kFrameBody);
+  m.header = header(stamp, names::frame::kBody);
   m.mode = static_cast<std::uint8_t>(c.mode);
   m.torque_B = toMsg(c.T_c_B);
   m.actuators = toMsg(c.actuators);
@@ -574,7 +575,7 @@ cubesat_adcs::MissionStatus toMsg(const RunStatus& s, const ros::Time& stamp) {
 
 geometry_msgs::TransformStamped estimateTransform(const AttitudeEstimate& e, const Vec3& r_N,
                                                   const ros::Time& stamp) {
-  return transform(stamp, names::kFrameEci, names::kFrameBodyEstimate, e.A_BN, r_N);
+  return transform(stamp, names::frame::kEci, names::frame::kBodyEstimate, e.A_BN, r_N);
 }
 
 cubesat_adcs::MissionMetadata metadataMsg(const PlantConfig& plant, const MapParamSource& params,

@@ -76,8 +76,8 @@ void RosParamSource::add(const std::string& key, const XmlRpc::XmlRpcValue& valu
 
 MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboard) {
   std::string dir;
-  if (!nh.getParam(names::kConfigDirParam, dir)) {
-    throw ConfigError(std::string(names::kConfigDirParam) +
+  if (!nh.getParam(names::param::kConfigDir, dir)) {
+    throw ConfigError(std::string(names::param::kConfigDir) +
                       ": missing (the directory of config/*.yaml; launch/config.launch sets it)");
   }
   std::vector<std::string> ns;
@@ -104,11 +104,11 @@ namespace {
 constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
                                                                 "command_wait_ticks"};
 
-// The leaves of the overrides file (kOverridesFileParam) under a top-level name that no side
+// The leaves of the overrides file (param::kOverridesFile) under a top-level name that no side
 // loads (a misspelt `plnt:`), added to `config` so that requireKnownKeys names them.
 void addOverridesOutsideTheNamespaces(const ros::NodeHandle& nh, MapParamSource& config) {
   std::string path;
-  if (!nh.getParam(names::kOverridesFileParam, path) || path.empty()) return;
+  if (!nh.getParam(names::param::kOverridesFile, path) || path.empty()) return;
   std::set<std::string> loaded = {configSideName(ConfigSide::kPlant),
                                   configSideName(ConfigSide::kOnboard)};
   loaded.insert(names::kPlantNamespaces.begin(), names::kPlantNamespaces.end());
@@ -146,7 +146,7 @@ void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
     addOverridesOutsideTheNamespaces(nh, config);
   }
   for (const char* p : kEstimatorPrivateParams) {
-    config.erase(std::string(names::kEstimator) + "/" + p);
+    config.erase(std::string(names::node::kEstimator) + "/" + p);
   }
   requireKnownKeys(config, subtrees);
 }

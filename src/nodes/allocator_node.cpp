@@ -11,11 +11,11 @@ namespace adcs::nodes {
 class AllocatorNode : public NodeBase {
  public:
   AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kAllocator, NodeSide::kOnboard), stage_(onboard()) {
-    pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand);
+      : NodeBase(nh, pnh, names::node::kAllocator, NodeSide::kOnboard), stage_(onboard()) {
+    pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kActuatorCommand);
     joinTicks<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
               cubesat_adcs::WheelMeasurement>(
-        {names::kTorqueCommand, names::kAttitude, names::kWheels},
+        {names::topic::kTorqueCommand, names::topic::kAttitude, names::topic::kWheels},
         [this](long k, const TorqueCommand& c, const AttitudeEstimate& e,
                const WheelMeasurement& w) { runTick(k, [&] { tick(k, c, e, w); }); });
     addStatus("propellant", [this] { return stage_.propellantReport(); });
@@ -38,4 +38,4 @@ class AllocatorNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(AllocatorNode, names::kAllocator)
+ADCS_NODE(AllocatorNode, names::node::kAllocator)

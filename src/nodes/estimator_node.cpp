@@ -13,21 +13,21 @@ namespace adcs::nodes {
 class EstimatorNode : public NodeBase {
  public:
   EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kEstimator, NodeSide::kOnboard),
+      : NodeBase(nh, pnh, names::node::kEstimator, NodeSide::kOnboard),
         stage_(onboard()),
         orbit_(onboard().orbit),
         // Sensor ticks held back while the previous tick's actuator command is on its way;
         // the replay waits longer, as its commands all come, late.
         queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n); })) {
-    pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
+    pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::topic::kAttitude);
     tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
-        {names::kGyroTopic, names::kStarTrackerTopic},
+        {names::topic::kGyro, names::topic::kStarTracker},
         [this](long k, const GyroMeasurement& g, const StarTrackerMeasurement& s) {
           queue_.addSensors(k, g, s);
           drain();
         });
-    subscribeTicks<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand,
+    subscribeTicks<cubesat_adcs::ActuatorCommand>(names::topic::kActuatorCommand,
                                                   [this](long k, ActuatorCommand&& c) {
                                                     queue_.addCommand(k, c.T_p_B);
                                                     drain();
@@ -59,4 +59,4 @@ class EstimatorNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(EstimatorNode, names::kEstimator)
+ADCS_NODE(EstimatorNode, names::node::kEstimator)

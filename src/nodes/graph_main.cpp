@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   // (mission.launch): the monitor prints the transitions and progress itself, so the nodes'
   // INFO lines (the same transitions again) stay out of it; warnings and errors still show.
   if (wanted.size() > 1 &&
-      std::find(wanted.begin(), wanted.end(), names::kMissionMonitor) != wanted.end() &&
+      std::find(wanted.begin(), wanted.end(), names::node::kMissionMonitor) != wanted.end() &&
       ros::console::set_logger_level(ROSCONSOLE_DEFAULT_NAME, ros::console::levels::Warn)) {
     ros::console::notifyLoggerLevelsChanged();
   }

@@ -10,9 +10,10 @@ namespace adcs::nodes {
 class GyroNode : public NodeBase {
  public:
   GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kGyro, NodeSide::kPlant), stage_(plant()) {
-    pub_ = advertiseTick<sensor_msgs::Imu>(names::kGyroTopic);
-    subscribeTicks<cubesat_adcs::TruthState>(names::kTruthState, [this](long k, TruthSample&& t) {
+      : NodeBase(nh, pnh, names::node::kGyro, NodeSide::kPlant), stage_(plant()) {
+    pub_ = advertiseTick<sensor_msgs::Imu>(names::topic::kGyro);
+    subscribeTicks<cubesat_adcs::TruthState>(names::topic::kTruthState, [this](long k,
+                                                                               TruthSample&& t) {
       runTick(k, [&] {
         publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k), stage_.outputSigma_rad_s()));
       });
@@ -26,4 +27,4 @@ class GyroNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(GyroNode, names::kGyro)
+ADCS_NODE(GyroNode, names::node::kGyro)

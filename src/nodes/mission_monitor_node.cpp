@@ -15,7 +15,7 @@ namespace adcs::nodes {
 class MissionMonitorNode : public NodeBase {
  public:
   MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kMissionMonitor, NodeSide::kPlant),
+      : NodeBase(nh, pnh, names::node::kMissionMonitor, NodeSide::kPlant),
         ticks_(plant().ticks()),
         stats_(plant().orbitPeriod_s(), plant().mission.control_period_s) {
     title_ = param<std::string>("title", "mission");
@@ -23,12 +23,12 @@ class MissionMonitorNode : public NodeBase {
     progress_period_s_ = param("progress_period_s", 5.0);
     joinTicks<cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
               cubesat_adcs::StarTrackerMeasurement, cubesat_adcs::ActuatorCommand>(
-        {names::kTruthState, names::kTorqueCommand, names::kAttitude, names::kStarTrackerTopic,
-         names::kActuatorCommand},
+        {names::topic::kTruthState, names::topic::kTorqueCommand, names::topic::kAttitude,
+         names::topic::kStarTracker, names::topic::kActuatorCommand},
         [this](long k, const TruthSample& s, const TorqueCommand& c, const AttitudeEstimate& e,
                const StarTrackerMeasurement& st,
                const ActuatorCommand& u) { onTick(k, s, c, e, st, u); });
-    mode_sub_ = nh_.subscribe(names::kMode, 100, &MissionMonitorNode::onMode, this);
+    mode_sub_ = nh_.subscribe(names::topic::kMode, 100, &MissionMonitorNode::onMode, this);
     wall_start_s_ = last_progress_s_ = wallNow_s();
   }
   ~MissionMonitorNode() override { finish(); }
@@ -42,7 +42,7 @@ class MissionMonitorNode : public NodeBase {
       std::printf("[%s] %s\n", title_.c_str(), describe(c.transition, c.commanded).c_str());
       std::fflush(stdout);
     } catch (const std::invalid_argument& e) {
-      reject(names::kMode, e);
+      reject(names::topic::kMode, e);
     }
   }
 
@@ -87,4 +87,4 @@ class MissionMonitorNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(MissionMonitorNode, names::kMissionMonitor)
+ADCS_NODE(MissionMonitorNode, names::node::kMissionMonitor)

@@ -31,9 +31,9 @@ namespace adcs::nodes {
 class MissionRecorderNode : public NodeBase {
  public:
   MissionRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kMissionRecorder, NodeSide::kGround),
-        ledger_(ros::names::resolve(names::kTruthState),
-                ros::names::resolve(names::kAppliedCommand), plant().ticks(),
+      : NodeBase(nh, pnh, names::node::kMissionRecorder, NodeSide::kGround),
+        ledger_(ros::names::resolve(names::topic::kTruthState),
+                ros::names::resolve(names::topic::kAppliedCommand), plant().ticks(),
                 plant().mission.record_window_ticks / 4),
         bag_(param<std::string>("bag", "", nonEmpty), 1e6 * param("min_free_mb", 8.0, atLeast1),
              pnh_.resolveName("min_free_mb")),
@@ -44,11 +44,12 @@ class MissionRecorderNode : public NodeBase {
           return a;
         });
     const RecordProfile profile = param<std::string>("profile", "default", parseRecordProfile);
-    const std::string metadata = ros::names::resolve(names::kMetadata);
+    const std::string metadata = ros::names::resolve(names::topic::kMetadata);
     bag_.write(metadata, start_,
                metadataMsg(plant(), params(), actuators, ADCS_SOFTWARE_VERSION, start_),
                latchedHeader<cubesat_adcs::MissionMetadata>(metadata));
-    status_pub_ = nh_.advertise<cubesat_adcs::RecorderStatus>(names::kRecorderStatus, 10, true);
+    status_pub_ =
+        nh_.advertise<cubesat_adcs::RecorderStatus>(names::topic::kRecorderStatus, 10, true);
     for (const RecordedTopic& t : recordPlan(profile)) {
       ros::Subscriber& s = subscribe(t.name, t.rate);
       if (t.waited) watchConnection(&s);
@@ -147,7 +148,8 @@ class MissionRecorderNode : public NodeBase {
   /// Ends the bag (once): the final status goes in, then the index.
   void close() {
     if (!bag_.isOpen()) return;
-    bag_.close(ros::names::resolve(names::kRecorderStatus), std::max(ros::Time::now(), start_),
+    bag_.close(ros::names::resolve(names::topic::kRecorderStatus),
+               std::max(ros::Time::now(), start_),
                toMsg(ledger_, plant().ticks(), bag_.path(), clock()));
     if (!bag_.failure().empty()) ledger_.fail(bag_.failure());
     if (ledger_.progress().state == RecordState::kFailed) {
@@ -166,4 +168,4 @@ class MissionRecorderNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(MissionRecorderNode, names::kMissionRecorder)
+ADCS_NODE(MissionRecorderNode, names::node::kMissionRecorder)

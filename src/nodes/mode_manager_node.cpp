@@ -15,17 +15,19 @@ namespace adcs::nodes {
 class ModeManagerNode : public NodeBase {
  public:
   ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kModeManager, NodeSide::kOnboard),
+      : NodeBase(nh, pnh, names::node::kModeManager, NodeSide::kOnboard),
         stage_(onboard(), param<std::string>("actuators", "wheels_and_jets", parseActuatorConfig)) {
-    command_pub_ = advertiseTick<cubesat_adcs::TorqueCommand>(names::kTorqueCommand);
-    mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);
+    command_pub_ = advertiseTick<cubesat_adcs::TorqueCommand>(names::topic::kTorqueCommand);
+    mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::topic::kMode, 10, true);
     joinTicks<cubesat_adcs::AttitudeEstimate, cubesat_adcs::WheelMeasurement>(
-        {names::kAttitude, names::kWheels},
+        {names::topic::kAttitude, names::topic::kWheels},
         [this](long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
           runTick(k, [&] { tick(k, e, w); });
         });
-    set_mode_srv_ = nh_.advertiseService(names::kSetMode, &ModeManagerNode::onSetMode, this);
-    status_srv_ = nh_.advertiseService(names::kGetStatus, &ModeManagerNode::onGetStatus, this);
+    set_mode_srv_ =
+        nh_.advertiseService(names::service::kSetMode, &ModeManagerNode::onSetMode, this);
+    status_srv_ =
+        nh_.advertiseService(names::service::kGetStatus, &ModeManagerNode::onGetStatus, this);
     addStatus("mode", [this] { return stage_.report(); });
   }
 
@@ -74,4 +76,4 @@ class ModeManagerNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(ModeManagerNode, names::kModeManager)
+ADCS_NODE(ModeManagerNode, names::node::kModeManager)

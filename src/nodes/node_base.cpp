@@ -38,8 +38,8 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
     : nh_(nh),
       pnh_(pnh),
       name_(std::move(name)),
-      diagnostics_queue_(
-          nh_.advertise<diagnostic_msgs::DiagnosticArray>(names::kDiagnostics, names::kTickQueue)),
+      diagnostics_queue_(nh_.advertise<diagnostic_msgs::DiagnosticArray>(names::topic::kDiagnostics,
+                                                                         names::kTickQueue)),
       diagnostics_(nh, pnh, "/" + name_) {
   params_ = loadSideParams(nh_, side != NodeSide::kOnboard, side != NodeSide::kPlant);
   if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
@@ -53,8 +53,8 @@ NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, No
   const double dt = plant_ ? plant_->mission.control_period_s : onboard_->control_period_s;
   clock_.emplace(MissionClock::fromIso8601(epoch).epochUnixSeconds(), dt);
 
-  nh_.param<std::string>(names::kTrustedPublisherParam, trusted_override_, "");
-  nh_.param<std::string>(names::kManagerParam, manager_, "");
+  nh_.param<std::string>(names::param::kTrustedPublisher, trusted_override_, "");
+  nh_.param<std::string>(names::param::kManager, manager_, "");
   stale_after_s_ = param("stale_after_s", 3.0, [](double s) {
     if (!(std::isfinite(s) && s > 0.0)) throw std::invalid_argument("must be positive [wall s]");
     return s;
@@ -114,7 +114,7 @@ void NodeBase::endGraphAfter(double wall_s) {
 ReadyAnnouncer::ReadyAnnouncer(ros::NodeHandle& nh, std::string name,
                                std::vector<ros::Subscriber*> inputs)
     : name_(std::move(name)), inputs_(std::move(inputs)) {
-  pub_ = nh.advertise<std_msgs::String>(names::kReady, 1, true);
+  pub_ = nh.advertise<std_msgs::String>(names::topic::kReady, 1, true);
   timer_ = nh.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) {
     if (!connected(inputs_)) return;
     std_msgs::String m;

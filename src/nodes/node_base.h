@@ -200,7 +200,7 @@ class NodeBase {
     return nh_.advertise<Msg>(topic, names::kTickQueue);
   }
   /// /tf as a per-tick output (tf2_ros' broadcaster keeps only 100 messages per connection).
-  ros::Publisher advertiseTf() { return advertiseTick<tf2_msgs::TFMessage>(names::kTf); }
+  ros::Publisher advertiseTf() { return advertiseTick<tf2_msgs::TFMessage>(names::topic::kTf); }
   /// True when every watched input has at least one publisher.
   bool inputsConnected() const { return ReadyAnnouncer::connected(inputs_); }
   /// Shut the process's ROS down after `wall_s` seconds (the truth, at the end of a run).

@@ -10,11 +10,12 @@ namespace adcs::nodes {
 class StarTrackerNode : public NodeBase {
  public:
   StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kStarTracker, NodeSide::kPlant), stage_(plant()) {
-    pub_ = advertiseTick<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic);
-    subscribeTicks<cubesat_adcs::TruthState>(names::kTruthState, [this](long k, TruthSample&& t) {
-      runTick(k, [&] { publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k))); });
-    });
+      : NodeBase(nh, pnh, names::node::kStarTracker, NodeSide::kPlant), stage_(plant()) {
+    pub_ = advertiseTick<cubesat_adcs::StarTrackerMeasurement>(names::topic::kStarTracker);
+    subscribeTicks<cubesat_adcs::TruthState>(
+        names::topic::kTruthState, [this](long k, TruthSample&& t) {
+          runTick(k, [&] { publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k))); });
+        });
     addStatus("availability", [this] { return stage_.report(); });
   }
 
@@ -25,4 +26,4 @@ class StarTrackerNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(StarTrackerNode, names::kStarTracker)
+ADCS_NODE(StarTrackerNode, names::node::kStarTracker)

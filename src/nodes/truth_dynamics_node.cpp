@@ -25,35 +25,36 @@ namespace adcs::nodes {
 class TruthDynamicsNode : public NodeBase {
  public:
   TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant),
+      : NodeBase(nh, pnh, names::node::kTruthDynamics, NodeSide::kPlant),
         stage_(plant()),
         lockstep_(param("required_nodes", std::vector<std::string>(names::kRequiredNodes.begin(),
                                                                    names::kRequiredNodes.end())),
-                  stage_.ticks(), plant().mission, names::kMissionRecorder) {
+                  stage_.ticks(), plant().mission, names::node::kMissionRecorder) {
     end_on_completion_ = param("end_on_completion", true);
-    clock_pub_ = advertiseTick<rosgraph_msgs::Clock>(names::kClock);
+    clock_pub_ = advertiseTick<rosgraph_msgs::Clock>(names::topic::kClock);
     tf_pub_ = advertiseTf();
-    state_pub_ = advertiseTick<cubesat_adcs::TruthState>(names::kTruthState);
-    disturbance_pub_ = advertiseTick<cubesat_adcs::Disturbances>(names::kDisturbances);
-    wheels_pub_ = advertiseTick<cubesat_adcs::WheelMeasurement>(names::kWheels);
-    applied_pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::kAppliedCommand);
-    status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::kMissionStatus, 1, true);
+    state_pub_ = advertiseTick<cubesat_adcs::TruthState>(names::topic::kTruthState);
+    disturbance_pub_ = advertiseTick<cubesat_adcs::Disturbances>(names::topic::kDisturbances);
+    wheels_pub_ = advertiseTick<cubesat_adcs::WheelMeasurement>(names::topic::kWheels);
+    applied_pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kAppliedCommand);
+    status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::topic::kMissionStatus, 1, true);
     subscribeTicks<cubesat_adcs::ActuatorCommand>(
-        names::kActuatorCommand, [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
-    ready_sub_ = nh_.subscribe<std_msgs::String>(names::kReady, 20,
+        names::topic::kActuatorCommand, [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
+    ready_sub_ = nh_.subscribe<std_msgs::String>(names::topic::kReady, 20,
                                                  [this](const std_msgs::String::ConstPtr& m) {
                                                    const std::lock_guard<std::mutex> lock(mutex());
                                                    lockstep_.ready(m->data);
                                                  });
     if (lockstep_.recorded()) {  // the recorder's progress lets a held tick (or the end) go
       subscribeFrom<cubesat_adcs::RecorderStatus>(
-          names::kRecorderStatus, names::kMissionRecorder, [this](const RecordProgress& p) {
+          names::topic::kRecorderStatus, names::node::kMissionRecorder,
+          [this](const RecordProgress& p) {
             if (!lockstep_.finished())
               go(lockstep_.recorderProgress(p, stage_.tick(), wallNow_s()));
           });
     }
     inject_srv_ =
-        nh_.advertiseService(names::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
+        nh_.advertiseService(names::service::kInjectFault, &TruthDynamicsNode::onInjectFault, this);
     addStatus("lockstep", [this] {
       return lockstep_.report(stage_.tick(), stage_.time_s(), wallNow_s(), health_);
     });
@@ -216,4 +217,4 @@ class TruthDynamicsNode : public NodeBase {
 
 }  // namespace adcs::nodes
 
-ADCS_NODE(TruthDynamicsNode, names::kTruthDynamics)
+ADCS_NODE(TruthDynamicsNode, names::node::kTruthDynamics)

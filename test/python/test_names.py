@@ -1,15 +1,17 @@
-"""The launch files against include/cubesat_adcs/bridge/names.h, without a ROS master.
+"""The launch files and the code against the registry src/adcs_names/names.yaml, without a
+ROS master.
 
-names.h holds every ROS name of the graph; launch/*.launch and test/integration/*.test
-(roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
-accepts inputs only from the caller id of their publisher ("/" + the names.h node name,
-names.h kTopicPublishers), adcs_graph refuses an unknown entry of ~nodes, and the truth
+The registry holds every ROS name of the graph (the build generates the C++ header
+cubesat_adcs/bridge/names.h from it; Python reads it through adcs_names); launch/*.launch
+and test/integration/*.test (roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
+accepts inputs only from the caller id of their publisher ("/" + the registry's node name,
+lists.topic_publishers), adcs_graph refuses an unknown entry of ~nodes, and the truth
 ticks only once every name of truth_dynamics/required_nodes has been announced on adcs/ready,
 so a graph node started under another name, or a required node that no layout starts, drops
 every message or hangs the mission.
 
-names.h is parsed here (every `constexpr` declaration; one that is not in a known form fails
-the test instead of being skipped), the launch files with xml.etree (expat for the line
+The registry is read by adcs_names.registry (which refuses what it cannot read, naming the
+key), the launch files with xml.etree (expat for the line
 numbers) and evaluated as roslaunch would: <arg> defaults and values, $(arg)/$(find)/$(env)/
 $(optenv) and $(eval), if/unless, <include>, <group ns>, <node>/<test>, <remap>, <param>,
 <rosparam>. $(optenv X default) always takes the default (the package's config/, whatever
@@ -18,52 +20,67 @@ manager, one_process adcs_graph; monitor and recorder on and off; rviz), the har
 loop split (sim.launch with fsw.launch), replay.launch, rviz.launch, config.launch and every
 test/integration/*.test is evaluated; every element of every file must be instantiated by one
 of them, so no branch escapes the checks. Checked:
-  - names.h: plausible counts; list sizes equal their initializers; list entries declared;
-    kTopicPublishers pairs each per-tick topic once with a node; kTickNodes is the truth and
-    kRequiredNodes;
+  - the registry: plausible counts; list entries declared; lists.topic_publishers pairs each
+    per-tick topic once with a node; lists.tick_nodes is the truth and lists.required_nodes;
+    its modes are msg/ModeStatus.msg's MODE_* constants; the generated header declares every
+    adcs::names constant the C++ code uses; a malformed registry is refused naming the key;
+  - no C++ or Python source spells a registry name as a string literal (the rule is at
+    SCANNED_DIRS below; LITERAL_EXCEPTIONS lists the files not converted yet);
   - a graph node (cubesat_adcs <x>_node executable, nodelet cubesat_adcs/<X> of
-    nodelet_plugins.xml, or an entry of adcs_graph's ~nodes) runs under its names.h name,
-    and a node that carries a names.h node name runs that node;
-  - every <remap> from/to is a names.h topic or service (to: or a listed new topic);
+    nodelet_plugins.xml, or an entry of adcs_graph's ~nodes) runs under its registry name,
+    and a node that carries a registry node name runs that node;
+  - every <remap> from/to is a registry topic or service (to: or a listed new topic);
   - every topic-like token (sim/..., fsw/..., /sensors/gyro in rosbag's args) in any
-    attribute or text is a names.h topic, service or parameter (or a config key);
-  - every global parameter set by a launch file is a names.h parameter (adcs/...), a key of a
-    names.h configuration namespace that exists in config/*.yaml, or a private parameter of a
-    names.h node; adcs/config_dir is the directory config.launch loads; adcs/manager names
+    attribute or text is a registry topic, service or parameter (or a config key);
+  - every global parameter set by a launch file is a registry parameter (adcs/...), a key of a
+    registry configuration namespace that exists in config/*.yaml, or a private parameter of a
+    registry node; adcs/config_dir is the directory config.launch loads; adcs/manager names
     the process that hosts the graph (nodelet manager or adcs_graph) and is unset otherwise;
     adcs/trusted_publisher is "*" or a node of the same launch;
-  - truth_dynamics/required_nodes: names.h kRequiredNodes in its order, plus exactly the other
+  - truth_dynamics/required_nodes: lists.required_nodes in its order, plus exactly the other
     ready-announcing nodes of that launch (monitor, recorder, the test node of a .test: its
     ready name read from the test's source); every entry is started (else the truth waits
     forever) and every started graph node is waited for; mission.launch with the monitor off
-    gives kRequiredNodes itself in every layout;
-  - every layout of mission.launch starts the truth and every kRequiredNodes node exactly once;
+    gives lists.required_nodes itself in every layout;
+  - every layout of mission.launch starts the truth and every lists.required_nodes node
+    exactly once;
     every nodelet loads into a manager the same launch starts;
-  - config.launch loads exactly the namespaces of kPlantNamespaces + kOnboardNamespaces (the
+  - config.launch loads exactly the namespaces of lists.plant_namespaces + onboard_namespaces (the
     top-level keys of config/*.yaml, one per file named after it), at the root, before the
     override file; every launch that starts a graph node loads them;
-  - the frames of the rviz config that rviz.launch loads are names.h frames;
-  - a wrong in-memory launch file and header are reported (so these checks cannot pass
+  - the frames of the rviz config that rviz.launch loads are registry frames;
+  - a wrong in-memory launch file, registry and source are reported (so these checks cannot pass
     vacuously), and a correct one is not.
 
 Run: /usr/bin/python3 -m unittest discover -s test/python -p test_names.py   or
      nosetests3 test/python/test_names.py
 """
 
+import ast
 import builtins
 import functools
 import glob
+import io
 import math
 import os
 import re
+import sys
+import tokenize
 import unittest
 import xml.etree.ElementTree as ET
 import xml.parsers.expat as expat
 
 import yaml
 
+try:
+    from adcs_names import cpp_header, registry
+except ImportError:  # run without the workspace's environment: the source tree's module
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..',
+                                    'src'))
+    from adcs_names import cpp_header, registry
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
-NAMES_H = os.path.join(ROOT, 'include', 'cubesat_adcs', 'bridge', 'names.h')
+REGISTRY = os.path.join(ROOT, 'src', 'adcs_names', 'names.yaml')
 PLUGINS_XML = os.path.join(ROOT, 'nodelet_plugins.xml')
 CONFIG_DIR = os.path.join(ROOT, 'config')
 PACKAGE = 'cubesat_adcs'
@@ -74,216 +91,28 @@ def rel(path):
 
 
 # ---------------------------------------------------------------------------------------------
-# names.h
-
-class HeaderError(Exception):
-    """A declaration of names.h this parser does not understand (never skipped)."""
-
-
-# "// ---- nodes" etc.: the section a constant is declared in says what kind of name it is.
-SECTIONS = (('nodes', 'nodes'), ('topics', 'topics'), ('services', 'services'),
-            ('tf frames', 'frames'), ('parameters', 'params'))
-
-_LIT = r'"(?:[^"\\\n]|\\.)*"'
-_LITS = r'%s(?:\s*%s)*' % (_LIT, _LIT)
-_CHARPTR = r'(?:const\s+)?char\s*(?:const\s*)?\*\s*(?:const\s+)?'
-_ITEMS = r'\{(?P<items>.*)\}'
-_STRING_FORMS = [
-    r'%s(?P<name>k\w+)\s*=\s*(?P<value>%s)' % (_CHARPTR, _LITS),
-    r'(?:const\s+)?char\s+(?P<name>k\w+)\s*\[\s*\d*\s*\]\s*=\s*(?P<value>%s)' % _LITS,
-    r'(?:std::)?string_view\s+(?P<name>k\w+)\s*=\s*(?P<value>%s)' % _LITS,
-    r'auto\s+(?P<name>k\w+)\s*=\s*(?P<value>%s)(?:sv)?' % _LITS,
-]
-_LIST_FORMS = [
-    r'std::array\s*<\s*%s,\s*(?P<size>\d+)\s*>\s*(?P<name>k\w+)\s*=\s*%s' % (_CHARPTR, _ITEMS),
-    r'std::array\s*<\s*(?:std::)?string_view\s*,\s*(?P<size>\d+)\s*>\s*(?P<name>k\w+)\s*=\s*%s'
-    % _ITEMS,
-    r'%s(?P<name>k\w+)\s*\[\s*(?P<size>\d*)\s*\]\s*=\s*%s' % (_CHARPTR, _ITEMS),
-    r'std::initializer_list\s*<\s*%s>\s*(?P<name>k\w+)\s*=\s*%s' % (_CHARPTR, _ITEMS),
-]
-# std::array<std::pair<const char*, const char*>, N> kX = {{{kA, kB}, ...}}
-_PAIRS_FORM = (r'std::array\s*<\s*std::pair\s*<\s*%s,\s*%s>\s*,\s*(?P<size>\d+)\s*>\s*'
-               r'(?P<name>k\w+)\s*=\s*\{\s*\{(?P<items>.*)\}\s*\}' % (_CHARPTR, _CHARPTR))
-_NUMBER_FORM = (r'(?:(?:unsigned|signed)\s+)?(?:int|long|short|double|float|bool|unsigned|'
-                r'(?:std::)?u?int\d+_t|(?:std::)?size_t)\s+(?P<name>k\w+)\s*=\s*'
-                r'(?P<value>[-+]?[\d.]+(?:[eE][-+]?\d+)?[uUlLfF]*|true|false)')
-
-
-def _blank_comments(text):
-    """text with every comment replaced by blanks (newlines kept: offsets keep their line)."""
-    out, i, n = [], 0, len(text)
-    while i < n:
-        c = text[i]
-        if c in '"\'':
-            j = i + 1
-            while j < n and text[j] != c:
-                j += 2 if text[j] == '\\' else 1
-            out.append(text[i:j + 1])
-            i = j + 1
-        elif text.startswith('//', i):
-            j = text.find('\n', i)
-            j = n if j < 0 else j
-            out.append(' ' * (j - i))
-            i = j
-        elif text.startswith('/*', i):
-            j = text.find('*/', i + 2)
-            if j < 0:
-                raise HeaderError('unterminated /* comment')
-            out.append(re.sub(r'[^\n]', ' ', text[i:j + 2]))
-            i = j + 2
-        else:
-            out.append(c)
-            i += 1
-    return ''.join(out)
-
-
-def _split_items(s, where):
-    """The entries of a brace initializer (string literals or identifiers)."""
-    items, pos, s = [], 0, s.strip()
-    item = re.compile(r'\s*(%s|[^,"]+?)\s*(?:,|$)' % _LITS)
-    while pos < len(s):
-        m = item.match(s, pos)
-        if not m:
-            raise HeaderError('%s: cannot split the initializer {%s}' % (where, s))
-        items.append(m.group(1))
-        pos = m.end()
-    return items
-
-
-def _literal(s, where):
-    value = ''
-    for lit in re.findall(_LIT, s):
-        body = lit[1:-1]
-        bad = re.search(r'\\[^\\"]', body)
-        if bad:
-            raise HeaderError('%s: escape %s in a name' % (where, bad.group(0)))
-        value += re.sub(r'\\(.)', r'\1', body)
-    return value
-
+# The registry (src/adcs_names/names.yaml, read by adcs_names.registry, which validates it)
 
 class Names(object):
-    """The constants of names.h: strings and string lists by section, and numbers."""
+    """The registry as the checks below use it: names by section, lists, labels for messages."""
 
-    def __init__(self, text, path=NAMES_H, require=True):
-        self.path = path
-        self.strings = {}   # kX -> (value, section, line)
-        self.lists = {}     # kX -> ([values], section, line)
-        self.numbers = {}   # kX -> text of the value
-        self.pairs = {}     # kX -> ([(value, value)], section, line)
-        headers = [(text.count('\n', 0, m.start()) + 1, m.group(1).strip().lower())
-                   for m in re.finditer(r'^[ \t]*//[ \t]*-{3,}[ \t]*(.+?)[ \t]*$', text, re.M)]
-        code = _blank_comments(text)
-        if re.search(r'^\s*#\s*define\s+\w+\s+"', code, re.M):
-            raise HeaderError('%s: a name defined by a macro: declare it constexpr' % rel(path))
-        spans = []
-        for m in re.finditer(r'\bconstexpr\b', code):
-            start = max(code.rfind(c, 0, m.start()) for c in ';{}') + 1
-            end, depth = m.end(), 0
-            while end < len(code) and not (code[end] == ';' and depth == 0):
-                depth += {'{': 1, '}': -1}.get(code[end], 0)
-                end += 1
-            if end == len(code):
-                raise HeaderError('%s: constexpr without ";"' % rel(path))
-            spans.append((start, end))
-            self._declaration(code, start, end, headers)
-        for m in re.finditer(r'\b(k[A-Z]\w*)\s*(?:\[[^\]]*\])?\s*=[^=]', code):
-            if not any(s <= m.start() < e for s, e in spans):
-                raise HeaderError('%s:%d: %s is not declared in a supported constexpr form' % (
-                    rel(path), code.count('\n', 0, m.start()) + 1, m.group(1)))
-        relied_on = ('kRequiredNodes', 'kPlantNamespaces', 'kOnboardNamespaces', 'kTruthDynamics',
-                     'kMissionMonitor', 'kMissionRecorder', 'kReady', 'kConfigDirParam',
-                     'kManagerParam', 'kTrustedPublisherParam')
-        for k in relied_on if require else ():
-            if k not in self.strings and k not in self.lists:
-                raise HeaderError('%s: no %s (this test relies on it)' % (rel(path), k))
-
-    def _declaration(self, code, start, end, headers):
-        stmt = ' '.join(code[start:end].split())
-        line = code.count('\n', 0, start + len(code[start:end]) - len(code[start:end].lstrip()))
-        line += 1
-        where = '%s:%d' % (rel(self.path), line)
-        decl = re.sub(r'^(?:(?:inline|static|constexpr)\s+)+', '', stmt)
-        before = [title for l, title in headers if l < line]
-        if not before:
-            raise HeaderError('%s: constant before any "// ---- <section>" line' % where)
-        section = next((kind for title, kind in SECTIONS if before[-1].startswith(title)), None)
-        if section is None:
-            raise HeaderError('%s: unknown section "%s"' % (where, before[-1]))
-        for form in _STRING_FORMS:
-            m = re.fullmatch(form, decl)
-            if m:
-                self._add(self.strings, m.group('name'), _literal(m.group('value'), where),
-                          section, line, where)
-                return
-        for form in _LIST_FORMS:
-            m = re.fullmatch(form, decl, re.S)
-            if m:
-                values = self._entries(m.group('items'), m.group('name'), where)
-                self._check_size(m, len(values), where)
-                self._add(self.lists, m.group('name'), values, section, line, where)
-                return
-        m = re.fullmatch(_PAIRS_FORM, decl, re.S)
-        if m:
-            rest = re.sub(r'\{([^{}]*)\}', '', m.group('items'))
-            if rest.strip(' ,'):
-                raise HeaderError('%s: %s: cannot read "%s" between the pairs' % (
-                    where, m.group('name'), rest.strip()))
-            pairs = [tuple(self._entries(p, m.group('name'), where))
-                     for p in re.findall(r'\{([^{}]*)\}', m.group('items'))]
-            for p in pairs:
-                if len(p) != 2:
-                    raise HeaderError('%s: %s: a pair of %d entries' % (
-                        where, m.group('name'), len(p)))
-            self._check_size(m, len(pairs), where)
-            self._add(self.pairs, m.group('name'), pairs, section, line, where)
-            return
-        m = re.fullmatch(_NUMBER_FORM, decl)
-        if m:
-            self.numbers[m.group('name')] = m.group('value')
-            return
-        raise HeaderError('%s: cannot parse the declaration "%s"' % (where, stmt))
-
-    def _entries(self, items, name, where):
-        """The values of an initializer's entries: string literals or declared constants."""
-        values = []
-        for item in _split_items(items, where):
-            if re.fullmatch(_LITS, item):
-                values.append(_literal(item, where))
-            elif re.fullmatch(r'(?:(?:adcs::)?names::)?(k\w+)', item):
-                ref = item.split('::')[-1]
-                if ref not in self.strings:
-                    raise HeaderError('%s: %s refers to %s, no string constant declared '
-                                      'before it' % (where, name, ref))
-                values.append(self.strings[ref][0])
-            else:
-                raise HeaderError('%s: %s: cannot read the entry "%s"' % (where, name, item))
-        return values
-
-    @staticmethod
-    def _check_size(m, count, where):
-        size = m.groupdict().get('size')
-        if size and int(size) != count:
-            raise HeaderError('%s: %s has size %s but %d initializers (the rest would be '
-                              'null pointers)' % (where, m.group('name'), size, count))
-
-    def _add(self, table, name, value, section, line, where):
-        if any(name in t for t in (self.strings, self.lists, self.numbers, self.pairs)):
-            raise HeaderError('%s: %s declared twice' % (where, name))
-        table[name] = (value, section, line)
+    def __init__(self, registry):
+        self.registry = registry
 
     def of(self, section):
-        """{kX: value} of the string constants of one section."""
-        return {k: v for k, (v, s, _) in self.strings.items() if s == section}
+        """{key: name} of one section (nodes, topics, services, frames, params)."""
+        return dict(self.registry.sections[section].items())
 
     def const(self, section, value):
-        """'kX = "value"' of the constant of that section with this value (or '-')."""
+        """'names.yaml <section>.<key> = "name"' of the entry with this name (or '-')."""
         for k, v in sorted(self.of(section).items()):
             if v == value or v.lstrip('/') == value.lstrip('/'):
-                return 'names.h %s = "%s"' % (k, v)
+                return 'names.yaml %s.%s = "%s"' % (section, k, v)
         return '-'
 
-    def list(self, name):
-        return list(self.lists[name][0])
+    def list(self, key):
+        """The names (or strings) of lists.<key>."""
+        return list(self.registry.names_of(key))
 
     @property
     def nodes(self):
@@ -291,7 +120,7 @@ class Names(object):
 
     @property
     def topics(self):
-        """Topics without the leading '/' (names.h's are relative, but for /clock)."""
+        """Topics without the leading '/' (the registry's are relative, but for /clock)."""
         return {v.lstrip('/') for v in self.of('topics').values()}
 
     @property
@@ -304,23 +133,24 @@ class Names(object):
 
     @property
     def namespaces(self):
-        return set(self.list('kPlantNamespaces')) | set(self.list('kOnboardNamespaces'))
+        return set(self.list('plant_namespaces')) | set(self.list('onboard_namespaces'))
 
     def frame(self, name):
         frames = self.of('frames')
         if name in frames.values():
             return True
-        return any(k.endswith('Prefix') and re.fullmatch(re.escape(v) + r'\d+', name)
+        return any(k.endswith('_prefix') and re.fullmatch(re.escape(v) + r'\d+', name)
                    for k, v in frames.items())
 
-    def s(self, name):
-        return self.strings[name][0]
+    def s(self, dotted):
+        """The name of 'section.key', e.g. s('nodes.truth_dynamics')."""
+        section, key = dotted.split('.')
+        return self.registry.sections[section][key]
 
 
 @functools.lru_cache(maxsize=None)
 def names():
-    with open(NAMES_H) as f:
-        return Names(f.read())
+    return Names(registry.Registry.load(REGISTRY))
 
 
 @functools.lru_cache(maxsize=None)
@@ -489,7 +319,7 @@ class Node(object):
         self.params = {}
 
     def kind(self):
-        """(kind, names.h node it runs or None, nodelet manager it loads into or None)."""
+        """(kind, registry node it runs or None, nodelet manager it loads into or None)."""
         words = self.args.split()
         if self.test_name is not None:
             return 'test', None, None
@@ -529,7 +359,7 @@ class Graph(object):
         self.files = set()
 
     def graph_nodes(self):
-        """[(names.h node, how, Node)] of the graph nodes this launch starts or hosts."""
+        """[(registry node, how, Node)] of the graph nodes this launch starts or hosts."""
         out = []
         for n in self.nodes:
             kind, node, _ = n.kind()
@@ -793,7 +623,7 @@ NODE_NAME_EXCEPTIONS = {
         'a fresh estimator re-estimating a bag next to the recorded /estimator; its inputs come '
         'from /player (adcs/trusted_publisher)',
 }
-# Remap targets that are new topics, not names.h ones.
+# Remap targets that are new topics, not registry ones.
 REMAP_TARGETS = {
     'replay/attitude': 'replay.launch: the re-estimated attitude, next to the recorded '
                        'fsw/attitude (README "Replay", test_replay.py)',
@@ -816,7 +646,7 @@ def check_node_names(graph, n):
                 w, node.args.split()[1]))
         if exe is not None:
             if exe not in n.nodes:
-                problems.append('%s: %s/%s runs "%s", no node of names.h (nodes: %s)' % (
+                problems.append('%s: %s/%s runs "%s", no node of the registry (nodes: %s)' % (
                     w, node.pkg, node.type if kind == 'process' else node.args, exe,
                     sorted(n.nodes)))
             elif node.name != exe and (rel(node.el.file), node.name) not in NODE_NAME_EXCEPTIONS:
@@ -832,7 +662,7 @@ def check_node_names(graph, n):
                 continue
             for h in hosted.value:
                 if h not in n.nodes:
-                    problems.append('%s: ~nodes entry "%s" is no names.h node (nodes: %s)' % (
+                    problems.append('%s: ~nodes entry "%s" is no registry node (nodes: %s)' % (
                         where(hosted.el), h, sorted(n.nodes)))
     seen = {}
     for node, how, obj in graph.graph_nodes():
@@ -848,10 +678,10 @@ def check_remaps(graph, n):
     known = n.topics | n.services
     for frm, to, el in graph.remaps:
         if frm.lstrip('/') not in known:
-            problems.append('%s: remap from "%s": not a names.h topic or service' % (where(el),
+            problems.append('%s: remap from "%s": not a registry topic or service' % (where(el),
                                                                                      frm))
         if to.lstrip('/') not in known and to.lstrip('/') not in REMAP_TARGETS:
-            problems.append('%s: remap to "%s": not a names.h topic or service (nor one of the '
+            problems.append('%s: remap to "%s": not a registry topic or service (nor one of the '
                             'listed new topics %s)' % (where(el), to, sorted(REMAP_TARGETS)))
     return problems
 
@@ -872,7 +702,7 @@ def check_topic_tokens(root, n):
                     continue
                 if token.lstrip('/') in known or config_has(token.strip('/').split('/')):
                     continue
-                problems.append('%s %s: "%s" looks like a topic of the graph but is no names.h '
+                problems.append('%s %s: "%s" looks like a topic of the graph but is no registry '
                                 'topic, service or parameter' % (where(el), attr, token))
     return problems
 
@@ -893,27 +723,27 @@ def check_params(graph, n):
             continue
         if parts[0] == 'adcs':
             if full not in n.params:
-                problems.append('%s: %s is not a names.h parameter (%s)' % (
+                problems.append('%s: %s is not a registry parameter (%s)' % (
                     w, full, ', '.join('%s = "%s"' % kv for kv in sorted(n.of('params').items()))))
         elif parts[0] in n.namespaces:
             if not config_has(parts):
-                problems.append('%s: %s: config/%s.yaml has no such key (a names.h '
+                problems.append('%s: %s: config/%s.yaml has no such key (a registry '
                                 'configuration namespace; a typo is read by no node)' % (
                                     w, full, parts[0]))
         elif parts[0] in ('plant', 'onboard'):
-            side = n.list('kPlantNamespaces' if parts[0] == 'plant' else 'kOnboardNamespaces')
+            side = n.list('plant_namespaces' if parts[0] == 'plant' else 'onboard_namespaces')
             if len(parts) < 2 or parts[1] not in side or not config_has(parts[1:]):
                 problems.append('%s: %s: not a key of the %s side\'s namespaces %s' % (
                     w, full, parts[0], side))
         elif parts[0] not in n.nodes:
-            problems.append('%s: %s: its namespace "%s" is no names.h configuration namespace, '
+            problems.append('%s: %s: its namespace "%s" is no registry configuration namespace, '
                             'node or parameter' % (w, full, parts[0]))
-    for const, check in (('kConfigDirParam', 'dir'), ('kManagerParam', 'manager'),
-                         ('kTrustedPublisherParam', 'publisher')):
+    for const, check in (('params.config_dir', 'dir'), ('params.manager', 'manager'),
+                         ('params.trusted_publisher', 'publisher')):
         full = '/' + n.s(const).lstrip('/')
         p = graph.params.get(full)
         if check == 'manager' and hosts and p is None:
-            problems.append('%s: the graph runs in %s but %s (names.h %s) is not set' % (
+            problems.append('%s: the graph runs in %s but %s (names.yaml %s) is not set' % (
                 graph.label, sorted(hosts), full, const))
         if p is None:
             continue
@@ -922,11 +752,11 @@ def check_params(graph, n):
             problems.append('%s: %s = "%s", but the configuration is loaded from %s' % (
                 w, full, value, sorted(config_dirs)))
         if check == 'manager' and ns_join('/', value) not in (hosts or managers):
-            problems.append('%s: %s = "%s" (names.h %s) is not the process hosting the graph '
+            problems.append('%s: %s = "%s" (names.yaml %s) is not the process hosting the graph '
                             'in this launch (%s)' % (w, full, value, const, sorted(hosts) or
                                                      'none: standalone processes'))
         if check == 'publisher' and value != '*' and ns_join('/', value) not in node_names:
-            problems.append('%s: %s = "%s" (names.h %s) is no node of this launch' % (
+            problems.append('%s: %s = "%s" (names.yaml %s) is no node of this launch' % (
                 w, full, value, const))
     for node in graph.nodes:
         kind, _, manager = node.kind()
@@ -955,7 +785,7 @@ def ready_names(path):
 
 
 def check_required_nodes(graph, n):
-    truth_node = n.s('kTruthDynamics')
+    truth_node = n.s('nodes.truth_dynamics')
     started = graph.started()
     if truth_node not in started:
         return []
@@ -968,15 +798,15 @@ def check_required_nodes(graph, n):
     full = '/%s/%s' % (truth_node, REQUIRED_NODES_PARAM)
     p = graph.params.get(full)
     if p is None:
-        return ['%s: %s is not set (the truth would wait for names.h kRequiredNodes, fine, but '
+        return ['%s: %s is not set (the truth would wait for names.yaml lists.required_nodes, fine, but '
                 'the launch files always set it)' % (graph.label, full)]
     w, value = p.where(), p.value
     if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
         return ['%s: %s = %r is not a list of node names' % (w, full, value)]
-    problems, required = [], n.list('kRequiredNodes')
+    problems, required = [], n.list('required_nodes')
     at = '%s (evaluated for %s)' % (w, graph.label)
     if value[:len(required)] != required:
-        problems.append('%s: %s = %s does not start with names.h kRequiredNodes = %s' % (
+        problems.append('%s: %s = %s does not start with names.yaml lists.required_nodes = %s' % (
             at, full, value, required))
     if len(set(value)) != len(value):
         problems.append('%s: %s = %s repeats a node' % (at, full, value))
@@ -1018,16 +848,16 @@ def check_config_namespaces(graph, n):
                 problems.append('%s: namespace %s loaded twice (also %s)' % (where(el), k,
                                                                              loaded[k]))
             loaded[k] = where(el)
-    sides = {'kPlantNamespaces': n.list('kPlantNamespaces'),
-             'kOnboardNamespaces': n.list('kOnboardNamespaces')}
+    sides = {'lists.plant_namespaces': n.list('plant_namespaces'),
+             'lists.onboard_namespaces': n.list('onboard_namespaces')}
     for const, side in sorted(sides.items()):
         for ns in side:
             if ns not in loaded:
-                problems.append('%s: names.h %s lists "%s", which no configuration file of %s '
+                problems.append('%s: names.yaml %s lists "%s", which no configuration file of %s '
                                 'loads' % (graph.label, const, ns, rel(CONFIG_DIR)))
     for ns in sorted(set(loaded) - n.namespaces):
-        problems.append('%s: namespace "%s" is loaded but in neither names.h kPlantNamespaces '
-                        'nor kOnboardNamespaces: no node reads it' % (loaded[ns], ns))
+        problems.append('%s: namespace "%s" is loaded but in neither names.yaml lists.plant_namespaces '
+                        'nor lists.onboard_namespaces: no node reads it' % (loaded[ns], ns))
     last_config = max((graph.loads.index(x) for x in config_loads), default=-1)
     for i, (ns, f, el) in enumerate(graph.loads):
         if os.path.dirname(f) != CONFIG_DIR and i < last_config:
@@ -1053,7 +883,7 @@ def check_rviz_frames(graph, n):
                 frames += [(d['Name'], k) for k in d.get('Frames', {}) if k != 'All Enabled']
         for display, frame in frames:
             if not n.frame(frame):
-                problems.append('%s: %s (loaded by %s), %s: frame "%s" is no names.h frame' % (
+                problems.append('%s: %s (loaded by %s), %s: frame "%s" is no registry frame' % (
                     rel(path), display, where(node.el), display, frame))
     return problems
 
@@ -1071,6 +901,178 @@ def all_problems(graph, n, roots=()):
 
 
 # ---------------------------------------------------------------------------------------------
+# Name literals in the code: the registry is their one source
+
+# What is scanned: C++ (src/, include/, test/: .cpp, .h) and Python (src/, test/: .py, and the
+# Python scripts of scripts/). A string literal is a name literal when its whole text is
+#   - a topic, service or parameter of the registry, with or without the leading '/';
+#   - a node or frame name of the registry, or a frame prefix followed by a digit (jet_1),
+#     unless it is also a key of config/*.yaml (at any depth) or a configuration namespace,
+#     which the configuration code spells as such ("gyro" of sensors/gyro, "estimator");
+#   - in Python, a mode name of the registry (adcs_names.mode / MODES, or the message's
+#     MODE_* constants, say it).
+# Not scanned: the registry and its generator (src/adcs_names/), this test (its self-tests spell
+# names on purpose), the ROS-free core and the headless tools (src/core, src/tools: no graph,
+# their "allocator", "jet_", "sun" are report and column labels), the launch, .test and rviz files (the launch checks above hold them to the
+# registry), documents and messages. A literal that only contains a name (a config key such as
+# "sensors/gyro/arw_deg_sqrt_h", a message such as "sim/state is late") is not a name literal.
+SCANNED_DIRS = ('src', 'include', 'test', 'scripts')
+NOT_SCANNED = ('src/adcs_names/', 'test/python/test_names.py', 'src/core/',
+               'include/cubesat_adcs/core/', 'src/tools/')
+# Files that still spell registry names as literals, each with the reason it may for now; the
+# test fails once a file no longer needs its entry, so the table only shrinks.
+LITERAL_EXCEPTIONS = {
+    'scripts/adcs_launch': 'not converted yet (issue 24)',
+    'scripts/results_numbers': 'not converted yet (issue 24)',
+    'src/adcs_analysis/analysis.py': 'another helper rewrites it (issue 24)',
+    'src/adcs_analysis/bagio.py': 'not converted yet (issue 24)',
+    'src/adcs_analysis/figures.py': 'not converted yet (issue 24)',
+    'src/adcs_analysis/metrics.py': 'another helper rewrites it (issue 24)',
+    'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
+    'src/adcs_campaign/report.py': 'not converted yet (issue 24)',
+    'src/adcs_campaign/requirements.py': 'not converted yet (issue 24)',
+    'test/integration/graph_harness.py': 'not converted yet (issue 24)',
+    'test/integration/test_bad_params.py': 'not converted yet (issue 24)',
+    'test/integration/test_dead_nodes.py': 'not converted yet (issue 24)',
+    'test/integration/test_faults_graph.py': 'not converted yet (issue 24)',
+    'test/integration/test_fuzz.py': 'not converted yet (issue 24)',
+    'test/integration/test_graph_matches_sim.cpp': 'not converted yet (issue 24)',
+    'test/integration/test_interfaces.py': 'not converted yet (issue 24)',
+    'test/integration/test_lossless_recording.py': 'not converted yet (issue 24)',
+    'test/integration/test_record_and_analyze.py': 'not converted yet (issue 24)',
+    'test/integration/test_replay.py': 'not converted yet (issue 24)',
+    'test/integration/test_stray_publisher.py': 'not converted yet (issue 24)',
+    'test/python/test_analyze_bag.py': 'not converted yet (issue 24)',
+    'test/python/test_campaign_faults.py': 'not converted yet (issue 24)',
+    'test/python/test_metrics.py': 'not converted yet (issue 24)',
+    'test/unit/test_lockstep.cpp': 'not converted yet (issue 24)',
+    'test/unit/test_msg_conversions.cpp': 'not converted yet (issue 24)',
+}
+
+
+def scanned_files():
+    out = []
+    for top in SCANNED_DIRS:
+        for dirpath, dirnames, filenames in os.walk(os.path.join(ROOT, top)):
+            dirnames[:] = sorted(d for d in dirnames if d != '__pycache__')
+            for f in sorted(filenames):
+                path = os.path.join(dirpath, f)
+                r = rel(path)
+                if r.startswith(NOT_SCANNED):
+                    continue
+                if f.endswith(('.cpp', '.h')):
+                    out.append((path, 'cpp'))
+                elif f.endswith('.py') or (top == 'scripts' and _is_python_script(path)):
+                    out.append((path, 'py'))
+    return out
+
+
+def _is_python_script(path):
+    with open(path, 'rb') as f:
+        return re.match(rb'#!.*python', f.readline()) is not None
+
+
+def cpp_literals(text):
+    """[(line, text)] of the string literals of C++ source (comments and char literals
+    skipped; raw strings R"d(...)d" read as written; escapes kept as written)."""
+    out, i, n = [], 0, len(text)
+    while i < n:
+        if text.startswith('//', i):
+            i = text.find('\n', i)
+            i = n if i < 0 else i
+        elif text.startswith('/*', i):
+            j = text.find('*/', i + 2)
+            i = n if j < 0 else j + 2
+        elif text[i] == 'R' and text.startswith('"', i + 1) and not text[i - 1:i].isalnum():
+            m = re.compile(r'R"([^(\s]*)\(').match(text, i)
+            end = text.find(')%s"' % m.group(1), m.end())
+            out.append((text.count('\n', 0, i) + 1, text[m.end():end]))
+            i = end + len(m.group(1)) + 2
+        elif text[i] in '"\'':
+            j = i + 1
+            while j < n and text[j] != text[i]:
+                j += 2 if text[j] == '\\' else 1
+            if text[i] == '"':
+                out.append((text.count('\n', 0, i) + 1, text[i + 1:j]))
+            i = j + 1
+        else:
+            i += 1
+    return out
+
+
+def py_literals(text):
+    """[(line, text)] of the string literals of Python source (f-strings: their text)."""
+    out = []
+    for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+        if tok.type != tokenize.STRING:
+            continue
+        try:
+            value = ast.literal_eval(tok.string)
+        except ValueError:  # an f-string: its text between the quotes
+            value = re.sub(r'^[A-Za-z]*("""|\'\'\'|"|\')(.*)\1$', r'\2', tok.string, flags=re.S)
+        if isinstance(value, str):
+            out.append((tok.start[0], value))
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def config_keys():
+    keys = set()
+
+    def walk(tree):
+        if isinstance(tree, dict):
+            for k, v in tree.items():
+                keys.add(str(k))
+                walk(v)
+        elif isinstance(tree, list):
+            for v in tree:
+                walk(v)
+    walk(nominal_config())
+    return keys
+
+
+def name_literal_kind(value, n, language):
+    """What registry name the literal's whole text is ('topics.gyro', ...), or None."""
+    reg = n.registry
+    for section in ('topics', 'services', 'params'):
+        for key, name in reg.sections[section].items():
+            if value.lstrip('/') == name.lstrip('/') and value:
+                return '%s.%s' % (section, key)
+    if value in config_keys() or value in n.namespaces:
+        return None
+    for section in ('nodes', 'frames'):
+        for key, name in reg.sections[section].items():
+            if value == name or (key.endswith('_prefix') and re.fullmatch(
+                    re.escape(name) + r'\d+', value)):
+                return '%s.%s' % (section, key)
+    if language == 'py' and value in reg.MODES:
+        return 'modes.%s' % value
+    return None
+
+
+def name_literals(n, files=None):
+    """['file:line: "text" is names.yaml <section>.<key>'] of every name literal found."""
+    problems = []
+    for path, language in files or scanned_files():
+        with open(path, encoding='utf-8') as f:
+            text = f.read()
+        for line, value in (cpp_literals if language == 'cpp' else py_literals)(text):
+            kind = name_literal_kind(value, n, language)
+            if kind:
+                problems.append('%s:%d: "%s" is names.yaml %s: use the registry (%s)' % (
+                    rel(path), line, value, kind, 'adcs::names' if language == 'cpp'
+                    else 'adcs_names'))
+    return problems
+
+
+def msg_constants(path, prefix):
+    """{NAME: value} of a .msg file's integer constants NAME = value with the prefix."""
+    with open(path) as f:
+        return {m.group(1)[len(prefix):]: int(m.group(2)) for m in re.finditer(
+            r'^\s*u?int\d+\s+(%s\w+)\s*=\s*(\d+)' % prefix, f.read(), re.M)}
+
+
+# ---------------------------------------------------------------------------------------------
 # Tests
 
 class ProblemsMixin(object):
@@ -1078,10 +1080,28 @@ class ProblemsMixin(object):
         problems = list(dict.fromkeys(problems))  # the same element seen by several layouts
         if problems:
             self.fail('%d mismatch(es) between the launch files and %s:\n  %s' % (
-                len(problems), rel(NAMES_H), '\n  '.join(problems)))
+                len(problems), rel(REGISTRY), '\n  '.join(problems)))
 
 
-class HeaderTest(unittest.TestCase):
+GOOD_REGISTRY = """
+nodes: {a: a, b: b}
+topics: {t: sim/t}
+services: {s: sim/s}
+frames: {f: f, p_prefix: p_}
+params: {c: /adcs/c}
+lists:
+  required_nodes: {nodes: [b]}
+  tick_nodes: {doc: the tick, nodes: [a, b]}
+  topic_publishers: {topic_nodes: [[t, a]]}
+  event_topic_publishers: {topic_nodes: [[t, b]]}
+  plant_namespaces: {strings: [x]}
+  onboard_namespaces: {strings: [x, y]}
+numbers: {tick_queue: {value: 10}}
+modes: {ONE: 1, ZERO: 0}
+"""
+
+
+class RegistryTest(unittest.TestCase):
     def test_plausible_counts(self):
         n = names()
         self.assertGreaterEqual(len(n.of('nodes')), 8, n.of('nodes'))
@@ -1089,59 +1109,108 @@ class HeaderTest(unittest.TestCase):
         self.assertGreaterEqual(len(n.of('services')), 3, n.of('services'))
         self.assertGreaterEqual(len(n.of('frames')), 7, n.of('frames'))
         self.assertGreaterEqual(len(n.of('params')), 3, n.of('params'))
-        self.assertGreaterEqual(len(n.list('kRequiredNodes')), 5)
-        self.assertGreaterEqual(len(n.list('kPlantNamespaces')), 5)
-        self.assertGreaterEqual(len(n.list('kOnboardNamespaces')), 5)
+        self.assertGreaterEqual(len(n.list('required_nodes')), 5)
+        self.assertGreaterEqual(len(n.list('plant_namespaces')), 5)
+        self.assertGreaterEqual(len(n.list('onboard_namespaces')), 5)
+        self.assertGreaterEqual(len(n.registry.MODES), 7)
 
     def test_lists_refer_to_declared_names(self):
         n = names()
-        self.assertLessEqual(set(n.list('kRequiredNodes')), n.nodes)
-        self.assertNotIn(n.s('kTruthDynamics'), n.list('kRequiredNodes'))  # it is the waiter
-        for k in ('kRequiredNodes', 'kPlantNamespaces', 'kOnboardNamespaces'):
+        self.assertLessEqual(set(n.list('required_nodes')), n.nodes)
+        self.assertNotIn(n.s('nodes.truth_dynamics'), n.list('required_nodes'))  # the waiter
+        for k in ('required_nodes', 'plant_namespaces', 'onboard_namespaces'):
             self.assertEqual(len(set(n.list(k))), len(n.list(k)), k)
-        self.assertEqual(n.list('kTickNodes'), [n.s('kTruthDynamics')] + n.list('kRequiredNodes'))
-        publishers = n.pairs['kTopicPublishers'][0]
+        self.assertEqual(n.list('tick_nodes'),
+                         [n.s('nodes.truth_dynamics')] + n.list('required_nodes'))
+        publishers = n.list('topic_publishers')
         topics = [t for t, _ in publishers]
         self.assertEqual(len(set(topics)), len(topics), topics)
-        for topic, node in publishers:
+        for topic, node in publishers + n.list('event_topic_publishers'):
             self.assertIn(topic.lstrip('/'), n.topics, topic)
             self.assertIn(node, n.nodes, topic)
-        for k, (v, section, line) in n.strings.items():
-            self.assertRegex(v, r'^/?[a-z_]+(/[a-z_]+)*$' if section != 'frames' else
-                             r'^[a-z_]+$', '%s:%d %s' % (rel(NAMES_H), line, k))
+        for name, where in n.registry.all_names().items():
+            section = where[0][0]
+            self.assertRegex(name, r'^/?[a-z_]+(/[a-z_]+)*$' if section != 'frames' else
+                             r'^[a-z_]+$', '%s %s' % (rel(REGISTRY), where))
 
-    def test_parser_refuses_what_it_cannot_read(self):
-        good = '// ---- nodes\nconstexpr const char* kA = "a";\n'
-        self.assertEqual(Names(good, 'x.h', require=False).s('kA'), 'a')
-        for bad, why in (
-                (good + 'inline constexpr const char* kB = kA;\n', 'cannot parse'),
-                (good + 'inline constexpr std::array<const char*, 3> kL = {kA, "b"};\n',
-                 'size 3 but 2'),
-                (good + 'inline constexpr std::array<const char*, 1> kL = {kZ};\n', 'refers to'),
-                (good + 'inline constexpr std::array<std::pair<const char*, const char*>, 1> '
-                 'kP = {{{kA, kA, kA}}};\n', 'a pair of 3'),
-                (good + 'inline constexpr std::array<std::pair<const char*, const char*>, 2> '
-                 'kP = {{{kA, kA}}};\n', 'size 2 but 1'),
-                (good + 'inline const std::string kS = "s";\n', 'supported constexpr form'),
-                ('constexpr const char* kA = "a";\n', 'before any'),
-                ('// ---- widgets\nconstexpr const char* kA = "a";\n', 'unknown section')):
-            with self.assertRaisesRegex(HeaderError, why, msg=bad):
-                Names(bad, 'x.h', require=False)
-        with self.assertRaisesRegex(HeaderError, 'no kRequiredNodes'):
-            Names(good, 'x.h')
+    def test_modes_are_the_message_constants(self):
+        # msg/ModeStatus.msg MODE_<name> = <number>; the C++ side static_asserts the same
+        # (src/bridge/msg_conversions.cpp) when it builds.
+        constants = msg_constants(os.path.join(ROOT, 'msg', 'ModeStatus.msg'), 'MODE_')
+        self.assertGreaterEqual(len(constants), 7, constants)
+        self.assertEqual(dict(names().registry.mode.numbers), constants)
 
-    def test_parser_reads_comments_and_line_breaks(self):
-        text = ('// ---- nodes\n/* "k" */ inline constexpr const char* kA = "a"; // kZ = "z"\n'
-                'inline constexpr std::array<const char*, 2> kL = {\n  kA,  // first\n  "b"};\n'
-                '// ---- topics\ninline constexpr char kT[] = "sim/" "state";\n'
-                'inline constexpr unsigned kQ = 10u;\n')
-        n = Names(text, 'x.h', require=False)
-        self.assertEqual((n.s('kA'), n.list('kL'), n.s('kT')), ('a', ['a', 'b'], 'sim/state'))
-        self.assertEqual((n.strings['kT'][1:], n.numbers['kQ']), (('topics', 7), '10u'))
-        pairs = ('// ---- topics\ninline constexpr std::array<std::pair<const char*, const char*>, '
-                 '2> kP = {{\n  {"a", "b"},  // one\n  {"c", "d"},\n}};\n')
-        self.assertEqual(Names(pairs, 'x.h', require=False).pairs['kP'][0],
-                         [('a', 'b'), ('c', 'd')])
+    def test_registry_refuses_what_it_cannot_read(self):
+        good = registry.Registry.from_text(GOOD_REGISTRY, 'x.yaml')
+        self.assertEqual((good.node.A, good.topic['t'], good.TOPIC_PUBLISHERS, good.MODES),
+                         ('a', 'sim/t', (('sim/t', 'a'),), ('ZERO', 'ONE')))
+        for old, new, why in (
+                ('nodes: {a: a, b: b}', 'nodes: {a: a, b: b}\nwidgets: {w: w}',
+                 'unknown section "widgets"'),
+                ('nodes: [b]}', 'nodes: [z]}', r'lists.required_nodes: entry .z. is no key'),
+                ('[[t, a]]', '[[t, a, a]]', r'lists.topic_publishers: .* pair'),
+                ('[[t, a]]', '[[u, a]]', r'lists.topic_publishers: .* pair'),
+                ('{a: a, b: b}', '{a: a, b: a}', r'nodes.b: "a" is also nodes.a'),
+                ('{t: sim/t}', '{t: Sim/T}', r'topics.t: "Sim/T" is not a name'),
+                ('{c: /adcs/c}', '{c: {name: /adcs/c, dok: x}}', r'params.c: an entry is'),
+                ('  event_topic_publishers: {topic_nodes: [[t, b]]}\n', '',
+                 'lists.event_topic_publishers is missing'),
+                ('{strings: [x, y]}', '{strings: [x, x]}', 'lists.onboard_namespaces: .*repeats'),
+                ('{nodes: [b]}', '{nodes: [b], strings: [x]}', 'lists.required_nodes: a list'),
+                ('{value: 10}', '{value: -1}', 'numbers.tick_queue'),
+                ('ONE: 1', 'ONE: 2', r'modes: the numbers are not 0 \.\. 1'),
+                ('ONE: 1', 'one: 1', 'modes.one: a mode is UPPER_CASE')):
+            self.assertIn(old, GOOD_REGISTRY)
+            with self.assertRaisesRegex(registry.RegistryError, '^x.yaml: .*' + why, msg=new):
+                registry.Registry.from_text(GOOD_REGISTRY.replace(old, new), 'x.yaml')
+
+    def test_generated_header_declares_every_cpp_use(self):
+        # Every adcs::names constant the C++ code uses is one the generator declares, and each
+        # registry name is declared once (a stale rename would only fail the build).
+        header = cpp_header.header(names().registry, 'names.yaml')
+        declared = set()
+        scope = []
+        for line in header.splitlines():
+            m = re.match(r'namespace (\w+) \{', line)
+            if m and m.group(1) != 'adcs::names':
+                scope.append(m.group(1))
+            elif line.startswith('}  // namespace') and scope:
+                scope.pop()
+            m = re.match(r'inline constexpr .* (k\w+) = ', line)
+            if m:
+                declared.add('::'.join(scope + [m.group(1)]))
+        for name, where in names().registry.all_names().items():
+            self.assertEqual(header.count('= "%s";' % name), len(where), name)
+        used = set()
+        for path, language in scanned_files():
+            if language == 'cpp':
+                with open(path) as f:
+                    used |= set(re.findall(r'\bnames::((?:\w+::)?k\w+)', f.read()))
+        self.assertGreaterEqual(len(used), 40)
+        self.assertEqual(sorted(used - declared), [])
+
+    def test_no_name_literals_outside_the_registry(self):
+        problems = name_literals(names())
+        excepted = [p for p in problems if p.split(':')[0] in LITERAL_EXCEPTIONS]
+        self.assertEqual([p for p in problems if p not in excepted], [],
+                         'name literals outside the registry (rule: SCANNED_DIRS above)')
+        self.assertEqual(sorted(set(LITERAL_EXCEPTIONS) - {p.split(':')[0] for p in excepted}),
+                         [], 'an exception no longer needed: remove it')
+
+    def test_name_literals_are_found(self):
+        n = names()
+        cpp = ('// "sim/state" in a comment\nconst char* a = "/sim/state"; char c = \'"\';\n'
+               'auto b = R"x(body)x"; f("sensors/gyro/arw_deg_sqrt_h", "gyro", "jet_7");\n')
+        self.assertEqual([(line, v, name_literal_kind(v, n, 'cpp')) for line, v in
+                          cpp_literals(cpp) if name_literal_kind(v, n, 'cpp')],
+                         [(2, '/sim/state', 'topics.truth_state'), (3, 'body', 'frames.body'),
+                          (3, 'jet_7', 'frames.jet_prefix')])
+        py = ('x = {"fsw/set_mode": 1, \'SAFE\': f"{a}body"}  # "eci"\ny = """lvlh"""\n')
+        self.assertEqual([(line, v, name_literal_kind(v, n, 'py')) for line, v in
+                          py_literals(py) if name_literal_kind(v, n, 'py')],
+                         [(1, 'fsw/set_mode', 'services.set_mode'), (1, 'SAFE', 'modes.SAFE'),
+                          (2, 'lvlh', 'frames.lvlh')])
+        self.assertGreaterEqual(len(scanned_files()), 100)
 
 
 class LaunchModelTest(unittest.TestCase):
@@ -1194,31 +1263,31 @@ class NamesInLaunchFilesTest(ProblemsMixin, unittest.TestCase):
         self.assertNoProblems(sum((check_params(g, names()) for g in graphs()), []))
 
     def test_required_nodes_param(self):
-        graph_launches = [g for g in graphs() if names().s('kTruthDynamics') in g.started()]
+        graph_launches = [g for g in graphs() if names().s('nodes.truth_dynamics') in g.started()]
         self.assertGreaterEqual(len(graph_launches), 15)
         self.assertNoProblems(sum((check_required_nodes(g, names()) for g in graph_launches), []))
 
     def test_required_nodes_equal_header_list(self):
         n = names()
-        required = n.list('kRequiredNodes')
+        required = n.list('required_nodes')
         for layout, _ in MISSION_LAYOUTS:
             for monitor, record, extra in (
-                    ('false', 'false', []), ('true', 'false', [n.s('kMissionMonitor')]),
-                    ('true', 'true', [n.s('kMissionMonitor'), n.s('kMissionRecorder')])):
+                    ('false', 'false', []), ('true', 'false', [n.s('nodes.mission_monitor')]),
+                    ('true', 'true', [n.s('nodes.mission_monitor'), n.s('nodes.mission_recorder')])):
                 label, args = mission_args(layout, monitor, record)
                 g = evaluate(label, [(launch_path('mission.launch'), args)])
-                p = g.params['/%s/%s' % (n.s('kTruthDynamics'), REQUIRED_NODES_PARAM)]
-                self.assertEqual(p.value, required + extra, '%s: %s vs names.h kRequiredNodes'
+                p = g.params['/%s/%s' % (n.s('nodes.truth_dynamics'), REQUIRED_NODES_PARAM)]
+                self.assertEqual(p.value, required + extra, '%s: %s vs names.yaml lists.required_nodes'
                                  % (label, where(p.el)))
 
     def test_every_layout_starts_the_required_nodes(self):
         n = names()
-        wanted = set(n.list('kRequiredNodes')) | {n.s('kTruthDynamics')}
+        wanted = set(n.list('required_nodes')) | {n.s('nodes.truth_dynamics')}
         problems = []
         for g in graphs():
             if g.label.startswith('mission.launch') or g.label.startswith('hardware'):
                 for node in sorted(wanted - g.started()):
-                    problems.append('%s: does not start %s (names.h kRequiredNodes)' % (
+                    problems.append('%s: does not start %s (names.yaml lists.required_nodes)' % (
                         g.label, n.const('nodes', node)))
         layouts = {g.label.split()[1] for g in graphs() if g.label.startswith('mission.launch')}
         self.assertEqual(layouts, {name for name, _ in MISSION_LAYOUTS})
@@ -1291,14 +1360,14 @@ class SelfTest(unittest.TestCase):
         for expected in (
                 # node name (from an arg) and the constant it should be
                 r'selftest.launch:8 <node name="\$\(arg who\)">: runs the gyro node under the '
-                r'name "gyro_sensor"; names.h kGyro = "gyro"',
+                r'name "gyro_sensor"; names.yaml nodes.gyro = "gyro"',
                 r':13 <node name="alocator">: runs the allocator node under the name "alocator";'
-                r' names.h kAllocator = "allocator"',
-                r':10 <remap from="fsw/atitude">: remap from "fsw/atitude": not a names.h topic',
-                r':3 <param name="adcs/manger">: /adcs/manger is not a names.h parameter',
+                r' names.yaml nodes.allocator = "allocator"',
+                r':10 <remap from="fsw/atitude">: remap from "fsw/atitude": not a registry topic',
+                r':3 <param name="adcs/manger">: /adcs/manger is not a registry parameter',
                 r':4 <param name="mission/durration_s">: .*no such key',
                 r'lists "star_traker", but no node of this launch announces it',
-                r'lacks "star_tracker"|does not start with names.h kRequiredNodes',
+                r'lacks "star_tracker"|does not start with names.yaml lists.required_nodes',
                 r'loads into manager "mgr", which this launch .* does not start',
                 r':14 <node name="player"> args: "/sensors/gyr" looks like a topic',
                 r':3 <param name="adcs/manger"> name: "adcs/manger" looks like a topic'):
@@ -1314,7 +1383,7 @@ class SelfTest(unittest.TestCase):
                      'name="adcs_manager" args="manager"/>\n  <node pkg="rosbag"')
         g = evaluate('selftest right', [(SELFTEST, {})], sources={SELFTEST: right})
         self.assertEqual(all_problems(g, names(), [parse_xml(SELFTEST, right)]), [])
-        self.assertEqual(g.started(), {'truth_dynamics'} | set(names().list('kRequiredNodes')))
+        self.assertEqual(g.started(), {'truth_dynamics'} | set(names().list('required_nodes')))
 
 
 if __name__ == '__main__':

@@ -306,6 +306,15 @@ TEST(Conversions, ModeStatusRoundTrip) {
   expectBadField([&] { fromMsg(bad, kClock); }, "header.stamp");
 }
 
+TEST(Conversions, ModeNamesAreTheRegistrys) {
+  // The numbers are tied at compile time (msg_conversions.cpp); the names the core spells
+  // (modeName, mode_name of fsw/mode) are those of the registry, names.yaml "modes".
+  ASSERT_EQ(names::mode::kNames.size(), static_cast<std::size_t>(kModeCount));
+  for (int i = 0; i < kModeCount; ++i) {
+    EXPECT_STREQ(modeName(static_cast<Mode>(i)), names::mode::kNames[i]) << "mode " << i;
+  }
+}
+
 TEST(Conversions, GetStatusDescribesTheModeStage) {
   ModeStage stage(loadOnboardConfig(loadConfigDirectory(ADCS_CONFIG_DIR)),
                   ActuatorConfig::kWheelsAndJets);
@@ -357,18 +366,18 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   EXPECT_EQ(full.size(), 16u);
   for (const auto& [name, rate] : full) EXPECT_EQ(rate, RecordRate::kEvery) << name;
   const std::map<std::string, RecordRate> expected_minimal = {
-      {names::kTruthState, RecordRate::kEvery},
-      {names::kAppliedCommand, RecordRate::kEvery},
-      {names::kMode, RecordRate::kEvery},
-      {names::kMissionStatus, RecordRate::kEvery}};
+      {names::topic::kTruthState, RecordRate::kEvery},
+      {names::topic::kAppliedCommand, RecordRate::kEvery},
+      {names::topic::kMode, RecordRate::kEvery},
+      {names::topic::kMissionStatus, RecordRate::kEvery}};
   EXPECT_EQ(minimal, expected_minimal);
-  EXPECT_EQ(normal.count(names::kClock), 0u);
+  EXPECT_EQ(normal.count(names::topic::kClock), 0u);
   EXPECT_EQ(normal.count("/tf"), 0u);
-  EXPECT_EQ(normal.count(names::kGyroTopic), 0u);
-  EXPECT_EQ(normal.at(names::kAttitude), RecordRate::kOneHertz);
-  EXPECT_EQ(normal.at(names::kDisturbances), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.count(names::topic::kGyro), 0u);
+  EXPECT_EQ(normal.at(names::topic::kAttitude), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at(names::topic::kDisturbances), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at("/diagnostics"), RecordRate::kOnChange);
-  EXPECT_EQ(normal.at(names::kTruthState), RecordRate::kEvery);
+  EXPECT_EQ(normal.at(names::topic::kTruthState), RecordRate::kEvery);
   EXPECT_EQ(normal.at("/tf_static"), RecordRate::kEvery);
 }
 
@@ -396,12 +405,12 @@ TEST(Conversions, FramesFollowTfConventions) {
   ASSERT_EQ(frames.size(), 4u);
   const Mat3 L = A_LN(t.environment.orbit.r_N, t.environment.orbit.v_N);
   const std::vector<std::pair<std::string, Mat3>> expected = {
-      {names::kFrameEcef, A_EN(t.environment.gmst_rad)},
-      {names::kFrameLvlh, L},
-      {names::kFrameSun, A_SN(t.environment.sun_dir_N, L.row(1).transpose())},
-      {names::kFrameBody, t.state.A_BN}};
+      {names::frame::kEcef, A_EN(t.environment.gmst_rad)},
+      {names::frame::kLvlh, L},
+      {names::frame::kSun, A_SN(t.environment.sun_dir_N, L.row(1).transpose())},
+      {names::frame::kBody, t.state.A_BN}};
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    EXPECT_EQ(frames[i].header.frame_id, names::kFrameEci);
+    EXPECT_EQ(frames[i].header.frame_id, names::frame::kEci);
     EXPECT_EQ(frames[i].child_frame_id, expected[i].first);
     EXPECT_EQ(frames[i].header.stamp, kClock.stamp(kTick));
     EXPECT_LT((rotationOf(frames[i]) - expected[i].second.transpose()).norm(), 1e-12)
@@ -415,16 +424,16 @@ TEST(Conversions, FramesFollowTfConventions) {
   const PlantConfig plant = loadPlantConfig(loadConfigDirectory(ADCS_CONFIG_DIR));
   const auto fixed = staticFrameTransforms(plant, kClock.stamp(0));
   ASSERT_EQ(fixed.size(), 9u);
-  EXPECT_EQ(fixed[0].child_frame_id, names::kFrameStarTracker);
+  EXPECT_EQ(fixed[0].child_frame_id, names::frame::kStarTracker);
   EXPECT_LT((rotationOf(fixed[0]) - plant.star_tracker.A_BS).norm(), 1e-12);
   for (std::size_t j = 0; j < 4; ++j) {
     const auto& jet = fixed[1 + 2 * j];
     const auto& wheel = fixed[2 + 2 * j];
-    EXPECT_EQ(jet.header.frame_id, names::kFrameBody);
-    EXPECT_EQ(jet.child_frame_id, names::kFrameJetPrefix + std::to_string(j + 1));
+    EXPECT_EQ(jet.header.frame_id, names::frame::kBody);
+    EXPECT_EQ(jet.child_frame_id, names::frame::kJetPrefix + std::to_string(j + 1));
     EXPECT_LT((rotationOf(jet).col(0) - plant.jets.direction_B[j].normalized()).norm(), 1e-12);
     EXPECT_LT((originOf(jet) - plant.jets.position_B[j]).norm(), 1e-15);
-    EXPECT_EQ(wheel.child_frame_id, names::kFrameWheelPrefix + std::to_string(j + 1));
+    EXPECT_EQ(wheel.child_frame_id, names::frame::kWheelPrefix + std::to_string(j + 1));
     const Vec3 axis = plant.wheels.A_rw.col(static_cast<int>(j)).normalized();
     EXPECT_LT((rotationOf(wheel).col(0) - axis).norm(), 1e-12);
     EXPECT_LT(std::abs(rotationOf(wheel).determinant() - 1.0), 1e-12);
@@ -436,8 +445,8 @@ TEST(Conversions, EstimatedBodyFrameSitsAtTheOnboardPosition) {
   e.A_BN = someRotation();
   const Vec3 r_N(6.9e6, 1.0e5, -2.0e5);
   const auto tf = estimateTransform(e, r_N, kClock.stamp(kTick));
-  EXPECT_EQ(tf.header.frame_id, names::kFrameEci);
-  EXPECT_EQ(tf.child_frame_id, names::kFrameBodyEstimate);
+  EXPECT_EQ(tf.header.frame_id, names::frame::kEci);
+  EXPECT_EQ(tf.child_frame_id, names::frame::kBodyEstimate);
   EXPECT_LT((rotationOf(tf) - e.A_BN.transpose()).norm(), 1e-12);  // as body's (above)
   EXPECT_EQ(originOf(tf), r_N);
 }
