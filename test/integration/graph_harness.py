@@ -17,6 +17,8 @@ from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, ModeStatus, Tor
                               TruthState)
 from cubesat_adcs.srv import InjectFault, InjectFaultRequest, SetMode
 
+import adcs_names as names
+
 EPOCH_UNIX_S = 1727009040.0  # mission/epoch_utc 2024-09-22T12:44:00 UTC
 DT_S = 0.1
 QUEUE = 100000  # rospy queues: nothing may be dropped while the test thread is busy
@@ -45,20 +47,22 @@ class GraphObserver:
         self.modes = []        # ModeStatus in arrival order
         self.diagnostics = []  # (wall time, DiagnosticStatus)
         self.subs = []
+        root = names.absolute  # the recorded topics at the root namespace
         handlers = {
-            "state": ("/sim/state", TruthState, self._state),
-            "attitude": ("/fsw/attitude", AttitudeEstimate, self._attitude),
-            "torque": ("/fsw/torque_command", TorqueCommand, self._torque),
-            "command": ("/actuators/command", ActuatorCommand, self._command),
-            "applied": ("/sim/applied_command", ActuatorCommand, self._applied),
-            "mode": ("/fsw/mode", ModeStatus, self._mode),
-            "diagnostics": ("/diagnostics", DiagnosticArray, self._diagnostics),
+            "state": (root(names.topic.TRUTH_STATE), TruthState, self._state),
+            "attitude": (root(names.topic.ATTITUDE), AttitudeEstimate, self._attitude),
+            "torque": (root(names.topic.TORQUE_COMMAND), TorqueCommand, self._torque),
+            "command": (root(names.topic.ACTUATOR_COMMAND), ActuatorCommand, self._command),
+            "applied": (root(names.topic.APPLIED_COMMAND), ActuatorCommand, self._applied),
+            "mode": (root(names.topic.MODE), ModeStatus, self._mode),
+            "diagnostics": (names.topic.DIAGNOSTICS, DiagnosticArray, self._diagnostics),
         }
         for t in topics:
             topic, cls, cb = handlers[t]
             self.subs.append(rospy.Subscriber(topic, cls, cb, queue_size=QUEUE, tcp_nodelay=True))
         self.name = name
-        self.ready_pub = rospy.Publisher("/adcs/ready", String, queue_size=1, latch=True)
+        self.ready_pub = rospy.Publisher(names.absolute(names.topic.READY), String, queue_size=1,
+                                         latch=True)
 
     # ---- callbacks
     def _tick(self, msg):
@@ -161,15 +165,15 @@ class GraphObserver:
 
 
 def set_mode(mode, timeout_s=30.0):
-    rospy.wait_for_service("/fsw/set_mode", timeout=timeout_s)
-    return rospy.ServiceProxy("/fsw/set_mode", SetMode)(mode)
+    rospy.wait_for_service(names.absolute(names.service.SET_MODE), timeout=timeout_s)
+    return rospy.ServiceProxy(names.absolute(names.service.SET_MODE), SetMode)(mode)
 
 
 def inject(kind, start_s, duration_s=0.0, unit=0, bias_rad_s=(0.0, 0.0, 0.0)):
-    rospy.wait_for_service("/sim/inject_fault", timeout=30.0)
+    rospy.wait_for_service(names.absolute(names.service.INJECT_FAULT), timeout=30.0)
     req = InjectFaultRequest(kind=kind, unit=unit, start=start_s, duration=duration_s)
     req.gyro_bias.x, req.gyro_bias.y, req.gyro_bias.z = bias_rad_s
-    return rospy.ServiceProxy("/sim/inject_fault", InjectFault)(req)
+    return rospy.ServiceProxy(names.absolute(names.service.INJECT_FAULT), InjectFault)(req)
 
 
 def start_pointing(obs, wall_timeout_s=300.0):

@@ -905,7 +905,7 @@ def all_problems(graph, n, roots=()):
 
 # What is scanned: C++ (src/, include/, test/: .cpp, .h) and Python (src/, test/: .py, and the
 # Python scripts of scripts/). A string literal is a name literal when its whole text is
-#   - a topic, service or parameter of the registry, with or without the leading '/';
+#   - a topic, service or parameter of the registry, a relative one also with a leading '/';
 #   - a node or frame name of the registry, or a frame prefix followed by a digit (jet_1),
 #     unless it is also a key of config/*.yaml (at any depth) or a configuration namespace,
 #     which the configuration code spells as such ("gyro" of sensors/gyro, "estimator");
@@ -931,10 +931,8 @@ LITERAL_EXCEPTIONS = {
     'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
     'src/adcs_campaign/report.py': 'not converted yet (issue 24)',
     'src/adcs_campaign/requirements.py': 'not converted yet (issue 24)',
-    'test/integration/graph_harness.py': 'not converted yet (issue 24)',
     'test/integration/test_bad_params.py': 'not converted yet (issue 24)',
     'test/integration/test_dead_nodes.py': 'not converted yet (issue 24)',
-    'test/integration/test_faults_graph.py': 'not converted yet (issue 24)',
     'test/integration/test_fuzz.py': 'not converted yet (issue 24)',
     'test/integration/test_graph_matches_sim.cpp': 'not converted yet (issue 24)',
     'test/integration/test_interfaces.py': 'not converted yet (issue 24)',
@@ -1036,7 +1034,7 @@ def name_literal_kind(value, n, language):
     reg = n.registry
     for section in ('topics', 'services', 'params'):
         for key, name in reg.sections[section].items():
-            if value.lstrip('/') == name.lstrip('/') and value:
+            if value == name or value == '/' + name:  # a relative name, or at the root
                 return '%s.%s' % (section, key)
     if value in config_keys() or value in n.namespaces:
         return None
