@@ -16,6 +16,8 @@ import sys
 
 import numpy as np
 
+import adcs_names as names
+
 from . import faults as faults_mod
 from . import requirements as req_mod
 from . import runner
@@ -235,11 +237,14 @@ def analyse(spec, stored):
     }
 
 
+SAFE = names.MODES[names.mode.SAFE]
+
+
 def ended_unpointed(rows):
     """Runs that ended in SAFE or failed: id, final mode and its reason."""
     return [{'run_id': r['run_id'], 'final_mode': r.get('final_mode'),
              'reason': r.get('final_mode_reason') or r.get('error') or ''}
-            for r in rows if r.get('final_mode') == 'SAFE' or r['status'] != 'OK']
+            for r in rows if r.get('final_mode') == SAFE or r['status'] != 'OK']
 
 
 def false_alarms(rows, confidence):

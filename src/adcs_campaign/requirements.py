@@ -33,12 +33,14 @@ import re
 
 import numpy as np
 
+import adcs_names as names
+
 from .errors import SpecError
 from .faults import KINDS as FAULT_KINDS
 
-MODES = ('DETUMBLE_COARSE', 'DETUMBLE_FINE', 'SLEW', 'SUN_POINTING', 'EARTH_POINTING',
-         'DESATURATION', 'SAFE')
-POINTED_MODES = ('SLEW', 'SUN_POINTING', 'EARTH_POINTING', 'DESATURATION')
+MODES = names.MODES  # in number order (names.yaml modes, msg/ModeStatus.msg MODE_*)
+POINTED_MODES = tuple(names.MODES[m] for m in (names.mode.SLEW, names.mode.SUN_POINTING,
+                                               names.mode.EARTH_POINTING, names.mode.DESATURATION))
 RUN_STATS = ('mean', 'p95', 'max')
 FIXED_METRICS = (
     'duration_s', 'orbit_period_s', 'detumble_time_s', 'rate_after_fine_deg_s',

@@ -929,8 +929,6 @@ LITERAL_EXCEPTIONS = {
     'src/adcs_analysis/figures.py': 'not converted yet (issue 24)',
     'src/adcs_analysis/metrics.py': 'another helper rewrites it (issue 24)',
     'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
-    'src/adcs_campaign/report.py': 'not converted yet (issue 24)',
-    'src/adcs_campaign/requirements.py': 'not converted yet (issue 24)',
     'test/integration/test_bad_params.py': 'not converted yet (issue 24)',
     'test/integration/test_dead_nodes.py': 'not converted yet (issue 24)',
     'test/integration/test_fuzz.py': 'not converted yet (issue 24)',
