@@ -14,24 +14,26 @@ import genpy
 import numpy as np
 from numpy.lib.recfunctions import structured_to_unstructured
 
+import adcs_names as names
+
 from . import bagfile
 
-# Logical name -> topic of the mission graph.
-TOPICS = {
-    'state': '/sim/state',
-    'disturbances': '/sim/disturbances',
-    'star_tracker': '/sensors/star_tracker',
-    'attitude': '/fsw/attitude',
-    'torque': '/fsw/torque_command',
+# Logical name -> topic of the mission graph, as the bag spells it (at the root namespace).
+TOPICS = {k: names.absolute(v) for k, v in (
+    ('state', names.topic.TRUTH_STATE),
+    ('disturbances', names.topic.DISTURBANCES),
+    ('star_tracker', names.topic.STAR_TRACKER),
+    ('attitude', names.topic.ATTITUDE),
+    ('torque', names.topic.TORQUE_COMMAND),
     # What the hardware did, every tick in every recording profile (the allocator's own
-    # /actuators/command is at 1 Hz in the default profile).
-    'actuators': '/sim/applied_command',
-    'mode': '/fsw/mode',
-    'diagnostics': '/diagnostics',
+    # actuators/command is at 1 Hz in the default profile).
+    ('actuators', names.topic.APPLIED_COMMAND),
+    ('mode', names.topic.MODE),
+    ('diagnostics', names.topic.DIAGNOSTICS),
     # How the run and its recording ended (the last message of each counts).
-    'mission_status': '/sim/mission_status',
-    'recorder': '/adcs/recorder_status',
-}
+    ('mission_status', names.topic.MISSION_STATUS),
+    ('recorder', names.topic.RECORDER_STATUS),
+)}
 # Fields kept of the last message of these topics (BagData.mission_status, .recorder).
 LAST_MESSAGE_FIELDS = {
     'mission_status': ('state', 'reason', 'ticks_done', 'ticks_total'),
@@ -129,7 +131,7 @@ class BagData(object):
         self.reader = None  # 'bagfile', or 'rosbag (why bagfile could not)'
 
 
-METADATA_TOPIC = '/adcs/metadata'
+METADATA_TOPIC = names.absolute(names.topic.METADATA)
 METADATA_FIELDS = ('software_version', 'epoch_utc', 'control_period', 'duration',
                    'orbit_period', 'seed', 'actuators', 'wheel_max_momentum', 'jet_thrust',
                    'plant_config_yaml', 'onboard_config_yaml')

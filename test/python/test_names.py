@@ -925,7 +925,6 @@ LITERAL_EXCEPTIONS = {
     'scripts/adcs_launch': 'not converted yet (issue 24)',
     'scripts/results_numbers': 'not converted yet (issue 24)',
     'src/adcs_analysis/analysis.py': 'another helper rewrites it (issue 24)',
-    'src/adcs_analysis/bagio.py': 'not converted yet (issue 24)',
     'src/adcs_analysis/figures.py': 'not converted yet (issue 24)',
     'src/adcs_analysis/metrics.py': 'another helper rewrites it (issue 24)',
     'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
