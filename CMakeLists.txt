@@ -76,6 +76,8 @@ add_custom_command(OUTPUT ${ADCS_NAMES_H}
   DEPENDS ${ADCS_NAMES_YAML} src/adcs_names/cpp_header.py src/adcs_names/registry.py
   COMMENT "Generating names.h from src/adcs_names/names.yaml" VERBATIM)
 add_custom_target(adcs_names_header DEPENDS ${ADCS_NAMES_H})
+# catkin_lint sees no file there (it is generated above), not that the custom command makes it.
+#catkin_lint: ignore_once external_file
 install(FILES ${ADCS_NAMES_H} DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/bridge)
 
 # ---- adcs_bridge: where ROS meets the core, and nothing else: message <-> core struct
