@@ -5,8 +5,7 @@
 // thread can carry a whole tick around the graph; a wall-clock timer holds the last command
 // when none comes within mission/command_timeout_s, and aborts the mission when none has come
 // for mission/fsw_lost_timeout_s (the flight software is lost). With realtime_factor r > 0
-// a pacing thread starts each tick at its paced wall time (PaceThread; the bookkeeping is
-// Lockstep's).
+// a pacing thread starts each tick at its paced wall time (PaceThread; Lockstep keeps the books).
 // A recorded run (the mission recorder among the required nodes) runs at most
 // mission/record_window_ticks ahead of the bag (adcs/recorder_status) and completes only
 // once the bag holds the final tick, so no tick is lost on the way to the bag.
