@@ -14,6 +14,15 @@ allocation:
   wheel_probe_torque_nm: 2.0e-5
   # [s] period of the square wave
   wheel_probe_period_s: 2.0
+  # When a desaturation is done (DesaturationMonitor, allocator.h): no jet pulse would
+  # reduce |A h| any further and the wheels' null-space momentum (A n = 0) no longer bleeds.
+  desaturation_done:
+    # [-] null-space momentum below this fraction of h_max counts as bled
+    null_floor_fraction: 0.01
+    # [-] ... or shrinking by less than this fraction of itself per tick: the allocator bleeds
+    # it by dt / tau_d = 2 % per tick while it desaturates, so below 0.5 % it has stopped (a
+    # failed wheel's share cannot move)
+    null_bleed_fraction_per_tick: 0.005
   # Actuator fault detection (beyond the report; include/.../allocation/fault_detection.h).
   # The allocator accommodates what it isolates (stuck-open jet, failed wheel) and the mode
   # manager enters SAFE on a stuck-open jet.

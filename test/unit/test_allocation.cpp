@@ -50,6 +50,8 @@ AllocationParams defaultParams() {
   p.desaturation_tau_s = 5.0;
   p.wheel_probe_torque_Nm = 0.0;  // the probe off: the commands below are eq. (14)'s alone
   p.wheel_probe_period_s = 2.0;
+  p.null_floor_fraction = 0.01;
+  p.null_bleed_fraction_per_tick = 0.005;
   return p;
 }
 
@@ -551,6 +553,8 @@ MapParamSource allocationSource() {
   s.set("allocation/desaturation_tau_s", 5.0);
   s.set("allocation/wheel_probe_torque_nm", 2e-5);
   s.set("allocation/wheel_probe_period_s", 2.0);
+  s.set("allocation/desaturation_done/null_floor_fraction", 0.01);
+  s.set("allocation/desaturation_done/null_bleed_fraction_per_tick", 0.005);
   return s;
 }
 
@@ -606,6 +610,40 @@ TEST(AllocationParams, ConstructorRejectsInvalidParams) {
   p.wheel_probe_period_s = 0.0;
   expectNaming(p, "wheel_probe_period_s");
   EXPECT_NO_THROW(validate(defaultParams()));
+}
+
+// The desaturation's progress as the allocator measures it (DesaturationMonitor): done when
+// no pulse would fire (momentumAtPulseQuantum over the usable jets) and the null-space
+// momentum has stopped bleeding; the thresholds are config/allocation.yaml's.
+TEST(DesaturationMonitor, DoneAtThePulseQuantumOnceTheNullSpaceStopsBleeding) {
+  const WheelSet wheels = reportWheels();
+  const JetSet jets = reportJets();
+  const double dt = 0.1;
+  DesaturationMonitor m(jets, wheels, defaultParams(), dt);
+  // A null-space momentum n (A n = 0) of 10 % of h_max, bled by 2 % per tick (dt / tau_d).
+  const Vec4 n = (Mat4::Identity() - wheels.A_rw_pinv * wheels.A_rw) * Vec4(1, 0, 0, 0);
+  Vec4 h = 0.1 * wheels.max_momentum_Nms * n / n.norm();
+  m.observe(h);
+  for (int k = 0; k < 5; ++k) {
+    h *= 0.98;
+    m.observe(h);
+    EXPECT_FALSE(m.removed(h)) << k;  // still bleeding
+  }
+  m.observe(h);  // no longer shrinking
+  EXPECT_TRUE(m.removed(h));
+  // A body-axis momentum of 10 pulses: not at the quantum.
+  const Vec3 pulse = jets.torque_B.col(0) * dt;
+  const Vec4 big = wheels.A_rw_pinv * (10.0 * pulse);
+  m.observe(big);
+  m.observe(big);
+  EXPECT_FALSE(m.removed(big));
+  EXPECT_EQ(m.removed(big), momentumAtPulseQuantum(wheels.A_rw * big, JetSelector(jets), dt));
+  // The monitor drops a stuck-closed jet as the allocator does (usableJets).
+  const std::array<bool, 4> closed{true, true, true, true};
+  for (int j = 1; j <= 4; ++j) m.setJetStuckOff(j);
+  EXPECT_EQ(m.removed(big),
+            momentumAtPulseQuantum(wheels.A_rw * big, JetSelector(usableJets(jets, closed)), dt));
+  EXPECT_TRUE(m.removed(big));  // no jet left: nothing more a desaturation can do
 }
 
 }  // namespace

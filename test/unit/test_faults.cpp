@@ -256,12 +256,91 @@ TEST(StuckJetDetector, IsolatesAStuckOpenJetAfterExactlyThePersistenceAndIgnores
   const auto isolated = d.update(T4 * 0.9, 1e-6, kNoJets, true);
   ASSERT_TRUE(isolated.has_value());
   EXPECT_EQ(isolated->unit, 4);
-  EXPECT_EQ(isolated->kind, JetFaultKind::kStuckOpen);
+  EXPECT_EQ(isolated->kind, FaultDeclaration::Kind::kJetStuckOpen);
   EXPECT_FALSE(d.pending());
   EXPECT_TRUE(d.faultDetected());
   EXPECT_FALSE(d.update(T4, 1e-6, kNoJets, true).has_value());  // reported once
   EXPECT_THROW(d.update(Vec3(std::nan(""), 0, 0), 0.0, kNoJets, true), std::invalid_argument);
   EXPECT_THROW(d.update(T4, -1.0, kNoJets, true), std::invalid_argument);
+}
+
+// The one owner of the fault verdicts: FaultMonitor states typed verdicts (unit, kind, time)
+// that the mode manager and the allocator both read; the allocator applies each once, a
+// restarted one every latched verdict. Persistence: persistence_s / dt = 10 ticks
+// (config/allocation.yaml).
+TEST(FaultMonitor, StatesTypedVerdictsThatTheAllocatorAppliesOnce) {
+  const Configured& c = config();
+  const double dt = c.plant.mission.control_period_s;
+  const long n = std::lround(c.flight.fault_detection.persistence_s / dt);
+  FaultMonitor m(c.flight.jets, c.flight.fault_detection, dt);
+  ActuatorCommand none;  // nothing commanded, valve open
+  // Jet 1 stuck open from t = 0: the residual follows its torque through its lag
+  // (MomentumResidual, step min(1, K dt) per tick).
+  const Vec3 T1 = c.flight.jets.torque_B.col(0);
+  const double lag = std::min(1.0, c.flight.fault_detection.residual_gain_1_s * dt);
+  Vec3 r = Vec3::Zero();
+  long detected_at = -1, k = 0;
+  FaultStatus s;
+  for (; k < 5 * n && s.declared.empty(); ++k) {
+    r += lag * (T1 - r);
+    s = m.update(k * dt, r, 1e-6, Vec4::Zero(), &none);
+    if (s.jet_fault_detected && detected_at < 0) detected_at = k;
+  }
+  // Detected after persistence_s of a high residual, isolated no earlier.
+  ASSERT_GE(detected_at, n - 1);
+  ASSERT_EQ(s.declared.size(), 1u);
+  EXPECT_GE(k - 1, detected_at);
+  EXPECT_EQ(s.declared[0].kind, FaultDeclaration::Kind::kJetStuckOpen);
+  EXPECT_EQ(s.declared[0].unit, 1);
+  EXPECT_DOUBLE_EQ(s.declared[0].t_s, (k - 1) * dt);
+  EXPECT_DOUBLE_EQ(s.declared[0].residual_Nm, r.norm());
+  EXPECT_TRUE(s.jet_stuck_open[0]);
+  EXPECT_EQ(std::string(toString(s.declared[0].kind)), "jet_stuck_on");
+  // Latched, declared once.
+  const FaultStatus later = m.update(k * dt, T1, 1e-6, Vec4::Zero(), &none);
+  EXPECT_TRUE(later.declared.empty());
+  EXPECT_TRUE(later.jet_stuck_open[0] && later.jet_fault_detected);
+
+  // The allocator applies the verdict once, with what it did; a second allocator that joins
+  // later (a respawn) applies the latched verdict from the state alone.
+  AllocatorStage first(c.flight), joined(c.flight);
+  TorqueCommand cmd;
+  AttitudeEstimate e;
+  WheelMeasurement w;
+  const AllocatorStageOutput a = first.update(0, cmd, e, w, s);
+  ASSERT_EQ(a.fault_events.size(), 1u);
+  EXPECT_NE(a.fault_events[0].text.find("jet_1 isolated as stuck open"), std::string::npos);
+  EXPECT_NE(a.fault_events[0].text.find("latch valve closed"), std::string::npos);  // a valve
+  EXPECT_TRUE(first.update(1, cmd, e, w, later).fault_events.empty());
+  const AllocatorStageOutput b = joined.update(5, cmd, e, w, later);
+  ASSERT_EQ(b.fault_events.size(), 1u);
+  EXPECT_NE(b.fault_events[0].text.find("declared earlier"), std::string::npos);
+  EXPECT_TRUE(joined.allocator().latchValveClosed());
+}
+
+TEST(FaultMonitor, AFailedWheelIsTestedAgainstThePreviousTicksCommandOnly) {
+  const Configured& c = config();
+  const double dt = c.plant.mission.control_period_s;
+  const long n = std::lround(c.flight.fault_detection.persistence_s / dt);
+  FaultMonitor m(c.flight.jets, c.flight.fault_detection, dt);
+  ActuatorCommand u;
+  u.h_dot_rw_Nm = Vec4(1e-4, 0, 0, 0);  // wheel 1 asked for 1e-4 N m; its momentum stays put
+  // Without the previous command (nullptr) nothing is tested, however long.
+  for (long k = 0; k < 3 * n; ++k) m.update(k * dt, Vec3::Zero(), 0.0, Vec4::Zero(), nullptr);
+  EXPECT_FALSE(m.status().wheel_failed[0]);
+  std::optional<FaultDeclaration> declared;
+  for (long k = 3 * n; k < 5 * n && !declared; ++k) {
+    const FaultStatus& s = m.update(k * dt, Vec3::Zero(), 0.0, Vec4::Zero(), &u);
+    if (!s.declared.empty()) declared = s.declared[0];
+  }
+  ASSERT_TRUE(declared.has_value());
+  EXPECT_EQ(declared->kind, FaultDeclaration::Kind::kWheelFailed);
+  EXPECT_EQ(declared->unit, 1);
+  // Tested from the first tick with a command (the momenta of the tick before are known):
+  // the n-th miss in a row declares it.
+  EXPECT_NEAR(declared->t_s, (4 * n - 1) * dt, 1e-9);
+  EXPECT_TRUE(m.status().wheel_failed[0]);
+  EXPECT_FALSE(m.status().jet_fault_detected);
 }
 
 // The report's jets come in pairs whose torques are opposite but for the small roll part
@@ -294,7 +373,8 @@ TEST(StuckJetDetector, AStuckClosedJetIsToldFromItsMirrorStuckOpenByTheCommands)
     }
     ASSERT_TRUE(f.has_value()) << stuck_open_4;
     EXPECT_EQ(f->unit, stuck_open_4 ? 4 : 2);
-    EXPECT_EQ(f->kind, stuck_open_4 ? JetFaultKind::kStuckOpen : JetFaultKind::kStuckClosed);
+    EXPECT_EQ(f->kind, stuck_open_4 ? FaultDeclaration::Kind::kJetStuckOpen
+                                    : FaultDeclaration::Kind::kJetStuckClosed);
     if (stuck_open_4) continue;
     // A second fault later, jet 1 stuck open with no jet commanded: found in the same way.
     for (int k = 0; k < 50; ++k) d.update(r.step(Vec3::Zero()), 1e-6, kNoJets, true);
@@ -302,7 +382,7 @@ TEST(StuckJetDetector, AStuckClosedJetIsToldFromItsMirrorStuckOpenByTheCommands)
     for (int k = 0; k < 30 && !g; ++k) g = d.update(r.step(T.col(0)), 1e-6, kNoJets, true);
     ASSERT_TRUE(g.has_value());
     EXPECT_EQ(g->unit, 1);
-    EXPECT_EQ(g->kind, JetFaultKind::kStuckOpen);
+    EXPECT_EQ(g->kind, FaultDeclaration::Kind::kJetStuckOpen);
   }
 }
 
@@ -619,7 +699,7 @@ TEST(ModeManagerResume, RestartDuringSunPointingResumesSunPointing) {
   const Configured& c = config();
   const double dt = c.plant.mission.control_period_s;
   ModeManager m(c.flight.modes, c.flight.control, c.plant.spacecraft.inertia_B, c.plant.jets,
-                c.plant.wheels, ActuatorConfig::kWheelsAndJets, c.flight.fault_detection, dt,
+                c.plant.wheels, ActuatorConfig::kWheelsAndJets, c.flight.allocation, dt,
                 OnboardGuidance(c.plant.orbit, c.plant.environment.sun,
                                 MissionClock::fromIso8601(c.plant.mission.epoch_utc)),
                 Mode::DETUMBLE_COARSE, 0.0);
@@ -633,12 +713,13 @@ TEST(ModeManagerResume, RestartDuringSunPointingResumesSunPointing) {
   e.attitude_source = AttitudeSource::STAR_TRACKER;
   e.A_BN = s.A_SN;
   e.omega_BN_B = e.omega_gyro_B = Vec3(1e-4, 0, 0);  // the mode machine reads the gyro's
-  const Transition t = m.resume(e, Vec4::Zero());
+  const FaultStatus healthy;
+  const Transition t = m.resume(e, Vec4::Zero(), healthy);
   EXPECT_EQ(t.to, Mode::SUN_POINTING);
   EXPECT_NE(t.reason.find("restarted"), std::string::npos);
-  EXPECT_EQ(m.update(e, Vec4::Zero()).mode, Mode::SUN_POINTING);
+  EXPECT_EQ(m.update(e, Vec4::Zero(), healthy).mode, Mode::SUN_POINTING);
   e.omega_BN_B = e.omega_gyro_B = Vec3(0.1, 0, 0);  // tumbling: detumble again
-  EXPECT_EQ(m.resume(e, Vec4::Zero()).to, Mode::DETUMBLE_COARSE);
+  EXPECT_EQ(m.resume(e, Vec4::Zero(), healthy).to, Mode::DETUMBLE_COARSE);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -143,19 +144,22 @@ TEST(Stages, ChainedInTickOrderTheyAreAdcsSim) {
   GyroStage gyro(plant);
   StarTrackerStage star(plant);
   EstimatorStage estimator(onboard);
+  FaultStage faults(onboard);
   ModeStage modes(onboard, ActuatorConfig::kWheelsAndJets);
   AllocatorStage allocator(onboard);
-  Vec3 T_p = Vec3::Zero();
+  std::optional<ActuatorCommand> previous;
   std::vector<TruthState> states;
   for (long k = 0; k < truth.ticks(); ++k) {
     const TruthSample s = truth.sample();
     states.push_back(s.state);
     WheelMeasurement w;
     w.h_rw_Nms = s.state.h_rw_Nms;
-    const AttitudeEstimate e = estimator.update(k, gyro.measure(s), star.measure(s), T_p);
-    const TorqueCommand c = modes.update(k, e, w).command;
-    const ActuatorCommand u = allocator.update(k, c, e, w).command;
-    T_p = u.T_p_B;
+    const AttitudeEstimate e = estimator.update(k, gyro.measure(s), star.measure(s),
+                                                previous ? previous->T_p_B : Vec3::Zero());
+    const FaultStatus& f = faults.update(k, e, w, previous ? &*previous : nullptr);
+    const TorqueCommand c = modes.update(k, e, w, f).command;
+    const ActuatorCommand u = allocator.update(k, c, e, w, f).command;
+    previous = u;
     truth.step(u);
   }
   const std::string out = testing::TempDir() + "/stages_sim.csv";

@@ -120,6 +120,13 @@ void validate(const AllocationParams& p) {
   if (!(std::isfinite(p.wheel_probe_period_s) && p.wheel_probe_period_s > 0.0)) {
     invalid("wheel_probe_period_s", "must be positive", p.wheel_probe_period_s);
   }
+  if (!(p.null_floor_fraction >= 0.0 && p.null_floor_fraction <= 1.0)) {
+    invalid("desaturation_done/null_floor_fraction", "must be in [0, 1]", p.null_floor_fraction);
+  }
+  if (!(p.null_bleed_fraction_per_tick >= 0.0 && p.null_bleed_fraction_per_tick <= 1.0)) {
+    invalid("desaturation_done/null_bleed_fraction_per_tick", "must be in [0, 1]",
+            p.null_bleed_fraction_per_tick);
+  }
 }
 
 AllocationParams loadAllocationParams(const ParamReader& r) {
@@ -127,6 +134,9 @@ AllocationParams loadAllocationParams(const ParamReader& r) {
   p.desaturation_tau_s = r.positive("desaturation_tau_s");
   p.wheel_probe_torque_Nm = r.inRange("wheel_probe_torque_nm", 0.0, 1.0);
   p.wheel_probe_period_s = r.positive("wheel_probe_period_s");
+  const ParamReader done = r.sub("desaturation_done");
+  p.null_floor_fraction = done.inRange("null_floor_fraction", 0.0, 1.0);
+  p.null_bleed_fraction_per_tick = done.inRange("null_bleed_fraction_per_tick", 0.0, 1.0);
   return p;
 }
 
@@ -179,11 +189,39 @@ void Allocator::setJetStuckOn(int unit) {
 void Allocator::setJetStuckOff(int unit) {
   if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
   jet_stuck_off_[static_cast<std::size_t>(unit - 1)] = true;
-  JetSet usable = jets_;
+  selector_ = JetSelector(usableJets(jets_, jet_stuck_off_));
+}
+
+JetSet usableJets(const JetSet& jets, const std::array<bool, 4>& stuck_closed) {
+  JetSet usable = jets;
   for (int j = 0; j < 4; ++j) {
-    if (jet_stuck_off_[static_cast<std::size_t>(j)]) usable.torque_B.col(j).setZero();
+    if (stuck_closed[static_cast<std::size_t>(j)]) usable.torque_B.col(j).setZero();
   }
-  selector_ = JetSelector(usable);
+  return usable;
+}
+
+DesaturationMonitor::DesaturationMonitor(const JetSet& jets, const WheelSet& wheels,
+                                         const AllocationParams& params, double dt_s)
+    : jets_(jets), wheels_(wheels), params_(params), dt_s_(dt_s), selector_(jets) {}
+
+void DesaturationMonitor::observe(const Vec4& h) {
+  // The allocator bleeds the null-space momentum by dt / tau_d per tick while it desaturates.
+  const double null_now = (h - wheels_.A_rw_pinv * (wheels_.A_rw * h)).norm();
+  null_bleeding_ =
+      null_now > params_.null_floor_fraction * wheels_.max_momentum_Nms &&
+      null_previous_Nms_ - null_now > params_.null_bleed_fraction_per_tick * null_previous_Nms_;
+  null_previous_Nms_ = null_now;
+}
+
+bool DesaturationMonitor::removed(const Vec4& h) const {
+  return momentumAtPulseQuantum(wheels_.A_rw * h, selector_, dt_s_) && !null_bleeding_;
+}
+
+void DesaturationMonitor::setJetStuckOff(int unit) {
+  if (unit < 1 || unit > 4) invalid("unit", "jet number must be 1..4", unit);
+  if (jet_stuck_off_[static_cast<std::size_t>(unit - 1)]) return;
+  jet_stuck_off_[static_cast<std::size_t>(unit - 1)] = true;
+  selector_ = JetSelector(usableJets(jets_, jet_stuck_off_));
 }
 
 void Allocator::setWheelFailed(int unit) {
@@ -269,7 +307,7 @@ AllocatorOutput Allocator::allocate(const AllocatorInput& in) {
     }
     out.h_dot_rw_Nm = limitWheelRates(cmd, in.h_rw_Nms, wheels_, in.dt_s);
   }
-  out.T_p_B = out.T_jets_B - wheels_.A_rw * out.h_dot_rw_Nm - w.cross(Ah);
+  out.T_p_B = deliveredTorque_B(out.T_jets_B, wheels_, out.h_dot_rw_Nm, w, Ah);
   out.propellant_rate_kg_s = out.jets_open * jets_.massFlowPerJet_kg_s();
   return out;
 }

@@ -156,7 +156,8 @@ std::optional<JetFault> StuckJetDetector::update(const Vec3& residual_B, double 
   }
   if (running != 1 || match_ticks_[best] < needed_ticks_) return std::nullopt;
   fault_.unit = static_cast<int>(best % 4) + 1;
-  fault_.kind = best < 4 ? JetFaultKind::kStuckOpen : JetFaultKind::kStuckClosed;
+  fault_.kind =
+      best < 4 ? FaultDeclaration::Kind::kJetStuckOpen : FaultDeclaration::Kind::kJetStuckClosed;
   // A later fault needs evidence of its own: a new rise above the threshold for
   // persistence_s and a new run of matches.
   pending_ = false;
@@ -197,52 +198,63 @@ void WheelFailureDetector::commanded(const Vec4& h_dot_cmd_Nm) {
   h_dot_prev_ = h_dot_cmd_Nm;
 }
 
-AllocatorFdir::AllocatorFdir(const JetSet& jets, const FaultDetectionParams& params, double dt_s)
-    : jets_(jets, params, dt_s),
+FaultMonitor::FaultMonitor(const JetSet& jets, const FaultDetectionParams& params, double dt_s)
+    : latch_valve_(jets.latch_valve),
+      jets_(jets, params, dt_s),
       wheels_(params, dt_s),
-      needed_ticks_(ticksFor(params.persistence_s, dt_s)) {}
+      needed_ticks_(ticksFor(params.persistence_s, dt_s)) {
+  status_.threshold_Nm = jets_.threshold_Nm();
+}
 
-std::vector<FaultDeclaration> AllocatorFdir::beforeAllocation(const Vec3& residual_B,
-                                                              double bound_Nm, const Vec4& h_rw_Nms,
-                                                              Allocator& allocator) {
-  using Kind = FaultDeclaration::Kind;
-  std::vector<FaultDeclaration> events;
+void FaultMonitor::declareJet(const JetFault& f, double residual_Nm) {
+  const bool open = f.kind == FaultDeclaration::Kind::kJetStuckOpen;
+  (open ? status_.jet_stuck_open : status_.jet_stuck_closed)[static_cast<std::size_t>(f.unit - 1)] =
+      true;
+  status_.declared.push_back({f.kind, f.unit, status_.t_s, residual_Nm,
+                              "jet_" + std::to_string(f.unit) + " isolated as stuck " +
+                                  (open ? "open" : "closed") + " (|residual| " +
+                                  std::to_string(residual_Nm) + " N m)"});
+}
+
+const FaultStatus& FaultMonitor::update(double t_s, const Vec3& residual_B, double bound_Nm,
+                                        const Vec4& h_rw_Nms, const ActuatorCommand* previous) {
+  if (!h_rw_Nms.allFinite()) throw std::invalid_argument("h_rw_Nms: must be finite");
+  if (previous) {
+    wheels_.commanded(previous->h_dot_rw_Nm);
+    jets_commanded_ = previous->jet_on;
+    valve_open_ = previous->latch_valve_open;
+  }
+  status_.t_s = t_s;
+  status_.declared.clear();
+  const double residual_Nm = residual_B.norm();
   if (const auto f = jets_.update(residual_B, bound_Nm, jets_commanded_, valve_open_)) {
-    const std::string jet = "jet_" + std::to_string(f->unit);
-    const std::string size = " (|residual| " + std::to_string(residual_B.norm()) + " N m): ";
-    if (f->kind == JetFaultKind::kStuckOpen) {
-      allocator.setJetStuckOn(f->unit);
-      events.push_back({Kind::kJetStuckOpen, f->unit,
-                        jet + " isolated as stuck open" + size +
-                            (allocator.latchValveClosed()
-                                 ? "latch valve closed, no jet fires, the wheels control"
-                                 : "always opened, balanced by the others")});
-    } else {
-      allocator.setJetStuckOff(f->unit);
-      events.push_back(
-          {Kind::kJetStuckClosed, f->unit,
-           jet + " isolated as stuck closed" + size + "no longer selected, the other jets go on"});
-    }
+    declareJet(*f, residual_Nm);
   }
   // A jet fault that the residual does not match to one hypothesis while it stays up for
-  // another persistence_s: the latch valve closes all the same.
+  // another persistence_s: the latch valve closes all the same (it is closed already once a
+  // stuck-open jet was isolated).
+  const bool valve_closed =
+      latch_valve_ && (status_.jet_fault_not_isolated ||
+                       std::find(status_.jet_stuck_open.begin(), status_.jet_stuck_open.end(),
+                                 true) != status_.jet_stuck_open.end());
   unisolated_ticks_ = jets_.pending() && jets_.residualHigh() ? unisolated_ticks_ + 1 : 0;
-  if (unisolated_ticks_ >= needed_ticks_ && !allocator.latchValveClosed() &&
-      allocator.jets().latch_valve) {
-    allocator.closeLatchValve();
-    events.push_back({Kind::kJetNotIsolated, 0,
-                      "jet fault not isolated (|residual| " + std::to_string(residual_B.norm()) +
-                          " N m): latch valve closed, no jet fires, the wheels control"});
+  if (unisolated_ticks_ >= needed_ticks_ && !valve_closed && latch_valve_) {
+    status_.jet_fault_not_isolated = true;
+    status_.declared.push_back(
+        {FaultDeclaration::Kind::kJetNotIsolated, 0, t_s, residual_Nm,
+         "jet fault not isolated (|residual| " + std::to_string(residual_Nm) + " N m)"});
   }
   if (const auto i = wheels_.update(h_rw_Nms)) {
-    allocator.setWheelFailed(*i);
-    events.push_back({Kind::kWheelFailed, *i,
-                      "rw_" + std::to_string(*i) +
-                          " declared failed (momentum does not follow the command): " +
-                          (allocator.wheelsUsable() ? "allocating over the remaining wheels"
-                                                    : "too few wheels left, jets take over")});
+    status_.wheel_failed[static_cast<std::size_t>(*i - 1)] = true;
+    status_.declared.push_back(
+        {FaultDeclaration::Kind::kWheelFailed, *i, t_s, 0.0,
+         "rw_" + std::to_string(*i) + " declared failed (momentum does not follow the command)"});
   }
-  return events;
+  status_.jet_fault_detected = jets_.faultDetected();
+  status_.jet_fault_pending = jets_.pending();
+  status_.residual_Nm = residual_Nm;
+  status_.bound_Nm = bound_Nm;
+  return status_;
 }
 
 }  // namespace adcs

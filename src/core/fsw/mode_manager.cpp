@@ -25,7 +25,7 @@ ModeParams withDetumbleCutoffs(ModeParams modes, const DetumbleParams& detumble)
 
 ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
                          const Mat3& inertia_B, const JetSet& jets, const WheelSet& wheels,
-                         ActuatorConfig actuators, const FaultDetectionParams& faults, double dt_s,
+                         ActuatorConfig actuators, const AllocationParams& allocation, double dt_s,
                          OnboardGuidance guidance, Mode initial, double t0_s)
     : machine_(withDetumbleCutoffs(modes, control.detumble), initial, t0_s),
       control_(control),
@@ -34,10 +34,8 @@ ModeManager::ModeManager(const ModeParams& modes, const ControlParams& control,
       wheels_(wheels),
       actuators_(actuators),
       guidance_(std::move(guidance)),
-      stuck_jet_(jets, faults, dt_s),
-      jets_(jets),
-      jets_latch_valve_(jets.latch_valve),
-      dt_s_(dt_s) {
+      desaturation_(jets, wheels, allocation, dt_s),
+      jets_latch_valve_(jets.latch_valve) {
   last_inputs_.t_s = t0_s;
   last_inputs_.actuators = actuators;
 }
@@ -59,26 +57,25 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
   in.sunlit = g.sunlit;
   in.pericenter_crossed = g.pericenter_crossed;
   in.wheel_momentum_fraction = h.cwiseAbs().maxCoeff() / wheels_.max_momentum_Nms;
-  const Vec3 H_w_B = wheels_.A_rw * h;
-  in.stored_momentum_Nms = H_w_B.norm();
-  // Done when the jets cannot reduce |A h| any further and the wheels' null-space momentum
-  // (A n = 0) is no longer bleeding away: below 1 % of h_max, or not shrinking (a failed
-  // wheel's share of it cannot move).
-  in.momentum_removed = momentumAtPulseQuantum(H_w_B, jets_, dt_s_) && !null_bleeding_;
+  in.stored_momentum_Nms = (wheels_.A_rw * h).norm();
+  in.momentum_removed = desaturation_.removed(h);
   in.actuators = actuators_;
-  in.actuator_fault = stuck_jet_.faultDetected();
+  in.actuator_fault = faults_.jet_fault_detected;
   return in;
 }
 
-TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {
+void ModeManager::takeVerdicts(const FaultStatus& faults) {
+  for (int j = 1; j <= 4; ++j) {
+    if (faults.jet_stuck_closed[static_cast<std::size_t>(j - 1)]) desaturation_.setJetStuckOff(j);
+  }
+  faults_ = faults;
+}
+
+TorqueCommand ModeManager::update(const AttitudeEstimate& e, const Vec4& h_rw_Nms,
+                                  const FaultStatus& faults) {
   const GuidanceSample g = guidance_.at(e.t_s);
-  // The allocator bleeds the null-space momentum by dt / tau_d (2 %) per tick while it
-  // desaturates: shrinking by more than 0.5 % per tick means it is still going.
-  const double null_now = (h_rw_Nms - wheels_.A_rw_pinv * (wheels_.A_rw * h_rw_Nms)).norm();
-  null_bleeding_ = null_now > 0.01 * wheels_.max_momentum_Nms &&
-                   null_previous_Nms_ - null_now > 0.005 * null_previous_Nms_;
-  null_previous_Nms_ = null_now;
-  stuck_jet_.detect(e.torque_residual_B, e.torque_residual_bound_Nm);
+  desaturation_.observe(h_rw_Nms);
+  takeVerdicts(faults);
   last_inputs_ = inputs(e, g, h_rw_Nms);
   TorqueCommand c;
   c.t_s = e.t_s;
@@ -123,7 +120,7 @@ void ModeManager::safe(TorqueCommand& c, const AttitudeEstimate& e, const Guidan
   // the wheels then point and nothing can be dumped; otherwise the mission's actuators point
   // and, with wheels, the jets dump their momentum whenever it is high, until removed, so no
   // wheel saturates. Without an attitude: the rate hold (phase-2 law).
-  const bool jets_isolated = stuck_jet_.faultDetected() && jets_latch_valve_;
+  const bool jets_isolated = faults_.jet_fault_detected && jets_latch_valve_;
   c.actuators = jets_isolated ? ActuatorConfig::kWheelsAndJets : actuators_;
   const bool wheels = c.actuators == ActuatorConfig::kWheelsAndJets;
   if (!wheels || jets_isolated) {
@@ -146,8 +143,10 @@ void ModeManager::safe(TorqueCommand& c, const AttitudeEstimate& e, const Guidan
   c.error_angle_rad = p.error_angle_rad;
 }
 
-Transition ModeManager::resume(const AttitudeEstimate& e, const Vec4& h_rw_Nms) {
+Transition ModeManager::resume(const AttitudeEstimate& e, const Vec4& h_rw_Nms,
+                               const FaultStatus& faults) {
   const GuidanceSample g = guidance_.at(e.t_s);
+  takeVerdicts(faults);
   ModeInputs in = inputs(e, g, h_rw_Nms);
   const PointingTarget target = g.sunlit ? PointingTarget::SUN : PointingTarget::LVLH;
   in.error_angle_rad = e.attitude_valid

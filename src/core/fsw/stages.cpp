@@ -73,19 +73,54 @@ std::optional<EstimatorInput> EstimatorInputQueue::next(long last_tick) {
   return in;
 }
 
+FaultStage::FaultStage(const OnboardConfig& c)
+    : monitor_(c.jets, c.fault_detection, c.control_period_s) {}
+
+const FaultStatus& FaultStage::update(long k, const AttitudeEstimate& estimate,
+                                      const WheelMeasurement& wheels,
+                                      const ActuatorCommand* previous) {
+  requireAdvance(k, last_tick_, "fault detection");
+  const FaultStatus& s =
+      monitor_.update(estimate.t_s, estimate.torque_residual_B, estimate.torque_residual_bound_Nm,
+                      wheels.h_rw_Nms, previous);
+  last_tick_ = k;
+  return s;
+}
+
+StatusReport FaultStage::report() const {
+  const FaultStatus& s = monitor_.status();
+  std::string verdicts;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (s.jet_stuck_open[i]) verdicts += " jet_" + std::to_string(i + 1) + " stuck open;";
+    if (s.jet_stuck_closed[i]) verdicts += " jet_" + std::to_string(i + 1) + " stuck closed;";
+    if (s.wheel_failed[i]) verdicts += " rw_" + std::to_string(i + 1) + " failed;";
+  }
+  if (s.jet_fault_not_isolated) verdicts += " jet fault not isolated;";
+  const bool pending = s.jet_fault_pending;
+  StatusReport r(
+      pending || !verdicts.empty() ? StatusReport::Level::kWarn : StatusReport::Level::kOk,
+      pending ? "jet fault detected, not yet isolated"
+              : (verdicts.empty() ? "no fault" : "faults:" + verdicts));
+  r.add("jet fault detected", s.jet_fault_detected)
+      .add("|residual| [N m]", s.residual_Nm)
+      .add("residual bound [N m]", s.bound_Nm)
+      .add("stuck-jet threshold [N m]", s.threshold_Nm);
+  return r;
+}
+
 ModeStage::ModeStage(const OnboardConfig& c, ActuatorConfig actuators)
     : manager_(c.modes, c.control, c.spacecraft.inertia_B, c.jets, c.wheels, actuators,
-               c.fault_detection, c.control_period_s,
+               c.allocation, c.control_period_s,
                OnboardGuidance(c.orbit, c.sun, MissionClock::fromIso8601(c.epoch_utc)),
                Mode::DETUMBLE_COARSE, 0.0),
       last_change_{{manager_.mode(), manager_.mode(), 0.0, "initial mode"}, false} {}
 
 ModeOutput ModeStage::update(long k, const AttitudeEstimate& estimate,
-                             const WheelMeasurement& wheels) {
+                             const WheelMeasurement& wheels, const FaultStatus& faults) {
   requireAdvance(k, last_tick_, "mode manager");
   ModeOutput out;
-  if (last_tick_ < 0 && k > 0) out.resumed = manager_.resume(estimate, wheels.h_rw_Nms);
-  out.command = manager_.update(estimate, wheels.h_rw_Nms);
+  if (last_tick_ < 0 && k > 0) out.resumed = manager_.resume(estimate, wheels.h_rw_Nms, faults);
+  out.command = manager_.update(estimate, wheels.h_rw_Nms, faults);
   last_tick_ = k;
   ++ticks_;
   last_t_s_ = estimate.t_s;
@@ -107,18 +142,67 @@ StatusReport ModeStage::report() const {
                  modeName(m));
   r.add("time in mode [s]", manager_.machine().timeInMode(last_t_s_))
       .add("error angle [deg]", last_error_rad_ * kRadToDeg)
-      .add("actuator fault detected", manager_.stuckJetDetector().faultDetected());
+      .add("actuator fault detected", manager_.faults().jet_fault_detected);
   return r;
 }
 
 AllocatorStage::AllocatorStage(const OnboardConfig& c)
-    : dt_(c.control_period_s),
-      allocator_(c.jets, c.wheels, c.spacecraft.inertia_B, c.allocation),
-      fdir_(c.jets, c.fault_detection, c.control_period_s) {}
+    : dt_(c.control_period_s), allocator_(c.jets, c.wheels, c.spacecraft.inertia_B, c.allocation) {}
+
+std::vector<FaultDeclaration> AllocatorStage::accommodate(const FaultStatus& faults) {
+  using Kind = FaultDeclaration::Kind;
+  // Every latched verdict not yet applied (a restarted allocator applies the earlier ones
+  // too), in the monitor's order: jets, the unisolated jet fault, wheels.
+  std::vector<FaultDeclaration> applied;
+  const auto verdict = [&](Kind kind, int unit, const std::string& what) {
+    for (const FaultDeclaration& d : faults.declared) {
+      if (d.kind == kind && d.unit == unit) return d;
+    }
+    return FaultDeclaration{kind, unit, faults.t_s, 0.0, what + " (declared earlier)"};
+  };
+  for (int j = 1; j <= 4; ++j) {
+    const auto i = static_cast<std::size_t>(j - 1);
+    const std::string jet = "jet_" + std::to_string(j);
+    if (faults.jet_stuck_open[i] && !allocator_.jetsStuckOn()[i]) {
+      FaultDeclaration d = verdict(Kind::kJetStuckOpen, j, jet + " isolated as stuck open");
+      allocator_.setJetStuckOn(j);
+      d.text += allocator_.latchValveClosed()
+                    ? ": latch valve closed, no jet fires, the wheels control"
+                    : ": always opened, balanced by the others";
+      applied.push_back(std::move(d));
+    }
+    if (faults.jet_stuck_closed[i] && !allocator_.jetsStuckOff()[i]) {
+      FaultDeclaration d = verdict(Kind::kJetStuckClosed, j, jet + " isolated as stuck closed");
+      allocator_.setJetStuckOff(j);
+      d.text += ": no longer selected, the other jets go on";
+      applied.push_back(std::move(d));
+    }
+  }
+  if (faults.jet_fault_not_isolated && !allocator_.latchValveClosed() &&
+      allocator_.jets().latch_valve) {
+    FaultDeclaration d = verdict(Kind::kJetNotIsolated, 0, "jet fault not isolated");
+    allocator_.closeLatchValve();
+    d.text += ": latch valve closed, no jet fires, the wheels control";
+    applied.push_back(std::move(d));
+  }
+  for (int w = 1; w <= 4; ++w) {
+    if (faults.wheel_failed[static_cast<std::size_t>(w - 1)] &&
+        !allocator_.wheelsFailed()[static_cast<std::size_t>(w - 1)]) {
+      FaultDeclaration d =
+          verdict(Kind::kWheelFailed, w, "rw_" + std::to_string(w) + " declared failed");
+      allocator_.setWheelFailed(w);
+      d.text += allocator_.wheelsUsable() ? ": allocating over the remaining wheels"
+                                          : ": too few wheels left, jets take over";
+      applied.push_back(std::move(d));
+    }
+  }
+  return applied;
+}
 
 AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command,
                                             const AttitudeEstimate& estimate,
-                                            const WheelMeasurement& wheels) {
+                                            const WheelMeasurement& wheels,
+                                            const FaultStatus& faults) {
   requireAdvance(k, last_tick_, "allocator");
   AllocatorInput in;
   in.config = command.actuators;
@@ -129,10 +213,8 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
   in.h_rw_Nms = wheels.h_rw_Nms;
   in.dt_s = dt_;
   AllocatorStageOutput out;
-  out.fault_events = fdir_.beforeAllocation(
-      estimate.torque_residual_B, estimate.torque_residual_bound_Nm, wheels.h_rw_Nms, allocator_);
+  out.fault_events = accommodate(faults);
   out.detail = allocator_.allocate(in);
-  fdir_.afterAllocation(out.detail);
   out.command.jet_on = out.detail.jet_on;
   out.command.h_dot_rw_Nm = out.detail.h_dot_rw_Nm;
   out.command.T_jets_B = out.detail.T_jets_B;
@@ -174,8 +256,7 @@ StatusReport AllocatorStage::healthReport() const {
       .add("jets stuck closed", list(closed))
       .add("latch valve", allocator_.latchValveClosed() ? "closed" : "open")
       .add("wheels failed", list(wheels))
-      .add("wheels usable", allocator_.wheelsUsable())
-      .add("stuck-jet threshold [N m]", fdir_.jets().threshold_Nm());
+      .add("wheels usable", allocator_.wheelsUsable());
   for (std::size_t i = 0; i < event_log_.size(); ++i) {
     r.add("event " + std::to_string(i + 1), event_log_[i]);
   }

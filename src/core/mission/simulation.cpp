@@ -14,6 +14,7 @@ MissionSimulation::MissionSimulation(const PlantConfig& plant, const OnboardConf
       gyro_(plant),
       star_tracker_(plant),
       estimator_(onboard),
+      faults_(onboard),
       mode_(onboard, actuators),
       allocator_(onboard) {}
 
@@ -48,11 +49,14 @@ TickRecord MissionSimulation::tick() {
   const StarTrackerMeasurement star = star_tracker_.measure(truth);
   const WheelMeasurement wheels{truth.state.h_rw_Nms};
 
-  // Flight software: estimator, mode manager, allocator.
-  const AttitudeEstimate estimate = estimator_.update(k, gyro, star, last_T_p_B_);
-  const TorqueCommand command = mode_.update(k, estimate, wheels).command;
-  AllocatorStageOutput a = allocator_.update(k, command, estimate, wheels);
-  last_T_p_B_ = a.command.T_p_B;
+  // Flight software: estimator (with fault detection), mode manager, allocator.
+  const ActuatorCommand* previous = last_command_ ? &*last_command_ : nullptr;
+  const AttitudeEstimate estimate =
+      estimator_.update(k, gyro, star, previous ? previous->T_p_B : Vec3::Zero());
+  const FaultStatus& faults = faults_.update(k, estimate, wheels, previous);
+  const TorqueCommand command = mode_.update(k, estimate, wheels, faults).command;
+  AllocatorStageOutput a = allocator_.update(k, command, estimate, wheels, faults);
+  last_command_ = a.command;
 
   TickRecord r = tickRecord(truth, star, estimate, command, a.command);
   r.gyro_bias_true_B = gyro_bias_B;

@@ -50,7 +50,8 @@ ActuatorCommand TruthStage::step(const ActuatorCommand& commanded) {
   applied.h_dot_rw_Nm = effect.h_dot_rw_Nm;
   applied.T_jets_B = effect.T_jets_B;
   const Vec3 Ah = plant_.wheels.A_rw * h;
-  applied.T_p_B = effect.T_jets_B - plant_.wheels.A_rw * effect.h_dot_rw_Nm - omega_B.cross(Ah);
+  applied.T_p_B =
+      deliveredTorque_B(effect.T_jets_B, plant_.wheels, effect.h_dot_rw_Nm, omega_B, Ah);
   applied.propellant_rate_kg_s = effect.jets_open * plant_.jets.massFlowPerJet_kg_s();
   ++tick_;
   sampled_ = false;

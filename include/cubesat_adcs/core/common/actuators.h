@@ -42,6 +42,15 @@ struct WheelSet {
 Vec4 limitWheelRates(const Vec4& h_dot_cmd_Nm, const Vec4& h_rw_Nms, const WheelSet& wheels,
                      double dt_s);
 
+/// The torque the actuators deliver to the body over a tick, T_p = T_jets - A h_dot - w x A h
+/// (BODY, N m; docs/model.md "Attitude determination", the T_p of the observer), with
+/// A_h_B = A_RW h: the truth (what the hardware did) and the allocator (what it commands) use
+/// this one definition.
+inline Vec3 deliveredTorque_B(const Vec3& T_jets_B, const WheelSet& wheels, const Vec4& h_dot_rw_Nm,
+                              const Vec3& omega_B, const Vec3& A_h_B) {
+  return T_jets_B - wheels.A_rw * h_dot_rw_Nm - omega_B.cross(A_h_B);
+}
+
 /// Build the jet set from its datasheet values. positions_G are from the geometric
 /// centre (as in the report's table 7), inclinations_rad are the table-7 angles
 /// (thrust direction d = [0, -cos(delta), sin(delta)]), com_G is the centre of mass from

@@ -81,6 +81,11 @@ struct AllocationParams {
   /// detector's persistence however quiet the pointing (0: off) [N m]
   double wheel_probe_torque_Nm = 0.0;
   double wheel_probe_period_s = 0.0;  ///< ... and its period [s]
+  /// A desaturation is done once no pulse would fire and the wheels' null-space momentum
+  /// (A n = 0) no longer bleeds away (DesaturationMonitor): below this fraction of h_max ...
+  double null_floor_fraction = 0.0;
+  /// ... or shrinking by less than this fraction of itself per tick [-]
+  double null_bleed_fraction_per_tick = 0.0;
 };
 
 /// Throws std::invalid_argument naming the field when a value is not physical.
@@ -111,6 +116,39 @@ unsigned desaturationPulse(const Vec3& H_w_B, const JetSelector& jets, double dt
 /// desaturation can take the stored momentum. The mode machine ends a desaturation here.
 bool momentumAtPulseQuantum(const Vec3& H_w_B, const JetSelector& jets, double dt_s,
                             unsigned required_mask = 0U);
+
+/// The allocator's measure of a desaturation's progress, on the measured wheel momenta of
+/// each tick: the momentum is removed when the jets cannot reduce |A h| any further
+/// (momentumAtPulseQuantum, over the jets not isolated as stuck closed) and the wheels'
+/// null-space momentum no longer bleeds away (below null_floor_fraction of h_max, or
+/// shrinking by less than null_bleed_fraction_per_tick: a failed wheel's share cannot move).
+/// The mode machine ends a desaturation on it.
+class DesaturationMonitor {
+ public:
+  DesaturationMonitor(const JetSet& jets, const WheelSet& wheels, const AllocationParams& params,
+                      double dt_s);
+  /// One tick's measured momenta (updates the null-space trend).
+  void observe(const Vec4& h_rw_Nms);
+  /// Removed as far as a desaturation can take it, for momenta h_rw_Nms and the trend so far.
+  bool removed(const Vec4& h_rw_Nms) const;
+  /// The jet (1..4) is stuck closed: no pulse uses it (as Allocator::setJetStuckOff; again:
+  /// no-op).
+  void setJetStuckOff(int unit);
+
+ private:
+  JetSet jets_;
+  WheelSet wheels_;
+  AllocationParams params_;
+  double dt_s_;
+  JetSelector selector_;
+  std::array<bool, 4> jet_stuck_off_{};
+  double null_previous_Nms_ = 0.0;  ///< |null-space part of h| at the previous tick
+  bool null_bleeding_ = false;      ///< it shrank since then (a desaturation bleeds it)
+};
+
+/// The jets a selection may use: `jets` with the torque of each jet stuck closed zeroed (every
+/// combination with it then ties with the one without, and the fewer jets win).
+JetSet usableJets(const JetSet& jets, const std::array<bool, 4>& stuck_closed);
 
 /// Inputs of one allocation step (flight-software knowledge only).
 struct AllocatorInput {

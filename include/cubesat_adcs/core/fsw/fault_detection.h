@@ -1,6 +1,7 @@
 // Flight-software actuator fault detection and isolation (beyond the report), from what the
 // flight software measures: the extended state observer's disturbance estimate and the
-// wheel tachometers. Used by the allocator (accommodation) and the mode manager (SAFE).
+// wheel tachometers. FaultMonitor, the one owner, runs them once per tick and states typed
+// verdicts (FaultStatus); the mode manager (SAFE) and the allocator (accommodation) read them.
 //
 //  - Jet faults: an open jet gives a torque of order |T_thr_j| ~ 5e-4 N m, three orders of
 //    magnitude above the environment (gravity gradient, drag, magnetic and SRP together stay
@@ -28,9 +29,9 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/actuators.h"
+#include "cubesat_adcs/core/common/interfaces.h"
 #include "cubesat_adcs/core/common/param_source.h"
 #include "cubesat_adcs/core/common/types.h"
-#include "cubesat_adcs/core/fsw/allocator.h"
 
 namespace adcs {
 
@@ -89,23 +90,26 @@ void validate(const FaultDetectionParams& params);
 /// Load "allocation/fault_detection/..." (reader at `allocation`); ConfigError names the key.
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation);
 
-/// What the jet fault isolation found.
-enum class JetFaultKind { kStuckOpen, kStuckClosed };
-struct JetFault {
-  int unit = 0;  ///< jet number 1..4
-  JetFaultKind kind = JetFaultKind::kStuckOpen;
-};
-
-/// A fault the flight software declared, as the allocator's FDIR reports it.
+/// A fault the flight software declared: which unit, which kind, when.
 struct FaultDeclaration {
   enum class Kind { kJetStuckOpen, kJetStuckClosed, kJetNotIsolated, kWheelFailed };
   Kind kind = Kind::kJetStuckOpen;
-  int unit = 0;      ///< jet or wheel number 1..4 (0: not isolated)
-  std::string text;  ///< one line for logs and diagnostics
+  int unit = 0;              ///< jet or wheel number 1..4 (0: not isolated)
+  double t_s = 0.0;          ///< sim time of the tick it was declared [s]
+  double residual_Nm = 0.0;  ///< |momentum residual| then (jet faults) [N m]
+  /// One line for logs and diagnostics: what was found and, once the allocator has applied
+  /// it (AllocatorStage), what it did about it.
+  std::string text;
 };
 /// "jet_stuck_on", "jet_stuck_off", "jet_fault", "wheel_failed" (the injection names where
 /// there is one).
 const char* toString(FaultDeclaration::Kind kind);
+
+/// What the jet fault isolation found.
+struct JetFault {
+  int unit = 0;                                                         ///< jet number 1..4
+  FaultDeclaration::Kind kind = FaultDeclaration::Kind::kJetStuckOpen;  ///< open or closed
+};
 
 class StuckJetDetector {
  public:
@@ -172,34 +176,59 @@ class WheelFailureDetector {
   std::array<bool, 4> failed_{};
 };
 
-/// The allocator's fault detection, isolation and recovery, one call either side of each
-/// allocation; the allocator node and MissionSimulation both run it.
-class AllocatorFdir {
- public:
-  AllocatorFdir(const JetSet& jets, const FaultDetectionParams& params, double dt_s);
+/// The flight software's fault verdicts after one tick: the one owner of fault detection
+/// (FaultMonitor) states them; the mode manager (SAFE) and the allocator (accommodation) read
+/// them. Latched: a verdict once given stays.
+struct FaultStatus {
+  double t_s = 0.0;
+  /// The momentum residual stayed above the stuck-jet threshold plus its bound for
+  /// persistence_s: an actuator fault (a jet stuck open or closed), isolated or not.
+  bool jet_fault_detected = false;
+  bool jet_fault_pending = false;  ///< detected, not yet isolated
+  std::array<bool, 4> jet_stuck_open{};
+  std::array<bool, 4> jet_stuck_closed{};
+  /// A jet fault that no hypothesis isolated within another persistence_s: the latch valve
+  /// must close (only with a latch valve, JetSet::latch_valve).
+  bool jet_fault_not_isolated = false;
+  std::array<bool, 4> wheel_failed{};
+  double residual_Nm = 0.0;   ///< |momentum residual| of the tick [N m]
+  double bound_Nm = 0.0;      ///< its model-error bound [N m]
+  double threshold_Nm = 0.0;  ///< the stuck-jet threshold (plus the bound: the test) [N m]
+  /// The verdicts new this tick, in the order the allocator applies them (jets, the
+  /// unisolated jet fault, wheels); text: what was found.
+  std::vector<FaultDeclaration> declared;
+};
 
-  /// Before allocating a tick: the estimate's momentum residual and its bound, and the
-  /// measured momenta. A newly isolated fault is applied to `allocator` (setJetStuckOn,
-  /// setJetStuckOff, setWheelFailed) and described in the returned lines (empty when nothing new).
-  std::vector<FaultDeclaration> beforeAllocation(const Vec3& residual_B, double bound_Nm,
-                                                 const Vec4& h_rw_Nms, Allocator& allocator);
-  /// After allocating: the command now in force (the next residual covers it).
-  void afterAllocation(const AllocatorOutput& out) {
-    wheels_.commanded(out.h_dot_rw_Nm);
-    jets_commanded_ = out.jet_on;
-    valve_open_ = out.latch_valve_open;
-  }
+/// Fault detection and isolation of the flight software, once per tick before the mode
+/// manager: the stuck-jet detector on the estimate's momentum residual against the jets the
+/// previous tick commanded, and the wheel-failure detector on the measured momenta against
+/// the previous tick's wheel command.
+class FaultMonitor {
+ public:
+  FaultMonitor(const JetSet& jets, const FaultDetectionParams& params, double dt_s);
+
+  /// Tick at t_s: the estimate's residual and bound, the momenta measured now, and the
+  /// flight software's own command of the tick before (what the residual and the momentum
+  /// change cover; nullptr on the first tick or when it is missing: the wheels are not
+  /// tested, the jets are taken as commanded last). Throws std::invalid_argument on
+  /// non-finite inputs.
+  const FaultStatus& update(double t_s, const Vec3& residual_B, double bound_Nm,
+                            const Vec4& h_rw_Nms, const ActuatorCommand* previous);
+  const FaultStatus& status() const { return status_; }
 
   const StuckJetDetector& jets() const { return jets_; }
   const WheelFailureDetector& wheels() const { return wheels_; }
 
  private:
+  void declareJet(const JetFault& f, double residual_Nm);
+  bool latch_valve_;
   StuckJetDetector jets_;
   WheelFailureDetector wheels_;
   long needed_ticks_;
   long unisolated_ticks_ = 0;  ///< detected and still high, no jet isolated, this many ticks
   std::array<bool, 4> jets_commanded_{};
   bool valve_open_ = true;
+  FaultStatus status_;
 };
 
 }  // namespace adcs

@@ -34,20 +34,23 @@ class ModeManager {
  public:
   /// `actuators` is the mission's configuration (jets or wheels_and_jets); detumbling
   /// always uses the jets, as the report does; SAFE (not in the report) holds the rate with
-  /// the mission's actuators. The stuck-jet detector (SAFE on an
-  /// actuator fault) runs on the observer's disturbance estimate with `faults` and dt_s.
+  /// the mission's actuators. A desaturation ends on the allocator's DesaturationMonitor
+  /// (`allocation`, dt_s); SAFE follows the fault verdicts of each tick (FaultStatus).
   ModeManager(const ModeParams& modes, const ControlParams& control, const Mat3& inertia_B,
               const JetSet& jets, const WheelSet& wheels, ActuatorConfig actuators,
-              const FaultDetectionParams& faults, double dt_s, OnboardGuidance guidance,
+              const AllocationParams& allocation, double dt_s, OnboardGuidance guidance,
               Mode initial, double t0_s);
 
-  /// One tick with the estimate of this tick and the measured wheel momenta.
-  TorqueCommand update(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms);
+  /// One tick with the estimate of this tick, the measured wheel momenta and the fault
+  /// verdicts of the tick (FaultStage).
+  TorqueCommand update(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms,
+                       const FaultStatus& faults);
 
   /// A restarted mode manager joining a running mission: re-enter the mode the current
   /// state calls for (ModeMachine::resumeMode) at estimate.t_s instead of detumbling from
   /// scratch. Returns the transition, whose reason says so. Call before the first update().
-  Transition resume(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms);
+  Transition resume(const AttitudeEstimate& estimate, const Vec4& h_rw_Nms,
+                    const FaultStatus& faults);
 
   /// Commanded mode change (fsw/set_mode), judged with the latest inputs.
   CommandResult command(Mode target);
@@ -55,10 +58,13 @@ class ModeManager {
   Mode mode() const { return machine_.mode(); }
   ActuatorConfig actuators() const { return actuators_; }
   const ModeMachine& machine() const { return machine_; }
-  const StuckJetDetector& stuckJetDetector() const { return stuck_jet_; }
+  /// The fault verdicts of the latest tick.
+  const FaultStatus& faults() const { return faults_; }
 
  private:
   ModeInputs inputs(const AttitudeEstimate& e, const GuidanceSample& g, const Vec4& h) const;
+  /// The tick's verdicts: a jet isolated as stuck closed leaves the desaturation's pulses.
+  void takeVerdicts(const FaultStatus& faults);
   /// SAFE's command: Sun pointing (docs/model.md "Modes").
   void safe(TorqueCommand& c, const AttitudeEstimate& e, const GuidanceSample& g);
 
@@ -70,12 +76,9 @@ class ModeManager {
   ActuatorConfig actuators_;
   OnboardGuidance guidance_;
   ModeInputs last_inputs_;
-  StuckJetDetector stuck_jet_;
-  JetSelector jets_;
+  FaultStatus faults_;
+  DesaturationMonitor desaturation_;
   bool jets_latch_valve_;
-  double dt_s_;
-  double null_previous_Nms_ = 0.0;  ///< |null-space part of h| at the previous tick
-  bool null_bleeding_ = false;      ///< it shrank since then (a desaturation bleeds it)
   bool safe_desaturating_ = false;  ///< SAFE is dumping wheel momentum with the jets
 };
 

@@ -2,8 +2,9 @@
 // flight-software nodes (estimator, mode_manager, allocator) both run it: one stage per
 // node, each taking and returning core structs, built from the on-board configuration only.
 // Tick k: EstimatorStage (gyro + star tracker of tick k, torque delivered over tick k-1) ->
-// ModeStage (estimate, wheels) -> AllocatorStage (torque command, estimate, wheels) -> the
-// actuator command of tick k.
+// FaultStage (the estimate's residual, wheels, the command of tick k-1; in the estimator
+// node) -> ModeStage (estimate, wheels, fault verdicts) -> AllocatorStage (torque command,
+// estimate, wheels, fault verdicts) -> the actuator command of tick k.
 #pragma once
 
 #include <map>
@@ -75,6 +76,30 @@ class EstimatorInputQueue {
   Vec3 last_T_p_B_ = Vec3::Zero();
 };
 
+/// Fault detection and isolation, the one owner of the flight software's fault verdicts
+/// (FaultMonitor), run by the estimator node after EstimatorStage: the residual is the
+/// estimator's, and the command of the tick before is what it covers.
+class FaultStage {
+ public:
+  explicit FaultStage(const OnboardConfig& onboard);
+
+  /// Tick k with its estimate and wheel tachometers, and the flight software's actuator
+  /// command of tick k-1 (nullptr: none, on the first tick or when it did not arrive).
+  /// Throws std::invalid_argument when k does not advance or an input is not finite.
+  const FaultStatus& update(long k, const AttitudeEstimate& estimate,
+                            const WheelMeasurement& wheels, const ActuatorCommand* previous);
+
+  const FaultMonitor& monitor() const { return monitor_; }
+  long lastTick() const { return last_tick_; }
+  /// The "fault detection" diagnostic: OK, WARN while a jet fault is not yet isolated or
+  /// once a verdict was given; the residual, its bound and the threshold.
+  StatusReport report() const;
+
+ private:
+  FaultMonitor monitor_;
+  long last_tick_ = -1;
+};
+
 /// What the mode manager produced in one tick.
 struct ModeOutput {
   TorqueCommand command;
@@ -89,9 +114,10 @@ class ModeStage {
   /// `actuators` is the mission's actuator set (jets or wheels_and_jets).
   ModeStage(const OnboardConfig& onboard, ActuatorConfig actuators);
 
-  /// Tick k with this tick's estimate and wheel tachometers. Throws std::invalid_argument
-  /// when k does not advance.
-  ModeOutput update(long k, const AttitudeEstimate& estimate, const WheelMeasurement& wheels);
+  /// Tick k with this tick's estimate, wheel tachometers and fault verdicts. Throws
+  /// std::invalid_argument when k does not advance.
+  ModeOutput update(long k, const AttitudeEstimate& estimate, const WheelMeasurement& wheels,
+                    const FaultStatus& faults);
 
   /// Commanded mode change (fsw/set_mode), judged with the latest inputs.
   CommandResult command(Mode target);
@@ -119,10 +145,10 @@ class ModeStage {
 struct AllocatorStageOutput {
   ActuatorCommand command;                     ///< actuators/command of the tick
   AllocatorOutput detail;                      ///< with the torque the jets were asked for
-  std::vector<FaultDeclaration> fault_events;  ///< faults the allocator's FDIR declared this tick
+  std::vector<FaultDeclaration> fault_events;  ///< verdicts applied this tick, with what was done
 };
 
-/// The allocator node's stage: fault detection and isolation on the measurements, then the
+/// The allocator node's stage: the accommodation of the fault verdicts (FaultStage), then the
 /// allocation of the commanded torque to jets and wheels.
 class AllocatorStage {
  public:
@@ -130,10 +156,10 @@ class AllocatorStage {
 
   /// Tick k. Throws std::invalid_argument when k does not advance or an input is not finite.
   AllocatorStageOutput update(long k, const TorqueCommand& command,
-                              const AttitudeEstimate& estimate, const WheelMeasurement& wheels);
+                              const AttitudeEstimate& estimate, const WheelMeasurement& wheels,
+                              const FaultStatus& faults);
 
   const Allocator& allocator() const { return allocator_; }
-  const AllocatorFdir& fdir() const { return fdir_; }
   double commandedPropellant_kg() const { return propellant_kg_; }
   long lastTick() const { return last_tick_; }
   /// Every fault event so far, "t=<s> s: <event>".
@@ -145,9 +171,11 @@ class AllocatorStage {
   StatusReport propellantReport() const;
 
  private:
+  /// Applies the verdicts new this tick; returns them with what was done.
+  std::vector<FaultDeclaration> accommodate(const FaultStatus& faults);
+
   double dt_;
   Allocator allocator_;
-  AllocatorFdir fdir_;
   double propellant_kg_ = 0.0;
   long last_tick_ = -1;
   std::vector<std::string> event_log_;

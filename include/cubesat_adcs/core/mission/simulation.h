@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,7 @@ class MissionSimulation {
   GyroStage& gyro() { return gyro_; }
   StarTrackerStage& starTracker() { return star_tracker_; }
   EstimatorStage& estimator() { return estimator_; }
+  FaultStage& faultStage() { return faults_; }
   ModeStage& modeStage() { return mode_; }
   AllocatorStage& allocatorStage() { return allocator_; }
 
@@ -70,9 +72,11 @@ class MissionSimulation {
   GyroStage gyro_;
   StarTrackerStage star_tracker_;
   EstimatorStage estimator_;
+  FaultStage faults_;
   ModeStage mode_;
   AllocatorStage allocator_;
-  Vec3 last_T_p_B_ = Vec3::Zero();
+  /// The flight software's actuator command of the tick before (none before the first).
+  std::optional<ActuatorCommand> last_command_;
 };
 
 }  // namespace adcs
