@@ -182,14 +182,14 @@ TEST(Pointing, ErrorVectorAndAngleOfFiniteRotation) {
   const Mat3 A_e = dcm(th, n);
   // The skew part of a rotation by th about n is sin(th) n (closed form).
   expectVecNear(attitudeErrorVector(A_e), std::sin(th) * n, 1e-15);
-  EXPECT_NEAR(attitudeErrorAngle(A_e), th, 1e-14);
-  EXPECT_NEAR(attitudeErrorAngle(dcm(179.0 * kDegToRad, n)), 179.0 * kDegToRad, 1e-12);
-  EXPECT_DOUBLE_EQ(attitudeErrorAngle(Mat3::Identity()), 0.0);
+  EXPECT_NEAR(rotationAngle(A_e), th, 1e-14);
+  EXPECT_NEAR(rotationAngle(dcm(179.0 * kDegToRad, n)), 179.0 * kDegToRad, 1e-12);
+  EXPECT_DOUBLE_EQ(rotationAngle(Mat3::Identity()), 0.0);
   // Equals acos(clamp((tr - 1) / 2)) (docs/model.md "Control") on arbitrary rotations.
   for (double deg : {0.5, 10.0, 45.0, 90.0, 135.0, 170.0}) {
     const Mat3 A = dcm(deg * kDegToRad, Vec3(0.3, 0.4, -0.2));
     const double c = std::clamp((A.trace() - 1.0) / 2.0, -1.0, 1.0);
-    EXPECT_NEAR(attitudeErrorAngle(A), std::acos(c), 1e-12) << deg;
+    EXPECT_NEAR(rotationAngle(A), std::acos(c), 1e-12) << deg;
   }
 }
 

@@ -97,14 +97,12 @@ Vec3 attitudeErrorVector(const Mat3& A_e) {
   return 0.5 * Vec3(A_e(1, 2) - A_e(2, 1), A_e(2, 0) - A_e(0, 2), A_e(0, 1) - A_e(1, 0));
 }
 
-double attitudeErrorAngle(const Mat3& A_e) { return rotationAngle(A_e); }
-
 PointingResult pointingTorque(const PointingGains& gains, const Mat3& A_BN_est, const Mat3& A_TN,
                               const Vec3& omega_BN_B_est, const Vec3& omega_TN_T) {
   PointingResult r;
   const Mat3 A_e = A_BN_est * A_TN.transpose();
   r.alpha = attitudeErrorVector(A_e);
-  r.error_angle_rad = attitudeErrorAngle(A_e);
+  r.error_angle_rad = rotationAngle(A_e);
   r.omega_ref_B = A_e * omega_TN_T;
   const Vec3 T = -gains.kp_Nm.cwiseProduct(r.alpha) -
                  gains.kd_Nms.cwiseProduct(omega_BN_B_est - r.omega_ref_B);

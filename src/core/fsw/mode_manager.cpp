@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cubesat_adcs/core/common/rotations.h"
+
 namespace adcs {
 
 namespace {
@@ -52,7 +54,7 @@ ModeInputs ModeManager::inputs(const AttitudeEstimate& e, const GuidanceSample& 
   in.attitude_valid = e.attitude_valid;
   const PointingTarget target = pointingTarget(machine_.mode(), g.sunlit);
   in.error_angle_rad = (e.attitude_valid && target != PointingTarget::NONE)
-                           ? attitudeErrorAngle(e.A_BN * targetOf(g, target).transpose())
+                           ? rotationAngle(e.A_BN * targetOf(g, target).transpose())
                            : std::numeric_limits<double>::quiet_NaN();
   in.sunlit = g.sunlit;
   in.pericenter_crossed = g.pericenter_crossed;
@@ -149,9 +151,8 @@ Transition ModeManager::resume(const AttitudeEstimate& e, const Vec4& h_rw_Nms,
   takeVerdicts(faults);
   ModeInputs in = inputs(e, g, h_rw_Nms);
   const PointingTarget target = g.sunlit ? PointingTarget::SUN : PointingTarget::LVLH;
-  in.error_angle_rad = e.attitude_valid
-                           ? attitudeErrorAngle(e.A_BN * targetOf(g, target).transpose())
-                           : std::numeric_limits<double>::quiet_NaN();
+  in.error_angle_rad = e.attitude_valid ? rotationAngle(e.A_BN * targetOf(g, target).transpose())
+                                        : std::numeric_limits<double>::quiet_NaN();
   const Mode from = machine_.mode();
   const Mode to = ModeMachine::resumeMode(machine_.params(), in);
   machine_ = ModeMachine(machine_.params(), to, e.t_s);

@@ -19,7 +19,10 @@ Mat3 skew(const Vec3& a);
 /// Nearest proper rotation matrix (polar decomposition through the SVD).
 Mat3 orthonormalize(const Mat3& A);
 
-/// Rotation angle of a DCM, acos((tr A - 1) / 2) with the argument clamped [rad].
+/// Rotation angle of a DCM in [0, pi] [rad], the one definition every angle of the code uses:
+/// acos((tr A - 1) / 2), computed as atan2(|alpha|, (tr A - 1) / 2) with alpha the vector of
+/// A's skew part, the same value for a rotation matrix but accurate near 0 and pi, where acos
+/// loses half the digits.
 double rotationAngle(const Mat3& A);
 
 /// Rotation angle between two attitudes, the angle of A_a A_b^T [rad].

@@ -71,11 +71,6 @@ Vec3 safeRateHoldTorque(const DetumbleParams& params, const Vec3& omega_est_B, c
 /// A_e = A_BT; for a small rotation phi of BODY relative to TARGET, alpha = phi (BODY axes).
 Vec3 attitudeErrorVector(const Mat3& A_e);
 
-/// Rotation angle of A_e in [0, pi] [rad]: acos((tr A_e - 1) / 2), computed by rotationAngle
-/// (frames/rotations.h) as atan2(|alpha|, (tr A_e - 1) / 2), the same value for a rotation
-/// matrix but accurate near 0 and pi where acos loses half the digits.
-double attitudeErrorAngle(const Mat3& A_e);
-
 /// Output of the pointing law.
 struct PointingResult {
   Vec3 T_c_B = Vec3::Zero();        ///< commanded torque, BODY [N m]
