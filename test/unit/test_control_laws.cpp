@@ -6,6 +6,7 @@
 
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/fsw/control_laws.h"
 
 namespace adcs {
