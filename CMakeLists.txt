@@ -27,7 +27,9 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_bridge adcs_nodes
+  LIBRARIES adcs_common adcs_plant adcs_fsw adcs_mission adcs_config adcs_graph_plumbing
+    adcs_bridge_common adcs_bridge_plant adcs_bridge_fsw adcs_bridge_ground adcs_nodes_common
+    adcs_nodes_plant adcs_nodes_fsw adcs_nodes_ground
   CATKIN_DEPENDS
     diagnostic_msgs diagnostic_updater geometry_msgs message_filters message_runtime nodelet
     pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2 tf2_msgs tf2_ros topic_tools
@@ -56,54 +58,90 @@ target_link_libraries(adcs_plant PUBLIC adcs_common)
 file(GLOB ADCS_FSW_SOURCES CONFIGURE_DEPENDS src/core/fsw/*.cpp)
 add_library(adcs_fsw ${ADCS_FSW_SOURCES})
 target_link_libraries(adcs_fsw PUBLIC adcs_common)
+# adcs_graph_plumbing: what the graph's nodes do with their inputs, without ROS: the tick
+#              gate, the input health, the tick join, the previous-command queue.
+file(GLOB ADCS_GRAPH_SOURCES CONFIGURE_DEPENDS src/graph/*.cpp)
+add_library(adcs_graph_plumbing ${ADCS_GRAPH_SOURCES})
+target_link_libraries(adcs_graph_plumbing PUBLIC adcs_common)
 file(GLOB ADCS_MISSION_SOURCES CONFIGURE_DEPENDS src/core/mission/*.cpp)
 add_library(adcs_mission ${ADCS_MISSION_SOURCES})
-target_link_libraries(adcs_mission PUBLIC adcs_plant adcs_fsw)
+# The truth's Lockstep reads the command input's counts (InputHealth).
+target_link_libraries(adcs_mission PUBLIC adcs_plant adcs_fsw adcs_graph_plumbing)
 
 # ---- adcs_config: YAML configuration files -> ParamSource ----
 add_library(adcs_config src/config/yaml_config.cpp)
 target_link_libraries(adcs_config PUBLIC adcs_common ${YAML_CPP_LIBRARIES})
 
-# ---- adcs_bridge: where ROS meets the core, and nothing else: message <-> core struct
+# ---- the bridge: where ROS meets the core, and nothing else: message <-> core struct
 # conversions (validating), the tick clock (sim time <-> ROS stamps), the parameter-server
-# ParamSource and the graph's names (names.h; the recorder's plan of topics per bag profile).
-# Tested without a master (test_msg_conversions).
-add_library(adcs_bridge
-  src/bridge/mission_bag.cpp src/bridge/msg_conversions.cpp src/bridge/record_plan.cpp
-  src/bridge/ros_param_source.cpp
-  src/bridge/tick_clock.cpp)
-target_link_libraries(adcs_bridge PUBLIC adcs_mission adcs_config ${catkin_LIBRARIES})
-add_dependencies(adcs_bridge ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+# ParamSource and the graph's names (names.h), one library per side of the hardware-in-the-
+# loop split like the core's. Tested without a master (test_msg_conversions).
+# adcs_bridge_common: fields, the sensor and actuator messages, diagnostics, the clock, the
+#                     parameter server; adcs_bridge_fsw: estimate, torque command, mode;
+# adcs_bridge_plant:  the truth, faults, the run, the simulator's configuration check;
+# adcs_bridge_ground: the bag (metadata, writing, the recorder's plan of topics).
+add_library(adcs_bridge_common src/bridge/common/msg_conversions.cpp
+  src/bridge/ros_param_source.cpp src/bridge/tick_clock.cpp)
+target_link_libraries(adcs_bridge_common PUBLIC adcs_common ${catkin_LIBRARIES})
+add_library(adcs_bridge_fsw src/bridge/fsw/msg_conversions.cpp)
+target_link_libraries(adcs_bridge_fsw PUBLIC adcs_bridge_common adcs_fsw)
+add_library(adcs_bridge_plant src/bridge/plant/config_check.cpp src/bridge/plant/msg_conversions.cpp)
+target_link_libraries(adcs_bridge_plant PUBLIC adcs_bridge_common adcs_mission adcs_config)
+add_library(adcs_bridge_ground src/bridge/ground/msg_conversions.cpp src/bridge/mission_bag.cpp
+  src/bridge/record_plan.cpp)
+target_link_libraries(adcs_bridge_ground PUBLIC adcs_bridge_plant adcs_bridge_fsw)
+foreach(lib adcs_bridge_common adcs_bridge_fsw adcs_bridge_plant adcs_bridge_ground)
+  add_dependencies(${lib} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+endforeach()
 
-# ---- ROS nodes: one nodelet library, one standalone executable per node ----
+# ---- ROS nodes: the common node base, one nodelet library per side, one standalone
+# executable per node. A flight-software node's executable links the flight software's
+# libraries only, never the plant's (test_repository reads the link lines).
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE ADCS_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-add_library(adcs_nodes
-  src/nodes/allocator_node.cpp src/nodes/estimator_node.cpp src/nodes/gyro_node.cpp
-  src/nodes/mission_monitor_node.cpp src/nodes/mission_recorder_node.cpp
-  src/nodes/mode_manager_node.cpp src/nodes/node_base.cpp src/nodes/pace_thread.cpp
-  src/nodes/star_tracker_node.cpp
-  src/nodes/truth_dynamics_node.cpp)
-target_link_libraries(adcs_nodes adcs_mission adcs_bridge ${catkin_LIBRARIES})
-target_compile_definitions(adcs_nodes PRIVATE
+add_library(adcs_nodes_common src/nodes/node_base.cpp)
+target_link_libraries(adcs_nodes_common PUBLIC adcs_bridge_common adcs_graph_plumbing
+  ${catkin_LIBRARIES})
+add_library(adcs_nodes_plant src/nodes/gyro_node.cpp src/nodes/pace_thread.cpp
+  src/nodes/plant_node_base.cpp src/nodes/star_tracker_node.cpp src/nodes/truth_dynamics_node.cpp)
+target_link_libraries(adcs_nodes_plant PUBLIC adcs_nodes_common adcs_bridge_plant)
+add_library(adcs_nodes_fsw src/nodes/allocator_node.cpp src/nodes/estimator_node.cpp
+  src/nodes/fsw_node_base.cpp src/nodes/mode_manager_node.cpp)
+target_link_libraries(adcs_nodes_fsw PUBLIC adcs_nodes_common adcs_bridge_fsw)
+add_library(adcs_nodes_ground src/nodes/ground_node_base.cpp src/nodes/mission_monitor_node.cpp
+  src/nodes/mission_recorder_node.cpp)
+target_link_libraries(adcs_nodes_ground PUBLIC adcs_nodes_common adcs_bridge_ground)
+target_compile_definitions(adcs_nodes_ground PRIVATE
   ADCS_SOFTWARE_VERSION="${PROJECT_NAME} 0.2.0 ${ADCS_GIT_VERSION}")
-add_dependencies(adcs_nodes ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+foreach(lib adcs_nodes_common adcs_nodes_plant adcs_nodes_fsw adcs_nodes_ground)
+  add_dependencies(${lib} ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+endforeach()
 # The middleware floor (scripts/bench_floor): FloorHop / FloorDriver nodelets and executables.
 include(test/bench/floor.cmake)
 
+# Each node's executable links its side's node library (the nodes register themselves when
+# it loads: --no-as-needed keeps a library no symbol of the main refers to).
+set(ADCS_PLANT_NODES gyro star_tracker truth_dynamics)
+set(ADCS_FSW_NODES allocator estimator mode_manager)
+set(ADCS_GROUND_NODES mission_monitor mission_recorder)
 set(ADCS_NODE_EXECUTABLES)
-foreach(node_name allocator estimator gyro mission_monitor mission_recorder mode_manager
-        star_tracker truth_dynamics)
-  add_executable(${node_name}_node src/nodes/graph_main.cpp)
-  target_compile_definitions(${node_name}_node PRIVATE ADCS_NODE_NAME="${node_name}")
-  target_include_directories(${node_name}_node PRIVATE src/nodes)
-  target_link_libraries(${node_name}_node adcs_nodes)
-  list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
+foreach(side plant fsw ground)
+  string(TOUPPER ${side} SIDE)
+  foreach(node_name ${ADCS_${SIDE}_NODES})
+    add_executable(${node_name}_node src/nodes/graph_main.cpp)
+    target_compile_definitions(${node_name}_node PRIVATE ADCS_NODE_NAME="${node_name}")
+    target_include_directories(${node_name}_node PRIVATE src/nodes)
+    target_link_options(${node_name}_node PRIVATE "LINKER:--no-as-needed")
+    target_link_libraries(${node_name}_node adcs_nodes_${side})
+    list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
+  endforeach()
 endforeach()
-# The six nodes of the tick in one process on one thread (mission.launch one_process:=true).
+# The six nodes of the tick in one process on one thread (mission.launch one_process:=true),
+# and the monitor: every side.
 add_executable(adcs_graph src/nodes/graph_main.cpp)
 target_include_directories(adcs_graph PRIVATE src/nodes)
-target_link_libraries(adcs_graph adcs_nodes)
+target_link_options(adcs_graph PRIVATE "LINKER:--no-as-needed")
+target_link_libraries(adcs_graph adcs_nodes_plant adcs_nodes_fsw adcs_nodes_ground)
 list(INSERT ADCS_NODE_EXECUTABLES 0 adcs_graph)
 
 # ---- command-line tools ----
@@ -120,7 +158,7 @@ target_link_libraries(adcs_propagate adcs_mission adcs_config)
 include(CheckIPOSupported)
 check_ipo_supported(RESULT ADCS_IPO LANGUAGES CXX)
 add_library(adcs_engine STATIC ${ADCS_COMMON_SOURCES} ${ADCS_PLANT_SOURCES}
-  ${ADCS_FSW_SOURCES} ${ADCS_MISSION_SOURCES} src/config/yaml_config.cpp)
+  ${ADCS_FSW_SOURCES} ${ADCS_MISSION_SOURCES} ${ADCS_GRAPH_SOURCES} src/config/yaml_config.cpp)
 target_link_libraries(adcs_engine PUBLIC PkgConfig::ERFA ${YAML_CPP_LIBRARIES})
 set_target_properties(adcs_engine PROPERTIES POSITION_INDEPENDENT_CODE OFF
   INTERPROCEDURAL_OPTIMIZATION ${ADCS_IPO})
@@ -129,7 +167,9 @@ target_link_libraries(adcs_sim adcs_engine)
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS adcs_bridge adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
+install(TARGETS adcs_bridge_common adcs_bridge_fsw adcs_bridge_ground adcs_bridge_plant adcs_common
+  adcs_config adcs_env adcs_fsw adcs_graph_plumbing adcs_mission adcs_nodes_common adcs_nodes_fsw
+  adcs_nodes_ground adcs_nodes_plant adcs_plant adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -155,8 +195,12 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   add_dependencies(test_tools adcs_env adcs_propagate adcs_sim)
   add_dependencies(test_plant_stages adcs_sim)
+  # The flight-software nodes' executables, whose libraries it reads (ldd).
+  add_dependencies(test_repository ${ADCS_NODE_EXECUTABLES})
+  # The graph plumbing, without ROS.
+  target_link_libraries(test_graph_plumbing adcs_graph_plumbing)
   # The conversion layer needs the generated messages but no master.
-  target_link_libraries(test_msg_conversions adcs_bridge)
+  target_link_libraries(test_msg_conversions adcs_bridge_ground)
 endif()
 
 # ---- benchmarks (make bench; not part of the default build) ----
@@ -175,7 +219,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_graph_matches_sim test/integration/graph_matches_sim.test
     test/integration/test_graph_matches_sim.cpp)
-  target_link_libraries(test_graph_matches_sim adcs_nodes)
+  target_link_libraries(test_graph_matches_sim adcs_nodes_common adcs_bridge_plant)
   target_include_directories(test_graph_matches_sim PRIVATE src/nodes)
   add_dependencies(test_graph_matches_sim ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/graph_seeds.test DEPENDENCIES test_graph_matches_sim)

@@ -3,12 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <optional>
-#include <set>
 
 #include "cubesat_adcs/bridge/names.h"
-#include "cubesat_adcs/config/yaml_config.h"
-#include "cubesat_adcs/core/fsw/onboard_config.h"
-#include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/core/common/param_source.h"
 
 namespace adcs {
 
@@ -103,52 +100,26 @@ namespace {
 // estimator, so they sit among the configuration's leaves without being configuration keys.
 constexpr std::array<const char*, 2> kEstimatorPrivateParams = {"stale_after_s",
                                                                 "command_wait_ticks"};
-
-// The leaves of the overrides file (kOverridesFileParam) under a top-level name that no side
-// loads (a misspelt `plnt:`), added to `config` so that requireKnownKeys names them.
-void addOverridesOutsideTheNamespaces(const ros::NodeHandle& nh, MapParamSource& config) {
-  std::string path;
-  if (!nh.getParam(names::kOverridesFileParam, path) || path.empty()) return;
-  std::set<std::string> loaded = {configSideName(ConfigSide::kPlant),
-                                  configSideName(ConfigSide::kOnboard)};
-  loaded.insert(names::kPlantNamespaces.begin(), names::kPlantNamespaces.end());
-  loaded.insert(names::kOnboardNamespaces.begin(), names::kOnboardNamespaces.end());
-  MapParamSource file;
-  loadYamlFile(path, file);
-  for (const auto& [key, value] : file.values()) {
-    if (loaded.count(key.substr(0, key.find('/'))) == 0) config.set(key, value);
-  }
-}
-
 }  // namespace
 
-void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
-                          const MapParamSource& params) {
-  std::vector<std::string> subtrees;
-  MapParamSource config = params;
-  if (reach == NodeConfigReach::kFlightSoftware) {
-    subtrees.emplace_back(configSideName(ConfigSide::kOnboard));
-    const auto& plant = names::kPlantNamespaces;
-    for (const char* ns : names::kOnboardNamespaces) {
-      if (std::find(plant.begin(), plant.end(), std::string(ns)) == plant.end()) {
-        subtrees.emplace_back(ns);
-      }
-    }
-  } else if (reach == NodeConfigReach::kSimulator) {
-    try {
-      MapParamSource all = loadSideParams(nh, true, true);
-      loadPlantConfig(all);
-      loadOnboardConfig(all);
-      config = std::move(all);
-    } catch (const std::exception&) {
-      subtrees.emplace_back(configSideName(ConfigSide::kPlant));
-    }
-    addOverridesOutsideTheNamespaces(nh, config);
-  }
+void requireKnownNodeKeys(MapParamSource config, const std::vector<std::string>& subtrees) {
   for (const char* p : kEstimatorPrivateParams) {
     config.erase(std::string(names::kEstimator) + "/" + p);
   }
   requireKnownKeys(config, subtrees);
 }
+
+void requireKnownFlightSoftwareKeys(const MapParamSource& params) {
+  std::vector<std::string> subtrees = {configSideName(ConfigSide::kOnboard)};
+  const auto& plant = names::kPlantNamespaces;
+  for (const char* ns : names::kOnboardNamespaces) {
+    if (std::find(plant.begin(), plant.end(), std::string(ns)) == plant.end()) {
+      subtrees.emplace_back(ns);
+    }
+  }
+  requireKnownNodeKeys(params, subtrees);
+}
+
+void requireKnownGroundKeys(const MapParamSource& params) { requireKnownNodeKeys(params, {}); }
 
 }  // namespace adcs

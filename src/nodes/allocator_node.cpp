@@ -4,14 +4,14 @@
 // the tick.
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "fsw_node_base.h"
 
 namespace adcs::nodes {
 
-class AllocatorNode : public NodeBase {
+class AllocatorNode : public FswNodeBase {
  public:
   AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kAllocator, NodeSide::kOnboard), stage_(onboard()) {
+      : FswNodeBase(nh, pnh, names::kAllocator), stage_(onboard()) {
     pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand);
     joinTicks<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
               cubesat_adcs::WheelMeasurement>(

@@ -1,30 +1,39 @@
 // estimator: attitude determination of the flight software (EstimatorStage). It joins the
 // gyro output and the star-tracker sample of each tick, pairs them with the torque the
-// actuators delivered over the previous tick (actuators/command; EstimatorInputQueue), and
+// actuators delivered over the previous tick (actuators/command; PreviousCommandQueue), and
 // publishes fsw/attitude and the tf frame body_est, placed where the on-board orbit puts the
 // spacecraft.
 #include <pluginlib/class_list_macros.hpp>
 
 #include "cubesat_adcs/core/common/kepler.h"
-#include "node_base.h"
+#include "cubesat_adcs/graph/previous_command_queue.h"
+#include "fsw_node_base.h"
 
 namespace adcs::nodes {
 
-class EstimatorNode : public NodeBase {
+/// The sensor samples of one tick, joined.
+struct EstimatorSensors {
+  GyroMeasurement gyro;
+  StarTrackerMeasurement star;
+};
+/// Each tick's sensors with the torque delivered over the tick before (zero before any).
+using EstimatorInputQueue = PreviousCommandQueue<EstimatorSensors, Vec3>;
+
+class EstimatorNode : public FswNodeBase {
  public:
   EstimatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kEstimator, NodeSide::kOnboard),
+      : FswNodeBase(nh, pnh, names::kEstimator),
         stage_(onboard()),
         orbit_(onboard().orbit),
         // Sensor ticks held back while the previous tick's actuator command is on its way;
         // the replay waits longer, as its commands all come, late.
-        queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n); })) {
+        queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n, Vec3::Zero()); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
     tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
         {names::kGyroTopic, names::kStarTrackerTopic},
         [this](long k, const GyroMeasurement& g, const StarTrackerMeasurement& s) {
-          queue_.addSensors(k, g, s);
+          queue_.addInputs(k, {g, s});
           drain();
         });
     subscribeTicks<cubesat_adcs::ActuatorCommand>(names::kActuatorCommand,
@@ -37,9 +46,10 @@ class EstimatorNode : public NodeBase {
 
  private:
   void drain() {
-    while (const std::optional<EstimatorInput> in = queue_.next(stage_.lastTick())) {
+    while (const std::optional<EstimatorInputQueue::Ready> in = queue_.next(stage_.lastTick())) {
       runTick(in->tick, [&] {
-        publish(in->tick, stage_.update(in->tick, in->gyro, in->star, in->T_p_previous_B));
+        publish(in->tick, stage_.update(in->tick, in->inputs.gyro, in->inputs.star,
+                                        in->previous_command));
       });
     }
   }

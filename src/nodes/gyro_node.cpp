@@ -3,14 +3,14 @@
 // sensor_msgs/Imu (REP 145) with the truth's stamp.
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "plant_node_base.h"
 
 namespace adcs::nodes {
 
-class GyroNode : public NodeBase {
+class GyroNode : public PlantNodeBase {
  public:
   GyroNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kGyro, NodeSide::kPlant), stage_(plant()) {
+      : PlantNodeBase(nh, pnh, names::kGyro), stage_(plant()) {
     pub_ = advertiseTick<sensor_msgs::Imu>(names::kGyroTopic);
     subscribeTicks<cubesat_adcs::TruthState>(names::kTruthState, [this](long k, TruthSample&& t) {
       runTick(k, [&] {

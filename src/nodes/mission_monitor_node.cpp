@@ -8,14 +8,14 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "cubesat_adcs/core/mission/statistics.h"
-#include "node_base.h"
+#include "ground_node_base.h"
 
 namespace adcs::nodes {
 
-class MissionMonitorNode : public NodeBase {
+class MissionMonitorNode : public GroundNodeBase {
  public:
   MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kMissionMonitor, NodeSide::kPlant),
+      : GroundNodeBase(nh, pnh, names::kMissionMonitor),
         ticks_(plant().ticks()),
         stats_(plant().orbitPeriod_s(), plant().mission.control_period_s) {
     title_ = param<std::string>("title", "mission");

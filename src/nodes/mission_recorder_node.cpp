@@ -20,7 +20,7 @@
 
 #include "cubesat_adcs/bridge/mission_bag.h"
 #include "cubesat_adcs/bridge/record_plan.h"
-#include "node_base.h"
+#include "ground_node_base.h"
 
 #ifndef ADCS_SOFTWARE_VERSION
 #define ADCS_SOFTWARE_VERSION "unknown"
@@ -28,10 +28,10 @@
 
 namespace adcs::nodes {
 
-class MissionRecorderNode : public NodeBase {
+class MissionRecorderNode : public GroundNodeBase {
  public:
   MissionRecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kMissionRecorder, NodeSide::kGround),
+      : GroundNodeBase(nh, pnh, names::kMissionRecorder),
         ledger_(ros::names::resolve(names::kTruthState),
                 ros::names::resolve(names::kAppliedCommand), plant().ticks(),
                 plant().mission.record_window_ticks / 4),

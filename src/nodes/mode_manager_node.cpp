@@ -8,14 +8,14 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "fsw_node_base.h"
 
 namespace adcs::nodes {
 
-class ModeManagerNode : public NodeBase {
+class ModeManagerNode : public FswNodeBase {
  public:
   ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kModeManager, NodeSide::kOnboard),
+      : FswNodeBase(nh, pnh, names::kModeManager),
         stage_(onboard(), param<std::string>("actuators", "wheels_and_jets", parseActuatorConfig)) {
     command_pub_ = advertiseTick<cubesat_adcs::TorqueCommand>(names::kTorqueCommand);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::kMode, 10, true);

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <map>
 
-#include "cubesat_adcs/bridge/ros_param_source.h"
 #include "cubesat_adcs/core/common/epoch.h"
 
 namespace adcs::nodes {
@@ -33,26 +32,17 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
   }
 }
 
-NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side)
+NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name,
+                   MapParamSource params, const std::string& epoch_utc, double control_period_s)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh),
       pnh_(pnh),
       name_(std::move(name)),
+      params_(std::move(params)),
+      clock_(MissionClock::fromIso8601(epoch_utc).epochUnixSeconds(), control_period_s),
       diagnostics_queue_(
           nh_.advertise<diagnostic_msgs::DiagnosticArray>(names::kDiagnostics, names::kTickQueue)),
       diagnostics_(nh, pnh, "/" + name_) {
-  params_ = loadSideParams(nh_, side != NodeSide::kOnboard, side != NodeSide::kPlant);
-  if (side != NodeSide::kOnboard) plant_ = loadPlantConfig(params_);
-  if (side != NodeSide::kPlant) onboard_ = loadOnboardConfig(params_);
-  requireKnownNodeKeys(nh_,
-                       side == NodeSide::kOnboard ? NodeConfigReach::kFlightSoftware
-                       : side == NodeSide::kPlant ? NodeConfigReach::kSimulator
-                                                  : NodeConfigReach::kGround,
-                       params_);
-  const std::string epoch = plant_ ? plant_->mission.epoch_utc : onboard_->epoch_utc;
-  const double dt = plant_ ? plant_->mission.control_period_s : onboard_->control_period_s;
-  clock_.emplace(MissionClock::fromIso8601(epoch).epochUnixSeconds(), dt);
-
   nh_.param<std::string>(names::kTrustedPublisherParam, trusted_override_, "");
   nh_.param<std::string>(names::kManagerParam, manager_, "");
   stale_after_s_ = param("stale_after_s", 3.0, [](double s) {

@@ -1,8 +1,10 @@
-// What every node of the graph shares, once: its typed configuration (the plant's or the
-// flight software's view, never both for the flight software), the tick clock, diagnostics,
+// What every node of the graph shares, once, whatever its side: the tick clock, diagnostics,
 // gated inputs (publisher, stamp and content checks before anything reaches a stage), the
-// stale-input watchdog and the start-up announcement on adcs/ready. A node file then says
-// only what is its own: which inputs, which stage, which outputs.
+// stale-input watchdog and the start-up announcement on adcs/ready. Nothing of the plant or
+// of the flight software: each side's node base adds its typed configuration
+// (plant_node_base.h: PlantConfig; fsw_node_base.h: OnboardConfig; ground_node_base.h: both),
+// so a flight-software node cannot reach the plant's. A node file then says only what is its
+// own: which inputs, which stage, which outputs.
 //
 // Threads: a standalone node spins one thread, so its callbacks never overlap. In one
 // nodelet manager the callbacks of a node can run on several worker threads: each node
@@ -21,19 +23,18 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "cubesat_adcs/bridge/msg_conversions.h"
+#include "cubesat_adcs/bridge/common/msg_conversions.h"
 #include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/bridge/ros_param_source.h"
 #include "cubesat_adcs/bridge/tick_clock.h"
+#include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/common/status_report.h"
-#include "cubesat_adcs/core/common/tick_join.h"
-#include "cubesat_adcs/core/fsw/onboard_config.h"
-#include "cubesat_adcs/core/fsw/stages.h"
-#include "cubesat_adcs/core/plant/plant_config.h"
-#include "cubesat_adcs/core/plant/stages.h"
+#include "cubesat_adcs/graph/input_health.h"
+#include "cubesat_adcs/graph/tick_gate.h"
+#include "cubesat_adcs/graph/tick_join.h"
 
 namespace adcs::nodes {
 
@@ -41,10 +42,6 @@ using namespace adcs::bridge;  // the nodes speak through the bridge's conversio
 
 /// Seconds of the steady clock (wall time for timeouts, pacing and statistics).
 double wallNow_s();
-
-/// Which configuration a node reads: the plant's view (simulator side), the flight
-/// software's (on-board side), or both (ground support: monitor, recorder).
-enum class NodeSide { kPlant, kOnboard, kGround };
 
 /// Announces `name` on the latched topic adcs/ready once every watched subscriber has at
 /// least one publisher; the truth starts ticking when every required node has.
@@ -70,7 +67,7 @@ class NodeBase {
   const std::string& name() const { return name_; }
   /// The standalone executable's exit status once the node has ended (0: normal end).
   virtual int exitCode() const { return 0; }
-  const TickClock& clock() const { return *clock_; }
+  const TickClock& clock() const { return clock_; }
   std::mutex& mutex() { return mutex_; }
   /// The caller id a message on `topic` must carry ("": any) when one node publishes it
   /// (names.h kTopicPublishers, kEventTopicPublishers): /adcs/trusted_publisher if set, else
@@ -87,8 +84,11 @@ class NodeBase {
   void announceWhenConnected();
 
  protected:
-  /// Loads and validates the node's configuration: throws ConfigError naming the key.
-  NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, NodeSide side);
+  /// `params`: the node's configuration, loaded and checked by its side's node base; the
+  /// tick clock starts at `epoch_utc` with ticks of control_period_s. Throws ConfigError
+  /// naming the key of an invalid private parameter.
+  NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, MapParamSource params,
+           const std::string& epoch_utc, double control_period_s);
 
   /// The private parameter ~key (`fallback` when absent), passed through `check`, which
   /// returns the value to use or throws std::invalid_argument saying what is wrong: that
@@ -108,8 +108,6 @@ class NodeBase {
     return param(key, fallback, [](const T& v) { return v; });
   }
 
-  const PlantConfig& plant() const { return *plant_; }
-  const OnboardConfig& onboard() const { return *onboard_; }
   const MapParamSource& params() const { return params_; }
 
   /// A gated per-tick input on `topic`: deliver(k, core struct) for each message that passes
@@ -148,32 +146,6 @@ class NodeBase {
     watchConnection(sub.get());
     return *sub;
   }
-  /// An event input (not per tick) that one node publishes in every layout: deliver(core
-  /// struct) for each message from `publisher` (any with /adcs/trusted_publisher "*") whose
-  /// fields are valid (fromMsg), with the node's mutex held; the others are counted.
-  template <class Msg, class F>
-  ros::Subscriber& subscribeFrom(const std::string& topic, const char* publisher, F&& deliver) {
-    ros::SubscribeOptions options;
-    // The full callback type: a callback of the message alone would build its event without
-    // the connection header, so without the publisher's name.
-    options.template initByFullCallbackType<const ros::MessageEvent<const Msg>&>(
-        topic, 100,
-        [this, topic, from = ros::names::resolve(publisher),
-         deliver = std::forward<F>(deliver)](const ros::MessageEvent<const Msg>& event) {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          if (!acceptsAnyPublisher() && event.getPublisherName() != from) {
-            return untrusted(topic, event.getPublisherName());
-          }
-          try {
-            deliver(fromMsg(*event.getConstMessage()));
-          } catch (const std::invalid_argument& e) {
-            reject(topic, e);
-          }
-        });
-    auto sub = std::make_shared<ros::Subscriber>(nh_.subscribe(options));
-    owned_.push_back(sub);
-    return *sub;
-  }
   /// Gated inputs on `topics` (one message type each, in order) joined by tick: callback(k,
   /// core structs...) once every input of tick k has arrived.
   template <class... Msgs, class F>
@@ -207,13 +179,13 @@ class NodeBase {
   void endGraphAfter(double wall_s);
   /// Also wait for this subscriber before announcing.
   void watchConnection(ros::Subscriber* s) { inputs_.push_back(s); }
+  /// Keep `owned` (a subscriber, gate or join) as long as the node.
+  void keep(std::shared_ptr<void> owned) { owned_.push_back(std::move(owned)); }
 
   ros::NodeHandle nh_, pnh_;
   std::string name_;
   MapParamSource params_;
-  std::optional<PlantConfig> plant_;
-  std::optional<OnboardConfig> onboard_;
-  std::optional<TickClock> clock_;
+  TickClock clock_;
   /// /diagnostics advertised with the tick queue before diagnostics_ advertises it with a
   /// queue of 1: roscpp keeps the first advertisement's queue for the process's publication,
   /// so a recorder behind the graph loses no status.

@@ -3,14 +3,14 @@
 // sensors/star_tracker with the truth's stamp.
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "plant_node_base.h"
 
 namespace adcs::nodes {
 
-class StarTrackerNode : public NodeBase {
+class StarTrackerNode : public PlantNodeBase {
  public:
   StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kStarTracker, NodeSide::kPlant), stage_(plant()) {
+      : PlantNodeBase(nh, pnh, names::kStarTracker), stage_(plant()) {
     pub_ = advertiseTick<cubesat_adcs::StarTrackerMeasurement>(names::kStarTrackerTopic);
     subscribeTicks<cubesat_adcs::TruthState>(names::kTruthState, [this](long k, TruthSample&& t) {
       runTick(k, [&] { publishShared(pub_, toMsg(stage_.measure(t), clock().stamp(k))); });

@@ -1,5 +1,5 @@
 // truth_dynamics: owns time. Each tick it publishes /clock, the truth (sim/state), the
-// disturbances, the wheel tachometers and the frames, then waits for the tick's actuator
+// disturbances, the wheel tachometers (WheelTachometerStage) and the frames, then waits for the tick's actuator
 // command from the allocator and integrates the truth over the tick with it (TruthStage).
 // Event-driven: the command callback steps the truth and publishes the next tick, so one
 // thread can carry a whole tick around the graph; a wall-clock timer holds the last command
@@ -17,15 +17,15 @@
 
 #include "cubesat_adcs/InjectFault.h"
 #include "cubesat_adcs/core/mission/lockstep.h"
-#include "node_base.h"
+#include "plant_node_base.h"
 #include "pace_thread.h"
 
 namespace adcs::nodes {
 
-class TruthDynamicsNode : public NodeBase {
+class TruthDynamicsNode : public PlantNodeBase {
  public:
   TruthDynamicsNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::kTruthDynamics, NodeSide::kPlant),
+      : PlantNodeBase(nh, pnh, names::kTruthDynamics),
         stage_(plant()),
         lockstep_(param("required_nodes", std::vector<std::string>(names::kRequiredNodes.begin(),
                                                                    names::kRequiredNodes.end())),
@@ -100,7 +100,7 @@ class TruthDynamicsNode : public NodeBase {
     const ros::Time stamp = clock().stamp(t.tick);
     clock_pub_.publish(clockMsg(stamp));
     publishTf(tf_pub_, frameTransforms(t, stamp));
-    publishShared(wheels_pub_, toMsg(WheelMeasurement{t.state.h_rw_Nms}, stamp));
+    publishShared(wheels_pub_, toMsg(tachometers_.measure(t), stamp));
     publishShared(disturbance_pub_, disturbancesMsg(t, stamp));
     publishShared(state_pub_, toMsg(t, stamp));
   }
@@ -202,6 +202,7 @@ class TruthDynamicsNode : public NodeBase {
   }
 
   TruthStage stage_;
+  WheelTachometerStage tachometers_;
   Lockstep lockstep_;
   ros::Publisher clock_pub_, tf_pub_, state_pub_, disturbance_pub_, wheels_pub_, applied_pub_,
       status_pub_;

@@ -1,10 +1,10 @@
 # Middleware floor of the graph (scripts/bench_floor, test/bench/floor.launch): the nodelets
 # cubesat_adcs/FloorHop and cubesat_adcs/FloorDriver (test/bench/floor_plugins.xml) and the
 # same nodes as standalone executables floor_hop, floor_driver. include()d from CMakeLists.txt
-# after adcs_nodes: it needs the generated messages and catkin's include directories.
+# after adcs_nodes_common: it needs the generated messages and catkin's include directories.
 add_library(adcs_floor src/bench/floor_nodelets.cpp)
 target_include_directories(adcs_floor PRIVATE src/nodes)
-target_link_libraries(adcs_floor adcs_nodes ${catkin_LIBRARIES})
+target_link_libraries(adcs_floor adcs_nodes_common ${catkin_LIBRARIES})
 add_dependencies(adcs_floor ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 add_executable(floor_driver src/bench/floor_main.cpp)
 target_compile_definitions(floor_driver PRIVATE

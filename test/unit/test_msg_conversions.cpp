@@ -1,13 +1,16 @@
-// The conversion layer (msg_conversions): every converter round-trips a core struct through
-// its message unchanged, and rejects a message with a bad field with a BadMessage that names
-// the field. No ROS master is needed.
+// The conversion layer (bridge/{common,plant,fsw,ground}/msg_conversions): every converter
+// round-trips a core struct through its message unchanged, and rejects a message with a bad
+// field with a BadMessage that names the field. No ROS master is needed.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <map>
 
-#include "cubesat_adcs/bridge/msg_conversions.h"
+#include "cubesat_adcs/bridge/common/msg_conversions.h"
+#include "cubesat_adcs/bridge/fsw/msg_conversions.h"
+#include "cubesat_adcs/bridge/ground/msg_conversions.h"
+#include "cubesat_adcs/bridge/plant/msg_conversions.h"
 #include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/bridge/record_plan.h"
 #include "cubesat_adcs/config/yaml_config.h"

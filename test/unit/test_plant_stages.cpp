@@ -132,6 +132,21 @@ TEST(TruthStage, SensorFaultsTravelWithTheSample) {
   EXPECT_NEAR(bias_x[3], kDegToRad, 1e-15);
 }
 
+// The tachometers read the truth's wheel momenta of the tick as they are (ideal sensors, no
+// noise model: WheelTachometerStage), on every tick, a stepped truth's included.
+TEST(WheelTachometerStage, ReadsTheTicksWheelMomenta) {
+  MapParamSource cfg = shipped();
+  cfg.set("mission/initial_wheel_momentum_nms", std::vector<double>{0.001, -0.002, 0.003, -0.004});
+  TruthStage truth(loadPlantConfig(cfg));
+  const WheelTachometerStage tachometers;
+  EXPECT_EQ(tachometers.measure(truth.sample()).h_rw_Nms, Vec4(0.001, -0.002, 0.003, -0.004));
+  ActuatorCommand spin;
+  spin.h_dot_rw_Nm = Vec4(1e-4, 0.0, 0.0, 0.0);
+  truth.step(spin);
+  EXPECT_EQ(tachometers.measure(truth.sample()).h_rw_Nms, truth.sample().state.h_rw_Nms);
+  EXPECT_NE(truth.sample().state.h_rw_Nms(0), 0.001);  // the wheel did spin up
+}
+
 // The stages chained in tick order (what each node calls) give adcs_sim's trajectory: the
 // same CSV rows, to the last printed digit, for 300 s of the default mission.
 TEST(Stages, ChainedInTickOrderTheyAreAdcsSim) {
@@ -142,6 +157,7 @@ TEST(Stages, ChainedInTickOrderTheyAreAdcsSim) {
   TruthStage truth(plant);
   GyroStage gyro(plant);
   StarTrackerStage star(plant);
+  const WheelTachometerStage tachometers;
   EstimatorStage estimator(onboard);
   ModeStage modes(onboard, ActuatorConfig::kWheelsAndJets);
   AllocatorStage allocator(onboard);
@@ -150,8 +166,7 @@ TEST(Stages, ChainedInTickOrderTheyAreAdcsSim) {
   for (long k = 0; k < truth.ticks(); ++k) {
     const TruthSample s = truth.sample();
     states.push_back(s.state);
-    WheelMeasurement w;
-    w.h_rw_Nms = s.state.h_rw_Nms;
+    const WheelMeasurement w = tachometers.measure(s);
     const AttitudeEstimate e = estimator.update(k, gyro.measure(s), star.measure(s), T_p);
     const TorqueCommand c = modes.update(k, e, w).command;
     const ActuatorCommand u = allocator.update(k, c, e, w).command;

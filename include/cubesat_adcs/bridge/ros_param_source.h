@@ -1,11 +1,14 @@
 // ParamSource over the ROS parameter server: the same loaders and validation as the YAML
-// files, for parameters that roslaunch loaded from config/*.yaml.
+// files, for parameters that roslaunch loaded from config/*.yaml. Common to both sides of the
+// graph; the simulator nodes' check of the whole configuration is in
+// bridge/plant/config_check.h.
 #pragma once
 
 #include <ros/node_handle.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <string>
+#include <vector>
 
 #include "cubesat_adcs/core/common/map_param_source.h"
 
@@ -31,20 +34,18 @@ class RosParamSource : public MapParamSource {
 /// tree; relative file names resolve in /adcs/config_dir. Throws ConfigError naming the key.
 MapParamSource loadSideParams(const ros::NodeHandle& nh, bool plant, bool onboard);
 
-/// What a node's configuration check covers: the flight software's own keys only (as on a
-/// separate computer), the whole configuration from the simulator side, or (ground support,
-/// which loads both sides) all of it.
-enum class NodeConfigReach { kFlightSoftware, kSimulator, kGround };
-
 /// Refuses the configuration keys no loader reads (an unknown key, a misspelt override) with
-/// the message adcs_sim gives (requireKnownKeys after both loaders). A flight-software node
-/// checks what only the flight software reads: its overrides (onboard/...) and its own
-/// sections (estimator, control, allocation). Simulator and ground nodes check the whole
-/// configuration; a simulator node loads the flight software's view for this, and when that
-/// view does not load (the flight-software nodes report why) it checks only its own overrides
-/// (plant/...). `params` is the node's configuration with its loaders' reads. Throws
-/// ConfigError.
-void requireKnownNodeKeys(const ros::NodeHandle& nh, NodeConfigReach reach,
-                          const MapParamSource& params);
+/// the message adcs_sim gives (requireKnownKeys after both loaders): `config` is a node's
+/// configuration with its loaders' reads, `subtrees` the top-level names checked (empty:
+/// all of them). The estimator node's private parameters, which sit among the configuration's
+/// leaves, are not configuration keys. Throws ConfigError.
+void requireKnownNodeKeys(MapParamSource config, const std::vector<std::string>& subtrees);
+/// A flight-software node's check: what only the flight software reads, its overrides
+/// (onboard/...) and its own sections (estimator, control, allocation), as on a separate
+/// computer. `params` is the node's configuration (loadSideParams(nh, false, true)) after
+/// loadOnboardConfig. Throws ConfigError.
+void requireKnownFlightSoftwareKeys(const MapParamSource& params);
+/// A ground node's check (it loads both sides): the whole configuration. Throws ConfigError.
+void requireKnownGroundKeys(const MapParamSource& params);
 
 }  // namespace adcs

@@ -43,36 +43,6 @@ StatusReport EstimatorStage::report() const {
   return r;
 }
 
-EstimatorInputQueue::EstimatorInputQueue(int wait_ticks) : wait_ticks_(wait_ticks) {
-  if (wait_ticks < 0) throw std::invalid_argument("wait_ticks: must not be negative");
-}
-
-void EstimatorInputQueue::addSensors(long k, const GyroMeasurement& gyro,
-                                     const StarTrackerMeasurement& star) {
-  pending_.emplace(k, std::make_pair(gyro, star));
-}
-
-std::optional<EstimatorInput> EstimatorInputQueue::next(long last_tick) {
-  while (!delivered_.empty() && delivered_.begin()->first < last_tick) {
-    delivered_.erase(delivered_.begin());
-  }
-  if (pending_.empty()) return std::nullopt;
-  EstimatorInput in;
-  in.tick = pending_.begin()->first;
-  in.T_p_previous_B = last_T_p_B_;
-  const auto it = delivered_.find(in.tick - 1);
-  if (it != delivered_.end()) {
-    in.T_p_previous_B = it->second;
-  } else if (last_tick >= 0 && static_cast<long>(pending_.size()) <= wait_ticks_) {
-    return std::nullopt;  // the previous tick's command is still on its way
-  }
-  in.gyro = pending_.begin()->second.first;
-  in.star = pending_.begin()->second.second;
-  pending_.erase(pending_.begin());
-  last_T_p_B_ = in.T_p_previous_B;
-  return in;
-}
-
 ModeStage::ModeStage(const OnboardConfig& c, ActuatorConfig actuators)
     : manager_(c.modes, c.control, c.spacecraft.inertia_B, c.jets, c.wheels, actuators,
                c.fault_detection, c.control_period_s,

@@ -46,7 +46,7 @@ TickRecord MissionSimulation::tick() {
   const Vec3 gyro_bias_B = gyro_.model().bias_rad_s() + truth.sensor_faults.gyro_bias_rad_s;
   const GyroMeasurement gyro = gyro_.measure(truth);
   const StarTrackerMeasurement star = star_tracker_.measure(truth);
-  const WheelMeasurement wheels{truth.state.h_rw_Nms};
+  const WheelMeasurement wheels = WheelTachometerStage().measure(truth);
 
   // Flight software: estimator, mode manager, allocator.
   const AttitudeEstimate estimate = estimator_.update(k, gyro, star, last_T_p_B_);

@@ -120,4 +120,8 @@ StatusReport StarTrackerStage::report() const {
   return r;
 }
 
+WheelMeasurement WheelTachometerStage::measure(const TruthSample& truth) const {
+  return WheelMeasurement{truth.state.h_rw_Nms};
+}
+
 }  // namespace adcs

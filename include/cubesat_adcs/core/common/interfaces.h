@@ -2,8 +2,8 @@
 // sensor models) and the flight software: the sensor measurements the flight software
 // receives and the actuator command it sends back. These structs mirror the ROS messages
 // sensors/gyro, sensors/star_tracker, sensors/wheels and actuators/command field for field
-// (src/nodes/msg_conversions.h converts), so the headless runner and the graph pass the same
-// data. Neither side needs the other's headers to use them.
+// (include/cubesat_adcs/bridge/common/msg_conversions.h converts), so the headless runner and
+// the graph pass the same data. Neither side needs the other's headers to use them.
 #pragma once
 
 #include <array>

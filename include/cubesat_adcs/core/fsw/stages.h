@@ -46,35 +46,6 @@ class EstimatorStage {
   long last_tick_ = -1;
 };
 
-/// One tick's inputs to EstimatorStage::update, complete.
-struct EstimatorInput {
-  long tick = 0;
-  GyroMeasurement gyro;
-  StarTrackerMeasurement star;
-  Vec3 T_p_previous_B = Vec3::Zero();  ///< torque delivered over the previous tick [N m]
-};
-
-/// Orders the estimator's inputs when they arrive separately (the graph): each tick's sensor
-/// samples wait for the actuator command of the tick before, whose delivered torque the
-/// estimator needs, as the headless runner passes it. After wait_ticks sensor ticks are
-/// held, the oldest goes on with the last torque used (a dead allocator must not stop the
-/// estimate); the first tick never waits.
-class EstimatorInputQueue {
- public:
-  explicit EstimatorInputQueue(int wait_ticks);
-  void addSensors(long k, const GyroMeasurement& gyro, const StarTrackerMeasurement& star);
-  void addCommand(long k, const Vec3& T_p_B) { delivered_[k] = T_p_B; }
-  /// The next tick ready for the estimator (in tick order), or none yet. `last_tick` is the
-  /// estimator's (EstimatorStage::lastTick, -1 before the first).
-  std::optional<EstimatorInput> next(long last_tick);
-
- private:
-  int wait_ticks_;
-  std::map<long, std::pair<GyroMeasurement, StarTrackerMeasurement>> pending_;
-  std::map<long, Vec3> delivered_;  ///< T_p of the actuator command of each tick
-  Vec3 last_T_p_B_ = Vec3::Zero();
-};
-
 /// What the mode manager produced in one tick.
 struct ModeOutput {
   TorqueCommand command;

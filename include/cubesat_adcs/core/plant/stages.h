@@ -1,7 +1,7 @@
 // The plant's work per control tick, as the headless runner (adcs_sim) and the simulator
-// nodes (truth_dynamics, gyro, star_tracker) both run it: one stage per node, each taking
-// and returning core structs. Tick k: TruthStage::sample() gives the truth at t_k; the
-// sensor stages measure it; the flight software answers with the tick's actuator command;
+// nodes (truth_dynamics, gyro, star_tracker) both run it: one stage per node (the wheel
+// tachometers' in the truth's node), each taking and returning core structs. Tick k:
+// TruthStage::sample() gives the truth at t_k; the sensor stages measure it; the flight software answers with the tick's actuator command;
 // TruthStage::step() holds it over the tick and advances to t_{k+1}.
 #pragma once
 
@@ -114,6 +114,15 @@ class StarTrackerStage {
   StarTrackerModel tracker_;
   long ticks_per_sample_;
   long valid_ = 0, blinded_ = 0;  ///< sample ticks with and without a fix
+};
+
+/// The wheel tachometers' stage: the momentum of each wheel as its tachometer reads it once
+/// per control tick (sensors/wheels, the flight software's WheelMeasurement). The tachometers
+/// are ideal: no noise, no quantisation, no fault of their own, so the reading is the truth's
+/// h_rw at the start of the tick.
+class WheelTachometerStage {
+ public:
+  WheelMeasurement measure(const TruthSample& truth) const;
 };
 
 }  // namespace adcs

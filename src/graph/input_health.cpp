@@ -1,6 +1,6 @@
-#include "cubesat_adcs/core/common/status_report.h"
+#include "cubesat_adcs/graph/input_health.h"
 
-#include <stdexcept>
+#include <sstream>
 
 namespace adcs {
 
@@ -45,18 +45,6 @@ InputHealth::Watch InputHealth::watch(double now_s, double after_s) {
   stale = stale_for_s > after_s;
   if (stale) return was_stale ? Watch::kStillStale : Watch::kBecameStale;
   return was_stale ? Watch::kBack : Watch::kFresh;
-}
-
-void TickGate::check(long k) const {
-  if (k <= last_) {
-    throw std::invalid_argument("header.stamp: tick " + std::to_string(k) +
-                                " is stale or repeated (last accepted " + std::to_string(last_) +
-                                ")");
-  }
-  if (last_ >= 0 && k > last_ + kMaxLead) {
-    throw std::invalid_argument("header.stamp: tick " + std::to_string(k) +
-                                " is in the future (last accepted " + std::to_string(last_) + ")");
-  }
 }
 
 }  // namespace adcs

@@ -1,6 +1,6 @@
-// Joins the values of several inputs that belong to the same tick, without ROS: an
-// exact-time synchroniser over validated core structs, used by every node with more than one
-// input (node_base) and tested in test_tick_join.
+// Joins the values of several inputs that belong to the same tick, without ROS (graph
+// plumbing, adcs_graph_plumbing): an exact-time synchroniser over validated core structs,
+// used by every node with more than one input (node_base) and tested in test_graph_plumbing.
 #pragma once
 
 #include <cstddef>
