@@ -131,8 +131,7 @@ foreach(side plant fsw ground)
     add_executable(${node_name}_node src/nodes/graph_main.cpp)
     target_compile_definitions(${node_name}_node PRIVATE ADCS_NODE_NAME="${node_name}")
     target_include_directories(${node_name}_node PRIVATE src/nodes)
-    target_link_options(${node_name}_node PRIVATE "LINKER:--no-as-needed")
-    target_link_libraries(${node_name}_node adcs_nodes_${side})
+    target_link_libraries(${node_name}_node -Wl,--no-as-needed adcs_nodes_${side})
     list(APPEND ADCS_NODE_EXECUTABLES ${node_name}_node)
   endforeach()
 endforeach()
@@ -140,8 +139,8 @@ endforeach()
 # and the monitor: every side.
 add_executable(adcs_graph src/nodes/graph_main.cpp)
 target_include_directories(adcs_graph PRIVATE src/nodes)
-target_link_options(adcs_graph PRIVATE "LINKER:--no-as-needed")
-target_link_libraries(adcs_graph adcs_nodes_plant adcs_nodes_fsw adcs_nodes_ground)
+target_link_libraries(adcs_graph -Wl,--no-as-needed adcs_nodes_plant adcs_nodes_fsw
+  adcs_nodes_ground)
 list(INSERT ADCS_NODE_EXECUTABLES 0 adcs_graph)
 
 # ---- command-line tools ----

@@ -27,7 +27,8 @@ class EstimatorNode : public FswNodeBase {
         orbit_(onboard().orbit),
         // Sensor ticks held back while the previous tick's actuator command is on its way;
         // the replay waits longer, as its commands all come, late.
-        queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n, Vec3::Zero()); })) {
+        queue_(param("command_wait_ticks", 2,
+                     [](int n) { return EstimatorInputQueue(n, Vec3::Zero()); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
     tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
@@ -48,8 +49,8 @@ class EstimatorNode : public FswNodeBase {
   void drain() {
     while (const std::optional<EstimatorInputQueue::Ready> in = queue_.next(stage_.lastTick())) {
       runTick(in->tick, [&] {
-        publish(in->tick, stage_.update(in->tick, in->inputs.gyro, in->inputs.star,
-                                        in->previous_command));
+        publish(in->tick,
+                stage_.update(in->tick, in->inputs.gyro, in->inputs.star, in->previous_command));
       });
     }
   }

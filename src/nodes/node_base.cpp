@@ -32,8 +32,8 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
   }
 }
 
-NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name,
-                   MapParamSource params, const std::string& epoch_utc, double control_period_s)
+NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, MapParamSource params,
+                   const std::string& epoch_utc, double control_period_s)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh),
       pnh_(pnh),

@@ -91,7 +91,7 @@ TEST(PreviousCommandQueue, GoesOnWithTheLastCommandAfterWaitTicks) {
   EXPECT_FALSE(q.next(1).has_value());
   q.addInputs(3, 10L * 3);
   EXPECT_FALSE(q.next(1).has_value());  // 2 held: still within wait_ticks
-  q.addInputs(4, 10L * 4);                // 3 held: tick 2 goes on with the last torque
+  q.addInputs(4, 10L * 4);              // 3 held: tick 2 goes on with the last torque
   const auto in = q.next(1);
   ASSERT_TRUE(in.has_value());
   EXPECT_EQ(in->tick, 2);

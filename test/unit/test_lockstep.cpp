@@ -13,11 +13,11 @@
 
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/status_report.h"
-#include "cubesat_adcs/graph/input_health.h"
 #include "cubesat_adcs/core/fsw/stages.h"
 #include "cubesat_adcs/core/mission/lockstep.h"
 #include "cubesat_adcs/core/mission/record_filter.h"
 #include "cubesat_adcs/core/plant/stages.h"
+#include "cubesat_adcs/graph/input_health.h"
 
 namespace adcs {
 namespace {

@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -218,15 +218,15 @@ std::map<fs::path, std::string> includeClosure(const fs::path& root) {
 /// bridge and node headers, and ground support's (which sees the plant).
 bool plantFile(const fs::path& p) {
   const std::string s = p.generic_string();
-  for (const char* prefix : {"include/cubesat_adcs/core/plant/", "include/cubesat_adcs/core/mission/",
-                             "include/cubesat_adcs/bridge/plant/",
-                             "include/cubesat_adcs/bridge/ground/", "src/core/plant/",
-                             "src/core/mission/", "src/bridge/plant/", "src/bridge/ground/"}) {
+  for (const char* prefix :
+       {"include/cubesat_adcs/core/plant/", "include/cubesat_adcs/core/mission/",
+        "include/cubesat_adcs/bridge/plant/", "include/cubesat_adcs/bridge/ground/",
+        "src/core/plant/", "src/core/mission/", "src/bridge/plant/", "src/bridge/ground/"}) {
     if (s.rfind(prefix, 0) == 0) return true;
   }
-  for (const char* file : {"src/nodes/plant_node_base.h", "src/nodes/ground_node_base.h",
-                           "src/nodes/pace_thread.h", "include/cubesat_adcs/bridge/mission_bag.h",
-                           "include/cubesat_adcs/bridge/record_plan.h"}) {
+  for (const char* file :
+       {"src/nodes/plant_node_base.h", "src/nodes/ground_node_base.h", "src/nodes/pace_thread.h",
+        "include/cubesat_adcs/bridge/mission_bag.h", "include/cubesat_adcs/bridge/record_plan.h"}) {
     if (s == file) return true;
   }
   return false;
@@ -270,7 +270,7 @@ std::vector<std::string> projectLibraries(const fs::path& executable) {
 }
 
 TEST(Layering, FlightSoftwareExecutablesLinkNothingOfThePlant) {
-  const std::set<std::string> plant = {"libadcs_plant",       "libadcs_mission",
+  const std::set<std::string> plant = {"libadcs_plant",        "libadcs_mission",
                                        "libadcs_bridge_plant", "libadcs_bridge_ground",
                                        "libadcs_nodes_plant",  "libadcs_nodes_ground"};
   for (const char* node : {"estimator_node", "mode_manager_node", "allocator_node"}) {

@@ -102,7 +102,6 @@ geometry_msgs::TransformStamped transform(const ros::Time& stamp, const std::str
   return t;
 }
 
-
 // ------------------------------------------------------------------ sensors, actuators
 sensor_msgs::Imu toMsg(const GyroMeasurement& g, const ros::Time& stamp, double sigma_rad_s) {
   sensor_msgs::Imu imu;

@@ -116,7 +116,6 @@ Mat3 frameWithX(const Vec3& x_B) {
   return A;
 }
 
-
 }  // namespace
 
 std::vector<geometry_msgs::TransformStamped> frameTransforms(const TruthSample& t,

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/status_report.h"
-#include "cubesat_adcs/graph/input_health.h"
 #include "cubesat_adcs/core/mission/pacing.h"
 #include "cubesat_adcs/core/mission/record_filter.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/graph/input_health.h"
 
 namespace adcs {
 

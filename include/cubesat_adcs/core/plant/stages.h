@@ -1,8 +1,9 @@
 // The plant's work per control tick, as the headless runner (adcs_sim) and the simulator
 // nodes (truth_dynamics, gyro, star_tracker) both run it: one stage per node (the wheel
 // tachometers' in the truth's node), each taking and returning core structs. Tick k:
-// TruthStage::sample() gives the truth at t_k; the sensor stages measure it; the flight software answers with the tick's actuator command;
-// TruthStage::step() holds it over the tick and advances to t_{k+1}.
+// TruthStage::sample() gives the truth at t_k; the sensor stages measure it; the flight software
+// answers with the tick's actuator command; TruthStage::step() holds it over the tick and advances
+// to t_{k+1}.
 #pragma once
 
 #include <cstdint>
