@@ -34,6 +34,18 @@ topics:
   attitude: fsw/attitude
   torque_command: fsw/torque_command
   mode: fsw/mode
+  faults:
+    name: fsw/faults
+    doc: >-
+      The flight software's fault verdicts of each tick (FaultStatus), from the estimator
+      node's FaultStage, the one owner of fault detection; the mode manager and the allocator
+      read them.
+  allocation:
+    name: fsw/allocation
+    doc: >-
+      The allocator's own record of what it commanded each tick, with the torque it expects
+      the actuators to deliver (T_p): the estimator and the fault detection read it, never the
+      hardware command actuators/command.
   actuator_command: actuators/command
   ready: adcs/ready
   tf: /tf
@@ -110,8 +122,10 @@ lists:
       - [gyro, gyro]
       - [star_tracker, star_tracker]
       - [attitude, estimator]
+      - [faults, estimator]
       - [torque_command, mode_manager]
       - [actuator_command, allocator]
+      - [allocation, allocator]
   event_topic_publishers:
     doc: >-
       The other topics with one publisher (not per tick): the recorder keeps them only from

@@ -1,39 +1,45 @@
-// allocator: fault detection on the measurements and allocation of the commanded torque to
-// the jets and wheels (AllocatorStage). It joins the torque command, the estimate and the
-// wheel tachometers of each tick and publishes actuators/command, which the truth holds over
-// the tick.
+// allocator: the accommodation of the fault verdicts and the allocation of the commanded
+// torque to the jets and wheels (AllocatorStage). It joins the torque command, the estimate,
+// the wheel tachometers and the fault verdicts (fsw/faults) of each tick and publishes
+// actuators/command, which the truth holds over the tick, and the same command with the
+// torque it expects delivered on fsw/allocation, the flight software's own record of it.
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "fsw_node_base.h"
 
 namespace adcs::nodes {
 
-class AllocatorNode : public NodeBase {
+class AllocatorNode : public FswNodeBase {
  public:
   AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::node::kAllocator, NodeSide::kOnboard), stage_(onboard()) {
+      : FswNodeBase(nh, pnh, names::node::kAllocator), stage_(onboard()) {
     pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kActuatorCommand);
+    allocation_pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kAllocation);
     joinTicks<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
-              cubesat_adcs::WheelMeasurement>(
-        {names::topic::kTorqueCommand, names::topic::kAttitude, names::topic::kWheels},
-        [this](long k, const TorqueCommand& c, const AttitudeEstimate& e,
-               const WheelMeasurement& w) { runTick(k, [&] { tick(k, c, e, w); }); });
+              cubesat_adcs::WheelMeasurement, cubesat_adcs::FaultStatus>(
+        {names::topic::kTorqueCommand, names::topic::kAttitude, names::topic::kWheels,
+         names::topic::kFaults},
+        [this](long k, const TorqueCommand& c, const AttitudeEstimate& e, const WheelMeasurement& w,
+               const FaultStatus& f) { runTick(k, [&] { tick(k, c, e, w, f); }); });
     addStatus("propellant", [this] { return stage_.propellantReport(); });
     addStatus("actuator health", [this] { return stage_.healthReport(); });
   }
 
  private:
-  void tick(long k, const TorqueCommand& c, const AttitudeEstimate& e, const WheelMeasurement& w) {
-    const AllocatorStageOutput out = stage_.update(k, c, e, w);
+  void tick(long k, const TorqueCommand& c, const AttitudeEstimate& e, const WheelMeasurement& w,
+            const FaultStatus& f) {
+    const AllocatorStageOutput out = stage_.update(k, c, e, w, f);
     for (const FaultDeclaration& event : out.fault_events) {
-      ROS_WARN("allocator: t=%.1f s fault detection: %s", clock().time_s(k), event.text.c_str());
+      ROS_WARN("allocator: t=%.1f s accommodation: %s", clock().time_s(k), event.text.c_str());
       diagnostics_.force_update();
     }
-    publishShared(pub_, toMsg(out.command, clock().stamp(k)));
+    const cubesat_adcs::ActuatorCommand m = toMsg(out.command, clock().stamp(k));
+    publishShared(allocation_pub_, cubesat_adcs::ActuatorCommand(m));
+    publishShared(pub_, m);
   }
 
   AllocatorStage stage_;
-  ros::Publisher pub_;
+  ros::Publisher pub_, allocation_pub_;
 };
 
 }  // namespace adcs::nodes

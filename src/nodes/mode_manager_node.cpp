@@ -1,5 +1,6 @@
 // mode_manager: on-board guidance, the mode machine and the control law of the flight
-// software (ModeStage). It joins the estimate and the wheel tachometers of each tick and
+// software (ModeStage). It joins the estimate, the wheel tachometers and the fault verdicts
+// (fsw/faults) of each tick and
 // publishes fsw/torque_command; every mode change goes on fsw/mode (latched) with its
 // reason. Services: fsw/set_mode (commanded change, checked against the table) and
 // fsw/get_status.
@@ -8,21 +9,22 @@
 
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "fsw_node_base.h"
 
 namespace adcs::nodes {
 
-class ModeManagerNode : public NodeBase {
+class ModeManagerNode : public FswNodeBase {
  public:
   ModeManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::node::kModeManager, NodeSide::kOnboard),
+      : FswNodeBase(nh, pnh, names::node::kModeManager),
         stage_(onboard(), param<std::string>("actuators", "wheels_and_jets", parseActuatorConfig)) {
     command_pub_ = advertiseTick<cubesat_adcs::TorqueCommand>(names::topic::kTorqueCommand);
     mode_pub_ = nh_.advertise<cubesat_adcs::ModeStatus>(names::topic::kMode, 10, true);
-    joinTicks<cubesat_adcs::AttitudeEstimate, cubesat_adcs::WheelMeasurement>(
-        {names::topic::kAttitude, names::topic::kWheels},
-        [this](long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
-          runTick(k, [&] { tick(k, e, w); });
+    joinTicks<cubesat_adcs::AttitudeEstimate, cubesat_adcs::WheelMeasurement,
+              cubesat_adcs::FaultStatus>(
+        {names::topic::kAttitude, names::topic::kWheels, names::topic::kFaults},
+        [this](long k, const AttitudeEstimate& e, const WheelMeasurement& w, const FaultStatus& f) {
+          runTick(k, [&] { tick(k, e, w, f); });
         });
     set_mode_srv_ =
         nh_.advertiseService(names::service::kSetMode, &ModeManagerNode::onSetMode, this);
@@ -37,10 +39,10 @@ class ModeManagerNode : public NodeBase {
     ROS_INFO("mode_manager: %s", describe(c.transition, c.commanded).c_str());
   }
 
-  void tick(long k, const AttitudeEstimate& e, const WheelMeasurement& w) {
+  void tick(long k, const AttitudeEstimate& e, const WheelMeasurement& w, const FaultStatus& f) {
     // The initial mode (or the one commanded before), with the first input.
     if (k == 0) mode_pub_.publish(toMsg(stage_.lastChange(), clock()));
-    const ModeOutput out = stage_.update(k, e, w);
+    const ModeOutput out = stage_.update(k, e, w, f);
     if (out.resumed) publishChange({*out.resumed, false});
     if (out.command.transition) publishChange({*out.command.transition, false});
     publishShared(command_pub_, toMsg(out.command, clock().stamp(k)));

@@ -3,14 +3,14 @@
 // sensors/star_tracker with the truth's stamp.
 #include <pluginlib/class_list_macros.hpp>
 
-#include "node_base.h"
+#include "plant_node_base.h"
 
 namespace adcs::nodes {
 
-class StarTrackerNode : public NodeBase {
+class StarTrackerNode : public PlantNodeBase {
  public:
   StarTrackerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : NodeBase(nh, pnh, names::node::kStarTracker, NodeSide::kPlant), stage_(plant()) {
+      : PlantNodeBase(nh, pnh, names::node::kStarTracker), stage_(plant()) {
     pub_ = advertiseTick<cubesat_adcs::StarTrackerMeasurement>(names::topic::kStarTracker);
     subscribeTicks<cubesat_adcs::TruthState>(
         names::topic::kTruthState, [this](long k, TruthSample&& t) {

@@ -29,20 +29,22 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
 
 import graph_harness as gh
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, StarTrackerMeasurement,
-                              TorqueCommand, TruthState, WheelMeasurement)
+from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, FaultStatus,
+                              StarTrackerMeasurement, TorqueCommand, TruthState, WheelMeasurement)
 
 DURATION_S = 400.0
-PER_TOPIC = 500  # 7 topics: 3,500 malformed messages
+PER_TOPIC = 500  # 9 topics: 4,500 malformed messages
 SEED = 20261213
 
 TOPICS = {
     "/sim/state": (TruthState, ["gyro", "star_tracker"]),
     "/sensors/gyro": (Imu, ["estimator"]),
     "/sensors/star_tracker": (StarTrackerMeasurement, ["estimator"]),
-    "/actuators/command": (ActuatorCommand, ["estimator", "truth_dynamics"]),
+    "/actuators/command": (ActuatorCommand, ["truth_dynamics"]),
+    "/fsw/allocation": (ActuatorCommand, ["estimator"]),
     "/fsw/attitude": (AttitudeEstimate, ["mode_manager", "allocator"]),
-    "/sensors/wheels": (WheelMeasurement, ["mode_manager", "allocator"]),
+    "/fsw/faults": (FaultStatus, ["mode_manager", "allocator"]),
+    "/sensors/wheels": (WheelMeasurement, ["estimator", "mode_manager", "allocator"]),
     "/fsw/torque_command": (TorqueCommand, ["allocator"]),
 }
 BAD_NUMBERS = [float("nan"), float("inf"), float("-inf")]

@@ -20,6 +20,8 @@ EXPECTED_TYPES = {
     "/fsw/attitude": "cubesat_adcs/AttitudeEstimate",
     "/fsw/torque_command": "cubesat_adcs/TorqueCommand",
     "/fsw/mode": "cubesat_adcs/ModeStatus",
+    "/fsw/faults": "cubesat_adcs/FaultStatus",
+    "/fsw/allocation": "cubesat_adcs/ActuatorCommand",
     "/actuators/command": "cubesat_adcs/ActuatorCommand",
     "/sim/applied_command": "cubesat_adcs/ActuatorCommand",
     "/sim/mission_status": "cubesat_adcs/MissionStatus",
@@ -34,6 +36,8 @@ PUBLISHER = {
     "/fsw/attitude": "/estimator",
     "/fsw/torque_command": "/mode_manager",
     "/fsw/mode": "/mode_manager",
+    "/fsw/faults": "/estimator",
+    "/fsw/allocation": "/allocator",
     "/actuators/command": "/allocator",
     "/sim/applied_command": "/truth_dynamics",
     "/sim/mission_status": "/truth_dynamics",
@@ -75,6 +79,12 @@ class Interfaces(unittest.TestCase):
         self.assertIn("/estimator", subs.get("/sensors/star_tracker", []))
         self.assertIn("/mode_manager", subs.get("/fsw/attitude", []))
         self.assertIn("/allocator", subs.get("/fsw/torque_command", []))
+        # ... and only the flight software's own record of its command, never the hardware
+        # command (actuators/command) read back; the fault verdicts from their one owner.
+        self.assertIn("/estimator", subs.get("/fsw/allocation", []))
+        self.assertNotIn("/estimator", subs.get("/actuators/command", []))
+        for node in ("/mode_manager", "/allocator"):
+            self.assertIn(node, subs.get("/fsw/faults", []))
 
     def test_services(self):
         import rosservice

@@ -14,6 +14,7 @@
 #include "cubesat_adcs/core/mission/pacing.h"
 #include "cubesat_adcs/core/mission/record_filter.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
+#include "cubesat_adcs/graph/input_health.h"
 
 namespace adcs {
 
