@@ -111,6 +111,18 @@ foreach(tool adcs_env adcs_propagate adcs_sim)
   add_executable(${tool} src/tools/${tool}.cpp src/tools/cli.cpp)
   target_compile_definitions(${tool} PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
 endforeach()
+# The summary JSON (adcs_sim --summary-json, adcs_bag_metrics): nlohmann::json, in the tool
+# layer only (the core's MissionSummary is a plain struct).
+find_package(nlohmann_json 3 REQUIRED)
+target_sources(adcs_sim PRIVATE src/tools/summary_json.cpp)
+target_link_libraries(adcs_sim nlohmann_json::nlohmann_json)
+# adcs_bag_metrics: a recorded bag's mission metrics, through the bridge's conversions and
+# MissionStatistics, as the same JSON.
+add_executable(adcs_bag_metrics src/tools/adcs_bag_metrics.cpp src/tools/cli.cpp
+  src/tools/summary_json.cpp)
+target_compile_definitions(adcs_bag_metrics PRIVATE ADCS_CONFIG_DIR="${ADCS_CONFIG_DIR}")
+target_link_libraries(adcs_bag_metrics adcs_bridge nlohmann_json::nlohmann_json
+  ${catkin_LIBRARIES})
 target_link_libraries(adcs_env adcs_mission adcs_config)
 target_link_libraries(adcs_propagate adcs_mission adcs_config)
 # adcs_sim, the Monte Carlo engine, links the same core sources as one static, link-time
@@ -129,7 +141,7 @@ target_link_libraries(adcs_sim adcs_engine)
 
 install(TARGETS ${ADCS_NODE_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS adcs_bridge adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
+install(TARGETS adcs_bag_metrics adcs_bridge adcs_common adcs_config adcs_env adcs_fsw adcs_mission adcs_nodes adcs_plant adcs_propagate adcs_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -153,7 +165,7 @@ if(CATKIN_ENABLE_TESTING)
       ADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       ADCS_TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
   endforeach()
-  add_dependencies(test_tools adcs_env adcs_propagate adcs_sim)
+  add_dependencies(test_tools adcs_env adcs_propagate adcs_sim adcs_bag_metrics)
   add_dependencies(test_plant_stages adcs_sim)
   # The conversion layer needs the generated messages but no master.
   target_link_libraries(test_msg_conversions adcs_bridge)
@@ -189,10 +201,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/integration/bad_params.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/dead_nodes.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
-  catkin_add_nosetests(test/python)
-  # A real recorded mission through the graph, analysed.
+  catkin_add_nosetests(test/python DEPENDENCIES adcs_bag_metrics adcs_sim)
+  # A real recorded mission through the graph, analysed; its metrics are adcs_sim's.
   catkin_add_nosetests(test/integration/test_record_and_analyze.py
-    DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+    DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_bag_metrics adcs_sim)
   catkin_add_nosetests(test/integration/test_replay.py DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # Recording under load (stress-ng), on a full disk and with stray commands: nothing lost
   # without a word.

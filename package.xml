@@ -34,6 +34,7 @@
   <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json3-dev</build_depend>
   <build_depend>liberfa-dev</build_depend>
   <exec_depend>liberfa1</exec_depend>
 

@@ -1,16 +1,24 @@
-"""The metrics and derived series of one mission bag (bagio + metrics, no plotting)."""
+"""The metrics and derived series of one mission bag, no plotting: the mission metrics come
+from adcs_bag_metrics (the C++ MissionStatistics, the summary adcs_sim writes), the series the
+figures draw and what only a bag has (its ticks, topics, lockstep, recording) from bagio."""
 
+import json
 import os
+import subprocess
 
 import numpy as np
 
 from . import bagio
 from . import metrics as mx
 
+SOURCE_ROOT = os.path.normpath(
+    os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..'))
+BAG_METRICS_RELATIVE = os.path.join('lib', 'cubesat_adcs', 'adcs_bag_metrics')
+
 # What each topic is needed for, to name the consequences of a missing topic.
 NEEDED_FOR = {
     '/sim/state': 'figs 4-6, 8-11 (omega, A_ij, error angle, propellant, wheel momenta), '
-                  'estimation error, eclipse shading, detumble/propellant/momentum metrics',
+                  'estimation error, eclipse shading, any mission metric',
     '/sim/disturbances': 'figs 2/3 (disturbance angular accelerations)',
     '/sensors/star_tracker': 'star-tracker availability',
     '/fsw/attitude': 'estimation error figure and metric, gyro-propagation intervals',
@@ -66,47 +74,103 @@ class BagAnalysis(object):
         return out.astype(int)
 
 
-def analyze(data, cfg):
-    """BagAnalysis of a bagio.BagData with the project config cfg."""
+def find_bag_metrics():
+    """The adcs_bag_metrics executable: $ADCS_BAG_METRICS, else the devel space next to the
+    repository, else the catkin prefixes of $CMAKE_PREFIX_PATH; None if none is built."""
+    if os.environ.get('ADCS_BAG_METRICS'):
+        return os.environ['ADCS_BAG_METRICS']
+    candidates = [os.path.join(SOURCE_ROOT, 'catkin_ws', 'devel', BAG_METRICS_RELATIVE)]
+    candidates += [os.path.join(p, BAG_METRICS_RELATIVE)
+                   for p in os.environ.get('CMAKE_PREFIX_PATH', '').split(os.pathsep) if p]
+    for path in candidates:
+        if os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def mission_metrics(path, config_dir):
+    """(summary, None) with the bag's mission metrics as adcs_sim --summary-json has them
+    (computed by adcs_bag_metrics, MissionStatistics), or (None, why not)."""
+    tool = find_bag_metrics()
+    if tool is None:
+        return None, 'adcs_bag_metrics not found (build it with `make build`)'
+    proc = subprocess.run([tool, path, '--config', config_dir], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE)
+    err = proc.stderr.decode('utf-8', 'replace').strip()
+    if proc.returncode != 0:
+        return None, 'adcs_bag_metrics failed: %s' % (err.splitlines() or ['(no message)'])[-1]
+    return json.loads(proc.stdout.decode()), err or None
+
+
+def analyze(data, cfg, summary=None, summary_note=None):
+    """BagAnalysis of a bagio.BagData with the project config cfg. summary: the bag's mission
+    metrics (mission_metrics), which metrics takes as they are; summary_note: why there are
+    none, or what adcs_bag_metrics said about the bag."""
     a = BagAnalysis(data, cfg)
     m = a.metrics
-    dt = cfg.control_period_s
+    _topic_notes(a)
+    if summary_note:
+        a.notes.append(summary_note)
+    m.update(summary or {})
+    m['bag'] = os.path.abspath(data.path)
+    m['bag_size_mb'] = data.size_bytes / 1e6
+    m['read_time_s'] = data.read_time_s
+    m['messages'] = dict(data.counts)
+    m['missing_topics'] = list(data.missing) + sorted(data.unusable)
+    _configuration(a)
+    _time_line(a)
+    _state_series(a)
+    _error_series(a)
+    _estimation_series(a)
+    _sensor_and_lockstep_series(a)
+    m['recording'] = recording_verdict(data, m.get('ticks'))
+    a.notes += ['INCOMPLETE: %s' % p for p in m['recording']['problems']]
+    if m['recording']['refused']:
+        a.notes.append('%d message(s) from publishers other than the topic\'s own were refused '
+                       'by the recorder (not in the bag): %s' % (
+                           sum(m['recording']['refused'].values()),
+                           ', '.join('%s %d' % kv for kv in sorted(
+                               m['recording']['refused'].items()))))
+    m['notes'] = list(a.notes)
+    return a
+
+
+def _topic_notes(a):
+    data = a.data
     for topic in data.missing:
         a.notes.append('topic %s is missing: no %s' % (topic, NEEDED_FOR.get(topic, 'use')))
     for topic, why in sorted(data.unusable.items()):
         a.notes.append('topic %s is unusable (%s): no %s' % (topic, why, NEEDED_FOR.get(topic)))
     if bagio.TOPICS['diagnostics'] not in data.missing and not data.has_lockstep:
         a.notes.append('/diagnostics has no lockstep status: no lockstep statistics')
-
-    state, torque = a.table('state'), a.table('torque')
-    if torque is None and not data.transitions:
+    if a.table('torque') is None and not data.transitions:
         a.notes.append('no mode information (/fsw/torque_command and /fsw/mode both missing): '
                        'the phases are unknown, the detumbling figures show the whole bag')
-    m['bag'] = os.path.abspath(data.path)
-    m['bag_size_mb'] = data.size_bytes / 1e6
-    m['read_time_s'] = data.read_time_s
-    m['messages'] = dict(data.counts)
-    m['missing_topics'] = list(data.missing) + sorted(data.unusable)
 
-    # Actuator configuration: what the run was launched with (adcs/metadata), else derived
-    # from the commands (bags recorded before the metadata existed).
-    if data.metadata is not None:
-        a.config_name = data.metadata['actuators']
-        a.prefix = a.config_name + '_'
-        m['seed'] = data.metadata['seed']
-        m['software_version'] = data.metadata['software_version']
+
+def _configuration(a):
+    """Actuator configuration: what the run was launched with (adcs/metadata), else derived
+    from the commands (bags recorded before the metadata existed)."""
+    m, torque = a.metrics, a.table('torque')
+    if a.data.metadata is not None:
+        a.config_name = a.data.metadata['actuators']
+        m['seed'] = a.data.metadata['seed']
+        m['software_version'] = a.data.metadata['software_version']
     elif torque is not None:
         a.config_name = mx.actuator_config(torque.mode, torque.actuators)
         if not np.any(np.isin(torque.mode, mx.POINTING_MODES)):
             a.notes.append('no torque command in a pointing mode: configuration taken as "jets"')
-        a.prefix = a.config_name + '_'
+    a.prefix = a.config_name + '_' if a.config_name != 'unknown' else a.prefix
     m['actuator_config'] = a.config_name
 
-    # Time line: end of the mission, first SLEW tick.
+
+def _time_line(a):
+    """End of the mission and first SLEW tick (the figures' phases)."""
+    data, dt = a.data, a.cfg.control_period_s
+    state, torque = a.table('state'), a.table('torque')
     ends = [tb.t[-1] for tb in data.tables.values() if len(tb)]
     a.t_end = float(state.t[-1]) if state is not None and len(state) else (
         float(max(ends)) if ends else None)
-    m['duration_s'] = a.t_end
     k_ref = state.k if state is not None else (torque.k if torque is not None else None)
     if k_ref is not None:
         modes_ref = a.modes_at(k_ref)
@@ -117,105 +181,83 @@ def analyze(data, cfg):
     elif data.transitions:
         slews = [tr.t for tr in data.transitions if tr.mode in mx.POINTING_MODES]
         a.t_first_slew = slews[0] if slews else None
-    m['first_slew_t_s'] = a.t_first_slew
-    m['mode_transitions'] = [{'t_s': tr.t, 'mode': mx.mode_name(tr.mode), 'reason': tr.reason}
-                             for tr in data.transitions]
+    a.metrics['first_slew_t_s'] = a.t_first_slew
+    a.metrics['mode_transitions'] = [
+        {'t_s': tr.t, 'mode': mx.mode_name(tr.mode), 'reason': tr.reason}
+        for tr in data.transitions]
 
-    if state is not None:
-        m['ticks'] = mx.tick_coverage(state.k, expected_end_s(data, a.t_end), dt)
-        m['ticks']['n_gaps'] = len(m['ticks']['gaps'])
-        w_deg = np.degrees(np.linalg.norm(state.omega_BN_B, axis=1))
-        a.series['state'] = {'t': state.t, 'omega_norm_deg': w_deg,
-                             'mode': a.modes_at(state.k)}
-        m['detumble_time_to_1deg_s'] = mx.first_time_below(state.t, w_deg, 1.0)
-        if state.t[0] > 10 * dt:
-            a.notes.append('the bag starts at t = %.1f s: the first %d ticks are missing'
-                           % (state.t[0], int(round(state.t[0] / dt))))
-        if a.t_first_slew is not None:
-            i = mx.first_index(state.t >= a.t_first_slew - 0.5 * dt)
-            m['rate_after_fine_phase_deg_s'] = None if i is None else float(w_deg[i])
-            per_orbit, used, duration = mx.propellant_per_orbit(
-                state.t, state.propellant_used, a.t_first_slew - 0.5 * dt,
-                cfg.orbit_period_s)
-            m['propellant_per_orbit_pointing_g'] = None if per_orbit is None else per_orbit * 1e3
-            m['propellant_pointing_g'] = None if used is None else used * 1e3
-            m['pointing_duration_s'] = duration
-        else:
-            m['rate_after_fine_phase_deg_s'] = None
-            m['propellant_per_orbit_pointing_g'] = None
-            if torque is not None or data.transitions:
-                a.notes.append('no SLEW tick: no pointing metrics')
-        m['propellant_total_g'] = float(state.propellant_used[-1] * 1e3)
-        m['orbit_period_s'] = cfg.orbit_period_s
-        peak = np.max(np.abs(state.h_rw), axis=0)
-        m['peak_wheel_momentum_nms'] = [float(x) for x in peak]
-        m['peak_wheel_momentum_max_nms'] = float(np.max(peak))
-        m['wheel_momentum_limit_nms'] = cfg.wheel_max_momentum_nms
-        m['eclipse_fraction'] = float(np.mean(state.lit_fraction < 0.5))
-    else:
-        for key in ('detumble_time_to_1deg_s', 'rate_after_fine_phase_deg_s',
-                    'propellant_per_orbit_pointing_g', 'propellant_total_g',
-                    'peak_wheel_momentum_max_nms'):
-            m[key] = None
 
-    # True error angle: A_BN_truth A_TN^T where a target is set.
-    m['error_angle_deg'] = {}
-    if state is not None and torque is not None:
-        _, i_s, i_c = mx.join(state.k, torque.k)
-        has_target = torque.target[i_c] != 0
-        i_s, i_c = i_s[has_target], i_c[has_target]
-        alpha = np.degrees(mx.relative_angle(state.A_BN[i_s], torque.A_TN[i_c]))
-        modes = torque.mode[i_c].astype(int)
-        a.series['error'] = {'t': state.t[i_s], 'alpha_deg': alpha, 'mode': modes,
-                             'alpha_est_deg': np.degrees(torque.error_angle[i_c])}
-        m['error_angle_deg'] = mx.per_mode_stats(alpha, modes)
-        after_slew = np.isin(modes, (mx.MODE_SUN_POINTING, mx.MODE_EARTH_POINTING,
-                                     mx.MODE_DESATURATION))
-        m['error_angle_deg']['POINTING_AFTER_SLEW'] = mx.stats(alpha[after_slew])
+def _state_series(a):
+    state, m, dt = a.table('state'), a.metrics, a.cfg.control_period_s
+    if state is None:
+        return
+    m['ticks'] = mx.tick_coverage(state.k, expected_end_s(a.data, a.t_end), dt)
+    m['ticks']['n_gaps'] = len(m['ticks']['gaps'])
+    w_deg = np.degrees(np.linalg.norm(state.omega_BN_B, axis=1))
+    a.series['state'] = {'t': state.t, 'omega_norm_deg': w_deg, 'mode': a.modes_at(state.k)}
+    if state.t[0] > 10 * dt:
+        a.notes.append('the bag starts at t = %.1f s: the first %d ticks are missing'
+                       % (state.t[0], int(round(state.t[0] / dt))))
+    if a.t_first_slew is None and (a.table('torque') is not None or a.data.transitions):
+        a.notes.append('no SLEW tick: no pointing metrics')
+    m['peak_wheel_momentum_per_wheel_nms'] = [float(x)
+                                              for x in np.max(np.abs(state.h_rw), axis=0)]
+    m['wheel_momentum_limit_nms'] = a.cfg.wheel_max_momentum_nms
+    m['eclipse_fraction'] = float(np.mean(state.lit_fraction < 0.5))
 
-    # Estimation error: A_est A_true^T where the estimate is valid.
+
+def _error_series(a):
+    """True error angle for the figures: A_BN_truth A_TN^T where a target is set."""
+    state, torque = a.table('state'), a.table('torque')
+    if state is None or torque is None:
+        return
+    _, i_s, i_c = mx.join(state.k, torque.k)
+    has_target = torque.target[i_c] != 0
+    i_s, i_c = i_s[has_target], i_c[has_target]
+    a.series['error'] = {'t': state.t[i_s],
+                         'alpha_deg': np.degrees(mx.relative_angle(state.A_BN[i_s],
+                                                                   torque.A_TN[i_c])),
+                         'mode': torque.mode[i_c].astype(int),
+                         'alpha_est_deg': np.degrees(torque.error_angle[i_c])}
+
+
+def _estimation_series(a):
+    """Estimation error A_est A_true^T where the estimate is valid, per BODY axis as the MEKF
+    defines it (A_true = exp(-[e x]) A_est), with the filter's own 1-sigma (zero for the
+    Wahba estimator)."""
+    state, att, m = a.table('state'), a.table('attitude'), a.metrics
+    if state is None or att is None:
+        return
+    _, i_s, i_a = mx.join(state.k, att.k)
+    valid = att.attitude_valid[i_a] != 0
+    err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
+    a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
+    M = np.einsum('nij,nkj->nik', state.A_BN[i_s], att.A_BN[i_a])
+    axis = -0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
+                            M[:, 1, 0] - M[:, 0, 1]], axis=1)
+    cov = att.attitude_covariance[i_a]
+    sigma = np.sqrt(np.maximum(np.stack([cov[:, 0, 0], cov[:, 1, 1], cov[:, 2, 2]], axis=1),
+                               0.0))
+    a.series['estimation_axes'] = {'t': state.t[i_s][valid], 'err_deg': np.degrees(axis[valid]),
+                                   'sigma_deg': np.degrees(sigma[valid])}
+    if np.any(sigma[valid] > 0.0):
+        inside = np.abs(axis[valid]) <= 3.0 * sigma[valid]
+        m['estimation_inside_3sigma_fraction'] = float(np.mean(inside))
+    # Every valid estimate (the summary's estimation_error_* count from the first SLEW on).
+    m['estimation_error_all_deg'] = mx.stats(err[valid])
+
+
+def _sensor_and_lockstep_series(a):
+    m, dt = a.metrics, a.cfg.control_period_s
     att = a.table('attitude')
-    m['estimation_error_deg'] = mx.stats([])
-    if state is not None and att is not None:
-        _, i_s, i_a = mx.join(state.k, att.k)
-        valid = att.attitude_valid[i_a] != 0
-        err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
-        a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
-        # Per BODY axis, as the MEKF defines its error (A_true = exp(-[e x]) A_est), with the
-        # filter's own 1-sigma from its covariance (zero for the Wahba estimator).
-        M = np.einsum('nij,nkj->nik', state.A_BN[i_s], att.A_BN[i_a])
-        axis = -0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
-                                M[:, 1, 0] - M[:, 0, 1]], axis=1)
-        cov = att.attitude_covariance[i_a]
-        sigma = np.sqrt(np.maximum(np.stack([cov[:, 0, 0], cov[:, 1, 1], cov[:, 2, 2]], axis=1),
-                                   0.0))
-        a.series['estimation_axes'] = {'t': state.t[i_s][valid],
-                                       'err_deg': np.degrees(axis[valid]),
-                                       'sigma_deg': np.degrees(sigma[valid])}
-        if np.any(sigma[valid] > 0.0):
-            inside = np.abs(axis[valid]) <= 3.0 * sigma[valid]
-            m['estimation_inside_3sigma_fraction'] = float(np.mean(inside))
-        m['estimation_error_all_deg'] = mx.stats(err[valid])
-        # The headline number is defined as the monitor and adcs_sim define it: from the
-        # first SLEW tick on (MissionStatistics), so the detumbling transients do not count.
-        if a.t_first_slew is not None:
-            late = state.t[i_s][valid] >= a.t_first_slew - 0.5 * dt
-            m['estimation_error_deg'] = mx.stats(err[valid][late])
     if att is not None:
         gyro = att.source == mx.SOURCE_GYRO_PROPAGATION
         a.series['gyro_propagation'] = mx.intervals(att.t, gyro, dt)
         m['gyro_propagation_fraction'] = mx.availability(att.t, gyro)
         m['gyro_propagation_intervals'] = len(a.series['gyro_propagation'])
-
     st = a.table('star_tracker')
-    m['star_tracker_availability_after_detumble'] = None
     if st is not None:
         a.series['star_tracker_invalid'] = mx.intervals(st.t, st.valid == 0, dt)
-        m['star_tracker_availability'] = mx.availability(st.t, st.valid)
-        if a.t_first_slew is not None:
-            m['star_tracker_availability_after_detumble'] = mx.availability(
-                st.t, st.valid, a.t_first_slew - 0.5 * dt)
-
     lock = a.table('lockstep')
     m['lockstep'] = None
     if lock is not None:
@@ -227,24 +269,19 @@ def analyze(data, cfg):
                                     rtf=lock.real_time_factor)
         m['lockstep'] = dict((k, v) for k, v in ls.items() if not k.startswith('rtf_interval'))
         m['lockstep']['samples'] = len(lock)
-
     dist = a.table('disturbances')
     if dist is not None:
-        I = cfg.inertia_kgm2
+        I = a.cfg.inertia_kgm2
         a.series['disturbances'] = dict(
             (name, mx.omega_dot_norm(dist[name], I))
             for name in ('gravity_gradient', 'drag', 'magnetic', 'srp'))
         a.series['disturbances']['t'] = dist.t
-    m['recording'] = recording_verdict(data, m.get('ticks'))
-    a.notes += ['INCOMPLETE: %s' % p for p in m['recording']['problems']]
-    if m['recording']['refused']:
-        a.notes.append('%d message(s) from publishers other than the topic\'s own were refused '
-                       'by the recorder (not in the bag): %s' % (
-                           sum(m['recording']['refused'].values()),
-                           ', '.join('%s %d' % kv for kv in sorted(
-                               m['recording']['refused'].items()))))
-    m['notes'] = list(a.notes)
-    return a
+
+
+def summary_stats(metrics, stem):
+    """{'mean', 'p95', 'max'} of the summary's <stem>_mean_deg, _p95_deg, _max_deg (None
+    entries where the summary has none)."""
+    return dict((q, metrics.get('%s_%s_deg' % (stem, q))) for q in ('mean', 'p95', 'max'))
 
 
 def expected_end_s(data, t_last):

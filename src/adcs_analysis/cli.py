@@ -97,20 +97,11 @@ def default_jobs():
 EXIT_OK, EXIT_FAILED, EXIT_INCOMPLETE = 0, 1, 4
 
 
-def main(argv=None, log=None):
-    """Runs the analysis; returns the exit status: 0 ok, 1 unreadable input or a failure, 4 a
-    bag does not hold its whole run (everything is written, and says so)."""
-    log = log or (lambda s: print(s, flush=True))
-    args = parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        cfg = config.load_config(args.config_dir)
-    except config.ConfigError as e:
-        log('error: %s' % e)
-        return 1
-    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.bags[0])), 'analysis')
-
-    datas, errors = [], []
-    for path in args.bags:
+def _read_bags(paths, cfg, config_dir, log):
+    """[(BagData with its cfg, its mission metrics, a note)] of every bag, or None when one is
+    unreadable (said in the log)."""
+    read, errors = [], []
+    for path in paths:
         size = os.path.getsize(path) / 1e6 if os.path.exists(path) else 0.0
         log('reading %s (%.1f MB) ...' % (path, size))
         try:
@@ -127,28 +118,22 @@ def main(argv=None, log=None):
         log('  read in %.1f s: %s truth ticks%s' % (
             d.read_time_s, len(state) if state is not None else 'no',
             '' if not d.missing else '; missing topic(s): ' + ', '.join(d.missing)))
-        datas.append(d)
-    if errors:
-        if len(args.bags) > 1:
-            log('error: %d of %d bags unreadable; nothing written'
-                % (len(errors), len(args.bags)))
-        return 1
+        read.append((d,) + analysis.mission_metrics(path, config_dir))
+    if errors and len(paths) > 1:
+        log('error: %d of %d bags unreadable; nothing written' % (len(errors), len(paths)))
+    return None if errors else read
 
+
+def _draw_figures(runs, out, jobs, log):
+    """Draws every figure; sets each run's figures and figures_skipped. Returns (comparison
+    figures drawn, {comparison figure: why not}, whether a figure failed)."""
     from . import figures  # matplotlib only once the input is known to be good
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as e:
-        log('error: cannot create the output directory %s: %s' % (out, e))
-        return 1
-    started = time.time()
-    runs = [analysis.analyze(d, d.cfg) for d in datas]
-    _unique_prefixes(runs)
     plans = [(a, figures.figure_plan(a)) for a in runs]
     comparisons = figures.COMPARISONS if len(runs) > 1 else []
-    jobs = [(fn, (a,), os.path.join(out, a.prefix + stem + '.png'))
-            for a, plan in plans for stem, fn in plan]
-    jobs += [(fn, (runs,), os.path.join(out, stem + '.png')) for stem, fn in comparisons]
-    drawn = iter(parallel_map([(_draw, job) for job in jobs], args.jobs))
+    tasks = [(fn, (a,), os.path.join(out, a.prefix + stem + '.png'))
+             for a, plan in plans for stem, fn in plan]
+    tasks += [(fn, (runs,), os.path.join(out, stem + '.png')) for stem, fn in comparisons]
+    drawn = iter(parallel_map([(_draw, task) for task in tasks], jobs))
     failed = False
     for a, plan in plans:
         for note in a.notes:
@@ -171,14 +156,40 @@ def main(argv=None, log=None):
             comparison_skipped[stem] = why
             failed = failed or why.startswith('failed')
             log('  figure %s not drawn: %s' % (stem, why))
+    return comparison, comparison_skipped, failed
+
+
+def main(argv=None, log=None):
+    """Runs the analysis; returns the exit status: 0 ok, 1 unreadable input or a failure, 4 a
+    bag does not hold its whole run (everything is written, and says so)."""
+    log = log or (lambda s: print(s, flush=True))
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        cfg = config.load_config(args.config_dir)
+    except config.ConfigError as e:
+        log('error: %s' % e)
+        return 1
+    out = args.out or os.path.join(os.path.dirname(os.path.abspath(args.bags[0])), 'analysis')
+    read = _read_bags(args.bags, cfg, args.config_dir, log)
+    if read is None:
+        return 1
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        log('error: cannot create the output directory %s: %s' % (out, e))
+        return 1
+    started = time.time()
+    runs = [analysis.analyze(d, d.cfg, summary, note) for d, summary, note in read]
+    _unique_prefixes(runs)
+    comparison, comparison_skipped, failed = _draw_figures(runs, out, args.jobs, log)
     metrics_path = report.write_metrics_json(runs, os.path.join(out, 'metrics.json'),
                                              comparison)
     summary_path = report.write_summary(runs, os.path.join(out, 'summary.md'), comparison,
                                         comparison_skipped)
-    n_figs = sum(len(a.figures) for a in runs) + len(comparison)
     log('analysis and figures: %.1f s; bag reading: %s' % (
-        time.time() - started, ', '.join('%.1f s' % d.read_time_s for d in datas)))
-    log('figures (%d PNG): %s' % (n_figs, os.path.abspath(out)))
+        time.time() - started, ', '.join('%.1f s' % r[0].read_time_s for r in read)))
+    log('figures (%d PNG): %s' % (sum(len(a.figures) for a in runs) + len(comparison),
+                                  os.path.abspath(out)))
     log('summary: %s' % os.path.abspath(summary_path))
     log('metrics: %s' % os.path.abspath(metrics_path))
     incomplete = [a for a in runs if not a.metrics['recording']['complete']]

@@ -307,7 +307,7 @@ def propellant(a, path):
     ax.set_ylabel('propellant used m [g]')
     ax.set_title('whole mission: %.3f g' % (state.propellant_used[-1] * 1e3), fontsize=10)
     ax = axes[0, 1]
-    per_orbit = a.metrics.get('propellant_per_orbit_pointing_g')
+    per_orbit = a.metrics.get('propellant_per_orbit_g')
     if a.t_first_slew is not None and per_orbit is not None:
         sel = state.t >= a.t_first_slew - 0.5 * a.cfg.control_period_s
         m = (state.propellant_used[sel] - state.propellant_used[sel][0]) * 1e3
@@ -315,7 +315,7 @@ def propellant(a, path):
         ax.set_xlim(state.t[sel][0], state.t[sel][-1])
         ax.set_ylim(0, max(1.05 * np.max(m), 1e-3))
         ax.set_title('pointing only: %.4g g in %.0f s = %.4g g per orbit (T = %.1f s)'
-                     % (m[-1], a.metrics['pointing_duration_s'], per_orbit,
+                     % (m[-1], state.t[sel][-1] - state.t[sel][0], per_orbit,
                         a.cfg.orbit_period_s), fontsize=10)
     else:
         ax.set_title('no pointing phase', fontsize=10)
@@ -347,7 +347,7 @@ def wheel_momenta(a, path):
     ax.set_xlabel('time t [s]')
     ax.set_ylabel(r'wheel momentum $h_{rw}$ [N m s]')
     ax.set_title('Stored reaction-wheel angular momentum, pointing (%s); peak |h| = %.4f N m s'
-                 % (_label(a), a.metrics['peak_wheel_momentum_max_nms']))
+                 % (_label(a), a.metrics['peak_wheel_momentum_nms']))
     ax.legend(loc='lower right', bbox_to_anchor=(1.0, 0.12), fontsize=9, ncol=5)
     return _save(fig, path)
 
@@ -376,7 +376,7 @@ def estimation_error(a, path):
     _log_limits(ax, e['err_deg'])
     # From the first SLEW on (as the monitor), or every valid estimate in a mission that
     # ends before its slew (the estimator runs from the first star-tracker fix).
-    s, since = a.metrics['estimation_error_deg'], 'from the first SLEW'
+    s, since = analysis.summary_stats(a.metrics, 'estimation_error'), 'from the first SLEW'
     if s.get('mean') is None:
         s, since = a.metrics.get('estimation_error_all_deg') or s, 'every valid estimate'
     ax.set_ylabel('rotation angle of A_est A_true^T [deg]')
@@ -392,7 +392,7 @@ def estimation_error(a, path):
         ax.fill_between(st.t, 0, st.valid, step='post', color='tab:green', lw=0,
                         label='star tracker valid')
         ax.set_title('star tracker valid in %.2f %% of the samples, %d gyro-propagation '
-                     'interval(s)' % (100 * a.metrics['star_tracker_availability'], len(gyro)),
+                     'interval(s)' % (100 * np.mean(st.valid != 0), len(gyro)),
                      fontsize=9, loc='left')
     else:
         ax.set_title('no /sensors/star_tracker in the bag', fontsize=9, loc='left')
@@ -491,9 +491,9 @@ def _check_each(runs, check):
 
 
 def _mean_p95(s):
-    """'mean .. deg, p95 .. deg' of a stats() entry; 'n/a' when it holds no value (a run too
+    """'mean .. deg, p95 .. deg' of analysis.summary_stats; 'n/a' when it holds none (a run too
     short to finish the slew)."""
-    if not s or not s.get('n'):
+    if not s or s.get('mean') is None:
         return 'n/a'
     return 'mean %.3g deg, p95 %.3g deg' % (s['mean'], s['p95'])
 
@@ -505,7 +505,7 @@ def compare_error_angle(runs, path):
     ax = axes[0, 0]
     for a, c in zip(runs, ['tab:red', 'tab:blue', 'tab:green', 'tab:purple']):
         e = _error_series(a)
-        s = a.metrics['error_angle_deg'].get('POINTING_AFTER_SLEW', {})
+        s = analysis.summary_stats(a.metrics, 'pointing_error')
         ax.semilogy(*_gapped(e['t'], np.maximum(e['alpha_deg'], 1e-5), a.cfg.control_period_s),
                     color=c, lw=0.6, alpha=0.8,
                     label='%s (after slew: %s)' % (_label(a), _mean_p95(s)))
@@ -524,7 +524,7 @@ def compare_propellant(runs, path):
     ax = axes[0, 0]
     for i, (a, c) in enumerate(zip(runs, ['tab:red', 'tab:blue', 'tab:green', 'tab:purple'])):
         state = a.table('state')
-        per_orbit = a.metrics.get('propellant_per_orbit_pointing_g')
+        per_orbit = a.metrics.get('propellant_per_orbit_g')
         ax.plot(*_gapped(state.t, state.propellant_used * 1e3, a.cfg.control_period_s),
                 color=c, lw=max(1.2, 3.5 - 1.2 * i), alpha=0.8,
                 label='%s: %.3f g total, %s g/orbit in pointing' % (

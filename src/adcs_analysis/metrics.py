@@ -68,12 +68,6 @@ def first_index(mask):
     return int(idx[0]) if len(idx) else None
 
 
-def first_time_below(t, x, threshold):
-    """First t with x < threshold, or None."""
-    i = first_index(np.asarray(x) < threshold)
-    return None if i is None else float(t[i])
-
-
 def stats(values):
     """mean, p95 (95th percentile), max and n of the finite values; None entries if empty."""
     v = np.asarray(values, dtype=float)
@@ -82,33 +76,6 @@ def stats(values):
         return {'mean': None, 'p95': None, 'max': None, 'n': 0}
     return {'mean': float(np.mean(v)), 'p95': float(np.percentile(v, 95)),
             'max': float(np.max(v)), 'n': int(len(v))}
-
-
-def per_mode_stats(values, modes):
-    """{mode name: stats(values where modes == m)} for every mode present, in mode order."""
-    modes = np.asarray(modes)
-    out = {}
-    for m in np.unique(modes[modes >= 0]):
-        out[mode_name(m)] = stats(np.asarray(values)[modes == m])
-    return out
-
-
-def propellant_per_orbit(t, propellant, t_start, orbit_period_s):
-    """Propellant rate from t_start to the end, scaled to one orbit.
-
-    Returns (per_orbit, used, duration_s): used = propellant[-1] - propellant at the first
-    sample with t >= t_start, duration_s = t[-1] - that sample's t; per_orbit = used /
-    duration_s * orbit_period_s (None if duration_s is not positive).
-    """
-    t = np.asarray(t, dtype=float)
-    i = first_index(t >= t_start)
-    if i is None:
-        return None, None, None
-    used = float(propellant[-1] - propellant[i])
-    duration = float(t[-1] - t[i])
-    if duration <= 0.0:
-        return None, used, duration
-    return used / duration * orbit_period_s, used, duration
 
 
 def availability(t, flag, t_start=-np.inf):

@@ -6,12 +6,15 @@ import os
 
 import numpy as np
 
+from . import analysis
+from . import metrics as mx
+
 # The reference report's numbers (docs/model.md "Results the report gives").
 REPORT_REFERENCE = {
-    'detumble_time_to_1deg_s': '< 2500',
-    'rate_after_fine_phase_deg_s': '~0.03',
-    'propellant_per_orbit_pointing_g': {'jets': 12.9, 'wheels_and_jets': 0.035},
-    'peak_wheel_momentum_max_nms': 'well below 0.020',
+    'detumble_time_s': '< 2500',
+    'rate_after_fine_deg_s': '~0.03',
+    'propellant_per_orbit_g': {'jets': 12.9, 'wheels_and_jets': 0.035},
+    'peak_wheel_momentum_nms': 'well below 0.020',
     'error_angle': 'wheels + jets smaller than jets only',
 }
 PRETTY = {'wheels_and_jets': 'wheels + jets', 'jets': 'jets only', 'unknown': 'unknown'}
@@ -50,18 +53,17 @@ def _num(x, fmt='%.4g'):
 
 
 def _stats(s, fmt='%.3g'):
-    if not s or not s.get('n'):
+    """'mean / p95 / max' of a {'mean', 'p95', 'max'} (analysis.summary_stats, stats)."""
+    if not s or s.get('mean') is None:
         return 'n/a'
     return '%s / %s / %s' % (_num(s['mean'], fmt), _num(s['p95'], fmt), _num(s['max'], fmt))
 
 
 def _rows(runs):
     """[(label, [cell per run], report cell)] of the summary table."""
-    modes = []
-    for a in runs:
-        for name in a.metrics.get('error_angle_deg', {}):
-            if name not in modes and name != 'POINTING_AFTER_SLEW':
-                modes.append(name)
+    # The pointed modes the runs visited, in mode order (the summary's <MODE>_error_* keys).
+    modes = [name for name in mx.MODE_NAMES
+             if any(a.metrics.get(name + '_error_mean_deg') is not None for a in runs)]
     rows = []
 
     def row(label, fn, ref=''):
@@ -79,37 +81,39 @@ def _rows(runs):
             m['ticks']['ticks_in_bag'], m['ticks']['ticks_expected'],
             m['ticks']['ticks_missing'], m['ticks']['n_gaps']) if m.get('ticks') else 'n/a'))
     row('detumble: first t with true abs(omega) < 1 deg/s [s]',
-        lambda m: _num(m.get('detumble_time_to_1deg_s'), '%.1f'), '< 2500')
+        lambda m: _num(m.get('detumble_time_s'), '%.1f'), REPORT_REFERENCE['detumble_time_s'])
     row('rate after the fine phase (first SLEW tick) [deg/s]',
-        lambda m: _num(m.get('rate_after_fine_phase_deg_s'), '%.4f'), '~0.03')
+        lambda m: _num(m.get('rate_after_fine_deg_s'), '%.4f'),
+        REPORT_REFERENCE['rate_after_fine_deg_s'])
     row('first SLEW tick [s]', lambda m: _num(m.get('first_slew_t_s'), '%.1f'))
     for name in modes:
         row('error angle %s mean / p95 / max [deg]' % name,
-            lambda m, n=name: _stats(m.get('error_angle_deg', {}).get(n)))
+            lambda m, n=name: _stats(analysis.summary_stats(m, n + '_error')))
     row('error angle after the slew (Sun, Earth, desat.) mean / p95 / max [deg]',
-        lambda m: _stats(m.get('error_angle_deg', {}).get('POINTING_AFTER_SLEW')),
+        lambda m: _stats(analysis.summary_stats(m, 'pointing_error')),
         'smaller with wheels')
     row('propellant per orbit in pointing [g]',
-        lambda m: _num(m.get('propellant_per_orbit_pointing_g'), '%.4g'),
-        '12.9 (jets only), 0.035 (wheels + jets)')
-    row('propellant used in pointing [g] / pointing duration [s]',
-        lambda m: '%s / %s' % (_num(m.get('propellant_pointing_g'), '%.4g'),
-                               _num(m.get('pointing_duration_s'), '%.1f')))
-    row('total propellant (final TruthState.propellant_used) [g]',
+        lambda m: _num(m.get('propellant_per_orbit_g'), '%.4g'),
+        '%(jets)s (jets only), %(wheels_and_jets)s (wheels + jets)'
+        % REPORT_REFERENCE['propellant_per_orbit_g'])
+    row('propellant in detumbling (until the first SLEW tick) [g]',
+        lambda m: _num(m.get('propellant_detumble_g'), '%.4g'))
+    row('total propellant (after the last tick) [g]',
         lambda m: _num(m.get('propellant_total_g'), '%.4f'))
     row('peak abs(h_i) of the wheels [N m s]', lambda m: (
-        '%s (wheels: %s)' % (_num(m.get('peak_wheel_momentum_max_nms'), '%.5f'),
-                             ', '.join('%.4f' % h for h in m['peak_wheel_momentum_nms']))
-        if m.get('peak_wheel_momentum_nms') else 'n/a'), 'well below 0.020')
+        '%s (wheels: %s)' % (_num(m.get('peak_wheel_momentum_nms'), '%.5f'),
+                             ', '.join('%.4f' % h for h in m['peak_wheel_momentum_per_wheel_nms']))
+        if m.get('peak_wheel_momentum_per_wheel_nms') else 'n/a'),
+        REPORT_REFERENCE['peak_wheel_momentum_nms'])
     row('star-tracker availability from the first SLEW on',
-        lambda m: _num(None if m.get('star_tracker_availability_after_detumble') is None
-                       else 100 * m['star_tracker_availability_after_detumble'], '%.2f %%'))
+        lambda m: _num(None if m.get('star_tracker_availability') is None
+                       else 100 * m['star_tracker_availability'], '%.2f %%'))
     row('gyro-propagation (source 2) fraction / intervals', lambda m: (
         '%s / %d' % (_num(100 * m['gyro_propagation_fraction'], '%.2f %%'),
                      m['gyro_propagation_intervals'])
         if m.get('gyro_propagation_fraction') is not None else 'n/a'))
     row('estimation error from the first SLEW on (as the monitor) mean / p95 / max [deg]',
-        lambda m: _stats(m.get('estimation_error_deg'), '%.4g'))
+        lambda m: _stats(analysis.summary_stats(m, 'estimation_error'), '%.4g'))
     row('estimation error, every valid estimate, mean / p95 / max [deg]',
         lambda m: _stats(m.get('estimation_error_all_deg'), '%.4g'))
     row('late / rejected commands', lambda m: (

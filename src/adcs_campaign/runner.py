@@ -406,7 +406,7 @@ def evaluate(raw, run_inputs, base, required_metrics, expected_sha):
             errors += _missing_metrics(row, required_metrics)
             if errors:
                 row['failure'] = METRICS
-                errors += _safe_entries(raw.get('log') or '')
+                errors += _safe_entries(summary)
     if errors:
         row['status'], row['error'] = 'FAILED', '; '.join(errors)
         row['failure'] = row['failure'] or (TIMEOUT if raw.get('timeout') else RUN)
@@ -430,10 +430,16 @@ def _modes_visited(row):
                      if k.endswith('_time_s') and k[:-len('_time_s')].isupper() and row[k])
 
 
-def _safe_entries(log):
-    """adcs_sim's lines for entering SAFE (why a run never pointed), without the status."""
-    lines = [l.split(' [')[0].strip() for l in log.splitlines() if '-> SAFE' in l]
-    return ['adcs_sim: ' + l.replace('adcs_sim: ', '') for l in lines[:2]]
+def _safe_entries(summary):
+    """Why a run never pointed, from its summary: its entries into SAFE and, when it ended
+    there, the reason of its last transition."""
+    if not summary.get('safe_entries'):
+        return []
+    out = ['SAFE entered %d time(s), first at t = %.1f s' % (
+        summary['safe_entries'], summary.get('first_safe_entry_s') or 0.0)]
+    if summary.get('final_mode') == 'SAFE' and summary.get('final_mode_reason'):
+        out.append('final mode SAFE: %s' % summary['final_mode_reason'])
+    return out
 
 
 def _missing_metrics(row, required):

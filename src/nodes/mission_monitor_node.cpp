@@ -17,7 +17,7 @@ class MissionMonitorNode : public NodeBase {
   MissionMonitorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : NodeBase(nh, pnh, names::kMissionMonitor, NodeSide::kPlant),
         ticks_(plant().ticks()),
-        stats_(plant().orbitPeriod_s(), plant().mission.control_period_s) {
+        stats_(missionStatistics(plant())) {
     title_ = param<std::string>("title", "mission");
     summary_file_ = param<std::string>("summary_file", "");
     progress_period_s_ = param("progress_period_s", 5.0);

@@ -1,9 +1,11 @@
 """Record the full default mission through the ROS graph (its own master on a free loopback
 port), then run scripts/analyze on the bag and check its numbers against the run's own
 truth: one truth state per tick and every actuator command the truth applied, nothing
-dropped; propellant in the metrics equal to the final propellant of the state topic; every
-figure written and not empty. A second, short recorded run with injected faults checks that
-the faults and the flight software's reactions are in the bag."""
+dropped; propellant in the metrics equal to the final propellant of the state topic; the
+bag's mission metrics equal, key by key, to adcs_sim's summary of the same mission (the graph
+is adcs_sim bit for bit, graph_matches_sim, and both score ticks with MissionStatistics);
+every figure written and not empty. A second, short recorded run with injected faults checks
+that the faults and the flight software's reactions are in the bag."""
 import json
 import os
 import shutil
@@ -16,6 +18,7 @@ import rosbag
 
 # catkin runs nosetests from elsewhere: the shared helper sits next to this file.
 from adcs_analysis.launching import ROOT, record_mission
+from adcs_campaign.paths import find_adcs_sim
 
 DT_S = 0.1
 DEFAULT_TICKS = 139140  # detumbling (2500 + 60 s) plus two orbits of 5676.98 s, in 0.1 s ticks
@@ -72,6 +75,21 @@ class RecordAndAnalyze(unittest.TestCase):
         self.assertAlmostEqual(metrics["propellant_total_g"], last.propellant_used * 1e3, places=9)
         self.assertEqual(metrics["ticks"]["ticks_missing"], 0)
         self.assertGreater(last.propellant_used, 0.0)  # detumbling fires the jets
+
+    def test_metrics_are_adcs_sims_summary(self):
+        # adcs_sim with the same configuration (the default one: seed, duration, actuators)
+        summary = os.path.join(self.dir, "adcs_sim_summary.json")
+        sim = subprocess.run([find_adcs_sim(), "--quiet", "--summary-json", summary],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=600)
+        self.assertEqual(sim.returncode, 0, sim.stdout.decode()[-3000:])
+        with open(summary) as f:
+            expected = json.load(f)
+        with open(os.path.join(self.dir, "analysis", "metrics.json")) as f:
+            metrics = json.load(f)["bags"][0]
+        self.assertGreater(len(expected), 40)
+        for key, value in expected.items():
+            self.assertIn(key, metrics)
+            self.assertEqual(metrics[key], value, key)
 
     def test_figures_exist_and_are_not_empty(self):
         out = os.path.join(self.dir, "analysis")

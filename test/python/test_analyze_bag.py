@@ -1,8 +1,10 @@
 """End-to-end test of scripts/analyze on small synthetic mission bags written here.
 
-No ROS master and no workspace: the message classes are generated from msg/*.msg with genmsg
-and genpy, the bags are written with rosbag.Bag, and the analysis reads them back with the
-definitions stored in the bags. The synthetic mission has closed-form truth (see Mission).
+No ROS master: the message classes are generated from msg/*.msg with genmsg and genpy, the
+bags are written with rosbag.Bag, and the analysis reads them back with the definitions
+stored in the bags. The mission metrics come from the workspace's adcs_bag_metrics (the C++
+MissionStatistics, as adcs_sim computes them), so the messages are ones the bridge accepts.
+The synthetic mission has closed-form truth (see Mission).
 """
 
 import heapq
@@ -156,7 +158,8 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
     recording lacks), record (write_run_record's options) adds what a recorder writes,
     options go to rosbag.Bag."""
     c = message_classes()
-    Vector3 = c['geometry_msgs/Vector3']
+    Vector3, Point = c['geometry_msgs/Vector3'], c['geometry_msgs/Point']
+    Quaternion = c['geometry_msgs/Quaternion']
     mission = Mission()
     if missing is not None:
         mission.MISSING = missing
@@ -180,7 +183,9 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                                              omega_BN_B=vec(Vector3, w),
                                              h_rw=[h * t / 100.0 for h in Mission.H_PEAK],
                                              propellant_used=mission.propellant(t),
-                                             lit_fraction=0.0 if t >= 80.0 else 1.0)
+                                             lit_fraction=0.0 if t >= 80.0 else 1.0,
+                                             r_N=Point(x=7.0e6, y=0.0, z=0.0),
+                                             sun_dir_N=vec(Vector3, [1.0, 0.0, 0.0]))
             s.header.stamp = stamp(k)
             bag.write('/sim/state', s, stamp(k))
             if with_disturbances:
@@ -191,13 +196,16 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                 d.header.stamp = stamp(k)
                 bag.write('/sim/disturbances', d, stamp(k))
             blinded = 70.0 <= t < 75.0 - 1e-9
-            st = c['cubesat_adcs/StarTrackerMeasurement'](valid=not blinded, sun_in_fov=blinded)
+            star = [vec(Vector3, [0.0, 0.0, 1.0] if not blinded else [0.0, 0.0, 0.0])] * 3
+            st = c['cubesat_adcs/StarTrackerMeasurement'](valid=not blinded, sun_in_fov=blinded,
+                                                          v_N=star, s_B=star)
             st.header.stamp = stamp(k)
             bag.write('/sensors/star_tracker', st, stamp(k))
             A_est = rot_y(math.radians(Mission.EST_ERR_DEG)) @ A
             est = c['cubesat_adcs/AttitudeEstimate'](attitude_valid=t >= 10.0,
                                                      source=2 if blinded else 1,
-                                                     A_BN=list(A_est.ravel()))
+                                                     A_BN=list(A_est.ravel()),
+                                                     orientation=Quaternion(w=1.0))
             est.header.stamp = stamp(k)
             bag.write('/fsw/attitude', est, stamp(k))
             alpha = Mission.ALPHA_DEG.get(mode)
@@ -305,49 +313,57 @@ class AnalyzeBagTest(unittest.TestCase):
             self.assertAlmostEqual(b['duration_s'], 100.0, places=6)
 
     def test_detumble_metrics(self):
+        # The summary's keys (adcs_sim --summary-json), computed by adcs_bag_metrics.
         for b in self.metrics['bags']:
             # 12 exp(-t / 10) < 1 for t > 10 ln 12 = 24.849 s: first tick 24.9 s
-            self.assertAlmostEqual(b['detumble_time_to_1deg_s'], 24.9, places=6)
-            # first SLEW tick 50 s: 12 exp(-5) deg/s
+            self.assertAlmostEqual(b['detumble_time_s'], 24.9, places=6)
+            # first SLEW tick 50 s (the figures' phase): 12 exp(-5) deg/s
             self.assertAlmostEqual(b['first_slew_t_s'], 50.0, places=6)
-            self.assertAlmostEqual(b['rate_after_fine_phase_deg_s'], 12 * math.exp(-5),
-                                   places=6)
+            self.assertAlmostEqual(b['rate_after_fine_deg_s'], 12 * math.exp(-5), places=6)
 
     def test_error_angle_per_mode(self):
         for b in self.metrics['bags']:
-            e = b['error_angle_deg']
+            # Every tick of a mode carries the same angle: mean = p95 = max (summary values
+            # have 9 significant digits).
             for name, alpha in (('SLEW', 10.0), ('SUN_POINTING', 0.5), ('EARTH_POINTING', 1.0),
                                 ('DESATURATION', 2.0)):
-                for key in ('mean', 'p95', 'max'):
-                    self.assertAlmostEqual(e[name][key], alpha, places=6, msg=name)
-            # ticks per mode: SLEW 500-599, DESAT 900-919
-            self.assertEqual(e['SLEW']['n'], 100)
-            self.assertEqual(e['DESATURATION']['n'], 20)
-            self.assertNotIn('DETUMBLE_COARSE', e)
+                for q in ('mean', 'p95', 'max'):
+                    self.assertAlmostEqual(b['%s_error_%s_deg' % (name, q)], alpha, places=6,
+                                           msg=name)
+            # ticks per mode x 0.1 s: SLEW 500-599, DESAT 900-919, coarse 5-399 minus 300-309
+            self.assertAlmostEqual(b['SLEW_time_s'], 10.0, places=6)
+            self.assertAlmostEqual(b['DESATURATION_time_s'], 2.0, places=6)
+            self.assertAlmostEqual(b['DETUMBLE_COARSE_time_s'], 38.5, places=6)
+            self.assertNotIn('DETUMBLE_COARSE_error_mean_deg', b)
+            # after the slew: SUN 0.5 deg (ticks 600-799), EARTH 1 deg (800-899, 920-1000),
+            # DESAT 2 deg (900-919)
+            self.assertAlmostEqual(b['pointing_error_mean_deg'],
+                                   (200 * 0.5 + 181 * 1.0 + 20 * 2.0) / 401, places=6)
 
     def test_propellant(self):
         for b in self.metrics['bags']:
-            # final propellant of the state topic: 1e-5 * 50 + 1e-6 * 50 kg = 0.55 g
+            # final propellant of the state topic: 1e-5 * 50 + 1e-6 * 50 kg = 0.55 g (the bags
+            # have no /actuators/command, so no rate is added for the last tick)
             self.assertAlmostEqual(b['propellant_total_g'], 0.55, places=9)
-            # 1e-6 kg/s over the pointing phase, scaled to one orbit, in g
-            self.assertAlmostEqual(b['propellant_per_orbit_pointing_g'],
-                                   1e-3 * ORBIT_PERIOD_S, places=2)
-            self.assertAlmostEqual(b['propellant_pointing_g'], 0.05, places=9)
+            self.assertAlmostEqual(b['propellant_detumble_g'], 0.5, places=9)
+            # 0.05 g from the first SLEW tick (50 s) to the end of the last tick (100.1 s),
+            # scaled to one orbit
+            self.assertAlmostEqual(b['propellant_per_orbit_g'], 0.05 / 50.1 * ORBIT_PERIOD_S,
+                                   places=6)
 
     def test_wheels_availability_estimation_lockstep(self):
         w = self.by_config['wheels_and_jets']
-        np.testing.assert_allclose(w['peak_wheel_momentum_nms'], np.abs(Mission.H_PEAK),
-                                   rtol=1e-12)
+        np.testing.assert_allclose(w['peak_wheel_momentum_per_wheel_nms'],
+                                   np.abs(Mission.H_PEAK), rtol=1e-12)
+        self.assertAlmostEqual(w['peak_wheel_momentum_nms'], 0.004, places=9)
         # from 50 s: 501 samples, 70.0-74.9 s (50) invalid
-        self.assertAlmostEqual(w['star_tracker_availability_after_detumble'], 451 / 501)
+        self.assertAlmostEqual(w['star_tracker_availability'], 451 / 501, places=8)
         self.assertEqual(w['gyro_propagation_intervals'], 1)
-        for key in ('mean', 'p95', 'max'):
-            self.assertAlmostEqual(w['estimation_error_deg'][key], Mission.EST_ERR_DEG,
+        # from the first SLEW tick (50 s) on, as the monitor and adcs_sim count it
+        for q in ('mean', 'p95', 'max'):
+            self.assertAlmostEqual(w['estimation_error_%s_deg' % q], Mission.EST_ERR_DEG,
                                    places=9)
-        # from the first SLEW tick (50 s) on, as the monitor and adcs_sim count it: ticks
-        # 500..1000 (none of the 10 missing ones is there); every valid one (from 10 s):
-        # ticks 100..1000 minus the 10 missing ones
-        self.assertEqual(w['estimation_error_deg']['n'], 501)
+        # every valid one (from 10 s): ticks 100..1000 minus the 10 missing ones
         self.assertEqual(w['estimation_error_all_deg']['n'], 901 - 10)
         self.assertEqual(w['lockstep']['late_commands'], 2)
         self.assertEqual(w['lockstep']['rejected_commands'], 0)
@@ -399,9 +415,12 @@ class AnalyzeBagTest(unittest.TestCase):
             self.assertIn('/fsw/torque_command', b['figures_not_drawn']['one_error_angle'])
             self.assertIn('/sim/applied_command',
                           b['figures_not_drawn']['one_fig7_jet_commands_detumbling'])
-            # the modes come from /fsw/mode alone: first SLEW at 50 s, 0.05 g in pointing
+            # the modes come from /fsw/mode alone: first SLEW at 50 s, 0.5 g before it; no
+            # error angle without the commands' targets
             self.assertAlmostEqual(b['first_slew_t_s'], 50.0, places=6)
-            self.assertAlmostEqual(b['propellant_pointing_g'], 0.05, places=9)
+            self.assertAlmostEqual(b['propellant_detumble_g'], 0.5, places=9)
+            self.assertAlmostEqual(b['SLEW_time_s'], 10.0, places=6)
+            self.assertEqual(b['SLEW_error_max_deg'], 0.0)
             for topic in ('/sim/disturbances', '/fsw/attitude', '/diagnostics'):
                 self.assertIn(topic, summary)
         finally:

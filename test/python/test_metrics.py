@@ -84,17 +84,6 @@ class StatsTest(unittest.TestCase):
                          'mean 10.5 deg, p95 19.1 deg')
         self.assertEqual(figures._mean_p95(mx.stats([0.0])), 'mean 0 deg, p95 0 deg')
 
-    def test_per_mode(self):
-        # SLEW ticks carry 10, SUN 1 and 3, EARTH 2; unknown mode -1 is left out.
-        values = [10, 10, 1, 3, 2, 99]
-        modes = [2, 2, 3, 3, 4, -1]
-        out = mx.per_mode_stats(values, modes)
-        self.assertEqual(list(out), ['SLEW', 'SUN_POINTING', 'EARTH_POINTING'])
-        self.assertEqual(out['SLEW']['mean'], 10.0)
-        self.assertEqual(out['SUN_POINTING']['mean'], 2.0)
-        self.assertEqual(out['SUN_POINTING']['max'], 3.0)
-        self.assertEqual(out['EARTH_POINTING']['n'], 1)
-
     def test_mode_names(self):
         # msg/ModeStatus.msg: MODE_SLEW = 2, MODE_SAFE = 6.
         self.assertEqual(mx.mode_name(2), 'SLEW')
@@ -103,15 +92,6 @@ class StatsTest(unittest.TestCase):
 
 
 class TimelineTest(unittest.TestCase):
-    def test_first_time_below_with_gap(self):
-        # |w| = 12 exp(-t / 10) deg/s drops below 1 deg/s at t = 10 ln 12 = 24.85 s; with
-        # ticks 24.5-25.4 missing the first sample below is 25.5 s.
-        t = np.round(np.arange(0, 400) * 0.1, 10)
-        t = t[(t < 24.5) | (t > 25.4)]
-        w = 12 * np.exp(-t / 10)
-        self.assertAlmostEqual(mx.first_time_below(t, w, 1.0), 25.5)
-        self.assertIsNone(mx.first_time_below(t, w, 1e-6))
-
     def test_step_lookup(self):
         # zero-order hold of modes set at ticks 0, 10, 20; fill before the first
         out = mx.step_lookup([-1, 0, 5, 10, 19, 25], [0, 10, 20], [0, 1, 2])
@@ -147,24 +127,6 @@ class TimelineTest(unittest.TestCase):
                                    [(0.0, 0.2), (0.3, 0.4), (0.6, 0.7), (0.8, 0.9)])
         self.assertEqual(mx.intervals([], [], 0.1), [])
         self.assertEqual(mx.intervals([0.0, 0.1], [0, 0], 0.1), [])
-
-
-class PropellantTest(unittest.TestCase):
-    def test_per_orbit(self):
-        # m = 1e-5 t during detumbling to 50 s, then 1e-6 kg/s: from the first sample at or
-        # after 50 s to 100 s: 5e-5 kg in 50 s -> 1e-6 kg/s x 5676.98 s = 5.67698e-3 kg.
-        t = np.arange(0, 1001) * 0.1
-        t = t[(t < 49.95) | (t > 50.25)]  # the first pointing sample is at 50.3 s
-        m = np.where(t < 50, 1e-5 * t, 5e-4 + 1e-6 * (t - 50))
-        per_orbit, used, duration = mx.propellant_per_orbit(t, m, 50.0, 5676.98)
-        self.assertAlmostEqual(duration, 49.7, places=9)
-        self.assertAlmostEqual(used, 1e-6 * 49.7, places=15)
-        self.assertAlmostEqual(per_orbit, 1e-6 * 5676.98, places=12)
-
-    def test_no_pointing(self):
-        self.assertEqual(mx.propellant_per_orbit([0, 1], [0, 1], 5.0, 100.0),
-                         (None, None, None))
-        self.assertEqual(mx.propellant_per_orbit([0, 1], [0, 1], 1.0, 100.0), (None, 0.0, 0.0))
 
 
 class AvailabilityTest(unittest.TestCase):

@@ -145,6 +145,49 @@ TEST(Statistics, TransitionsAreChangesOfTheCommandedMode) {
   EXPECT_NEAR(s.rate_after_fine_deg_s, 0.002 * kRadToDeg, 1e-12);  // at the first SLEW tick
 }
 
+TEST(Statistics, PointingModesHaveAnErrorAngleAndThePointingStatisticsStartAfterTheSlew) {
+  // isPointingMode: the modes with an attitude target (mode_machine.h).
+  for (Mode m : allModes()) {
+    const bool pointed = m == Mode::SLEW || m == Mode::SUN_POINTING || m == Mode::EARTH_POINTING ||
+                         m == Mode::DESATURATION;
+    EXPECT_EQ(isPointingMode(m), pointed) << modeName(m);
+  }
+  // Error angles 10 deg in SLEW, 1 deg in SUN_POINTING: "pointing (all)" is SUN's alone.
+  MissionStatistics stats(5677.0, 0.1);
+  const Mode modes[] = {Mode::SLEW, Mode::SLEW, Mode::SUN_POINTING, Mode::SUN_POINTING};
+  for (int k = 0; k < 4; ++k) {
+    TickRecord rec;
+    rec.t_s = 0.1 * k;
+    rec.command.mode = modes[k];
+    rec.true_error_angle_rad = (k < 2 ? 10.0 : 1.0) / kRadToDeg;
+    stats.add(rec);
+  }
+  const MissionSummary s = stats.summary();
+  EXPECT_NEAR(s.error_mean_deg[static_cast<std::size_t>(Mode::SLEW)], 10.0, 1e-12);
+  EXPECT_NEAR(s.pointing_error_mean_deg, 1.0, 1e-12);
+  EXPECT_NEAR(s.pointing_error_max_deg, 1.0, 1e-12);
+}
+
+TEST(Statistics, MissionStatisticsOfAPlantTakeItsFaultStartAndWheelLimit) {
+  // config/: the wheel limit is actuators/wheels/max_momentum_nms = 0.020 N m s.
+  PlantConfig plant = loadPlantConfig(loadConfigDirectory(ADCS_CONFIG_DIR));
+  EXPECT_LT(missionStatistics(plant).summary().fault_start_s, 0.0);  // no fault configured
+  plant.mission.faults.add(parseFault("wheel_failed unit=2 start=4000"));
+  plant.mission.faults.add(parseFault("jet_stuck_on unit=1 start=3000 duration=10"));
+  const MissionSummary s = missionStatistics(plant).summary();
+  EXPECT_EQ(s.fault_start_s, 3000.0);  // the earliest
+  EXPECT_EQ(s.wheel_max_momentum_Nms, 0.020);
+  EXPECT_EQ(s.orbit_period_s, plant.orbitPeriod_s());
+  const std::string text = formatSummary(s, "t");
+  EXPECT_NE(text.find("(limit 0.020)"), std::string::npos) << text;
+  EXPECT_NE(text.find(std::string("(report: ") + kReportReference.detumble_time + ")"),
+            std::string::npos)
+      << text;
+  plant.wheels.max_momentum_Nms = 0.05;  // the configured value, not a constant
+  EXPECT_NE(formatSummary(missionStatistics(plant).summary(), "t").find("(limit 0.050)"),
+            std::string::npos);
+}
+
 TEST(Mission, JetsOnlyPointsAndBurnsFarMoreThanWheels) {
   const MissionRun jets = runMission(ActuatorConfig::kJets, 1.2);
   const MissionRun wheels = runMission(ActuatorConfig::kWheelsAndJets, 1.2);

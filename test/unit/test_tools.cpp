@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <sstream>
@@ -155,4 +156,76 @@ TEST(AdcsPropagate, OverridesAndUsageErrors) {
     EXPECT_NE(b.err.find(flag), std::string::npos) << bad << ": " << b.err;
   }
   EXPECT_EQ(run("adcs_propagate --help").status, 0);
+}
+
+TEST(AdcsSim, CsvHeaderIsTheColumnTable) {
+  // --csv-columns lists the table the header and every row are written from: the same names
+  // in the same order, each with its unit, and every row has one value per column.
+  const Result columns = run("adcs_sim --csv-columns");
+  ASSERT_EQ(columns.status, 0) << columns.err;
+  std::vector<std::string> names;
+  std::istringstream lines(columns.out);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t space = line.find(' ');
+    ASSERT_NE(space, std::string::npos) << line;  // "name unit"
+    names.push_back(line.substr(0, space));
+  }
+  const std::string csv = ::testing::TempDir() + "/sim_columns.csv";
+  const Result sim = run("adcs_sim --quiet --duration 1 --out " + csv);
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  std::FILE* f = std::fopen(csv.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::array<char, 8192> buf{};
+  std::vector<std::string> rows;
+  while (std::fgets(buf.data(), buf.size(), f) != nullptr) rows.emplace_back(buf.data());
+  std::fclose(f);
+  ASSERT_EQ(rows.size(), 11u);  // the header, ticks 0..9 of 0.1 s (config/mission.yaml)
+  std::string header;
+  for (std::size_t i = 0; i < names.size(); ++i) header += (i ? "," : "") + names[i];
+  EXPECT_EQ(rows[0], header + "\n");
+  EXPECT_EQ(names.front(), "t");
+  EXPECT_EQ(names.back(), "res_bound");
+  for (const std::string& row : rows) {
+    EXPECT_EQ(static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')), names.size() - 1);
+  }
+  EXPECT_EQ(rows[1].rfind("0.000,DETUMBLE_COARSE,", 0), 0u) << rows[1];
+}
+
+TEST(AdcsSim, SummaryJsonLayout) {
+  // 20 s of coarse detumbling: the summary's first keys in order, ", " and ": " separators,
+  // 9 significant digits (orbit period 5676.97803 s from config/orbit.yaml, docs/model.md),
+  // null where a metric does not apply yet (no detumble time, no pointing, no fault).
+  const std::string json = ::testing::TempDir() + "/sim_summary.json";
+  const Result sim = run("adcs_sim --quiet --duration 20 --summary-json " + json);
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  std::FILE* f = std::fopen(json.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::array<char, 16384> buf{};
+  const std::string text = std::fgets(buf.data(), buf.size(), f) ? buf.data() : "";
+  std::fclose(f);
+  EXPECT_EQ(text.rfind("{\"duration_s\": 20, \"orbit_period_s\": 5676.97803, \"detumble_time_s\": "
+                       "-1, \"rate_after_fine_deg_s\": -1, \"DETUMBLE_COARSE_time_s\": 20, ",
+                       0),
+            0u)
+      << text;
+  EXPECT_NE(text.find("\"propellant_per_orbit_g\": null, "), std::string::npos) << text;
+  EXPECT_NE(text.find("\"fault_start_s\": null, "), std::string::npos) << text;
+  EXPECT_NE(text.find("\"final_mode\": \"DETUMBLE_COARSE\", \"final_mode_reason\": \"\", "
+                      "\"fault_declarations\": [], \"days\": [{\"peak_wheel_momentum_nms\": "),
+            std::string::npos)
+      << text;
+  ASSERT_GT(text.size(), 4u);
+  EXPECT_EQ(text.substr(text.size() - 4), "}]}\n");
+}
+
+TEST(AdcsBagMetrics, UsageErrorsExitTwoAndAnUnreadableBagOne) {
+  const Result none = run("adcs_bag_metrics");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("expected one BAG"), std::string::npos) << none.err;
+  const Result flag = run("adcs_bag_metrics x.bag --outt y");
+  EXPECT_EQ(flag.status, 2);
+  EXPECT_NE(flag.err.find("--outt"), std::string::npos) << flag.err;
+  const Result missing = run("adcs_bag_metrics /nonexistent/run.bag");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("/nonexistent/run.bag"), std::string::npos) << missing.err;
 }

@@ -17,11 +17,6 @@ const std::vector<Mode> kAllModes = {
     Mode::DETUMBLE_COARSE, Mode::DETUMBLE_FINE, Mode::SLEW, Mode::SUN_POINTING,
     Mode::EARTH_POINTING,  Mode::DESATURATION,  Mode::SAFE};
 
-bool needsAttitude(Mode m) {
-  return m == Mode::SLEW || m == Mode::SUN_POINTING || m == Mode::EARTH_POINTING ||
-         m == Mode::DESATURATION;
-}
-
 bool wheelsFitted(const GuardContext& c) {
   return c.in.actuators == ActuatorConfig::kWheelsAndJets;
 }
@@ -245,6 +240,11 @@ void requireTime(double t_s, double t_last_s, const char* where) {
 
 bool dampsRate(Mode mode) { return mode == Mode::DETUMBLE_COARSE; }
 
+bool isPointingMode(Mode mode) {
+  return mode == Mode::SLEW || mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING ||
+         mode == Mode::DESATURATION;
+}
+
 const char* modeName(Mode mode) {
   switch (mode) {
     case Mode::DETUMBLE_COARSE:
@@ -341,7 +341,7 @@ void ModeMachine::enter(Mode to, double t_s) {
   if (to != Mode::SUN_POINTING && to != Mode::EARTH_POINTING) desaturation_pending_ = false;
   t_entry_s_ = t_s;
   settle_start_s_ = kNaN;
-  if (!needsAttitude(to)) attitude_lost_since_s_ = kNaN;
+  if (!isPointingMode(to)) attitude_lost_since_s_ = kNaN;
 }
 
 GuardContext ModeMachine::context(const ModeInputs& in) const {
@@ -363,7 +363,7 @@ std::optional<Transition> ModeMachine::update(const ModeInputs& in) {
   if (sunlit_changed_) forced_target_ = false;
   last_sunlit_ = in.sunlit;
 
-  if (needsAttitude(mode_) && !in.attitude_valid) {
+  if (isPointingMode(mode_) && !in.attitude_valid) {
     if (std::isnan(attitude_lost_since_s_)) attitude_lost_since_s_ = in.t_s;
   } else {
     attitude_lost_since_s_ = kNaN;

@@ -44,7 +44,25 @@ MissionStatistics::MissionStatistics(double orbit_period_s, double control_perio
   s_.control_period_s = control_period_s;
 }
 
+MissionStatistics missionStatistics(const PlantConfig& plant) {
+  const double dt = plant.mission.control_period_s;
+  MissionStatistics stats(plant.orbitPeriod_s(), dt,
+                          starTrackerTicksPerSample(plant.star_tracker, dt));
+  const std::vector<Fault>& faults = plant.mission.faults.faults();
+  if (!faults.empty()) {
+    double first = faults.front().start_s;
+    for (const Fault& f : faults) first = std::min(first, f.start_s);
+    stats.setFaultStart(first);
+  }
+  stats.setWheelLimit(plant.wheels.max_momentum_Nms);
+  return stats;
+}
+
 void MissionStatistics::setFaultStart(double t_s) { s_.fault_start_s = t_s; }
+
+void MissionStatistics::setWheelLimit(double max_momentum_Nms) {
+  s_.wheel_max_momentum_Nms = max_momentum_Nms;
+}
 
 void MissionStatistics::add(const TickRecord& r) {
   const Mode mode = r.command.mode;
@@ -90,11 +108,7 @@ void MissionStatistics::add(const TickRecord& r) {
       if (s_.safe_entries++ == 0) s_.first_safe_entry_s = r.t_s;
     }
     s_.final_mode_reason = r.command.transition ? r.command.transition->reason : std::string();
-    const auto pointed = [](Mode x) {
-      return x == Mode::SLEW || x == Mode::SUN_POINTING || x == Mode::EARTH_POINTING ||
-             x == Mode::DESATURATION;
-    };
-    if (pointed(*from) && pointed(mode)) last_nominal_switch_s_ = r.t_s;
+    if (isPointingMode(*from) && isPointingMode(mode)) last_nominal_switch_s_ = r.t_s;
   }
   s_.final_mode = modeName(mode);
   for (const FaultDeclaration& d : r.fault_events) {
@@ -127,9 +141,7 @@ void MissionStatistics::add(const TickRecord& r) {
     if (r.t_s - last_transition_s_ > s_.steady_after_s) {
       steady_error_by_mode_[static_cast<std::size_t>(m)].add(e);
     }
-    if (mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING || mode == Mode::DESATURATION) {
-      pointing_error_.add(e);
-    }
+    if (isPointingMode(mode) && mode != Mode::SLEW) pointing_error_.add(e);  // after the slew
   }
   if (slew_start_s_ >= 0.0) {
     if (std::lround(r.t_s / dt_) % st_ticks_per_sample_ == 0) {
@@ -182,190 +194,121 @@ MissionSummary MissionStatistics::summary() const {
   return s;
 }
 
-std::string formatSummary(const MissionSummary& s, const std::string& title) {
-  std::string out;
-  char line[256];
-  auto add = [&](const char* fmt, auto... args) {
+namespace {
+
+// printf into a growing text.
+class Text {
+ public:
+  template <class... Args>
+  void add(const char* fmt, Args... args) {
+    char line[256];
     std::snprintf(line, sizeof(line), fmt, args...);
-    out += line;
-  };
-  add("== %s ==\n", title.c_str());
-  add("  simulated                  %10.1f s (%.2f orbits of %.2f s)\n", s.duration_s,
-      s.duration_s / s.orbit_period_s, s.orbit_period_s);
+    out_ += line;
+  }
+  std::string str() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+void addRates(Text& t, const MissionSummary& s) {
+  const ReportReference& ref = kReportReference;
+  t.add("  simulated                  %10.1f s (%.2f orbits of %.2f s)\n", s.duration_s,
+        s.duration_s / s.orbit_period_s, s.orbit_period_s);
   if (s.detumble_time_to_1deg_s >= 0.0) {
-    add("  detumble to |w| < 1 deg/s  %10.1f s        (report: < 2500 s)\n",
-        s.detumble_time_to_1deg_s);
+    t.add("  detumble to |w| < 1 deg/s  %10.1f s        (report: %s)\n", s.detumble_time_to_1deg_s,
+          ref.detumble_time);
   } else {
-    add("  detumble to |w| < 1 deg/s  not reached    (report: < 2500 s)\n");
+    t.add("  detumble to |w| < 1 deg/s  not reached    (report: %s)\n", ref.detumble_time);
   }
   if (s.rate_after_fine_deg_s >= 0.0) {
-    add("  |w| after the fine phase   %10.4f deg/s    (report: ~0.03 deg/s)\n",
-        s.rate_after_fine_deg_s);
+    t.add("  |w| after the fine phase   %10.4f deg/s    (report: %s)\n", s.rate_after_fine_deg_s,
+          ref.rate_after_fine);
   } else {
-    add("  |w| after the fine phase   not reached    (report: ~0.03 deg/s)\n");
+    t.add("  |w| after the fine phase   not reached    (report: %s)\n", ref.rate_after_fine);
   }
-  add("  error angle [deg]           mean      p95       max      time [s]\n");
+}
+
+void addErrorAngles(Text& t, const MissionSummary& s) {
+  t.add("  error angle [deg]           mean      p95       max      time [s]\n");
   for (Mode m : allModes()) {
     const std::size_t i = static_cast<std::size_t>(m);
     if (s.mode_ticks[i] == 0) continue;
     const double time_s = s.mode_ticks[i] * s.control_period_s;
-    // Detumbling and SAFE have no attitude target: no error angle.
-    if (m == Mode::DETUMBLE_COARSE || m == Mode::DETUMBLE_FINE || m == Mode::SAFE) {
-      add("    %-16s %9s %9s %9s %10.1f\n", modeName(m), "n/a", "n/a", "n/a", time_s);
+    if (!isPointingMode(m)) {  // no attitude target: no error angle
+      t.add("    %-16s %9s %9s %9s %10.1f\n", modeName(m), "n/a", "n/a", "n/a", time_s);
     } else {
-      add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.error_mean_deg[i],
-          s.error_p95_deg[i], s.error_max_deg[i], time_s);
+      t.add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.error_mean_deg[i],
+            s.error_p95_deg[i], s.error_max_deg[i], time_s);
     }
   }
   if (s.pointing_duration_s > 0.0) {
-    add("    %-16s %9.4f %9.4f %9.4f\n", "pointing (all)", s.pointing_error_mean_deg,
-        s.pointing_error_p95_deg, s.pointing_error_max_deg);
+    t.add("    %-16s %9.4f %9.4f %9.4f\n", "pointing (all)", s.pointing_error_mean_deg,
+          s.pointing_error_p95_deg, s.pointing_error_max_deg);
   }
-  add("  propellant total           %10.4f g\n", s.propellant_total_kg * 1e3);
-  add("    detumbling               %10.4f g%s\n", s.propellant_detumble_kg * 1e3,
-      s.pointing_duration_s > 0.0 ? "" : "        (still detumbling)");
+}
+
+void addPropellant(Text& t, const MissionSummary& s) {
+  t.add("  propellant total           %10.4f g\n", s.propellant_total_kg * 1e3);
+  t.add("    detumbling               %10.4f g%s\n", s.propellant_detumble_kg * 1e3,
+        s.pointing_duration_s > 0.0 ? "" : "        (still detumbling)");
   if (s.pointing_duration_s > 0.0) {
-    add("    per orbit of pointing    %10.4f g        (report: 12.9 g jets only, 0.035 g "
-        "wheels)\n",
-        s.propellant_per_orbit_kg * 1e3);
+    t.add("    per orbit of pointing    %10.4f g        (report: %s)\n",
+          s.propellant_per_orbit_kg * 1e3, kReportReference.propellant_per_orbit);
   } else {
-    add("    per orbit of pointing           n/a        (no pointing yet: the run ends before "
+    t.add(
+        "    per orbit of pointing           n/a        (no pointing yet: the run ends before "
         "the first SLEW)\n");
   }
-  if (s.steady_ticks[static_cast<std::size_t>(Mode::SUN_POINTING)] +
-          s.steady_ticks[static_cast<std::size_t>(Mode::EARTH_POINTING)] >
-      0) {
-    add("  steady state (> %.0f s after a mode change)\n", s.steady_after_s);
-    for (Mode m : {Mode::SUN_POINTING, Mode::EARTH_POINTING}) {
-      const std::size_t i = static_cast<std::size_t>(m);
-      if (s.steady_ticks[i] == 0) continue;
-      add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.steady_error_mean_deg[i],
+}
+
+void addSteadyState(Text& t, const MissionSummary& s) {
+  const auto ticks = [&s](Mode m) { return s.steady_ticks[static_cast<std::size_t>(m)]; };
+  if (ticks(Mode::SUN_POINTING) + ticks(Mode::EARTH_POINTING) == 0) return;
+  t.add("  steady state (> %.0f s after a mode change)\n", s.steady_after_s);
+  for (Mode m : {Mode::SUN_POINTING, Mode::EARTH_POINTING}) {
+    const std::size_t i = static_cast<std::size_t>(m);
+    if (s.steady_ticks[i] == 0) continue;
+    t.add("    %-16s %9.4f %9.4f %9.4f %10.1f\n", modeName(m), s.steady_error_mean_deg[i],
           s.steady_error_p95_deg[i], s.steady_error_max_deg[i],
           s.steady_ticks[i] * s.control_period_s);
-    }
   }
-  add("  peak wheel momentum        %10.6f N m s  (limit 0.020)\n", s.peak_wheel_momentum_Nms);
-  if (s.days.size() > 1) {
-    add("    after the first day      %10.6f N m s\n", s.peak_wheel_momentum_after_first_day_Nms);
-  }
-  add("  |H_N| first / last tick    %10.3e / %.3e N m s\n", s.H_N_start_Nms, s.H_N_end_Nms);
-  add("  desaturations              %10ld\n", s.desaturations);
-  if (s.pointing_duration_s > 0.0) {
-    add("  star tracker availability  %10.2f %%      (from the first SLEW on)\n",
-        100.0 * s.star_tracker_availability);
-    add("  estimation error [deg]     mean %.5f  p95 %.5f  max %.5f (from the first SLEW on)\n",
-        s.estimation_error_mean_deg, s.estimation_error_p95_deg, s.estimation_error_max_deg);
+}
+
+void addMomentumAndEstimation(Text& t, const MissionSummary& s) {
+  if (s.wheel_max_momentum_Nms > 0.0) {
+    t.add("  peak wheel momentum        %10.6f N m s  (limit %.3f)\n", s.peak_wheel_momentum_Nms,
+          s.wheel_max_momentum_Nms);
   } else {
-    add("  star tracker availability         n/a      (counted from the first SLEW on)\n");
-    add("  estimation error                  n/a      (counted from the first SLEW on)\n");
+    t.add("  peak wheel momentum        %10.6f N m s\n", s.peak_wheel_momentum_Nms);
   }
-  return out;
+  if (s.days.size() > 1) {
+    t.add("    after the first day      %10.6f N m s\n", s.peak_wheel_momentum_after_first_day_Nms);
+  }
+  t.add("  |H_N| first / last tick    %10.3e / %.3e N m s\n", s.H_N_start_Nms, s.H_N_end_Nms);
+  t.add("  desaturations              %10ld\n", s.desaturations);
+  if (s.pointing_duration_s > 0.0) {
+    t.add("  star tracker availability  %10.2f %%      (from the first SLEW on)\n",
+          100.0 * s.star_tracker_availability);
+    t.add("  estimation error [deg]     mean %.5f  p95 %.5f  max %.5f (from the first SLEW on)\n",
+          s.estimation_error_mean_deg, s.estimation_error_p95_deg, s.estimation_error_max_deg);
+  } else {
+    t.add("  star tracker availability         n/a      (counted from the first SLEW on)\n");
+    t.add("  estimation error                  n/a      (counted from the first SLEW on)\n");
+  }
 }
 
-}  // namespace adcs
-
-namespace adcs {
-
-namespace {
-// A JSON string literal (RFC 8259: quote, backslash and control characters escaped).
-std::string jsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
-      out += esc;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
 }  // namespace
 
-std::string toJson(const MissionSummary& s) {
-  std::string out = "{";
-  char buf[128];
-  auto num = [&](const char* key, double v, bool comma = true) {
-    if (std::isfinite(v)) {
-      std::snprintf(buf, sizeof(buf), "\"%s\": %.9g%s", key, v, comma ? ", " : "");
-    } else {
-      std::snprintf(buf, sizeof(buf), "\"%s\": null%s", key, comma ? ", " : "");
-    }
-    out += buf;
-  };
-  num("duration_s", s.duration_s);
-  num("orbit_period_s", s.orbit_period_s);
-  num("detumble_time_s", s.detumble_time_to_1deg_s);
-  num("rate_after_fine_deg_s", s.rate_after_fine_deg_s);
-  for (Mode m : allModes()) {
-    const std::size_t i = static_cast<std::size_t>(m);
-    if (s.mode_ticks[i] == 0) continue;
-    const std::string name = modeName(m);
-    num((name + "_time_s").c_str(), s.mode_ticks[i] * s.control_period_s);
-    if (m == Mode::DETUMBLE_COARSE || m == Mode::DETUMBLE_FINE || m == Mode::SAFE) continue;
-    num((name + "_error_mean_deg").c_str(), s.error_mean_deg[i]);
-    num((name + "_error_p95_deg").c_str(), s.error_p95_deg[i]);
-    num((name + "_error_max_deg").c_str(), s.error_max_deg[i]);
-    if (s.steady_ticks[i] > 0) {
-      num((name + "_steady_error_mean_deg").c_str(), s.steady_error_mean_deg[i]);
-      num((name + "_steady_error_p95_deg").c_str(), s.steady_error_p95_deg[i]);
-      num((name + "_steady_error_max_deg").c_str(), s.steady_error_max_deg[i]);
-    }
-  }
-  num("pointing_error_mean_deg", s.pointing_error_mean_deg);
-  num("pointing_error_p95_deg", s.pointing_error_p95_deg);
-  num("pointing_error_max_deg", s.pointing_error_max_deg);
-  num("propellant_total_g", s.propellant_total_kg * 1e3);
-  num("propellant_detumble_g", s.propellant_detumble_kg * 1e3);
-  num("propellant_per_orbit_g",
-      s.pointing_duration_s > 0.0 ? s.propellant_per_orbit_kg * 1e3 : NAN);
-  num("peak_wheel_momentum_nms", s.peak_wheel_momentum_Nms);
-  num("peak_wheel_momentum_after_first_day_nms", s.peak_wheel_momentum_after_first_day_Nms);
-  num("star_tracker_availability", s.star_tracker_availability);
-  num("estimation_error_mean_deg", s.estimation_error_mean_deg);
-  num("estimation_error_p95_deg", s.estimation_error_p95_deg);
-  num("estimation_error_max_deg", s.estimation_error_max_deg);
-  num("H_N_start_nms", s.H_N_start_Nms);
-  num("H_N_end_nms", s.H_N_end_Nms);
-  num("desaturations", static_cast<double>(s.desaturations));
-  num("transitions", static_cast<double>(s.transitions));
-  num("safe_entries", static_cast<double>(s.safe_entries));
-  num("first_safe_entry_s", s.first_safe_entry_s >= 0.0 ? s.first_safe_entry_s : NAN);
-  num("fault_declaration_count", static_cast<double>(s.fault_declarations.size()));
-  const bool fault = s.fault_start_s >= 0.0;
-  num("fault_start_s", fault ? s.fault_start_s : NAN);
-  num("gyro_propagation_after_fault_s",
-      s.gyro_propagation_after_fault_s >= 0.0 ? s.gyro_propagation_after_fault_s : NAN);
-  num("pointing_restored_after_fault_s", fault ? s.pointing_restored_after_fault_s : NAN);
-  num("propellant_after_fault_g", fault ? s.propellant_after_fault_kg * 1e3 : NAN, false);
-  out += ", \"final_mode\": " + jsonString(s.final_mode);
-  out += ", \"final_mode_reason\": " + jsonString(s.final_mode_reason);
-  out += ", \"fault_declarations\": [";
-  for (std::size_t i = 0; i < s.fault_declarations.size(); ++i) {
-    const MissionSummary::Declaration& d = s.fault_declarations[i];
-    std::snprintf(buf, sizeof(buf), "%s{\"t_s\": %.9g, \"kind\": ", i ? ", " : "", d.t_s);
-    out += buf;
-    out += jsonString(d.kind) + ", \"unit\": " + std::to_string(d.unit) + "}";
-  }
-  out += "]";
-  out += ", \"days\": [";
-  for (std::size_t i = 0; i < s.days.size(); ++i) {
-    const MissionSummary::Day& d = s.days[i];
-    std::snprintf(buf, sizeof(buf),
-                  "%s{\"peak_wheel_momentum_nms\": %.6g, \"H_N_mean_nms\": %.6g, ", i ? ", " : "",
-                  d.peak_wheel_momentum_Nms, d.H_N_mean_Nms);
-    out += buf;
-    std::snprintf(buf, sizeof(buf), "\"H_N_max_nms\": %.6g, \"propellant_g\": %.6g}", d.H_N_max_Nms,
-                  d.propellant_used_kg * 1e3);
-    out += buf;
-  }
-  out += "]}";
-  return out;
+std::string formatSummary(const MissionSummary& s, const std::string& title) {
+  Text t;
+  t.add("== %s ==\n", title.c_str());
+  addRates(t, s);
+  addErrorAngles(t, s);
+  addPropellant(t, s);
+  addSteadyState(t, s);
+  addMomentumAndEstimation(t, s);
+  return t.str();
 }
 
 std::string formatProgress(const std::string& title, double t_s, double t_end_s, Mode mode,

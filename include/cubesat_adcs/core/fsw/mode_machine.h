@@ -54,6 +54,10 @@ const char* modeName(Mode mode);
 /// True in the modes whose law damps the body rate (both detumbling phases and the SAFE rate
 /// hold): their jets never add angular momentum (AllocatorInput::damping).
 bool dampsRate(Mode mode);
+/// True in the modes that point at an attitude target (SLEW, SUN_POINTING, EARTH_POINTING,
+/// DESATURATION): they need an attitude estimate and have an error angle; detumbling and SAFE
+/// have neither. The one definition the mode machine and the mission statistics use.
+bool isPointingMode(Mode mode);
 /// Inverse of modeName (exact spelling); throws std::invalid_argument on unknown names.
 Mode modeFromName(const std::string& name);
 /// All modes in integer order.

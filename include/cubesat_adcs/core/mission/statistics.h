@@ -94,10 +94,10 @@ struct MissionSummary {
   double gyro_propagation_after_fault_s = -1.0;
   double pointing_restored_after_fault_s = -1.0;
   double propellant_after_fault_kg = 0.0;
+  /// The configured per-wheel momentum limit |h_i| (MissionStatistics::setWheelLimit; 0:
+  /// not given), which formatSummary prints next to the peak.
+  double wheel_max_momentum_Nms = 0.0;
 };
-
-/// The summary as one JSON object (adcs_sim --summary-json, the campaign's metrics).
-std::string toJson(const MissionSummary& s);
 
 class MissionStatistics {
  public:
@@ -109,6 +109,8 @@ class MissionStatistics {
   MissionSummary summary() const;
   /// The start of the first injected fault [s] (the fault statistics of MissionSummary).
   void setFaultStart(double t_s);
+  /// The configured per-wheel momentum limit [N m s] (MissionSummary::wheel_max_momentum_Nms).
+  void setWheelLimit(double max_momentum_Nms);
 
  private:
   double orbit_period_s_, dt_;
@@ -128,7 +130,23 @@ class MissionStatistics {
   long st_ticks_per_sample_ = 1, st_samples_ = 0, st_valid_ = 0;
 };
 
-/// Human-readable summary table (the report's numbers next to ours where it has them).
+/// The statistics of a mission run with `plant`: its orbit period, control period and star
+/// tracker rate, the start of its first injected fault (setFaultStart) and its wheel limit
+/// (setWheelLimit). adcs_sim, the graph's monitor and adcs_bag_metrics all start from it.
+MissionStatistics missionStatistics(const PlantConfig& plant);
+
+/// The numbers the report gives (docs/model.md "Results the report gives"), which
+/// formatSummary prints next to ours. The wheel limit is not here: it is the configured one.
+struct ReportReference {
+  const char* detumble_time;         ///< |w| < 1 deg/s within the 2500 s of phase 1
+  const char* rate_after_fine;       ///< about 5e-4 rad/s after the 60 s fine phase
+  const char* propellant_per_orbit;  ///< per orbit while pointing, each actuator configuration
+};
+inline constexpr ReportReference kReportReference = {"< 2500 s", "~0.03 deg/s",
+                                                     "12.9 g jets only, 0.035 g wheels"};
+
+/// Human-readable summary table (kReportReference next to ours where the report has a number,
+/// the configured wheel limit next to the peak wheel momentum).
 std::string formatSummary(const MissionSummary& s, const std::string& title);
 
 /// What the graph's monitor adds to the summary: the ticks it saw of the run's and the speed

@@ -1,0 +1,229 @@
+// adcs_bag_metrics: the mission metrics of a recorded bag, computed as adcs_sim computes them.
+// It reads the graph's recorded topics, converts each message with the bridge's fromMsg (so
+// a message the graph's nodes would refuse is refused here too), builds each tick's record
+// with tickRecord and feeds MissionStatistics; it writes the same JSON as adcs_sim
+// --summary-json (summary_json.h). For a bag recorded with every topic at every tick (the
+// full profile) the numbers are those of adcs_sim with the run's configuration.
+//
+// Bags that hold the flight software's outputs at a lower rate (the default profile's 1 Hz)
+// or not at all still give the metrics of the truth (detumble time, propellant, wheel
+// momentum): a tick's record holds the latest estimate, command, star-tracker and actuator
+// message at or before it, its mode is the latest fsw/mode, and its error angles are NaN
+// (not counted) unless the estimate or command of that very tick is in the bag.
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include "cli.h"
+#include "cubesat_adcs/bridge/msg_conversions.h"
+#include "cubesat_adcs/bridge/names.h"
+#include "cubesat_adcs/config/yaml_config.h"
+#include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/mission/statistics.h"
+#include "summary_json.h"
+
+namespace {
+
+using namespace adcs;
+using adcs::bridge::TickClock;
+
+const std::vector<cli::FlagSpec> kFlags = {
+    {"out", true, "write the metrics JSON here (default: stdout)"},
+    {"config", true,
+     "configuration directory under the bag's adcs/metadata (default: $ADCS_CONFIG_DIR or the "
+     "package's); a bag without metadata is analysed with it alone"},
+    {"help", false, "print this help"},
+};
+
+std::string bagTopic(const char* name) { return std::string("/") + name; }
+
+// The plant's configuration of the recorded run: the configuration directory with the plant
+// view the bag's adcs/metadata recorded on top (what the run used).
+PlantConfig runConfiguration(rosbag::Bag& bag, const cli::Args& args) {
+  MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
+  rosbag::View view(bag, rosbag::TopicQuery(bagTopic(bridge::names::kMetadata)));
+  for (const rosbag::MessageInstance& m : view) {
+    const auto meta = m.instantiate<cubesat_adcs::MissionMetadata>();
+    if (meta == nullptr) continue;
+    char path[] = "/tmp/adcs_bag_metrics_XXXXXX";
+    const int fd = mkstemp(path);
+    if (fd < 0) throw std::runtime_error("cannot create a temporary file for the metadata");
+    close(fd);
+    std::ofstream(path) << meta->plant_config_yaml;
+    MapParamSource recorded;
+    try {
+      loadYamlFile(path, recorded);
+    } catch (...) {
+      std::remove(path);
+      throw;
+    }
+    std::remove(path);
+    for (const auto& [key, value] : recorded.values()) config.set(key, value);
+    break;
+  }
+  return loadPlantConfig(config);
+}
+
+// What the bag holds of one tick.
+struct TickInputs {
+  std::optional<TruthSample> truth;
+  std::optional<TorqueCommand> command;
+  std::optional<AttitudeEstimate> estimate;
+  std::optional<StarTrackerMeasurement> star;
+  std::optional<ActuatorCommand> actuators;
+  std::optional<ModeChange> mode;
+};
+
+// Ticks gathered from the bag in its order, scored in tick order once no later message can
+// belong to them (the lockstep graph publishes tick k+1 after tick k's command).
+class BagScorer {
+ public:
+  BagScorer(const PlantConfig& plant) : stats_(missionStatistics(plant)) {}
+
+  TickInputs& at(long k) {
+    if (k > newest_) {
+      newest_ = k;
+      scoreBefore(k - kWindow);
+    }
+    if (k <= scored_) ++late_;
+    return pending_[k];
+  }
+  void finish() { scoreBefore(newest_ + 1); }
+  MissionSummary summary() const { return stats_.summary(); }
+  long late() const { return late_; }
+  long scored() const { return records_; }
+
+ private:
+  static constexpr long kWindow = 100;  ///< ticks a message may arrive after a later tick's
+
+  void scoreBefore(long k_end) {
+    while (!pending_.empty() && pending_.begin()->first < k_end) {
+      score(pending_.begin()->first, pending_.begin()->second);
+      pending_.erase(pending_.begin());
+    }
+  }
+
+  void score(long k, const TickInputs& in) {
+    scored_ = k;
+    if (in.command) command_ = *in.command;
+    if (in.estimate) estimate_ = *in.estimate;
+    if (in.star) star_ = *in.star;
+    if (in.actuators) actuators_ = *in.actuators;
+    if (in.mode) mode_ = in.mode->transition.to;
+    if (!in.truth) return;  // a tick the recording lacks
+    TorqueCommand command = command_;
+    if (!in.command && mode_) command.mode = *mode_;
+    if (in.mode && in.mode->transition.from != in.mode->transition.to) {
+      command.transition = in.mode->transition;
+    }
+    TickRecord r = tickRecord(*in.truth, star_, estimate_, command, actuators_);
+    if (!in.command) r.true_error_angle_rad = std::numeric_limits<double>::quiet_NaN();
+    if (!in.estimate) r.estimation_error_rad = std::numeric_limits<double>::quiet_NaN();
+    stats_.add(r);
+    ++records_;
+  }
+
+  MissionStatistics stats_;
+  std::map<long, TickInputs> pending_;
+  long newest_ = -1, scored_ = -1, late_ = 0, records_ = 0;
+  TorqueCommand command_;
+  AttitudeEstimate estimate_;
+  StarTrackerMeasurement star_;
+  ActuatorCommand actuators_;
+  std::optional<Mode> mode_;
+};
+
+// Converts one message into its tick's inputs; false when the instance is none of them.
+template <class Msg, class Field>
+bool take(const rosbag::MessageInstance& m, const TickClock& clock, BagScorer& scorer,
+          Field field) {
+  const auto msg = m.instantiate<Msg>();
+  if (msg == nullptr) return false;
+  const long k = clock.tickOf(msg->header.stamp);
+  (scorer.at(k).*field).emplace(bridge::fromTickMsg(*msg, clock));
+  return true;
+}
+
+bool takeMode(const rosbag::MessageInstance& m, const TickClock& clock, BagScorer& scorer) {
+  const auto msg = m.instantiate<cubesat_adcs::ModeStatus>();
+  if (msg == nullptr) return false;
+  scorer.at(clock.tickOf(msg->header.stamp)).mode = bridge::fromMsg(*msg, clock);
+  return true;
+}
+
+void read(rosbag::Bag& bag, const TickClock& clock, BagScorer& scorer, long& refused) {
+  namespace names = bridge::names;
+  const std::vector<std::string> topics = {
+      bagTopic(names::kTruthState),      bagTopic(names::kTorqueCommand),
+      bagTopic(names::kAttitude),        bagTopic(names::kStarTrackerTopic),
+      bagTopic(names::kActuatorCommand), bagTopic(names::kMode)};
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  for (const rosbag::MessageInstance& m : view) {
+    try {
+      take<cubesat_adcs::TruthState>(m, clock, scorer, &TickInputs::truth) ||
+          take<cubesat_adcs::TorqueCommand>(m, clock, scorer, &TickInputs::command) ||
+          take<cubesat_adcs::AttitudeEstimate>(m, clock, scorer, &TickInputs::estimate) ||
+          take<cubesat_adcs::StarTrackerMeasurement>(m, clock, scorer, &TickInputs::star) ||
+          take<cubesat_adcs::ActuatorCommand>(m, clock, scorer, &TickInputs::actuators) ||
+          takeMode(m, clock, scorer);
+    } catch (const std::invalid_argument& e) {  // BadMessage: what the graph would refuse
+      if (refused++ < 3) {
+        std::fprintf(stderr, "adcs_bag_metrics: %s refused: %s\n", m.getTopic().c_str(), e.what());
+      }
+    }
+  }
+  scorer.finish();
+}
+
+int run(const cli::Args& args) {
+  if (args.positionals().size() != 1) throw cli::UsageError("expected one BAG");
+  const std::string path = args.positionals().front();
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error("cannot read the bag " + path + ": " + e.what());
+  }
+  const PlantConfig plant = runConfiguration(bag, args);
+  const TickClock clock(MissionClock::fromIso8601(plant.mission.epoch_utc).epochUnixSeconds(),
+                        plant.mission.control_period_s);
+  BagScorer scorer(plant);
+  long refused = 0;
+  read(bag, clock, scorer, refused);
+  if (refused > 0 || scorer.late() > 0) {
+    std::fprintf(stderr,
+                 "adcs_bag_metrics: %ld message(s) refused, %ld after their tick was "
+                 "scored; %ld tick(s) scored\n",
+                 refused, scorer.late(), scorer.scored());
+  }
+  const std::string text = report::summaryText(scorer.summary()) + "\n";
+  const std::string out = args.text("out", "");
+  if (out.empty()) {
+    std::fputs(text.c_str(), stdout);
+  } else if (!(std::ofstream(out) << text)) {
+    throw cli::UsageError("--out: cannot write '" + out + "'");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return adcs::cli::guarded("adcs_bag_metrics", [&] {
+    const adcs::cli::Args args(argc, argv, 1, kFlags);
+    if (args.has("help")) {
+      std::printf(
+          "usage: adcs_bag_metrics BAG [--out FILE] [--config DIR]\n"
+          "The mission metrics of a recorded bag, as adcs_sim --summary-json writes "
+          "them.\n%s",
+          adcs::cli::describeFlags(kFlags).c_str());
+      return 0;
+    }
+    return run(args);
+  });
+}
