@@ -46,7 +46,7 @@ std::string bagTopic(const char* name) { return std::string("/") + name; }
 // view the bag's adcs/metadata recorded on top (what the run used).
 PlantConfig runConfiguration(rosbag::Bag& bag, const cli::Args& args) {
   MapParamSource config = loadConfigDirectory(cli::configDirectory(args, ADCS_CONFIG_DIR));
-  rosbag::View view(bag, rosbag::TopicQuery(bagTopic(bridge::names::kMetadata)));
+  rosbag::View view(bag, rosbag::TopicQuery(bagTopic(names::kMetadata)));
   for (const rosbag::MessageInstance& m : view) {
     const auto meta = m.instantiate<cubesat_adcs::MissionMetadata>();
     if (meta == nullptr) continue;
@@ -80,17 +80,25 @@ struct TickInputs {
 };
 
 // Ticks gathered from the bag in its order, scored in tick order once no later message can
-// belong to them (the lockstep graph publishes tick k+1 after tick k's command).
+// belong to them (the lockstep graph publishes tick k+1 after tick k's command). Only the
+// run's ticks 0 .. plant.ticks() - 1 count, as in adcs_sim: the bag's last truth state (tick
+// plant.ticks()) is where the run ended, and the flight software's answer to it acts on no tick.
 class BagScorer {
  public:
-  BagScorer(const PlantConfig& plant) : stats_(missionStatistics(plant)) {}
+  explicit BagScorer(const PlantConfig& plant)
+      : stats_(missionStatistics(plant)), ticks_(plant.ticks()) {}
 
+  /// The inputs of tick k, to fill in; a message of a tick already scored goes nowhere.
   TickInputs& at(long k) {
     if (k > newest_) {
       newest_ = k;
       scoreBefore(k - kWindow);
     }
-    if (k <= scored_) ++late_;
+    if (k <= scored_) {
+      ++late_;
+      discarded_ = TickInputs();
+      return discarded_;
+    }
     return pending_[k];
   }
   void finish() { scoreBefore(newest_ + 1); }
@@ -115,7 +123,7 @@ class BagScorer {
     if (in.star) star_ = *in.star;
     if (in.actuators) actuators_ = *in.actuators;
     if (in.mode) mode_ = in.mode->transition.to;
-    if (!in.truth) return;  // a tick the recording lacks
+    if (!in.truth || k >= ticks_) return;  // a tick the recording lacks, or after the run
     TorqueCommand command = command_;
     if (!in.command && mode_) command.mode = *mode_;
     if (in.mode && in.mode->transition.from != in.mode->transition.to) {
@@ -129,7 +137,9 @@ class BagScorer {
   }
 
   MissionStatistics stats_;
+  long ticks_;
   std::map<long, TickInputs> pending_;
+  TickInputs discarded_;
   long newest_ = -1, scored_ = -1, late_ = 0, records_ = 0;
   TorqueCommand command_;
   AttitudeEstimate estimate_;
@@ -157,7 +167,6 @@ bool takeMode(const rosbag::MessageInstance& m, const TickClock& clock, BagScore
 }
 
 void read(rosbag::Bag& bag, const TickClock& clock, BagScorer& scorer, long& refused) {
-  namespace names = bridge::names;
   const std::vector<std::string> topics = {
       bagTopic(names::kTruthState),      bagTopic(names::kTorqueCommand),
       bagTopic(names::kAttitude),        bagTopic(names::kStarTrackerTopic),

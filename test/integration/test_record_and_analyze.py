@@ -72,7 +72,9 @@ class RecordAndAnalyze(unittest.TestCase):
                 last = m
         with open(os.path.join(self.dir, "analysis", "metrics.json")) as f:
             metrics = json.load(f)["bags"][0]
-        self.assertAlmostEqual(metrics["propellant_total_g"], last.propellant_used * 1e3, places=9)
+        # after the run's last tick (the final state's), to the summary's 9 significant digits
+        self.assertAlmostEqual(metrics["propellant_total_g"], last.propellant_used * 1e3,
+                               delta=1e-8 * last.propellant_used * 1e3)
         self.assertEqual(metrics["ticks"]["ticks_missing"], 0)
         self.assertGreater(last.propellant_used, 0.0)  # detumbling fires the jets
 

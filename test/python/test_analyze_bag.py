@@ -310,7 +310,8 @@ class AnalyzeBagTest(unittest.TestCase):
             self.assertEqual(b['ticks']['ticks_in_bag'], 1001 - 15)
             np.testing.assert_allclose(b['ticks']['gaps'], [[0.0, 0.4], [30.0, 30.9]],
                                        atol=1e-9)
-            self.assertAlmostEqual(b['duration_s'], 100.0, places=6)
+            # the summary's duration: to the end of the last tick (100 s + 0.1 s)
+            self.assertAlmostEqual(b['duration_s'], 100.1, places=6)
 
     def test_detumble_metrics(self):
         # The summary's keys (adcs_sim --summary-json), computed by adcs_bag_metrics.
