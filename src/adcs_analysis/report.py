@@ -61,9 +61,6 @@ def _stats(s, fmt='%.3g'):
 
 def _rows(runs):
     """[(label, [cell per run], report cell)] of the summary table."""
-    # The pointed modes the runs visited, in mode order (the summary's <MODE>_error_* keys).
-    modes = [name for name in mx.MODE_NAMES
-             if any(a.metrics.get(name + '_error_mean_deg') is not None for a in runs)]
     rows = []
 
     def row(label, fn, ref=''):
@@ -80,6 +77,21 @@ def _rows(runs):
         '%d / %d (%d missing in %d gap(s))' % (
             m['ticks']['ticks_in_bag'], m['ticks']['ticks_expected'],
             m['ticks']['ticks_missing'], m['ticks']['n_gaps']) if m.get('ticks') else 'n/a'))
+    _mission_rows(row, runs)
+    row('late / rejected commands', lambda m: (
+        '%s / %s' % (m['lockstep']['late_commands'], m['lockstep']['rejected_commands'])
+        if m.get('lockstep') else 'no lockstep diagnostics in the bag'))
+    row('mean real-time factor (sim s / wall s)', lambda m: (
+        _num(m['lockstep']['real_time_factor_mean'], '%.1f') if m.get('lockstep')
+        else 'no lockstep diagnostics in the bag'))
+    return rows
+
+
+def _mission_rows(row, runs):
+    """The mission's rows (the summary's keys, adcs_bag_metrics) through row(label, fn, ref)."""
+    # The pointed modes the runs visited, in mode order (the summary's <MODE>_error_* keys).
+    modes = [name for name in mx.MODE_NAMES
+             if any(a.metrics.get(name + '_error_mean_deg') is not None for a in runs)]
     row('detumble: first t with true abs(omega) < 1 deg/s [s]',
         lambda m: _num(m.get('detumble_time_s'), '%.1f'), REPORT_REFERENCE['detumble_time_s'])
     row('rate after the fine phase (first SLEW tick) [deg/s]',
@@ -101,8 +113,9 @@ def _rows(runs):
     row('total propellant (after the last tick) [g]',
         lambda m: _num(m.get('propellant_total_g'), '%.4f'))
     row('peak abs(h_i) of the wheels [N m s]', lambda m: (
-        '%s (wheels: %s)' % (_num(m.get('peak_wheel_momentum_nms'), '%.5f'),
-                             ', '.join('%.4f' % h for h in m['peak_wheel_momentum_per_wheel_nms']))
+        '%s (wheels: %s)' % (
+            _num(m.get('peak_wheel_momentum_nms'), '%.5f'),
+            ', '.join('%.4f' % h for h in m['peak_wheel_momentum_per_wheel_nms']))
         if m.get('peak_wheel_momentum_per_wheel_nms') else 'n/a'),
         REPORT_REFERENCE['peak_wheel_momentum_nms'])
     row('star-tracker availability from the first SLEW on',
@@ -116,13 +129,6 @@ def _rows(runs):
         lambda m: _stats(analysis.summary_stats(m, 'estimation_error'), '%.4g'))
     row('estimation error, every valid estimate, mean / p95 / max [deg]',
         lambda m: _stats(m.get('estimation_error_all_deg'), '%.4g'))
-    row('late / rejected commands', lambda m: (
-        '%s / %s' % (m['lockstep']['late_commands'], m['lockstep']['rejected_commands'])
-        if m.get('lockstep') else 'no lockstep diagnostics in the bag'))
-    row('mean real-time factor (sim s / wall s)', lambda m: (
-        _num(m['lockstep']['real_time_factor_mean'], '%.1f') if m.get('lockstep')
-        else 'no lockstep diagnostics in the bag'))
-    return rows
 
 
 def _table(runs):
