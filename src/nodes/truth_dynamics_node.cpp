@@ -1,14 +1,12 @@
 // truth_dynamics: owns time. Each tick it publishes /clock, the truth (sim/state), the
 // disturbances, the wheel tachometers (WheelTachometerStage) and the frames, then waits for
-// the tick's actuator command from the allocator and integrates the truth over the tick with
-// it (TruthStage). Event-driven: the command callback steps the truth and publishes the next
-// tick, so one thread can carry a whole tick around the graph; a wall-clock timer holds the
-// last command when none comes within mission/command_timeout_s, and aborts the mission when
-// none has come for mission/fsw_lost_timeout_s (the flight software is lost). With
+// the tick's actuator command and integrates the truth over the tick with it (TruthStage).
+// Event-driven: the command callback steps the truth and publishes the next tick, so one
+// thread carries a tick around the graph; a wall-clock timer holds the last command when none
+// comes within mission/command_timeout_s and aborts after mission/fsw_lost_timeout_s. With
 // realtime_factor r > 0 a pacing thread starts each tick at its paced wall time (PaceThread;
-// the bookkeeping is Lockstep's). A recorded run (the mission recorder among the required
-// nodes) runs at most mission/record_window_ticks ahead of the bag (adcs/recorder_status) and
-// completes only once the bag holds the final tick, so no tick is lost on the way to the bag.
+// the bookkeeping is Lockstep's). A recorded run runs at most mission/record_window_ticks
+// ahead of the bag (adcs/recorder_status) and completes once the bag holds the final tick.
 #include <std_msgs/String.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 

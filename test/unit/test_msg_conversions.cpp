@@ -366,7 +366,7 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   };
   const auto full = plan(RecordProfile::kFull), normal = plan(RecordProfile::kDefault),
              minimal = plan(RecordProfile::kMinimal);
-  EXPECT_EQ(full.size(), 16u);
+  EXPECT_EQ(full.size(), 18u);
   for (const auto& [name, rate] : full) EXPECT_EQ(rate, RecordRate::kEvery) << name;
   const std::map<std::string, RecordRate> expected_minimal = {
       {names::topic::kTruthState, RecordRate::kEvery},
@@ -378,6 +378,8 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   EXPECT_EQ(normal.count("/tf"), 0u);
   EXPECT_EQ(normal.count(names::topic::kGyro), 0u);
   EXPECT_EQ(normal.at(names::topic::kAttitude), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at(names::topic::kAllocation), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at(names::topic::kFaults), RecordRate::kEvery);  // no declaration missed
   EXPECT_EQ(normal.at(names::topic::kDisturbances), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at("/diagnostics"), RecordRate::kOnChange);
   EXPECT_EQ(normal.at(names::topic::kTruthState), RecordRate::kEvery);
