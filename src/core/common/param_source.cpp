@@ -1,5 +1,7 @@
 #include "cubesat_adcs/core/common/param_source.h"
 
+#include "cubesat_adcs/core/common/param_table.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -45,44 +47,26 @@ double ParamReader::number(const std::string& name) const {
   return v;
 }
 
-double ParamReader::positive(const std::string& name) const {
+double ParamReader::bounded(const std::string& name, const Bounds& bounds) const {
   const double v = number(name);
-  if (!(v > 0.0)) {
-    std::ostringstream os;
-    os << "must be positive, got " << v;
-    fail(name, os.str());
-  }
+  if (!bounds.contains(v)) fail(name, bounds.violation(v));
   return v;
+}
+
+double ParamReader::positive(const std::string& name) const {
+  return bounded(name, Bounds::positive());
 }
 
 double ParamReader::nonNegative(const std::string& name) const {
-  const double v = number(name);
-  if (v < 0.0) {
-    std::ostringstream os;
-    os << "must not be negative, got " << v;
-    fail(name, os.str());
-  }
-  return v;
+  return bounded(name, Bounds::nonNegative());
 }
 
 double ParamReader::inRange(const std::string& name, double lo, double hi) const {
-  const double v = number(name);
-  if (v < lo || v > hi) {
-    std::ostringstream os;
-    os << "must be in [" << lo << ", " << hi << "], got " << v;
-    fail(name, os.str());
-  }
-  return v;
+  return bounded(name, Bounds::closed(lo, hi));
 }
 
 int ParamReader::integer(const std::string& name, int lo, int hi) const {
-  const double v = number(name);
-  if (v != std::floor(v) || v < lo || v > hi) {
-    std::ostringstream os;
-    os << "must be an integer in [" << lo << ", " << hi << "], got " << v;
-    fail(name, os.str());
-  }
-  return static_cast<int>(v);
+  return static_cast<int>(bounded(name, Bounds::integers(lo, hi)));
 }
 
 bool ParamReader::flag(const std::string& name) const { return source_->getBool(key(name)); }

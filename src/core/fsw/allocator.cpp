@@ -110,23 +110,24 @@ JetSelection selectJets(const JetSet& jets, const Vec3& T_c_B) {
   return JetSelector(jets).select(T_c_B);
 }
 
-void validate(const AllocationParams& p) {
-  if (!(std::isfinite(p.desaturation_tau_s) && p.desaturation_tau_s > 0.0)) {
-    invalid("desaturation_tau_s", "must be a positive finite number", p.desaturation_tau_s);
-  }
-  if (!(std::isfinite(p.wheel_probe_torque_Nm) && p.wheel_probe_torque_Nm >= 0.0)) {
-    invalid("wheel_probe_torque_nm", "must be non-negative", p.wheel_probe_torque_Nm);
-  }
-  if (!(std::isfinite(p.wheel_probe_period_s) && p.wheel_probe_period_s > 0.0)) {
-    invalid("wheel_probe_period_s", "must be positive", p.wheel_probe_period_s);
-  }
+const ParamTable<AllocationParams>& allocationParamTable() {
+  using P = AllocationParams;
+  static const ParamTable<P> table{
+      "AllocationParams",
+      {{"desaturation_tau_s", "desaturation_tau_s", &P::desaturation_tau_s, units::si("s"),
+        Bounds::positive(), "tau_d in h_dot = -h / tau_d"},
+       {"wheel_probe_torque_nm", "wheel_probe_torque_Nm", &P::wheel_probe_torque_Nm,
+        units::si("N m"), Bounds::nonNegative(), "null-space probe torque (0: off)"},
+       {"wheel_probe_period_s", "wheel_probe_period_s", &P::wheel_probe_period_s, units::si("s"),
+        Bounds::positive(), "period of the probe's square wave"}}};
+  return table;
 }
+
+void validate(const AllocationParams& p) { validateFields(allocationParamTable(), p); }
 
 AllocationParams loadAllocationParams(const ParamReader& r) {
   AllocationParams p;
-  p.desaturation_tau_s = r.positive("desaturation_tau_s");
-  p.wheel_probe_torque_Nm = r.inRange("wheel_probe_torque_nm", 0.0, 1.0);
-  p.wheel_probe_period_s = r.positive("wheel_probe_period_s");
+  loadFields(r, allocationParamTable(), p);
   return p;
 }
 

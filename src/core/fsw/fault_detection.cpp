@@ -13,41 +13,37 @@ long ticksFor(double persistence_s, double dt_s) {
   if (!(std::isfinite(dt_s) && dt_s > 0.0)) throw std::invalid_argument("dt_s: must be positive");
   return std::max(1L, std::lround(persistence_s / dt_s));
 }
-void check(bool ok, const char* field, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string(field) + ": " + what);
-}
 }  // namespace
 
-void validate(const FaultDetectionParams& p) {
-  check(std::isfinite(p.stuck_jet_torque_fraction) && p.stuck_jet_torque_fraction > 0.0 &&
-            p.stuck_jet_torque_fraction < 1.0,
-        "stuck_jet_torque_fraction", "must be in (0, 1)");
-  check(std::isfinite(p.wheel_residual_fraction) && p.wheel_residual_fraction > 0.0 &&
-            p.wheel_residual_fraction < 1.0,
-        "wheel_residual_fraction", "must be in (0, 1)");
-  check(std::isfinite(p.wheel_min_torque_Nm) && p.wheel_min_torque_Nm > 0.0, "wheel_min_torque_nm",
-        "must be positive");
-  check(std::isfinite(p.persistence_s) && p.persistence_s > 0.0, "persistence_s",
-        "must be positive");
-  check(std::isfinite(p.inertia_uncertainty_kgm2) && p.inertia_uncertainty_kgm2 >= 0.0,
-        "inertia_uncertainty_kgm2", "must be non-negative");
-  check(std::isfinite(p.torque_uncertainty_fraction) && p.torque_uncertainty_fraction >= 0.0 &&
-            p.torque_uncertainty_fraction < 1.0,
-        "torque_uncertainty_fraction", "must be in [0, 1)");
-  check(std::isfinite(p.residual_gain_1_s) && p.residual_gain_1_s > 0.0, "residual_gain_1_s",
-        "must be positive");
+const ParamTable<FaultDetectionParams>& faultDetectionTable() {
+  using P = FaultDetectionParams;
+  // The tolerances are fractions of a torque, open at both ends: at 0 any residual would be
+  // a symptom, at 1 the tolerance would be as large as the torque it tests.
+  static const ParamTable<P> table{
+      "FaultDetectionParams",
+      {{"stuck_jet_torque_fraction", "stuck_jet_torque_fraction", &P::stuck_jet_torque_fraction,
+        units::si("-"), Bounds::open(0.0, 1.0), "threshold and match tolerance, of |T_thr_j|"},
+       {"wheel_residual_fraction", "wheel_residual_fraction", &P::wheel_residual_fraction,
+        units::si("-"), Bounds::open(0.0, 1.0), "momentum residual tolerance, of |h_dot dt|"},
+       {"wheel_min_torque_nm", "wheel_min_torque_Nm", &P::wheel_min_torque_Nm, units::si("N m"),
+        Bounds::positive(), "smaller wheel commands are not tested"},
+       {"persistence_s", "persistence_s", &P::persistence_s, units::si("s"), Bounds::positive(),
+        "a symptom must last this long"},
+       {"inertia_uncertainty_kgm2", "inertia_uncertainty_kgm2", &P::inertia_uncertainty_kgm2,
+        units::si("kg m^2"), Bounds::nonNegative(), "bound on ||J_true - J_onboard||_2"},
+       {"torque_uncertainty_fraction", "torque_uncertainty_fraction",
+        &P::torque_uncertainty_fraction, units::si("-"), Bounds::closedOpen(0.0, 1.0),
+        "bound on the delivered torque's error, of the torque"},
+       {"residual_gain_1_s", "residual_gain_1_s", &P::residual_gain_1_s, units::si("1/s"),
+        Bounds::positive(), "bandwidth of the momentum residual"}}};
+  return table;
 }
 
+void validate(const FaultDetectionParams& p) { validateFields(faultDetectionTable(), p); }
+
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation) {
-  const ParamReader r = allocation.sub("fault_detection");
   FaultDetectionParams p;
-  p.stuck_jet_torque_fraction = r.inRange("stuck_jet_torque_fraction", 1e-3, 0.99);
-  p.wheel_residual_fraction = r.inRange("wheel_residual_fraction", 1e-3, 0.99);
-  p.wheel_min_torque_Nm = r.positive("wheel_min_torque_nm");
-  p.persistence_s = r.positive("persistence_s");
-  p.inertia_uncertainty_kgm2 = r.inRange("inertia_uncertainty_kgm2", 0.0, 1.0);
-  p.torque_uncertainty_fraction = r.inRange("torque_uncertainty_fraction", 0.0, 0.99);
-  p.residual_gain_1_s = r.inRange("residual_gain_1_s", 1e-3, 1e3);
+  loadFields(allocation.sub("fault_detection"), faultDetectionTable(), p);
   return p;
 }
 

@@ -198,36 +198,7 @@ std::string describe(const GuardContext& c) {
   return os.str();
 }
 
-void requireNonNegative(double v, const char* name) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string("ModeParams.") + name +
-                                " must be finite and non-negative");
-  }
-}
-
-void requirePositive(double v, const char* name) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string("ModeParams.") + name + " must be finite and positive");
-  }
-}
-
-void validate(const ModeParams& p) {
-  requireNonNegative(p.detumble_coarse_duration_s, "detumble_coarse_duration_s");
-  requireNonNegative(p.detumble_fine_duration_s, "detumble_fine_duration_s");
-  requirePositive(p.slew_done_rad, "slew_done_rad");
-  if (p.slew_done_rad > kPi) {
-    throw std::invalid_argument("ModeParams.slew_done_rad must not exceed pi");
-  }
-  requireNonNegative(p.slew_settle_s, "slew_settle_s");
-  requirePositive(p.slew_max_rate_rad_s, "slew_max_rate_rad_s");
-  requirePositive(p.desaturation_momentum_fraction, "desaturation_momentum_fraction");
-  if (p.desaturation_momentum_fraction > 1.0) {
-    throw std::invalid_argument("ModeParams.desaturation_momentum_fraction must not exceed 1");
-  }
-  requirePositive(p.desaturation_max_duration_s, "desaturation_max_duration_s");
-  requireNonNegative(p.desaturation_momentum_settle_s, "desaturation_momentum_settle_s");
-  requireNonNegative(p.attitude_loss_timeout_s, "attitude_loss_timeout_s");
-}
+void validate(const ModeParams& p) { validateFields(modeParamTable(), p); }
 
 void requireTime(double t_s, double t_last_s, const char* where) {
   if (!std::isfinite(t_s)) {
@@ -296,23 +267,37 @@ PointingTarget pointingTarget(Mode mode, bool sunlit) {
                               std::to_string(static_cast<int>(mode)));
 }
 
+const ParamTable<ModeParams>& modeParamTable() {
+  using P = ModeParams;
+  static const ParamTable<P> table{
+      "ModeParams",
+      {{"detumble_coarse_duration_s", "detumble_coarse_duration_s", &P::detumble_coarse_duration_s,
+        units::si("s"), Bounds::nonNegative(), "least time in DETUMBLE_COARSE"},
+       {"detumble_fine_duration_s", "detumble_fine_duration_s", &P::detumble_fine_duration_s,
+        units::si("s"), Bounds::nonNegative(), "least time in DETUMBLE_FINE"},
+       {"slew_done_deg", "slew_done_rad", &P::slew_done_rad, units::deg(),
+        Bounds::openClosed(0.0, 180.0), "slew done below this error angle"},
+       {"slew_settle_s", "slew_settle_s", &P::slew_settle_s, units::si("s"),
+        Bounds::nonNegative(), "... held continuously this long"},
+       {"slew_max_rate_deg_s", "slew_max_rate_rad_s", &P::slew_max_rate_rad_s, units::degPerS(),
+        Bounds::positive(), "commanded SLEW needs |w| below"},
+       {"desaturation_momentum_fraction", "desaturation_momentum_fraction",
+        &P::desaturation_momentum_fraction, units::si("-"), Bounds::openClosed(0.0, 1.0),
+        "desaturate above max|h_i| / h_max"},
+       {"desaturation_max_duration_s", "desaturation_max_duration_s",
+        &P::desaturation_max_duration_s, units::si("s"), Bounds::positive(),
+        "a desaturation ends after this at most"},
+       {"desaturation_momentum_settle_s", "desaturation_momentum_settle_s",
+        &P::desaturation_momentum_settle_s, units::si("s"), Bounds::nonNegative(),
+        "time in Sun or Earth pointing before a desaturation"},
+       {"attitude_loss_timeout_s", "attitude_loss_timeout_s", &P::attitude_loss_timeout_s,
+        units::si("s"), Bounds::nonNegative(), "SAFE after attitude lost longer"}}};
+  return table;
+}
+
 ModeParams loadModeParams(const ParamReader& control) {
-  const ParamReader r = control.sub("modes");
   ModeParams p;
-  p.detumble_coarse_duration_s = r.nonNegative("detumble_coarse_duration_s");
-  p.detumble_fine_duration_s = r.nonNegative("detumble_fine_duration_s");
-  const double done_deg = r.inRange("slew_done_deg", 0.0, 180.0);
-  if (!(done_deg > 0.0)) r.fail("slew_done_deg", "must be positive");
-  p.slew_done_rad = done_deg * kDegToRad;
-  p.slew_settle_s = r.nonNegative("slew_settle_s");
-  p.slew_max_rate_rad_s = r.positive("slew_max_rate_deg_s") * kDegToRad;
-  p.desaturation_momentum_fraction = r.inRange("desaturation_momentum_fraction", 0.0, 1.0);
-  if (!(p.desaturation_momentum_fraction > 0.0)) {
-    r.fail("desaturation_momentum_fraction", "must be positive");
-  }
-  p.desaturation_max_duration_s = r.positive("desaturation_max_duration_s");
-  p.desaturation_momentum_settle_s = r.nonNegative("desaturation_momentum_settle_s");
-  p.attitude_loss_timeout_s = r.nonNegative("attitude_loss_timeout_s");
+  loadFields(control.sub("modes"), modeParamTable(), p);
   return p;
 }
 

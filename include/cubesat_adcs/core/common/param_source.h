@@ -18,6 +18,8 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct Bounds;  // param_table.h
+
 class ParamSource {
  public:
   virtual ~ParamSource() = default;
@@ -57,6 +59,8 @@ class ParamReader {
   double nonNegative(const std::string& name) const;
   double inRange(const std::string& name, double lo, double hi) const;  ///< lo <= x <= hi
   int integer(const std::string& name, int lo, int hi) const;
+  /// A finite number within `bounds` (param_table.h), in the key's unit.
+  double bounded(const std::string& name, const Bounds& bounds) const;
   bool flag(const std::string& name) const;
   std::string text(const std::string& name) const;
   std::string choice(const std::string& name, const std::vector<std::string>& allowed) const;

@@ -16,7 +16,7 @@
 
 #include "cubesat_adcs/core/common/actuator_config.h"
 #include "cubesat_adcs/core/common/actuators.h"
-#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -83,7 +83,10 @@ struct AllocationParams {
   double wheel_probe_period_s = 0.0;  ///< ... and its period [s]
 };
 
-/// Throws std::invalid_argument naming the field when a value is not physical.
+/// Every field's key under allocation, unit and bounds.
+const ParamTable<AllocationParams>& allocationParamTable();
+/// Throws std::invalid_argument naming the field when a value is not physical
+/// (allocationParamTable's bounds).
 void validate(const AllocationParams& params);
 
 /// Load "allocation/..." (reader positioned at `allocation`); ConfigError names the key.

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/actuators.h"
-#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 #include "cubesat_adcs/core/fsw/allocator.h"
 
@@ -84,7 +84,9 @@ class MomentumResidual {
   double bound_Nm_ = 0.0;
 };
 
-/// Throws std::invalid_argument naming the field.
+/// Every field's key under allocation/fault_detection, unit and bounds.
+const ParamTable<FaultDetectionParams>& faultDetectionTable();
+/// Throws std::invalid_argument naming the field (faultDetectionTable's bounds).
 void validate(const FaultDetectionParams& params);
 /// Load "allocation/fault_detection/..." (reader at `allocation`); ConfigError names the key.
 FaultDetectionParams loadFaultDetectionParams(const ParamReader& allocation);

@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/actuator_config.h"
-#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 
 namespace adcs {
 
@@ -85,6 +85,10 @@ struct ModeParams {
   double desaturation_momentum_settle_s = 0.0;
   double attitude_loss_timeout_s = 0.0;  ///< SAFE after attitude lost longer [s]
 };
+
+/// Every loaded field's key under control/modes, unit and bounds (the detumble cut-offs come
+/// from ControlParams and are not in it).
+const ParamTable<ModeParams>& modeParamTable();
 
 /// Load "control/modes/..." (`control` positioned at the top-level key of
 /// config/control.yaml); angles in degrees in the file. Throws ConfigError naming the key.
