@@ -45,14 +45,10 @@ const char* toString(EstimatorType type) { return type == EstimatorType::kMekf ?
 
 AttitudeEstimator::AttitudeEstimator(const EstimatorParams& params, const Mat3& inertia_B_kgm2)
     : params_(params), inertia_B_(inertia_B_kgm2), mekf_(params.mekf) {
-  if (!std::isfinite(params.k_a_1_s) || !(params.k_a_1_s > 0.0)) fail("k_a_1_s must be positive");
-  if (!std::isfinite(params.k_b_Nm_rad) || !(params.k_b_Nm_rad > 0.0)) {
-    fail("k_b_Nm_rad must be positive");
-  }
-  for (std::size_t i = 0; i < params.wahba_weights.size(); ++i) {
-    if (!std::isfinite(params.wahba_weights[i]) || !(params.wahba_weights[i] > 0.0)) {
-      fail("wahba_weights[" + std::to_string(i) + "] must be positive");
-    }
+  try {
+    validate(params);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
   }
   const Vec3 lambda = principalMoments(inertia_B_kgm2, "AttitudeEstimator: inertia_B_kgm2");
   inertia_inv_B_ = inertia_B_kgm2.inverse();
@@ -188,6 +184,29 @@ bool AttitudeEstimator::mekfTick(double dt_s, const Vec3& omega_mean_B,
   return mekf_.update(s_B, v_N);
 }
 
+const ParamTable<EstimatorParams>& estimatorParamTable() {
+  using P = EstimatorParams;
+  static const ParamTable<P> table{
+      "EstimatorParams",
+      {{"k_a_1_s", "k_a_1_s", &P::k_a_1_s, units::si("1/s"), Bounds::positive(),
+        "ESO rate-innovation gain k_a"},
+       {"k_b_nm_rad", "k_b_Nm_rad", &P::k_b_Nm_rad, units::si("N m/rad"), Bounds::positive(),
+        "ESO disturbance gain k_b"}}};
+  return table;
+}
+
+void validate(const EstimatorParams& p) {
+  validateFields(estimatorParamTable(), p);
+  const Bounds weight = wahbaWeightBounds();
+  for (std::size_t i = 0; i < p.wahba_weights.size(); ++i) {
+    if (!weight.contains(p.wahba_weights[i])) {
+      throw std::invalid_argument("EstimatorParams.wahba_weights[" + std::to_string(i) +
+                                  "]: " + weight.violation(p.wahba_weights[i]));
+    }
+  }
+  validate(p.mekf);
+}
+
 EstimatorParams loadEstimatorParams(const ParamReader& estimator) {
   EstimatorParams p;
   try {
@@ -195,23 +214,11 @@ EstimatorParams loadEstimatorParams(const ParamReader& estimator) {
   } catch (const std::invalid_argument& e) {
     estimator.fail("type", e.what());
   }
-  const ParamReader m = estimator.sub("mekf");
-  p.mekf.initial_attitude_sigma_rad = m.positive("initial_attitude_sigma_deg") * kDegToRad;
-  p.mekf.initial_bias_sigma_rad_s =
-      m.positive("initial_bias_sigma_deg_h") * kDegToRad / kSecondsPerHour;
-  p.mekf.gate_probability = m.inRange("gate_probability", 1e-9, 1.0 - 1e-12);
-  p.mekf.change_consecutive_rejections = m.integer("change_consecutive_rejections", 2, 1000);
-  p.mekf.change_window_samples = m.integer("change_window_samples", 1, 10000);
-  p.mekf.change_window_probability = m.inRange("change_window_probability", 1e-9, 1.0 - 1e-12);
-  p.mekf.change_bias_sigma_rad_s = m.positive("change_bias_sigma_deg_s") * kDegToRad;
-  p.mekf.change_attitude_sigma_rad = m.nonNegative("change_attitude_sigma_deg") * kDegToRad;
-  p.k_a_1_s = estimator.positive("k_a_1_s");
-  p.k_b_Nm_rad = estimator.positive("k_b_nm_rad");
+  loadFields(estimator.sub("mekf"), mekfParamTable(), p.mekf);
+  loadFields(estimator, estimatorParamTable(), p);
   const std::vector<double> w = estimator.numbers("wahba_weights", kStarsPerSample);
-  for (int i = 0; i < kStarsPerSample; ++i) {
-    if (!(w[i] > 0.0)) estimator.fail("wahba_weights", "every weight must be positive");
-    p.wahba_weights[i] = w[i];
-  }
+  checkElements(estimator, "wahba_weights", w, wahbaWeightBounds());
+  for (int i = 0; i < kStarsPerSample; ++i) p.wahba_weights[i] = w[i];
   return p;
 }
 

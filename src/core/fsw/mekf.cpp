@@ -1,6 +1,7 @@
 #include "cubesat_adcs/core/fsw/mekf.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -16,10 +17,6 @@ namespace {
 constexpr double kUnitTolerance = 1e-6;
 /// Orthonormality defect of the attitude above which it is re-orthonormalised.
 constexpr double kOrthoDefect = 1e-13;
-
-void requireParam(bool ok, const char* field, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("MekfParams.") + field + ": " + what);
-}
 
 bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
 bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
@@ -43,28 +40,41 @@ double chiSquareEvenTail(double x, int k) {
 
 }  // namespace
 
-void validate(const MekfParams& p) {
-  requireParam(finiteNonNegative(p.gyro_arw_rad_sqrt_s), "gyro_arw_rad_sqrt_s",
-               "must be finite and not negative");
-  requireParam(finiteNonNegative(p.gyro_rrw_rad_s_sqrt_s), "gyro_rrw_rad_s_sqrt_s",
-               "must be finite and not negative");
-  requireParam(finitePositive(p.star_sigma_rad), "star_sigma_rad", "must be positive");
-  requireParam(finitePositive(p.initial_attitude_sigma_rad), "initial_attitude_sigma_rad",
-               "must be positive");
-  requireParam(finitePositive(p.initial_bias_sigma_rad_s), "initial_bias_sigma_rad_s",
-               "must be positive");
-  requireParam(openUnitInterval(p.gate_probability), "gate_probability", "must be in (0, 1)");
-  requireParam(p.change_consecutive_rejections >= 2, "change_consecutive_rejections",
-               "must be at least 2");
-  requireParam(p.change_window_samples >= 1 && p.change_window_samples <= 10000,
-               "change_window_samples", "must be in [1, 10000]");
-  requireParam(openUnitInterval(p.change_window_probability), "change_window_probability",
-               "must be in (0, 1)");
-  requireParam(finitePositive(p.change_bias_sigma_rad_s), "change_bias_sigma_rad_s",
-               "must be positive");
-  requireParam(finiteNonNegative(p.change_attitude_sigma_rad), "change_attitude_sigma_rad",
-               "must be finite and not negative");
+const ParamTable<MekfParams>& mekfParamTable() {
+  using P = MekfParams;
+  // The filter needs a positive star noise (its measurement covariance is inverted); the
+  // sensor model itself may be perfect (sensors/star_tracker/accuracy_deg >= 0).
+  static const ParamTable<P> table{
+      "MekfParams",
+      {{nullptr, "gyro_arw_rad_sqrt_s", &P::gyro_arw_rad_sqrt_s, units::si("rad/sqrt(s)"),
+        Bounds::nonNegative(), "gyro angle random walk sigma_v"},
+       {nullptr, "gyro_rrw_rad_s_sqrt_s", &P::gyro_rrw_rad_s_sqrt_s, units::si("rad/s/sqrt(s)"),
+        Bounds::nonNegative(), "gyro rate random walk sigma_u"},
+       {nullptr, "star_sigma_rad", &P::star_sigma_rad, units::si("rad"), Bounds::positive(),
+        "tangential 1-sigma per axis of each star direction"},
+       {"initial_attitude_sigma_deg", "initial_attitude_sigma_rad",
+        &P::initial_attitude_sigma_rad, units::deg(), Bounds::positive(),
+        "P0 attitude 1-sigma per BODY axis"},
+       {"initial_bias_sigma_deg_h", "initial_bias_sigma_rad_s", &P::initial_bias_sigma_rad_s,
+        units::degPerH(), Bounds::positive(), "P0 bias 1-sigma per BODY axis"},
+       {"gate_probability", "gate_probability", &P::gate_probability, units::si("-"),
+        Bounds::open(0.0, 1.0), "chi-square (6 dof) probability of the per-sample NIS gate"},
+       {"change_consecutive_rejections", "change_consecutive_rejections",
+        &P::change_consecutive_rejections, Bounds::integers(2, std::numeric_limits<int>::max()),
+        "consecutive gated samples that mean a bias change"},
+       {"change_window_samples", "change_window_samples", &P::change_window_samples,
+        Bounds::integers(1, 10000), "sliding window of accepted-sample NIS values [samples]"},
+       {"change_window_probability", "change_window_probability", &P::change_window_probability,
+        units::si("-"), Bounds::open(0.0, 1.0),
+        "chi-square (6 N dof) probability of the window's NIS sum bound"},
+       {"change_bias_sigma_deg_s", "change_bias_sigma_rad_s", &P::change_bias_sigma_rad_s,
+        units::degPerS(), Bounds::positive(), "bias 1-sigma added on a detected change"},
+       {"change_attitude_sigma_deg", "change_attitude_sigma_rad", &P::change_attitude_sigma_rad,
+        units::deg(), Bounds::nonNegative(), "attitude 1-sigma added on a detected change"}}};
+  return table;
 }
+
+void validate(const MekfParams& p) { validateFields(mekfParamTable(), p); }
 
 double chiSquareQuantile(double probability, int dof) {
   if (!openUnitInterval(probability)) {

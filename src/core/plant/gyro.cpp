@@ -23,14 +23,11 @@ Vec3 draw3(NormalSource& normal) {
 
 GyroModel::GyroModel(const GyroParams& params, std::uint64_t run_seed)
     : params_(params), normal_(makeGenerator(run_seed, "gyro")) {
-  require(std::isfinite(params.sample_rate_hz) && params.sample_rate_hz >= kGyroMinSampleRate_hz &&
-              params.sample_rate_hz <= kGyroMaxSampleRate_hz,
-          "sample_rate_hz must be in [1, 2000] Hz, got " + std::to_string(params.sample_rate_hz));
-  require(std::isfinite(params.arw_rad_sqrt_s) && params.arw_rad_sqrt_s >= 0.0,
-          "arw_rad_sqrt_s must be finite and not negative");
-  require(std::isfinite(params.rrw_rad_s_sqrt_s) && params.rrw_rad_s_sqrt_s >= 0.0,
-          "rrw_rad_s_sqrt_s must be finite and not negative");
-  require(params.initial_bias_rad_s.allFinite(), "initial_bias_rad_s must be finite");
+  try {
+    validate(params);
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
   sample_period_s_ = 1.0 / params.sample_rate_hz;
   white_sigma_rad_s_ = params.arw_rad_sqrt_s / std::sqrt(sample_period_s_);
   bias_step_sigma_rad_s_ = params.rrw_rad_s_sqrt_s * std::sqrt(sample_period_s_);

@@ -10,14 +10,9 @@ namespace adcs {
 
 namespace {
 
-/// Tolerance of the rotation check on A_BS.
-constexpr double kRotationTolerance = 1e-9;
-
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("StarTrackerModel: " + what);
 }
-
-bool isProperRotation(const Mat3& A) { return A.allFinite() && isRotation(A, kRotationTolerance); }
 
 /// Angle between two non-zero vectors, accurate at small and large angles [rad].
 double angleBetween(const Vec3& a, const Vec3& b) {
@@ -35,24 +30,11 @@ Mat3 smallAngleError(const Vec3& b) {
 
 StarTrackerModel::StarTrackerModel(const StarTrackerParams& params, std::uint64_t run_seed)
     : params_(params), random_(makeGenerator(run_seed, "star_tracker")) {
-  require(std::isfinite(params.rate_hz) && params.rate_hz > 0.0 &&
-              params.rate_hz <= kStarTrackerMaxRate_hz,
-          "rate_hz must be in (0, 10] Hz, got " + std::to_string(params.rate_hz));
-  require(std::isfinite(params.fov_half_angle_rad) && params.fov_half_angle_rad > 0.0 &&
-              params.fov_half_angle_rad < 0.5 * kPi,
-          "fov_half_angle_rad must be in (0, pi/2)");
-  require(std::isfinite(params.sigma_rad) && params.sigma_rad >= 0.0,
-          "sigma_rad must be finite and not negative");
-  require(isProperRotation(params.A_BS), "A_BS must be a proper rotation matrix");
-  require(std::isfinite(params.sun_exclusion_half_angle_rad) &&
-              params.sun_exclusion_half_angle_rad >= 0.0 &&
-              params.sun_exclusion_half_angle_rad < kPi,
-          "sun_exclusion_half_angle_rad must be in [0, pi)");
-  require(std::isfinite(params.earth_limb_margin_rad) && params.earth_limb_margin_rad >= 0.0 &&
-              params.earth_limb_margin_rad < kPi,
-          "earth_limb_margin_rad must be in [0, pi)");
-  require(std::isfinite(params.earth_radius_m) && params.earth_radius_m > 0.0,
-          "earth_radius_m must be positive");
+  try {
+    validate(params);
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
 }
 
 StarTrackerMeasurement StarTrackerModel::measure(const Mat3& A_BN_true, const Vec3& sun_dir_N,

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "cubesat_adcs/core/common/interfaces.h"
-#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -25,6 +25,11 @@ struct GyroParams {
   Vec3 initial_bias_rad_s = Vec3::Zero();  ///< b(0), BODY [rad/s]
 };
 
+/// The numeric fields' keys under sensors/gyro, units and bounds.
+const ParamTable<GyroParams>& gyroParamTable();
+/// Throws std::invalid_argument naming the field (gyroParamTable; a finite initial bias).
+void validate(const GyroParams& params);
+
 /// Load "sensors/gyro/..." (config/sensors.yaml): the reader is positioned at "sensors".
 /// Units are converted here; errors name the key.
 GyroParams loadGyroParams(const ParamReader& sensors);
@@ -40,6 +45,12 @@ struct StarTrackerParams {
   double earth_limb_margin_rad = 0.0;         ///< margin added to the Earth's angular radius
   double earth_radius_m = 0.0;                ///< Earth radius for the limb test [m]
 };
+
+/// The numeric fields' keys under sensors/star_tracker, units and bounds.
+const ParamTable<StarTrackerParams>& starTrackerParamTable();
+/// Throws std::invalid_argument naming the field (starTrackerParamTable, A_BS a rotation, a
+/// positive Earth radius).
+void validate(const StarTrackerParams& params);
 
 /// Load "sensors/star_tracker/..." (config/sensors.yaml): the reader is positioned at
 /// "sensors". Units are converted here; errors name the key. earth_radius_m [m] is the

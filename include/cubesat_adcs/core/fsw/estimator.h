@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "cubesat_adcs/core/common/interfaces.h"
-#include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 #include "cubesat_adcs/core/fsw/mekf.h"
 
@@ -105,7 +105,17 @@ class AttitudeEstimator {
   AttitudeEstimate estimate_;
 };
 
+/// The observer gains' keys under estimator, units and bounds.
+const ParamTable<EstimatorParams>& estimatorParamTable();
+/// Every Wahba weight w_i: positive.
+inline Bounds wahbaWeightBounds() { return Bounds::positive(); }
+/// The gains (estimatorParamTable), the Wahba weights and the MEKF's tuning (validate(const
+/// MekfParams&)); throws std::invalid_argument naming the field.
+void validate(const EstimatorParams& params);
+
 /// Load "estimator/..." (config/estimator.yaml); the reader is positioned at "estimator".
+/// The MEKF's noise densities are left at their defaults (OnboardConfig sets them from the
+/// sensor datasheets and validates the whole).
 EstimatorParams loadEstimatorParams(const ParamReader& estimator);
 
 }  // namespace adcs

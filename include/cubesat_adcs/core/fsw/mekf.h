@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -60,8 +61,12 @@ struct MekfParams {
   double change_attitude_sigma_rad = 2e-3;
 };
 
+/// Every field's bounds; the tuning's keys under estimator/mekf (the noise densities have none:
+/// OnboardConfig copies them from the sensor datasheets, sensor_params.h).
+const ParamTable<MekfParams>& mekfParamTable();
+
 /// Throws std::invalid_argument naming the field ("MekfParams.<field>: ...") if a value is out
-/// of its documented range or not finite.
+/// of its range in mekfParamTable or not finite.
 void validate(const MekfParams& params);
 
 class Mekf {
