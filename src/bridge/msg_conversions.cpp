@@ -648,4 +648,62 @@ ros::Time headerStamp(const topic_tools::ShapeShifter& m) {
   return ros::Time(secs, nsecs);
 }
 
+// ---- estimator health
+using HealthMsg = cubesat_adcs::EstimatorHealth;
+static_assert(static_cast<int>(EstimatorType::kWahba) == HealthMsg::TYPE_WAHBA);
+static_assert(static_cast<int>(EstimatorType::kMekf) == HealthMsg::TYPE_MEKF);
+
+cubesat_adcs::EstimatorHealth toMsg(const EstimatorHealth& h, const ros::Time& stamp) {
+  HealthMsg m;
+  m.header = header(stamp, names::kFrameEci);
+  m.estimator_type = static_cast<std::uint8_t>(h.type);
+  m.source = static_cast<std::uint8_t>(h.attitude_source);
+  m.star_sample_tested = h.star_sample_tested;
+  m.nis = h.nis;
+  m.nis_threshold = h.nis_threshold;
+  m.window_mean_nis = h.window_mean_nis;
+  m.window_mean_bound = h.window_mean_bound;
+  m.window_fill = static_cast<std::uint32_t>(h.window_fill);
+  m.accepted_samples = h.accepted_samples;
+  m.rejected_samples = h.rejected_samples;
+  m.bias_change_events = h.bias_change_events;
+  m.rejected_fixes = h.rejected_fixes;
+  return m;
+}
+
+namespace {
+double nonNegative(double x, const std::string& field) {
+  if (!(finite(x, field) >= 0.0)) throw BadMessage(field + ": negative");
+  return x;
+}
+}  // namespace
+
+EstimatorHealth fromMsg(const cubesat_adcs::EstimatorHealth& m, const TickClock& clock) {
+  EstimatorHealth h;
+  h.t_s = timeOf(m.header, clock);
+  if (m.estimator_type > HealthMsg::TYPE_MEKF) {
+    throw BadMessage("estimator_type: unknown value " + std::to_string(m.estimator_type));
+  }
+  h.type = static_cast<EstimatorType>(m.estimator_type);
+  if (m.source > EstimateMsg::SOURCE_GYRO_PROPAGATION) {
+    throw BadMessage("source: unknown value " + std::to_string(m.source));
+  }
+  h.attitude_source = static_cast<AttitudeSource>(m.source);
+  h.star_sample_tested = m.star_sample_tested;
+  h.nis = nonNegative(m.nis, "nis");
+  h.nis_threshold = nonNegative(m.nis_threshold, "nis_threshold");
+  h.window_mean_nis = nonNegative(m.window_mean_nis, "window_mean_nis");
+  h.window_mean_bound = nonNegative(m.window_mean_bound, "window_mean_bound");
+  const Bounds window = Bounds::integers(0, kMaxChangeWindowSamples);
+  if (!window.contains(m.window_fill)) {
+    throw BadMessage("window_fill: " + window.violation(m.window_fill));
+  }
+  h.window_fill = static_cast<int>(m.window_fill);
+  h.accepted_samples = m.accepted_samples;
+  h.rejected_samples = m.rejected_samples;
+  h.bias_change_events = m.bias_change_events;
+  h.rejected_fixes = m.rejected_fixes;
+  return h;
+}
+
 }  // namespace adcs::bridge

@@ -16,8 +16,8 @@ constexpr RecordRate kEvery = RecordRate::kEvery, k1Hz = RecordRate::kOneHertz,
                      kChange = RecordRate::kOnChange, kNever = RecordRate::kNever;
 
 // full: every topic at every tick (replay.launch needs the sensors). default: every truth
-// state and applied command, the mode changes and the mission status; the fsw outputs, the
-// star tracker and the disturbances at 1 Hz; the diagnostics on change; no /tf or /clock
+// state and applied command, the mode changes and the mission status; the fsw outputs (the
+// estimator's health among them), the star tracker and the disturbances at 1 Hz; the diagnostics on change; no /tf or /clock
 // (both follow from sim/state and the stamps). minimal: what the analysis cannot do without.
 const Row kRows[] = {
     {names::kTruthState, true, kEvery, kEvery, kEvery},
@@ -25,6 +25,7 @@ const Row kRows[] = {
     {names::kMode, true, kEvery, kEvery, kEvery},
     {names::kMissionStatus, true, kEvery, kEvery, kEvery},
     {names::kAttitude, true, kEvery, k1Hz, kNever},
+    {names::kEstimatorHealth, true, kEvery, k1Hz, kNever},
     {names::kTorqueCommand, true, kEvery, k1Hz, kNever},
     {names::kActuatorCommand, true, kEvery, k1Hz, kNever},
     {names::kStarTrackerTopic, true, kEvery, k1Hz, kNever},

@@ -1,8 +1,8 @@
 // estimator: attitude determination of the flight software (EstimatorStage). It joins the
 // gyro output and the star-tracker sample of each tick, pairs them with the torque the
 // actuators delivered over the previous tick (actuators/command; EstimatorInputQueue), and
-// publishes fsw/attitude and the tf frame body_est, placed where the on-board orbit puts the
-// spacecraft.
+// publishes fsw/attitude, the estimator's health fsw/estimator_health (the MEKF's NIS and
+// counters) and the tf frame body_est, placed where the on-board orbit puts the spacecraft.
 #include <pluginlib/class_list_macros.hpp>
 
 #include "cubesat_adcs/core/common/kepler.h"
@@ -20,6 +20,7 @@ class EstimatorNode : public NodeBase {
         // the replay waits longer, as its commands all come, late.
         queue_(param("command_wait_ticks", 2, [](int n) { return EstimatorInputQueue(n); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::kAttitude);
+    health_pub_ = advertiseTick<cubesat_adcs::EstimatorHealth>(names::kEstimatorHealth);
     tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement>(
         {names::kGyroTopic, names::kStarTrackerTopic},
@@ -47,6 +48,7 @@ class EstimatorNode : public NodeBase {
   void publish(long k, const AttitudeEstimate& e) {
     const ros::Time stamp = clock().stamp(k);
     publishShared(pub_, toMsg(e, stamp));
+    publishShared(health_pub_, toMsg(stage_.health(), stamp));
     if (e.attitude_valid) publishTf(tf_pub_, {estimateTransform(e, orbit_.at(e.t_s).r_N, stamp)});
   }
 
@@ -54,6 +56,7 @@ class EstimatorNode : public NodeBase {
   KeplerOrbit orbit_;  ///< on-board orbit knowledge, for body_est's position
   EstimatorInputQueue queue_;
   ros::Publisher pub_;
+  ros::Publisher health_pub_;
   ros::Publisher tf_pub_;
 };
 

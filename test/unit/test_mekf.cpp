@@ -1,6 +1,7 @@
 // Unit tests of the MEKF (include/cubesat_adcs/core/fsw/mekf.h): covariance of one update,
 // bias estimation over an orbit, covariance health over a long run with a star gap, Farrenkopf's
-// steady state, innovation gating, absorption of a gyro bias step, input validation and speed.
+// steady state, innovation gating, absorption of a gyro bias step, input validation, the
+// estimator's health (EstimatorStage::health) and speed.
 // The truth comes from the project's own sensor models (GyroModel, StarTrackerModel).
 #include <gtest/gtest.h>
 
@@ -13,9 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/random.h"
 #include "cubesat_adcs/core/common/rotations.h"
 #include "cubesat_adcs/core/fsw/mekf.h"
+#include "cubesat_adcs/core/fsw/onboard_config.h"
+#include "cubesat_adcs/core/fsw/stages.h"
 #include "cubesat_adcs/core/plant/gyro.h"
 #include "cubesat_adcs/core/plant/star_tracker.h"
 
@@ -622,6 +626,59 @@ TEST(Mekf, CostPerTickIsPrinted) {
       "accepted)\n",
       best_us, kTicks, static_cast<unsigned long long>(accepted));
   EXPECT_GE(accepted, kTicks - 20u);
+}
+
+// 9. The estimator's health (EstimatorStage::health, fsw/estimator_health) in the shipped
+// configuration's MEKF, fed by the project's sensors. A consistent filter's NIS is chi-square
+// with 6 dof (3 stars x 2 tangential residuals): mean 6, standard deviation sqrt(12), so over
+// 3000 samples after 60 s of convergence its mean is 6 within 5 standard errors (5 sqrt(12 /
+// 3000) = 0.32). The gate is the 0.9999 quantile (27.86, as in 5.). Every tick after the first
+// (which initialises the filter) tests its sample. One star rotated by 1 deg (NIS ~ 1e5) is
+// rejected: counted once, the attitude propagated for that tick, no bias change.
+TEST(Mekf, HealthReportsTheNisAndCountsARejectedOutlier) {
+  const OnboardConfig c = loadOnboardConfig(loadConfigDirectory(ADCS_CONFIG_DIR));
+  ASSERT_EQ(c.estimator.type, EstimatorType::kMekf);
+  ASSERT_EQ(c.star_tracker.sigma_rad, kStarSigma);
+  EstimatorStage stage(c);
+  EXPECT_EQ(stage.health().nis, 0.0);
+  Sim sim(61, kOmega_B, kInitialBias);
+  long k = 0;
+  auto tick = [&](const StarTrackerMeasurement& m, const Vec3& gyro) {
+    stage.update(k++, GyroMeasurement{gyro}, m, Vec3::Zero());
+    return stage.health();
+  };
+  EstimatorHealth h = tick(sim.stars(), sim.gyro.sample(sim.omega_B));
+  EXPECT_FALSE(h.star_sample_tested);  // the first fix initialises
+  EXPECT_EQ(h.attitude_source, AttitudeSource::STAR_TRACKER);
+  EXPECT_NEAR(h.nis_threshold, 27.86, 0.01);
+  for (int i = 0; i < 600; ++i) {
+    const Vec3 g = sim.tick();
+    h = tick(sim.stars(), g);
+  }
+  double nis_sum = 0.0;
+  constexpr int kSamples = 3000;
+  for (int i = 0; i < kSamples; ++i) {
+    const Vec3 g = sim.tick();
+    h = tick(sim.stars(), g);
+    ASSERT_TRUE(h.star_sample_tested);
+    nis_sum += h.nis;
+  }
+  EXPECT_NEAR(nis_sum / kSamples, 6.0, 0.32);
+  EXPECT_EQ(h.accepted_samples + h.rejected_samples, static_cast<std::uint64_t>(k - 1));
+  const std::uint64_t rejected = h.rejected_samples;
+  const Vec3 g = sim.tick();
+  StarTrackerMeasurement outlier = sim.stars();
+  const Vec3 axis = outlier.s_B[0].cross(Vec3::UnitX()).normalized();
+  outlier.s_B[0] = Eigen::AngleAxisd(1.0 * kDegToRad, axis) * outlier.s_B[0];
+  h = tick(outlier, g);
+  EXPECT_TRUE(h.star_sample_tested);
+  EXPECT_GT(h.nis, h.nis_threshold);
+  EXPECT_EQ(h.rejected_samples, rejected + 1);
+  EXPECT_EQ(h.attitude_source, AttitudeSource::GYRO_PROPAGATION);
+  EXPECT_EQ(h.bias_change_events, 0u);
+  const StatusReport r = stage.report();
+  EXPECT_EQ(r.value("rejected star samples"), std::to_string(rejected + 1));
+  EXPECT_EQ(r.value("bias changes"), "0");
 }
 
 }  // namespace

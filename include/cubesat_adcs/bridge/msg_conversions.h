@@ -8,6 +8,7 @@
 #include <cubesat_adcs/ActuatorCommand.h>
 #include <cubesat_adcs/AttitudeEstimate.h>
 #include <cubesat_adcs/Disturbances.h>
+#include <cubesat_adcs/EstimatorHealth.h>
 #include <cubesat_adcs/GetStatus.h>
 #include <cubesat_adcs/InjectFault.h>
 #include <cubesat_adcs/MissionMetadata.h>
@@ -179,5 +180,12 @@ auto fromTickMsg(const Msg& m, const TickClock& clock) {
 /// The core struct a message converts to.
 template <class Msg>
 using CoreOf = decltype(fromTickMsg(std::declval<const Msg&>(), std::declval<const TickClock&>()));
+
+// ---- estimator health
+/// fsw/estimator_health (EstimatorStage::health) stamped with the tick's stamp.
+cubesat_adcs::EstimatorHealth toMsg(const EstimatorHealth& h, const ros::Time& stamp);
+/// Validates every field (known type and source, finite non-negative NIS numbers, a
+/// window no longer than the MEKF's largest); t_s from header.stamp.
+EstimatorHealth fromMsg(const cubesat_adcs::EstimatorHealth& m, const TickClock& clock);
 
 }  // namespace adcs::bridge

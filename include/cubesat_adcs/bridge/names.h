@@ -36,6 +36,7 @@ inline constexpr const char* kGyroTopic = "sensors/gyro";
 inline constexpr const char* kStarTrackerTopic = "sensors/star_tracker";
 inline constexpr const char* kWheels = "sensors/wheels";
 inline constexpr const char* kAttitude = "fsw/attitude";
+inline constexpr const char* kEstimatorHealth = "fsw/estimator_health";
 inline constexpr const char* kTorqueCommand = "fsw/torque_command";
 inline constexpr const char* kMode = "fsw/mode";
 inline constexpr const char* kActuatorCommand = "actuators/command";
@@ -57,7 +58,7 @@ inline constexpr const char* kRecorderStatus = "adcs/recorder_status";
 inline constexpr unsigned kTickQueue = 10000;
 /// The node that publishes each per-tick input topic: a node accepts such an input only from
 /// it (unless kManagerParam or kTrustedPublisherParam says otherwise).
-inline constexpr std::array<std::pair<const char*, const char*>, 9> kTopicPublishers = {{
+inline constexpr std::array<std::pair<const char*, const char*>, 10> kTopicPublishers = {{
     {kTruthState, kTruthDynamics},
     {kDisturbances, kTruthDynamics},
     {kWheels, kTruthDynamics},
@@ -65,6 +66,7 @@ inline constexpr std::array<std::pair<const char*, const char*>, 9> kTopicPublis
     {kGyroTopic, kGyro},
     {kStarTrackerTopic, kStarTracker},
     {kAttitude, kEstimator},
+    {kEstimatorHealth, kEstimator},
     {kTorqueCommand, kModeManager},
     {kActuatorCommand, kAllocator},
 }};

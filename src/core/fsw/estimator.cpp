@@ -184,6 +184,25 @@ bool AttitudeEstimator::mekfTick(double dt_s, const Vec3& omega_mean_B,
   return mekf_.update(s_B, v_N);
 }
 
+EstimatorHealth AttitudeEstimator::health(bool star_sample_tested) const {
+  EstimatorHealth h;
+  h.t_s = estimate_.t_s;
+  h.type = params_.type;
+  h.attitude_source = estimate_.attitude_source;
+  h.rejected_fixes = rejected_fixes_;
+  if (params_.type != EstimatorType::kMekf) return h;
+  h.star_sample_tested = star_sample_tested;
+  h.nis = mekf_.lastNis();
+  h.nis_threshold = mekf_.gateBound();
+  h.window_mean_nis = mekf_.windowMeanNis();
+  h.window_mean_bound = mekf_.windowMeanBound();
+  h.window_fill = mekf_.windowFill();
+  h.accepted_samples = mekf_.acceptedUpdates();
+  h.rejected_samples = mekf_.rejectedUpdates();
+  h.bias_change_events = mekf_.biasChangeEvents();
+  return h;
+}
+
 const ParamTable<EstimatorParams>& estimatorParamTable() {
   using P = EstimatorParams;
   static const ParamTable<P> table{

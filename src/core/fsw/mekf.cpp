@@ -63,7 +63,7 @@ const ParamTable<MekfParams>& mekfParamTable() {
         &P::change_consecutive_rejections, Bounds::integers(2, std::numeric_limits<int>::max()),
         "consecutive gated samples that mean a bias change"},
        {"change_window_samples", "change_window_samples", &P::change_window_samples,
-        Bounds::integers(1, 10000), "sliding window of accepted-sample NIS values [samples]"},
+        Bounds::integers(1, kMaxChangeWindowSamples), "sliding window of accepted-sample NIS values [samples]"},
        {"change_window_probability", "change_window_probability", &P::change_window_probability,
         units::si("-"), Bounds::open(0.0, 1.0),
         "chi-square (6 N dof) probability of the window's NIS sum bound"},

@@ -24,7 +24,11 @@ AttitudeEstimate EstimatorStage::update(long k, const GyroMeasurement& gyro,
                                         const Vec3& T_p_previous_B) {
   requireAdvance(k, last_tick_, "estimator");
   const double dt = last_tick_ < 0 ? 0.0 : (k - last_tick_) * dt_;
+  const Mekf& mekf = estimator_.mekf();
+  // Each sample the MEKF's gate tests counts once, accepted or rejected.
+  const std::uint64_t tested = mekf.acceptedUpdates() + mekf.rejectedUpdates();
   AttitudeEstimate e = estimator_.update(k * dt_, dt, gyro.omega_B_rad_s, &star, T_p_previous_B);
+  health_ = estimator_.health(mekf.acceptedUpdates() + mekf.rejectedUpdates() != tested);
   residual_.update(gyro.omega_B_rad_s - e.gyro_bias_B, T_p_previous_B, dt);
   e.torque_residual_B = residual_.residual_B();
   e.torque_residual_bound_Nm = residual_.bound_Nm();
@@ -40,6 +44,15 @@ StatusReport EstimatorStage::report() const {
                                                                          : "no attitude");
   r.add("time since fix [s]", e.time_since_fix_s)
       .add("rejected star fixes", estimator_.rejectedFixCount());
+  if (health_.type == EstimatorType::kMekf) {
+    r.add("NIS (last star sample) [-]", health_.nis)
+        .add("NIS gate [-]", health_.nis_threshold)
+        .add("NIS window mean [-]", health_.window_mean_nis)
+        .add("NIS window bound [-]", health_.window_mean_bound)
+        .add("accepted star samples", health_.accepted_samples)
+        .add("rejected star samples", health_.rejected_samples)
+        .add("bias changes", health_.bias_change_events);
+  }
   return r;
 }
 

@@ -57,6 +57,7 @@ TickRecord MissionSimulation::tick() {
   TickRecord r = tickRecord(truth, star, estimate, command, a.command);
   r.gyro_bias_true_B = gyro_bias_B;
   r.omega_gyro_B = gyro.omega_B_rad_s;
+  r.estimator_health = estimator_.health();
   r.fault_events = std::move(a.fault_events);
   // Plant: the truth integrates to t_{k+1} with the command held.
   r.applied = truth_.step(r.actuators);

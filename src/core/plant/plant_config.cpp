@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cubesat_adcs/core/common/epoch.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/rotations.h"
 
@@ -11,13 +12,6 @@ namespace adcs {
 
 MissionParams loadMissionParams(const ParamReader& r) {
   MissionParams p;
-  p.epoch_utc = r.text("epoch_utc");
-  try {
-    parseIso8601(p.epoch_utc);
-  } catch (const std::invalid_argument& e) {
-    r.fail("epoch_utc", e.what());
-  }
-  p.control_period_s = r.inRange("control_period_s", 1e-4, 10.0);
   p.physics_substeps = r.integer("physics_substeps", 1, 1000);
   p.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 2147483647));
   p.duration_s = r.nonNegative("duration_s");
@@ -54,32 +48,27 @@ long PlantConfig::ticks() const { return std::lround(duration_s() / mission.cont
 PlantConfig loadPlantConfig(const MapParamSource& config) {
   const MapParamSource source = sideView(config, ConfigSide::kPlant);
   PlantConfig c;
+  const SharedConfig shared = loadSharedConfig(source);
   const ParamReader mission(source, "mission");
   c.mission = loadMissionParams(mission);
-  c.orbit = loadOrbitParams(ParamReader(source, "orbit"));
-  try {
-    KeplerOrbit check(c.orbit);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("orbit: ") + e.what());
-  }
+  c.mission.epoch_utc = shared.epoch_utc;
+  c.mission.control_period_s = shared.control_period_s;
+  c.orbit = shared.orbit;
   const ParamReader env(source, "environment");
   c.environment = loadEnvironmentParams(env, c.orbit.earth_radius_m);
   c.atmosphere =
       std::make_shared<const ExponentialAtmosphere>(loadAtmosphere(env.sub("atmosphere")));
-  c.spacecraft = loadSpacecraft(ParamReader(source, "spacecraft"));
-  const ParamReader act(source, "actuators");
-  c.jets = loadJetSet(act, c.spacecraft.com_G);
-  c.wheels = loadWheelSet(act);
+  c.spacecraft = shared.spacecraft;
+  c.jets = shared.jets;
+  c.wheels = shared.wheels;
+  c.gyro = shared.gyro;
+  c.star_tracker = shared.star_tracker;
   if (c.mission.initial_h_rw_Nms.cwiseAbs().maxCoeff() > c.wheels.max_momentum_Nms) {
     mission.fail("initial_wheel_momentum_nms",
                  "every |h_i| must be within the wheel momentum limit "
                  "actuators/wheels/max_momentum_nms = " +
                      std::to_string(c.wheels.max_momentum_Nms) + " N m s");
   }
-  const ParamReader sensors(source, "sensors");
-  c.gyro = loadGyroParams(sensors);
-  c.star_tracker = loadStarTrackerParams(sensors, c.orbit.earth_radius_m);
-  checkSensorRates(sensors, c.gyro, c.star_tracker, c.mission.control_period_s);
   return c;
 }
 

@@ -55,6 +55,30 @@ struct AttitudeEstimate {
   double torque_residual_bound_Nm = 0.0;
 };
 
+/// The estimator's health after a tick (fsw/estimator_health, EstimatorStage::health): the
+/// MEKF's consistency test of the star-tracker samples and its counters since the start,
+/// and where the attitude came from. The MEKF's numbers are zero for the Wahba estimator.
+struct EstimatorHealth {
+  double t_s = 0.0;  ///< time of the estimate [s]
+  EstimatorType type = EstimatorType::kWahba;
+  AttitudeSource attitude_source = AttitudeSource::NONE;
+  /// This tick's star-tracker sample went through the MEKF's NIS gate (accepted or not).
+  bool star_sample_tested = false;
+  /// Normalized innovation squared of the latest tested sample, r^T S^-1 r over its 6
+  /// residuals (after the covariance inflation of a bias change it triggered) [-]; 0 before
+  /// the first. Chi-square with 6 dof, mean 6, for a consistent filter.
+  double nis = 0.0;
+  double nis_threshold = 0.0;    ///< the gate: a sample with nis above it is rejected [-]
+  double window_mean_nis = 0.0;  ///< mean NIS of the accepted samples in the detector's window [-]
+  /// ... and its bound (a bias change above it, once the window is full) [-]
+  double window_mean_bound = 0.0;
+  int window_fill = 0;                    ///< samples in that window [-]
+  std::uint64_t accepted_samples = 0;     ///< star samples the MEKF took
+  std::uint64_t rejected_samples = 0;     ///< star samples its gate refused
+  std::uint64_t bias_change_events = 0;   ///< gyro-bias changes it detected
+  std::uint64_t rejected_fixes = 0;       ///< valid samples whose geometry Wahba refused
+};
+
 class AttitudeEstimator {
  public:
   /// Throws std::invalid_argument naming the field on non-positive gains or weights, or an
@@ -82,6 +106,9 @@ class AttitudeEstimator {
   EstimatorType type() const { return params_.type; }
   /// The MEKF (its counters: gated samples, bias-change events); meaningful for kMekf.
   const Mekf& mekf() const { return mekf_; }
+  /// The health after the latest update(); star_sample_tested says whether that update
+  /// ran the MEKF's gate.
+  EstimatorHealth health(bool star_sample_tested) const;
 
  private:
   /// RK4 of the ESO over dt with omega_gyro and T_p held.

@@ -30,6 +30,9 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 /// Stars of one sample: measured unit directions s_B (BODY) or catalogue directions v_N (ECI).
 using StarSet = std::array<Vec3, kStarsPerSample>;
 
+/// The longest window of the bias-change detector (MekfParams::change_window_samples).
+inline constexpr int kMaxChangeWindowSamples = 10000;
+
 /// MEKF tuning, SI units. The defaults are the project's sensors (config/sensors.yaml: STIM300
 /// ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h); Terma T1 10 arcsec per axis).
 struct MekfParams {

@@ -36,13 +36,18 @@ class EstimatorStage {
   long lastTick() const { return last_tick_; }
   const AttitudeEstimator& estimator() const { return estimator_; }
   const MomentumResidual& residual() const { return residual_; }
-  /// The "attitude" diagnostic: the source of the latest estimate, rejected fixes.
+  /// The estimator's health after the latest update (fsw/estimator_health); default before
+  /// the first.
+  const EstimatorHealth& health() const { return health_; }
+  /// The "attitude" diagnostic: the source of the latest estimate, rejected fixes and, for
+  /// the MEKF, the NIS against its gate and the counters of health().
   StatusReport report() const;
 
  private:
   double dt_;
   AttitudeEstimator estimator_;
   MomentumResidual residual_;  ///< from the gyro (bias removed) and T_p, for fault detection
+  EstimatorHealth health_;
   long last_tick_ = -1;
 };
 

@@ -27,6 +27,8 @@ struct TickRecord {
   Vec3 gyro_bias_true_B = Vec3::Zero();  ///< the gyro's true bias this tick (incl. faults) [rad/s]
   StarTrackerMeasurement star_tracker;
   AttitudeEstimate estimate;
+  /// The estimator's health (headless runs only: the graph's monitor leaves it default)
+  EstimatorHealth estimator_health;
   TorqueCommand command;
   ActuatorCommand actuators;                   ///< commanded by the flight software
   ActuatorCommand applied;                     ///< what the hardware did over the tick

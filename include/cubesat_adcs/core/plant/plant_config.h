@@ -23,8 +23,8 @@ namespace adcs {
 inline constexpr long kMaxRecordWindowTicks = 5000;
 
 struct MissionParams {
-  std::string epoch_utc;
-  double control_period_s = 0.1;
+  std::string epoch_utc;          ///< mission/epoch_utc (loadSharedConfig)
+  double control_period_s = 0.1;  ///< mission/control_period_s [s] (loadSharedConfig)
   int physics_substeps = 1;
   std::uint64_t seed = 1;
   /// Simulated time [s]; 0 means default_detumble_s + default_orbits orbit periods.
@@ -57,7 +57,8 @@ struct MissionParams {
   FaultSchedule faults;  ///< injected faults (optional key mission/faults)
 };
 
-/// Load "mission/..." (config/mission.yaml).
+/// Load the plant's own keys of "mission/..." (config/mission.yaml); epoch_utc and
+/// control_period_s, which the flight software reads too, are loadSharedConfig's.
 MissionParams loadMissionParams(const ParamReader& mission);
 
 struct PlantConfig {
