@@ -18,6 +18,8 @@
 
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/mission/simulation.h"
 #include "cubesat_adcs/core/plant/plant_config.h"
 
@@ -583,6 +585,121 @@ TEST(YamlScalars, PlainScalarsAreTypedAsRosparamTypesThem) {
   const std::string exponent = errorWithOverrides("exponent", "spacecraft: {mass_kg: 8e0}\n");
   EXPECT_TRUE(contains(exponent, "spacecraft/mass_kg: must be a number, got '8e0' (YAML 1.1"))
       << exponent;
+}
+
+// ---- one bound per parameter (param_table.h)
+
+// Values just outside a field's bounds, in the key's unit: the bound itself when it is open,
+// one below / above it otherwise, half-way between two integers for a whole number.
+std::vector<double> outside(const Bounds& b) {
+  std::vector<double> v;
+  if (std::isfinite(b.lo)) v.push_back(b.lo_open ? b.lo : b.lo - 1.0);
+  if (std::isfinite(b.hi)) v.push_back(b.hi_open ? b.hi : b.hi + 1.0);
+  if (b.whole && std::isfinite(b.lo)) v.push_back(b.lo + 0.5);
+  return v;
+}
+
+// For every field of `table` with a key: the shipped configuration loads; each value outside
+// the field's bounds makes the loader throw "<prefix>/<key>: <violation>" and validate() of
+// the loaded struct with that value (converted to the member's unit) throw naming the member.
+template <class S>
+void expectOneBoundPerField(const ParamTable<S>& table, const std::string& prefix,
+                            const std::function<S(const MapParamSource&)>& load,
+                            const std::function<void(const S&)>& check) {
+  const S good = load(shippedConfig());
+  EXPECT_NO_THROW(check(good)) << table.type;
+  for (const Field<S>& f : table.fields) {
+    if (f.key == nullptr) continue;
+    const std::string key = prefix + "/" + f.key;
+    for (double v : outside(f.bounds)) {
+      MapParamSource source = shippedConfig();
+      source.set(key, v);
+      EXPECT_EQ(configErrorOf([&] { load(source); }), key + ": " + f.bounds.violation(v));
+      S bad = good;
+      if (f.real != nullptr) {
+        bad.*(f.real) = f.unit.to_si(v);
+      } else if (v == std::floor(v)) {
+        bad.*(f.whole) = static_cast<int>(v);
+      } else {
+        continue;  // an int member cannot hold it
+      }
+      try {
+        check(bad);
+        ADD_FAILURE() << key << " = " << v << ": validate accepted it";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(table.type) + "." + f.member),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
+TEST(ParamTable, LoaderAndValidateShareEveryBound) {
+  expectOneBoundPerField<FaultDetectionParams>(
+      faultDetectionTable(), "allocation/fault_detection",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).fault_detection; },
+      [](const FaultDetectionParams& p) { validate(p); });
+  expectOneBoundPerField<AllocationParams>(
+      allocationParamTable(), "allocation",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).allocation; },
+      [](const AllocationParams& p) { validate(p); });
+  expectOneBoundPerField<MekfParams>(
+      mekfParamTable(), "estimator/mekf",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).estimator.mekf; },
+      [](const MekfParams& p) { validate(p); });
+  expectOneBoundPerField<EstimatorParams>(
+      estimatorParamTable(), "estimator",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).estimator; },
+      [](const EstimatorParams& p) { validate(p); });
+  expectOneBoundPerField<GyroParams>(
+      gyroParamTable(), "sensors/gyro",
+      [](const MapParamSource& s) { return loadPlantConfig(s).gyro; },
+      [](const GyroParams& p) { validate(p); });
+  expectOneBoundPerField<StarTrackerParams>(
+      starTrackerParamTable(), "sensors/star_tracker",
+      [](const MapParamSource& s) { return loadPlantConfig(s).star_tracker; },
+      [](const StarTrackerParams& p) { validate(p); });
+}
+
+TEST(ParamTable, TheBoundsTheTwoValidationsOnceDisagreedOn) {
+  // Fractions of a torque are open at both ends (the loader once took [1e-3, 0.99]).
+  MapParamSource s = shippedConfig();
+  s.set("allocation/fault_detection/stuck_jet_torque_fraction", 0.995);
+  EXPECT_EQ(loadOnboardConfig(s).fault_detection.stuck_jet_torque_fraction, 0.995);
+  s.set("allocation/fault_detection/persistence_s", -1.0);
+  EXPECT_EQ(configErrorOf([&] { loadOnboardConfig(s); }),
+            "allocation/fault_detection/persistence_s: must be positive, got -1");
+  // A gate probability is any probability strictly inside (0, 1) (the loader once stopped at
+  // 1 - 1e-12).
+  s = shippedConfig();
+  s.set("estimator/mekf/gate_probability", 1.0 - 1e-14);
+  EXPECT_EQ(loadOnboardConfig(s).estimator.mekf.gate_probability, 1.0 - 1e-14);
+  s.set("estimator/mekf/gate_probability", 1.0);
+  EXPECT_EQ(configErrorOf([&] { loadOnboardConfig(s); }),
+            "estimator/mekf/gate_probability: must be in (0, 1), got 1");
+}
+
+TEST(SharedConfig, BothSidesReadTheSharedKeysThroughOneLoader) {
+  const MapParamSource config = shippedConfig();
+  const SharedConfig plant = loadSharedConfig(sideView(config, ConfigSide::kPlant));
+  const PlantConfig p = loadPlantConfig(config);
+  const OnboardConfig o = loadOnboardConfig(config);
+  EXPECT_EQ(p.mission.epoch_utc, plant.epoch_utc);
+  EXPECT_EQ(o.epoch_utc, plant.epoch_utc);
+  EXPECT_EQ(p.mission.control_period_s, plant.control_period_s);
+  EXPECT_EQ(o.control_period_s, plant.control_period_s);
+  // The same message for either side; an override names its side's key as written.
+  MapParamSource bad = config;
+  bad.set("mission/control_period_s", 20.0);
+  const std::string expected = "mission/control_period_s: must be in [0.0001, 10], got 20";
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(bad); }), expected);
+  EXPECT_EQ(configErrorOf([&] { loadOnboardConfig(bad); }), expected);
+  bad = config;
+  bad.set("plant/spacecraft/mass_kg", -1.0);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(bad); }),
+            "plant/spacecraft/mass_kg: must be positive, got -1");
+  EXPECT_NO_THROW(loadOnboardConfig(bad));
 }
 
 }  // namespace

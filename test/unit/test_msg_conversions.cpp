@@ -354,7 +354,7 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   };
   const auto full = plan(RecordProfile::kFull), normal = plan(RecordProfile::kDefault),
              minimal = plan(RecordProfile::kMinimal);
-  EXPECT_EQ(full.size(), 16u);
+  EXPECT_EQ(full.size(), 17u);
   for (const auto& [name, rate] : full) EXPECT_EQ(rate, RecordRate::kEvery) << name;
   const std::map<std::string, RecordRate> expected_minimal = {
       {names::kTruthState, RecordRate::kEvery},
@@ -366,6 +366,7 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   EXPECT_EQ(normal.count("/tf"), 0u);
   EXPECT_EQ(normal.count(names::kGyroTopic), 0u);
   EXPECT_EQ(normal.at(names::kAttitude), RecordRate::kOneHertz);
+  EXPECT_EQ(normal.at(names::kEstimatorHealth), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at(names::kDisturbances), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at("/diagnostics"), RecordRate::kOnChange);
   EXPECT_EQ(normal.at(names::kTruthState), RecordRate::kEvery);
@@ -563,6 +564,62 @@ TEST(TickClockTest, StampsAreOnTheGrid) {
   EXPECT_EQ(kClock.stamp(0).toNSec(), 1727009040ULL * 1000000000ULL);
   expectBadField([&] { kClock.tickOf(kClock.stamp(1) + ros::Duration(1e-3)); }, "header.stamp");
   expectBadField([&] { kClock.tickOf(ros::Time(1000.0)); }, "header.stamp");
+}
+
+// ---- estimator health
+TEST(Conversions, EstimatorHealthRoundTrip) {
+  EstimatorHealth h;
+  h.t_s = kClock.time_s(kTick);
+  h.type = EstimatorType::kMekf;
+  h.attitude_source = AttitudeSource::GYRO_PROPAGATION;
+  h.star_sample_tested = true;
+  h.nis = 31.5;
+  h.nis_threshold = 27.86;
+  h.window_mean_nis = 6.1;
+  h.window_mean_bound = 8.9;
+  h.window_fill = 50;
+  h.accepted_samples = 123456;
+  h.rejected_samples = 7;
+  h.bias_change_events = 2;
+  h.rejected_fixes = 1;
+  const cubesat_adcs::EstimatorHealth m = toMsg(h, kClock.stamp(kTick));
+  EXPECT_EQ(m.header.stamp, kClock.stamp(kTick));
+  EXPECT_EQ(m.header.frame_id, names::kFrameEci);
+  EXPECT_EQ(m.estimator_type, cubesat_adcs::EstimatorHealth::TYPE_MEKF);
+  EXPECT_EQ(m.source, cubesat_adcs::AttitudeEstimate::SOURCE_GYRO_PROPAGATION);
+  const EstimatorHealth back = fromMsg(m, kClock);
+  EXPECT_EQ(back.t_s, h.t_s);
+  EXPECT_EQ(back.type, h.type);
+  EXPECT_EQ(back.attitude_source, h.attitude_source);
+  EXPECT_EQ(back.star_sample_tested, h.star_sample_tested);
+  EXPECT_EQ(back.nis, h.nis);
+  EXPECT_EQ(back.nis_threshold, h.nis_threshold);
+  EXPECT_EQ(back.window_mean_nis, h.window_mean_nis);
+  EXPECT_EQ(back.window_mean_bound, h.window_mean_bound);
+  EXPECT_EQ(back.window_fill, h.window_fill);
+  EXPECT_EQ(back.accepted_samples, h.accepted_samples);
+  EXPECT_EQ(back.rejected_samples, h.rejected_samples);
+  EXPECT_EQ(back.bias_change_events, h.bias_change_events);
+  EXPECT_EQ(back.rejected_fixes, h.rejected_fixes);
+
+  cubesat_adcs::EstimatorHealth bad = m;
+  bad.estimator_type = 2;
+  expectBadField([&] { fromMsg(bad, kClock); }, "estimator_type");
+  bad = m;
+  bad.source = 3;
+  expectBadField([&] { fromMsg(bad, kClock); }, "source");
+  bad = m;
+  bad.nis = kNaN;
+  expectBadField([&] { fromMsg(bad, kClock); }, "nis");
+  bad = m;
+  bad.nis_threshold = -1.0;
+  expectBadField([&] { fromMsg(bad, kClock); }, "nis_threshold");
+  bad = m;
+  bad.window_fill = kMaxChangeWindowSamples + 1;
+  expectBadField([&] { fromMsg(bad, kClock); }, "window_fill");
+  bad = m;
+  bad.header.stamp = kClock.stamp(kTick) + ros::Duration(0.05);  // off the tick grid
+  EXPECT_THROW(fromMsg(bad, kClock), BadMessage);
 }
 
 }  // namespace
