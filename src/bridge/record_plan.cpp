@@ -17,8 +17,9 @@ constexpr RecordRate kEvery = RecordRate::kEvery, k1Hz = RecordRate::kOneHertz,
 
 // full: every topic at every tick (replay.launch needs the sensors). default: every truth
 // state and applied command, the mode changes and the mission status; the fsw outputs (the
-// estimator's health among them), the star tracker and the disturbances at 1 Hz; the diagnostics on change; no /tf or /clock
-// (both follow from sim/state and the stamps). minimal: what the analysis cannot do without.
+// estimator's health among them), the star tracker and the disturbances at 1 Hz; the diagnostics on
+// change; no /tf or /clock (both follow from sim/state and the stamps). minimal: what the analysis
+// cannot do without.
 const Row kRows[] = {
     {names::kTruthState, true, kEvery, kEvery, kEvery},
     {names::kAppliedCommand, true, kEvery, kEvery, kEvery},

@@ -1,12 +1,12 @@
 #include "cubesat_adcs/core/common/param_source.h"
 
-#include "cubesat_adcs/core/common/param_table.h"
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "cubesat_adcs/core/common/param_table.h"
 
 namespace adcs {
 

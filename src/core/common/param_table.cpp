@@ -63,8 +63,7 @@ Unit deg() {
   return {"deg", [](double v) { return v * kDegToRad; }, [](double v) { return v / kDegToRad; }};
 }
 Unit degPerS() {
-  return {"deg/s", [](double v) { return v * kDegToRad; },
-          [](double v) { return v / kDegToRad; }};
+  return {"deg/s", [](double v) { return v * kDegToRad; }, [](double v) { return v / kDegToRad; }};
 }
 Unit degPerH() {
   return {"deg/h", [](double v) { return v * kDegToRad / kSecondsPerHour; },

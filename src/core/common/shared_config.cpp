@@ -16,8 +16,8 @@ SharedConfig loadSharedConfig(const ParamSource& source) {
   } catch (const std::invalid_argument& e) {
     mission.fail("epoch_utc", e.what());
   }
-  c.control_period_s = mission.bounded(
-      "control_period_s", Bounds::closed(kMinControlPeriod_s, kMaxControlPeriod_s));
+  c.control_period_s =
+      mission.bounded("control_period_s", Bounds::closed(kMinControlPeriod_s, kMaxControlPeriod_s));
   c.spacecraft = loadSpacecraft(ParamReader(source, "spacecraft"));
   const ParamReader actuators(source, "actuators");
   c.jets = loadJetSet(actuators, c.spacecraft.com_G);

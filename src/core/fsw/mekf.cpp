@@ -1,8 +1,8 @@
 #include "cubesat_adcs/core/fsw/mekf.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -52,9 +52,8 @@ const ParamTable<MekfParams>& mekfParamTable() {
         Bounds::nonNegative(), "gyro rate random walk sigma_u"},
        {nullptr, "star_sigma_rad", &P::star_sigma_rad, units::si("rad"), Bounds::positive(),
         "tangential 1-sigma per axis of each star direction"},
-       {"initial_attitude_sigma_deg", "initial_attitude_sigma_rad",
-        &P::initial_attitude_sigma_rad, units::deg(), Bounds::positive(),
-        "P0 attitude 1-sigma per BODY axis"},
+       {"initial_attitude_sigma_deg", "initial_attitude_sigma_rad", &P::initial_attitude_sigma_rad,
+        units::deg(), Bounds::positive(), "P0 attitude 1-sigma per BODY axis"},
        {"initial_bias_sigma_deg_h", "initial_bias_sigma_rad_s", &P::initial_bias_sigma_rad_s,
         units::degPerH(), Bounds::positive(), "P0 bias 1-sigma per BODY axis"},
        {"gate_probability", "gate_probability", &P::gate_probability, units::si("-"),
@@ -63,7 +62,8 @@ const ParamTable<MekfParams>& mekfParamTable() {
         &P::change_consecutive_rejections, Bounds::integers(2, std::numeric_limits<int>::max()),
         "consecutive gated samples that mean a bias change"},
        {"change_window_samples", "change_window_samples", &P::change_window_samples,
-        Bounds::integers(1, kMaxChangeWindowSamples), "sliding window of accepted-sample NIS values [samples]"},
+        Bounds::integers(1, kMaxChangeWindowSamples),
+        "sliding window of accepted-sample NIS values [samples]"},
        {"change_window_probability", "change_window_probability", &P::change_window_probability,
         units::si("-"), Bounds::open(0.0, 1.0),
         "chi-square (6 N dof) probability of the window's NIS sum bound"},

@@ -4,9 +4,9 @@
 #include <stdexcept>
 
 #include "cubesat_adcs/core/common/epoch.h"
-#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/rotations.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 
 namespace adcs {
 

@@ -23,7 +23,7 @@ struct Bounds {
   bool whole = false;    ///< a whole number
 
   static Bounds any() { return Bounds(); }
-  static Bounds positive() { return {0.0, kInf, true, false, false}; }     ///< (0, inf)
+  static Bounds positive() { return {0.0, kInf, true, false, false}; }      ///< (0, inf)
   static Bounds nonNegative() { return {0.0, kInf, false, false, false}; }  ///< [0, inf)
   static Bounds closed(double lo, double hi) { return {lo, hi, false, false, false}; }
   static Bounds open(double lo, double hi) { return {lo, hi, true, true, false}; }

@@ -20,13 +20,13 @@ inline constexpr double kMinControlPeriod_s = 1e-4;
 inline constexpr double kMaxControlPeriod_s = 10.0;
 
 struct SharedConfig {
-  std::string epoch_utc;          ///< mission/epoch_utc: t = 0 (UTC, ISO 8601)
-  double control_period_s = 0.1;  ///< mission/control_period_s: one lockstep tick [s]
-  Spacecraft spacecraft;          ///< spacecraft/...
-  JetSet jets;                    ///< actuators/jets/... (torques about spacecraft/com_m)
-  WheelSet wheels;                ///< actuators/wheels/...
-  OrbitParams orbit;              ///< orbit/... (a valid Kepler orbit)
-  GyroParams gyro;                ///< sensors/gyro/...
+  std::string epoch_utc;           ///< mission/epoch_utc: t = 0 (UTC, ISO 8601)
+  double control_period_s = 0.1;   ///< mission/control_period_s: one lockstep tick [s]
+  Spacecraft spacecraft;           ///< spacecraft/...
+  JetSet jets;                     ///< actuators/jets/... (torques about spacecraft/com_m)
+  WheelSet wheels;                 ///< actuators/wheels/...
+  OrbitParams orbit;               ///< orbit/... (a valid Kepler orbit)
+  GyroParams gyro;                 ///< sensors/gyro/...
   StarTrackerParams star_tracker;  ///< sensors/star_tracker/... (Earth radius from the orbit)
 };
 

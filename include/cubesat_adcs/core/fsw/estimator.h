@@ -72,11 +72,11 @@ struct EstimatorHealth {
   double window_mean_nis = 0.0;  ///< mean NIS of the accepted samples in the detector's window [-]
   /// ... and its bound (a bias change above it, once the window is full) [-]
   double window_mean_bound = 0.0;
-  int window_fill = 0;                    ///< samples in that window [-]
-  std::uint64_t accepted_samples = 0;     ///< star samples the MEKF took
-  std::uint64_t rejected_samples = 0;     ///< star samples its gate refused
-  std::uint64_t bias_change_events = 0;   ///< gyro-bias changes it detected
-  std::uint64_t rejected_fixes = 0;       ///< valid samples whose geometry Wahba refused
+  int window_fill = 0;                   ///< samples in that window [-]
+  std::uint64_t accepted_samples = 0;    ///< star samples the MEKF took
+  std::uint64_t rejected_samples = 0;    ///< star samples its gate refused
+  std::uint64_t bias_change_events = 0;  ///< gyro-bias changes it detected
+  std::uint64_t rejected_fixes = 0;      ///< valid samples whose geometry Wahba refused
 };
 
 class AttitudeEstimator {
