@@ -116,6 +116,21 @@ class RecordDefaultProfile(unittest.TestCase):
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=300)
         self.assertEqual(analysis.returncode, 0, analysis.stdout.decode()[-3000:])
 
+    def test_estimator_health_at_1_hz(self):
+        # fsw/estimator_health beside fsw/attitude: the shipped MEKF, its 6-dof 0.9999 gate
+        # (27.86, chi-square tables) and, after the first fix initialised it, at most one
+        # tested star sample per tick, each counted as accepted or rejected.
+        self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
+        with rosbag.Bag(self.bag) as bag:
+            health = [m for _, m, _ in bag.read_messages(topics=["/fsw/estimator_health"])]
+        self.assertEqual([tick_of(m) for m in health], list(range(0, 3001, 10)))
+        last = health[-1]
+        self.assertEqual(last.estimator_type, last.TYPE_MEKF)
+        self.assertAlmostEqual(last.nis_threshold, 27.86, delta=0.01)
+        self.assertGreater(last.accepted_samples, 0)
+        self.assertLessEqual(last.accepted_samples + last.rejected_samples, 3000)
+        self.assertTrue(all(m.nis >= 0.0 for m in health))
+
 
 class RecordFaults(unittest.TestCase):
     """Faults from the configuration during detumbling: a star tracker blackout, a jet stuck
