@@ -32,6 +32,11 @@ topics:
   star_tracker: sensors/star_tracker
   wheels: sensors/wheels
   attitude: fsw/attitude
+  estimator_health:
+    name: fsw/estimator_health
+    doc: >-
+      The estimator's health each tick (EstimatorHealth): the star tracker's innovation test
+      (NIS and its gate), the NIS window, accepted and rejected samples, bias-change events.
   torque_command: fsw/torque_command
   mode: fsw/mode
   faults:
@@ -122,6 +127,7 @@ lists:
       - [gyro, gyro]
       - [star_tracker, star_tracker]
       - [attitude, estimator]
+      - [estimator_health, estimator]
       - [faults, estimator]
       - [torque_command, mode_manager]
       - [actuator_command, allocator]

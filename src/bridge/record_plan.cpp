@@ -17,7 +17,8 @@ constexpr RecordRate kEvery = RecordRate::kEvery, k1Hz = RecordRate::kOneHertz,
 
 // full: every topic at every tick (replay.launch needs the sensors). default: every truth
 // state and applied command, the mode changes, the mission status and the fault verdicts
-// (fsw/faults, small: a declaration is never missed); the other fsw outputs, the star tracker
+// (fsw/faults, small: a declaration is never missed); the other fsw outputs (the estimator's
+// health among them), the star tracker
 // and the disturbances at 1 Hz; the diagnostics on change; no /tf or /clock
 // (both follow from sim/state and the stamps). minimal: what the analysis cannot do without.
 const Row kRows[] = {
@@ -26,6 +27,7 @@ const Row kRows[] = {
     {names::topic::kMode, true, kEvery, kEvery, kEvery},
     {names::topic::kMissionStatus, true, kEvery, kEvery, kEvery},
     {names::topic::kAttitude, true, kEvery, k1Hz, kNever},
+    {names::topic::kEstimatorHealth, true, kEvery, k1Hz, kNever},
     {names::topic::kFaults, true, kEvery, kEvery, kNever},
     {names::topic::kTorqueCommand, true, kEvery, k1Hz, kNever},
     {names::topic::kAllocation, true, kEvery, k1Hz, kNever},

@@ -2,8 +2,9 @@
 // one owner of the fault verdicts) of the flight software. It joins the gyro output, the
 // star-tracker sample and the wheel tachometers of each tick, pairs them with the allocator's
 // own record of the previous tick (fsw/allocation: the torque it delivered, the jets and
-// wheels it commanded; PreviousCommandQueue), and publishes fsw/attitude, fsw/faults and the
-// tf frame body_est, placed where the on-board orbit puts the spacecraft.
+// wheels it commanded; PreviousCommandQueue), and publishes fsw/attitude, fsw/faults, the
+// estimator's health fsw/estimator_health (the MEKF's NIS and counters) and the tf frame
+// body_est, placed where the on-board orbit puts the spacecraft.
 #include <pluginlib/class_list_macros.hpp>
 
 #include "cubesat_adcs/core/common/kepler.h"
@@ -34,6 +35,7 @@ class EstimatorNode : public FswNodeBase {
                      [](int n) { return EstimatorInputQueue(n, std::nullopt); })) {
     pub_ = advertiseTick<cubesat_adcs::AttitudeEstimate>(names::topic::kAttitude);
     faults_pub_ = advertiseTick<cubesat_adcs::FaultStatus>(names::topic::kFaults);
+    health_pub_ = advertiseTick<cubesat_adcs::EstimatorHealth>(names::topic::kEstimatorHealth);
     tf_pub_ = advertiseTf();
     joinTicks<sensor_msgs::Imu, cubesat_adcs::StarTrackerMeasurement,
               cubesat_adcs::WheelMeasurement>(
@@ -78,6 +80,7 @@ class EstimatorNode : public FswNodeBase {
   void publish(long k, const AttitudeEstimate& e) {
     const ros::Time stamp = clock().stamp(k);
     publishShared(pub_, toMsg(e, stamp));
+    publishShared(health_pub_, toMsg(stage_.health(), stamp));
     if (e.attitude_valid) publishTf(tf_pub_, {estimateTransform(e, orbit_.at(e.t_s).r_N, stamp)});
   }
 
@@ -85,7 +88,7 @@ class EstimatorNode : public FswNodeBase {
   FaultStage faults_;
   KeplerOrbit orbit_;  ///< on-board orbit knowledge, for body_est's position
   EstimatorInputQueue queue_;
-  ros::Publisher pub_, faults_pub_;
+  ros::Publisher pub_, faults_pub_, health_pub_;
   ros::Publisher tf_pub_;
 };
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cubesat_adcs/AttitudeEstimate.h>
+#include <cubesat_adcs/EstimatorHealth.h>
 #include <cubesat_adcs/FaultStatus.h>
 #include <cubesat_adcs/GetStatus.h>
 #include <cubesat_adcs/ModeStatus.h>
@@ -36,6 +37,11 @@ TorqueCommand fromMsg(const cubesat_adcs::TorqueCommand& m, const TickClock& clo
 cubesat_adcs::ModeStatus toMsg(const ModeChange& c, const TickClock& clock);
 /// The transition's time from header.stamp (BadMessage when off the grid); both modes known.
 ModeChange fromMsg(const cubesat_adcs::ModeStatus& m, const TickClock& clock);
+/// fsw/estimator_health (EstimatorStage::health) stamped with the tick's stamp.
+cubesat_adcs::EstimatorHealth toMsg(const EstimatorHealth& h, const ros::Time& stamp);
+/// Validates every field (known type and source, finite non-negative NIS numbers, a
+/// window no longer than the MEKF's largest); t_s from header.stamp.
+EstimatorHealth fromMsg(const cubesat_adcs::EstimatorHealth& m, const TickClock& clock);
 /// fsw/faults: the fault verdicts of the tick.
 cubesat_adcs::FaultStatus toMsg(const FaultStatus& s, const ros::Time& stamp);
 /// BadMessage naming the field: a kind outside FaultDeclaration.KIND_*, a unit outside 0..4

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/interfaces.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -28,6 +29,9 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 /// Stars of one sample: measured unit directions s_B (BODY) or catalogue directions v_N (ECI).
 using StarSet = std::array<Vec3, kStarsPerSample>;
+
+/// The longest window of the bias-change detector (MekfParams::change_window_samples).
+inline constexpr int kMaxChangeWindowSamples = 10000;
 
 /// MEKF tuning, SI units. The defaults are the project's sensors (config/sensors.yaml: STIM300
 /// ARW 0.15 deg/sqrt(h), RRW 0.3 deg/h/sqrt(h); Terma T1 10 arcsec per axis).
@@ -60,8 +64,12 @@ struct MekfParams {
   double change_attitude_sigma_rad = 2e-3;
 };
 
+/// Every field's bounds; the tuning's keys under estimator/mekf (the noise densities have none:
+/// OnboardConfig copies them from the sensor datasheets, sensor_params.h).
+const ParamTable<MekfParams>& mekfParamTable();
+
 /// Throws std::invalid_argument naming the field ("MekfParams.<field>: ...") if a value is out
-/// of its documented range or not finite.
+/// of its range in mekfParamTable or not finite.
 void validate(const MekfParams& params);
 
 class Mekf {
