@@ -100,6 +100,7 @@ StuckJetDetector::StuckJetDetector(const JetSet& jets, const FaultDetectionParam
       needed_ticks_(ticksFor(params.persistence_s, dt_s)) {
   validate(params);
   lag_ = std::min(1.0, params.residual_gain_1_s * dt_s);
+  predicted_.fill(Vec3::Zero());
   double smallest = std::numeric_limits<double>::infinity();
   for (int j = 0; j < 4; ++j) {
     torque_norm_Nm_[static_cast<std::size_t>(j)] = torque_B_.col(j).norm();

@@ -153,7 +153,9 @@ class StuckJetDetector {
   JetFault fault_;
   /// Hypotheses 0..3 jet j+1 stuck open, 4..7 jet j-3 stuck closed: the residual each one
   /// predicts, and how many ticks in a row it has matched since the residual rose.
-  std::array<Vec3, 8> predicted_{};
+  /// (Eigen leaves a fixed-size vector uninitialised, even in a value-initialised array: the
+  /// constructor zeroes them.)
+  std::array<Vec3, 8> predicted_;
   std::array<long, 8> match_ticks_{};
 };
 
