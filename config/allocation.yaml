@@ -23,13 +23,15 @@ allocation:
     # it by dt / tau_d = 2 % per tick while it desaturates, so below 0.5 % it has stopped (a
     # failed wheel's share cannot move)
     null_bleed_fraction_per_tick: 0.005
-  # Actuator fault detection (beyond the report; include/.../allocation/fault_detection.h).
-  # The allocator accommodates what it isolates (stuck-open jet, failed wheel) and the mode
-  # manager enters SAFE on a stuck-open jet.
+  # Actuator fault detection (beyond the report; fault_detection.h in
+  # include/cubesat_adcs/core/fsw): FaultStage in the estimator node states the verdicts
+  # (fsw/faults); the allocator accommodates them (stuck-open or stuck-closed jet, failed
+  # wheel) and the mode manager enters SAFE on a jet fault.
   fault_detection:
-    # [-] |d_est| above this fraction of the smallest single-jet torque (min |T_thr_j| =
-    # 4.9e-4 N m) is an actuator fault; d_est within this fraction of |T_thr_j| of a jet's
-    # torque isolates that jet. The environment gives < 1e-6 N m, so 0.3 is far from both.
+    # [-] the momentum residual above this fraction of the smallest single-jet torque (min
+    # |T_thr_j| = 4.9e-4 N m) plus its model-error bound is an actuator fault; a hypothesis
+    # whose predicted residual stays within this fraction of |T_thr_j| (plus the bound)
+    # isolates that jet. The environment gives < 1e-6 N m, so 0.3 is far from both.
     stuck_jet_torque_fraction: 0.3
     # [-] a wheel misses when its momentum change over a tick differs from h_dot dt by more
     # than this fraction (the tachometer is exact in this model; a real one needs more).

@@ -120,11 +120,11 @@ class StuckJetDetector {
 
   /// Detection only, one tick with the momentum residual (BODY, N m) and its model-error
   /// bound [N m] (MomentumResidual): faultDetected() once the residual has stayed above the
-  /// threshold plus the bound for persistence_s (latched). The mode manager's use.
+  /// threshold plus the bound for persistence_s (latched). update() calls it.
   void detect(const Vec3& residual_B, double bound_Nm);
   /// Detection and isolation: also the jets commanded over the tick the residual covers
   /// (the previous allocation) and whether the latch valve was open then. Returns the fault
-  /// on the tick it is isolated (once); the allocator's use. A fault isolated, a later one
+  /// on the tick it is isolated (once); FaultMonitor's use. A fault isolated, a later one
   /// is looked for in the same way (a stuck-closed jet, then a stuck-open one).
   std::optional<JetFault> update(const Vec3& residual_B, double bound_Nm,
                                  const std::array<bool, 4>& jets_commanded, bool valve_open);

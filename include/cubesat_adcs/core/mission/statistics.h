@@ -78,7 +78,7 @@ struct MissionSummary {
   /// records carry no reasons, as the graph monitor's do, or the run never left its first).
   std::string final_mode;
   std::string final_mode_reason;
-  /// Faults the flight software declared (the allocator's FDIR), in order.
+  /// Faults the flight software declared (FaultStage's verdicts), in order.
   struct Declaration {
     double t_s = 0.0;
     std::string kind;  ///< toString(FaultDeclaration::Kind)
