@@ -1,5 +1,6 @@
 <launch>
-  <!-- Offline re-estimation: play the recorded sensor and actuator topics of a mission bag
+  <!-- Offline re-estimation: play the recorded sensor topics and the allocator's record of its
+       commands (fsw/allocation) of a mission bag
        (rosbag play with the recorded clock) into a fresh estimator that reads the current
        configuration, so a user can retune it. The replayed estimate is published on
        replay/attitude, next to the recorded fsw/attitude in the bag. At the default rate of
@@ -23,8 +24,10 @@
   <param name="adcs/trusted_publisher" value="/player"/>
   <node pkg="cubesat_adcs" type="estimator_node" name="replay_estimator" output="screen">
     <remap from="fsw/attitude" to="replay/attitude"/>
+    <remap from="fsw/faults" to="replay/faults"/>
+    <remap from="fsw/estimator_health" to="replay/estimator_health"/>
     <param name="command_wait_ticks" value="100000"/>
   </node>
   <node pkg="rosbag" type="play" name="player" required="$(arg required)" output="screen"
-        args="--clock --quiet --delay=1 --queue=100000 --rate=$(arg rate) --wait-for-subscribers $(arg bag) --topics /sensors/gyro /sensors/star_tracker /actuators/command"/>
+        args="--clock --quiet --delay=1 --queue=100000 --rate=$(arg rate) --wait-for-subscribers $(arg bag) --topics /sensors/gyro /sensors/star_tracker /sensors/wheels /fsw/allocation"/>
 </launch>

@@ -32,6 +32,8 @@ import time
 
 import yaml
 
+import adcs_names as names
+
 from .baseconfig import OVERRIDES_FILE
 from . import faults
 from .dispersions import suffixes
@@ -435,10 +437,11 @@ def _safe_entries(summary):
     there, the reason of its last transition."""
     if not summary.get('safe_entries'):
         return []
-    out = ['SAFE entered %d time(s), first at t = %.1f s' % (
-        summary['safe_entries'], summary.get('first_safe_entry_s') or 0.0)]
-    if summary.get('final_mode') == 'SAFE' and summary.get('final_mode_reason'):
-        out.append('final mode SAFE: %s' % summary['final_mode_reason'])
+    safe = names.MODES[names.mode.SAFE]
+    out = ['%s entered %d time(s), first at t = %.1f s' % (
+        safe, summary['safe_entries'], summary.get('first_safe_entry_s') or 0.0)]
+    if summary.get('final_mode') == safe and summary.get('final_mode_reason'):
+        out.append('final mode %s: %s' % (safe, summary['final_mode_reason']))
     return out
 
 

@@ -34,6 +34,9 @@ class StrayPublisher(unittest.TestCase):
         cls.truth, cls.sent, cls.last = {}, {"command": 0, "gyro": 0}, {}
         cls.cmd_pub = rospy.Publisher("/actuators/command", ActuatorCommand, queue_size=1000,
                                       tcp_nodelay=True)
+        # ... and the flight software's own record of that command, which the estimator reads
+        cls.allocation_pub = rospy.Publisher("/fsw/allocation", ActuatorCommand, queue_size=1000,
+                                             tcp_nodelay=True)
         cls.gyro_pub = rospy.Publisher("/sensors/gyro", Imu, queue_size=1000, tcp_nodelay=True)
         cls.subs = [rospy.Subscriber("/sim/state", TruthState, cls.on_state, queue_size=gh.QUEUE,
                                      tcp_nodelay=True),
@@ -41,7 +44,8 @@ class StrayPublisher(unittest.TestCase):
                                      queue_size=gh.QUEUE)]
         deadline = time.monotonic() + 60.0
         while not (all(s.get_num_connections() > 0 for s in cls.subs) and
-                   cls.cmd_pub.get_num_connections() >= 2 and
+                   cls.cmd_pub.get_num_connections() >= 1 and
+                   cls.allocation_pub.get_num_connections() >= 1 and
                    cls.gyro_pub.get_num_connections() >= 1):
             assert time.monotonic() < deadline, "the graph's topics never connected"
             time.sleep(0.05)
@@ -58,6 +62,7 @@ class StrayPublisher(unittest.TestCase):
         cmd.jet_on = [True, True, True, True]
         cmd.propellant_rate = 4 * 3.399e-6
         cls.cmd_pub.publish(cmd)
+        cls.allocation_pub.publish(cmd)
         imu = Imu()
         imu.header.stamp = m.header.stamp
         imu.orientation_covariance[0] = -1.0

@@ -627,6 +627,10 @@ NODE_NAME_EXCEPTIONS = {
 REMAP_TARGETS = {
     'replay/attitude': 'replay.launch: the re-estimated attitude, next to the recorded '
                        'fsw/attitude (README "Replay", test_replay.py)',
+    'replay/faults': 'replay.launch: the re-estimation\'s fault verdicts, next to the recorded '
+                     'fsw/faults',
+    'replay/estimator_health': 'replay.launch: the re-estimation\'s health, next to the '
+                               'recorded fsw/estimator_health',
 }
 # ready names of the <test> executables: GraphObserver("x"), String(data="x"),
 # ReadyAnnouncer>(nh, "x", ...).

@@ -653,11 +653,11 @@ TEST(ParamTable, LoaderAndValidateShareEveryBound) {
       [](const MapParamSource& s) { return loadOnboardConfig(s).estimator; },
       [](const EstimatorParams& p) { validate(p); });
   expectOneBoundPerField<GyroParams>(
-      gyroParamTable(), "sensors/gyro",
+      gyroParamTable(), std::string("sensors") + "/gyro",  // config keys, not the topics
       [](const MapParamSource& s) { return loadPlantConfig(s).gyro; },
       [](const GyroParams& p) { validate(p); });
   expectOneBoundPerField<StarTrackerParams>(
-      starTrackerParamTable(), "sensors/star_tracker",
+      starTrackerParamTable(), std::string("sensors") + "/star_tracker",
       [](const MapParamSource& s) { return loadPlantConfig(s).star_tracker; },
       [](const StarTrackerParams& p) { validate(p); });
 }

@@ -128,12 +128,13 @@ TEST(InputHealth, WatchdogAndCounts) {
   h.last_input_wall_s = 110.5;
   EXPECT_EQ(h.watch(111.0, 3.0), W::kBack);
   EXPECT_FALSE(h.stale);
-  EXPECT_EQ(h.countRejected("sensors/gyro", "angular_velocity.x: non-finite"),
-            "sensors/gyro: angular_velocity.x: non-finite");
-  h.countUntrusted("sim/state", "/intruder");
+  // (The input names are labels here: any text would do.)
+  EXPECT_EQ(h.countRejected("gyro input", "angular_velocity.x: non-finite"),
+            "gyro input: angular_velocity.x: non-finite");
+  h.countUntrusted("truth input", "/intruder");
   EXPECT_EQ(h.rejected, 1);
   EXPECT_EQ(h.untrusted, 1);
-  EXPECT_EQ(h.last_untrusted, "/intruder on sim/state");
+  EXPECT_EQ(h.last_untrusted, "/intruder on truth input");
 }
 
 }  // namespace
