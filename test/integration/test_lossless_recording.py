@@ -174,7 +174,7 @@ while not rospy.is_shutdown() and sent < int(sys.argv[1]):
     m.header.frame_id = "body"
     m.propellant_rate = (float("nan"), 1e9, 0.0)[sent % 3]
     m.jet_on = [True] * 4
-    if pub.get_num_connections() >= 3:  # the truth, the estimator and the recorder
+    if pub.get_num_connections() >= 2:  # the truth and the recorder
         pub.publish(m)
         sent += 1
     time.sleep(0.002)
