@@ -261,6 +261,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/integration/stray_publisher.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES} adcs_sim)
   add_rostest(test/integration/bad_params.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/dead_nodes.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
+  # One node alone, its neighbours played by a test node (test/nodes/node_harness.py).
+  foreach(node truth_dynamics gyro star_tracker estimator mode_manager allocator)
+    add_rostest(test/nodes/${node}_node.test DEPENDENCIES ${node}_node)
+  endforeach()
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
   catkin_add_nosetests(test/python DEPENDENCIES adcs_bag_metrics adcs_sim)
   # A real recorded mission through the graph, analysed; its metrics are adcs_sim's.

@@ -3,7 +3,7 @@ ROS master.
 
 The registry holds every ROS name of the graph (the build generates the C++ header
 cubesat_adcs/bridge/names.h from it; Python reads it through adcs_names); launch/*.launch
-and test/integration/*.test (roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
+and test/integration/*.test, test/nodes/*.test (roslaunch XML too) repeat some of them by hand. A wrong name there is not cosmetic: a node
 accepts inputs only from the caller id of their publisher ("/" + the registry's node name,
 lists.topic_publishers), adcs_graph refuses an unknown entry of ~nodes, and the truth
 ticks only once every name of truth_dynamics/required_nodes has been announced on adcs/ready,
@@ -18,7 +18,7 @@ $(optenv) and $(eval), if/unless, <include>, <group ns>, <node>/<test>, <remap>,
 ADCS_CONFIG_DIR says). Each layout of mission.launch (standalone processes, nodelets in one
 manager, one_process adcs_graph; monitor and recorder on and off; rviz), the hardware-in-the-
 loop split (sim.launch with fsw.launch), replay.launch, rviz.launch, config.launch and every
-test/integration/*.test is evaluated; every element of every file must be instantiated by one
+test/integration/*.test and test/nodes/*.test is evaluated; every element of every file must be instantiated by one
 of them, so no branch escapes the checks. Checked:
   - the registry: plausible counts; list entries declared; lists.topic_publishers pairs each
     per-tick topic once with a node; lists.tick_nodes is the truth and lists.required_nodes;
@@ -39,7 +39,8 @@ of them, so no branch escapes the checks. Checked:
     adcs/trusted_publisher is "*" or a node of the same launch;
   - truth_dynamics/required_nodes: lists.required_nodes in its order, plus exactly the other
     ready-announcing nodes of that launch (monitor, recorder, the test node of a .test: its
-    ready name read from the test's source); every entry is started (else the truth waits
+    ready name read from the test's source); a node-level test of the truth alone (test/nodes,
+    none of lists.required_nodes started) lists only its test node; every entry is started (else the truth waits
     forever) and every started graph node is waited for; mission.launch with the monitor off
     gives lists.required_nodes itself in every layout;
   - every layout of mission.launch starts the truth and every lists.required_nodes node
@@ -570,9 +571,16 @@ def launch_path(name):
     return os.path.join(ROOT, 'launch', name)
 
 
+# The directories of the .test files (rostest) and of their test executables.
+TEST_DIRS = (os.path.join(ROOT, 'test', 'integration'), os.path.join(ROOT, 'test', 'nodes'))
+
+
+def test_files():
+    return sorted(sum((glob.glob(os.path.join(d, '*.test')) for d in TEST_DIRS), []))
+
+
 def launch_files():
-    return sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch')) +
-                  glob.glob(os.path.join(ROOT, 'test', 'integration', '*.test')))
+    return sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch')) + test_files())
 
 
 MISSION_LAYOUTS = (('standalone', {}), ('in_process', {'in_process': 'true'}),
@@ -604,7 +612,7 @@ def evaluation_plan():
     plan.append(('config.launch with overrides and estimator',
                  [(launch_path('config.launch'),
                    {'overrides': '/tmp/overrides.yaml', 'estimator': 'wahba'})]))
-    for path in sorted(glob.glob(os.path.join(ROOT, 'test', 'integration', '*.test'))):
+    for path in test_files():
         plan.append((rel(path), [(path, {})]))
     return plan
 
@@ -773,11 +781,11 @@ def check_params(graph, n):
 
 def executable_source(node):
     for candidate in (node.type, node.type + '.cpp', node.type + '.py'):
-        path = os.path.join(ROOT, 'test', 'integration', candidate)
-        if os.path.isfile(path):
+        path = os.path.join(os.path.dirname(node.el.file), candidate)
+        if os.path.dirname(node.el.file) in TEST_DIRS and os.path.isfile(path):
             return path
-    raise LaunchError('%s: no source of test executable %s in test/integration' % (
-        where(node.el), node.type))
+    raise LaunchError('%s: no source of test executable %s beside it (test/integration, '
+                      'test/nodes)' % (where(node.el), node.type))
 
 
 @functools.lru_cache(maxsize=None)
@@ -808,6 +816,8 @@ def check_required_nodes(graph, n):
     if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
         return ['%s: %s = %r is not a list of node names' % (w, full, value)]
     problems, required = [], n.list('required_nodes')
+    if started == {truth_node}:
+        required = []  # the truth alone (test/nodes): its test nodes play the flight software
     at = '%s (evaluated for %s)' % (w, graph.label)
     if value[:len(required)] != required:
         problems.append('%s: %s = %s does not start with names.yaml lists.required_nodes = %s' % (
