@@ -262,7 +262,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/integration/bad_params.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   add_rostest(test/integration/dead_nodes.test DEPENDENCIES ${ADCS_NODE_EXECUTABLES})
   # One node alone, its neighbours played by a test node (test/nodes/node_harness.py).
-  foreach(node truth_dynamics gyro star_tracker estimator mode_manager allocator mission_monitor)
+  foreach(node truth_dynamics gyro star_tracker estimator mode_manager allocator mission_monitor
+      mission_recorder)
     add_rostest(test/nodes/${node}_node.test DEPENDENCIES ${node}_node)
   endforeach()
   # The bag analysis (Python): metrics on synthetic data, and whole runs on synthetic bags.
