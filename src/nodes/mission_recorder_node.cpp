@@ -124,6 +124,7 @@ class MissionRecorderNode : public GroundNodeBase {
     ledger_.arrived(topic, k, written);
     if (!recording()) close();
     if (ledger_.progressDue()) publishProgress();
+    diagnostics_.update();  // its bag and inputs statuses, at the diagnostics' own rate
   }
 
   bool recording() const { return ledger_.progress().state == RecordState::kRecording; }

@@ -2,13 +2,12 @@
 """The mission recorder node alone (rostest mission_recorder_node.test): the test node is the
 graph. It publishes the truth's state and applied command and the estimate for every tick of
 the configured duration; the recorder's latched adcs/recorder_status says every truth tick up
-to the final one is in the bag. A stray state (another caller id) is refused. Stopped with
-SIGINT, the recorder closes and indexes the bag: it starts with adcs/metadata, holds each
-state and applied command once, the estimate at 1 Hz (the default profile: the whole seconds,
-and an off-grid one as it came), no stray message, and ends with the CLOSED status that counts
-the refused one. (The recorder never publishes its own diagnostics, bag and inputs: it calls
-no diagnostics update, and its inputs are not the node base's gated ones, so the stale-input
-watchdog never fires either.)"""
+to the final one is in the bag. A stray state (another caller id) is refused and an off-grid
+estimate counted (its inputs diagnostics, next to its bag status). Stopped with SIGINT, the
+recorder closes and indexes the bag: it starts with adcs/metadata, holds each state and
+applied command once, the estimate at 1 Hz (the default profile: the whole seconds, and the
+off-grid one as it came), no stray message, and ends with the CLOSED status that counts the
+refused one."""
 import os
 import signal
 import sys
@@ -82,11 +81,25 @@ class MissionRecorderNodeTest(unittest.TestCase):
                                        STRAY_AT_TICK))
 
         def the_rest():
+            """The remaining ticks, paced until the diagnostics (at most one a sim second)
+            count the off-grid and the stray message; returns their status."""
+            counted = None
             for k in range(STRAY_AT_TICK, self.ticks + 1):
                 self.send_tick(k)
+                v = h.values("inputs") or {}
+                if counted is None and (v.get("rejected messages"),
+                                        v.get("untrusted messages")) == ("1", "1"):
+                    counted = h.status[h.status_name("inputs")]
+                if counted is None:
+                    time.sleep(0.01)
             h.wait_until(lambda: self.status[-1].recorded_through == self.ticks,
                          "every tick in the bag")
-        h.stray(T.TRUTH_STATE, self.state(STRAY_AT_TICK), the_rest)
+            return counted
+        inputs = h.stray(T.TRUTH_STATE, self.state(STRAY_AT_TICK), the_rest)
+        self.assertIsNotNone(inputs, "the inputs diagnostics never counted 1 rejected and 1 "
+                             "untrusted message: %s" % h.values("inputs"))
+        self.assertEqual(inputs.hardware_id, "cubesat_adcs/" + names.node.MISSION_RECORDER)
+        self.assertIsNotNone(h.values("bag"))
         self.assertEqual(self.status[-1].state, RecorderStatus.RECORDING)
         path = self.status[-1].bag
         self.stop_recorder()
