@@ -44,6 +44,11 @@ class MissionMonitorNodeTest(unittest.TestCase):
         cls.ticks = int(round(rospy.get_param("/mission/duration_s") / h.clock.dt_s))
         cls.summary_file = rospy.get_param("/%s/summary_file" % names.node.MISSION_MONITOR)
 
+    @classmethod
+    def tearDownClass(cls):
+        if os.path.exists(cls.summary_file):
+            os.remove(cls.summary_file)
+
     def state(self, k):
         m = plant_inputs.truth_state(self.h.clock, k, fi.IDENTITY, [0.0, 0.0, 0.0],
                                      [0.0, 1.0, 0.0])
@@ -83,9 +88,7 @@ class MissionMonitorNodeTest(unittest.TestCase):
             self.assertLess(time.monotonic(), deadline, "no summary in %s" % self.summary_file)
             time.sleep(0.05)
         with open(self.summary_file) as f:
-            text = f.read()
-        os.remove(self.summary_file)
-        return text
+            return f.read()
 
     def test_mission_monitor_interface(self):
         h = self.h

@@ -44,6 +44,12 @@ class MissionRecorderNodeTest(unittest.TestCase):
                                        cls.status.append, queue_size=nh.QUEUE))
         h.connect()
         cls.ticks = int(round(rospy.get_param("/mission/duration_s") / h.clock.dt_s))
+        cls.bag = rospy.get_param("/%s/bag" % names.node.MISSION_RECORDER)
+
+    @classmethod
+    def tearDownClass(cls):
+        if os.path.exists(cls.bag):
+            os.remove(cls.bag)
 
     def state(self, k):
         return plant_inputs.truth_state(self.h.clock, k, fi.IDENTITY, [0.0, 0.0, 0.0],
@@ -101,10 +107,9 @@ class MissionRecorderNodeTest(unittest.TestCase):
         self.assertEqual(inputs.hardware_id, "cubesat_adcs/" + names.node.MISSION_RECORDER)
         self.assertIsNotNone(h.values("bag"))
         self.assertEqual(self.status[-1].state, RecorderStatus.RECORDING)
-        path = self.status[-1].bag
+        self.assertEqual(self.status[-1].bag, self.bag)
         self.stop_recorder()
-        self.check_bag(path)
-        os.remove(path)
+        self.check_bag(self.bag)
 
     def check_bag(self, path):
         with rosbag.Bag(path) as bag:
