@@ -149,12 +149,16 @@ class NodeHarness:
             v = {} if s is None else {kv.key: kv.value for kv in s.values}
             return (v.get("rejected messages") == str(rejected) and
                     v.get("untrusted messages") == str(untrusted))
-        self.wait_until(counted, "%s to count %d rejected and %d untrusted messages (last: %s)"
-                        % (self.status_name(task), rejected, untrusted, self.values(task)))
+        try:
+            self.wait_until(counted, "%s to count %d rejected and %d untrusted messages"
+                            % (self.status_name(task), rejected, untrusted))
+        except AssertionError as e:
+            raise AssertionError("%s (last: %s)" % (e, self.values(task)))
         with self.lock:
             return self.status[self.status_name(task)]
 
-    # ---- the test every node of one tick passes (but the truth, which owns time)
+    # ---- the test of a node with per-tick outputs that does not own time (the truth does;
+    # the monitor and the recorder have no per-tick outputs: their tests have their own flow)
     def run(self, test, send_tick, check_tick, bad, stray, good_ticks=20):
         """send_tick(k) publishes /clock and every input of tick k; check_tick(k) checks the
         outputs of tick k against numbers that follow from the inputs. bad(k): [(topic,
