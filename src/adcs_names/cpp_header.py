@@ -5,8 +5,9 @@ Run by CMake at build time (CMakeLists.txt, into the devel space's include direc
 The header declares, in namespace adcs::names, one namespace per kind of name (node, topic,
 service, frame, param: a key k + CamelCase, topics.gyro -> topic::kGyro), the lists
 (kRequiredNodes, kTopicPublishers, ...), the numbers (kTickQueue) and the modes (mode::k<Mode>,
-mode::kCount, mode::kNames, and the X-macro ADCS_NAMES_MODES(X) that calls X(NAME, k<Mode>) for
-each, which the bridge uses to tie them to adcs::Mode and the message constants).
+mode::kCount, mode::kNames, the mode sets mode::k<Set> with mode::isIn(set, number), and the
+X-macro ADCS_NAMES_MODES(X) that calls X(NAME, k<Mode>) for each, which the bridge uses to tie
+them to adcs::Mode and the message constants).
 """
 
 import os
@@ -90,6 +91,19 @@ def mode_lines(registry):
     out.append('/// Each mode\'s name, indexed by its number.')
     out += _initializer('inline constexpr std::array<const char*, %d> kNames = {' % len(modes),
                         [_quoted(m) for m, _ in modes], '};')
+    for ms in registry.mode_sets.values():
+        out += doc_lines(ms.doc)
+        out += _initializer('inline constexpr std::array<int, %d> %s = {' % (
+            len(ms.modes), camel(ms.key)), [camel(m) for m in ms.modes], '};')
+    if registry.mode_sets:
+        out += ['/// Whether the mode numbered `mode` is one of `set` (a mode set above).',
+                'template <std::size_t N>',
+                'constexpr bool isIn(const std::array<int, N>& set, int mode) {',
+                '  for (int m : set) {',
+                '    if (m == mode) return true;',
+                '  }',
+                '  return false;',
+                '}']
     out.append('}  // namespace mode')
     return out
 
@@ -108,9 +122,9 @@ def macro_lines(registry):
 def header(registry, source):
     lines = ['// Generated at build time from %s by src/adcs_names/cpp_header.py:' % source,
              '// edit the registry, not this file. Every ROS name of the graph (nodes, topics,',
-             '// services, tf frames, parameters), the lists, the queue size and the modes',
-             '// (the registry says what each is).',
-             '#pragma once', '', '#include <array>', '#include <utility>', '',
+             '// services, tf frames, parameters), the lists, the queue size, the modes and the',
+             '// mode sets (the registry says what each is).',
+             '#pragma once', '', '#include <array>', '#include <cstddef>', '#include <utility>', '',
              'namespace adcs::names {']
     lines += section_lines(registry) + list_lines(registry) + mode_lines(registry)
     lines += ['', '}  // namespace adcs::names'] + macro_lines(registry)

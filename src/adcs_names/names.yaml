@@ -176,3 +176,16 @@ modes:
   EARTH_POINTING: 4
   DESATURATION: 5
   SAFE: 6
+
+# Sets of modes (names of modes:), the one list of each that the C++ (names.h mode::k<Set>,
+# which adcs::isPointingMode reads) and the Python (adcs_names.POINTING_MODES, ...: the numbers)
+# share.
+mode_sets:
+  pointing:
+    doc: >-
+      The modes with an attitude target (TorqueCommand.target != 0, an error angle):
+      adcs::isPointingMode.
+    modes: [SLEW, SUN_POINTING, EARTH_POINTING, DESATURATION]
+  detumbling:
+    doc: The rate-damping modes of the start, before the first SLEW.
+    modes: [DETUMBLE_COARSE, DETUMBLE_FINE]

@@ -3,7 +3,9 @@
 A Registry holds one Section per kind of name (node, topic, service, frame, param), each
 mapping a key to a name: `registry.topic.GYRO` or `registry.topic['gyro']` is "sensors/gyro".
 The lists (REQUIRED_NODES, TICK_NODES, TOPIC_PUBLISHERS, ...) hold names, not keys; `mode` maps
-each mode's name to its number (mode.SAFE == 6) and MODES lists the names in number order.
+each mode's name to its number (mode.SAFE == 6) and MODES lists the names in number order;
+`mode_sets` maps each set of modes (mode_sets: pointing, detumbling) to its mode names in
+number order, POINTING_MODES and DETUMBLING_MODES hold those sets' numbers.
 Anything names.yaml holds that this module does not understand raises RegistryError naming the
 key, so a misspelt section or a list entry that refers to no name never passes silently.
 """
@@ -45,6 +47,7 @@ def absolute(name):
 
 Entry = collections.namedtuple('Entry', 'key name doc')
 List = collections.namedtuple('List', 'key kind items doc')  # items: keys or strings
+ModeSet = collections.namedtuple('ModeSet', 'key modes doc')  # modes: names, in number order
 
 
 class Section:
@@ -118,7 +121,7 @@ class Registry:
         self.where = where
         if not isinstance(data, dict):
             raise RegistryError('%s: not a mapping of sections' % where)
-        known = set(SECTIONS) | {'lists', 'numbers', 'modes'}
+        known = set(SECTIONS) | {'lists', 'numbers', 'modes', 'mode_sets'}
         for section in data:
             if section not in known:
                 raise RegistryError('%s: unknown section "%s" (known: %s)'
@@ -139,6 +142,9 @@ class Registry:
             raise RegistryError('%s: numbers.tick_queue is missing' % where)
         self.mode = Modes(self._modes(data))
         self.MODES = tuple(self.mode)
+        self.mode_sets = self._mode_sets(data)
+        self.POINTING_MODES = self.mode_numbers('pointing')
+        self.DETUMBLING_MODES = self.mode_numbers('detumbling')
         self.REQUIRED_NODES = self.names_of('required_nodes')
         self.TICK_NODES = self.names_of('tick_nodes')
         self.TOPIC_PUBLISHERS = self.names_of('topic_publishers')
@@ -168,6 +174,11 @@ class Registry:
         if lst.kind == 'topic_nodes':
             return tuple((self.topic[t], self.node[n]) for t, n in lst.items)
         return tuple(lst.items)
+
+    def mode_numbers(self, set_key):
+        """The numbers of the modes of mode_sets.<set_key> (() if the registry has no such set)."""
+        lst = self.mode_sets.get(set_key)
+        return tuple(self.mode[m] for m in lst.modes) if lst else ()
 
     def all_names(self):
         """{name: [(section, key)]} of every node, topic, service, frame and parameter."""
@@ -257,3 +268,25 @@ class Registry:
             raise RegistryError('%s: modes: the numbers are not 0 .. %d, each once (%s)'
                                 % (self.where, len(modes) - 1, sorted(modes.values())))
         return modes
+
+    def _mode_sets(self, data):
+        """mode_sets (optional): key -> {doc, modes: [mode names]}, as ModeSets."""
+        sets = collections.OrderedDict()
+        if 'mode_sets' not in data:
+            return sets
+        for key, value in self._mapping(data, 'mode_sets').items():
+            self._key('mode_sets', key)
+            where = '%s: mode_sets.%s' % (self.where, key)
+            if not isinstance(value, dict) or set(value) - {'doc', 'modes'} or 'modes' not in value:
+                raise RegistryError('%s: a mode set is {doc, modes: [mode names]}' % where)
+            modes = value['modes']
+            if not isinstance(modes, list) or not modes:
+                raise RegistryError('%s: modes is not a non-empty list' % where)
+            for m in modes:
+                if m not in self.mode.numbers:
+                    raise RegistryError('%s: %r is no mode of modes:' % (where, m))
+            if len(set(modes)) != len(modes):
+                raise RegistryError('%s: a mode repeats' % where)
+            sets[key] = ModeSet(key, tuple(sorted(modes, key=self.mode.__getitem__)),
+                                value.get('doc'))
+        return sets

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include "cli.h"
@@ -39,8 +40,28 @@ const std::vector<cli::FlagSpec> kFlags = {
     {"config", true,
      "configuration directory under the bag's adcs/metadata (default: $ADCS_CONFIG_DIR or the "
      "package's); a bag without metadata is analysed with it alone"},
+    {"series", true,
+     "also write each scored tick's error angles here as CSV (tick, then adcs_sim --out's t, "
+     "mode, error_deg, est_error_deg; nan where the bag lacks the tick's command or estimate, or "
+     "without a target or a valid estimate), for the bag analysis's figures"},
+    {"report-reference", false,
+     "write the report's reference numbers (the summary's \"report\" column) instead, as one "
+     "JSON object; no BAG"},
     {"help", false, "print this help"},
 };
+
+// The registry's mode_sets.pointing (names.h), which the Python analysis reads, is the core's
+// isPointingMode (the core may not include the bridge's names.h, so it is checked here).
+constexpr bool pointingModesAgree() {
+  for (int m = 0; m < names::mode::kCount; ++m) {
+    if (names::mode::isIn(names::mode::kPointing, m) != isPointingMode(static_cast<Mode>(m))) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(pointingModesAgree(),
+              "names.yaml mode_sets.pointing is not adcs::isPointingMode's set of modes");
 
 std::string bagTopic(const char* name) { return std::string("/") + name; }
 
@@ -105,6 +126,11 @@ class BagScorer {
     return pending_[k];
   }
   void finish() { scoreBefore(newest_ + 1); }
+  /// Each scored tick's error angles go to `series` too (CSV, header written here).
+  void writeSeries(std::FILE* series) {
+    series_ = series;
+    std::fputs("tick,t,mode,error_deg,est_error_deg\n", series_);
+  }
   MissionSummary summary() const { return stats_.summary(); }
   long late() const { return late_; }
   long scored() const { return records_; }
@@ -138,6 +164,10 @@ class BagScorer {
     if (in.faults) r.fault_events = in.faults->declared;
     stats_.add(r);
     ++records_;
+    if (series_ != nullptr) {
+      std::fprintf(series_, "%ld,%.3f,%s,%.6e,%.6e\n", k, r.t_s, modeName(r.command.mode),
+                   r.true_error_angle_rad * kRadToDeg, r.estimation_error_rad * kRadToDeg);
+    }
   }
 
   MissionStatistics stats_;
@@ -150,6 +180,7 @@ class BagScorer {
   StarTrackerMeasurement star_;
   ActuatorCommand actuators_;
   std::optional<Mode> mode_;
+  std::FILE* series_ = nullptr;  ///< --series, not owned
 };
 
 // Converts one message into its tick's inputs; false when the instance is none of them.
@@ -195,7 +226,22 @@ void read(rosbag::Bag& bag, const TickClock& clock, BagScorer& scorer, long& ref
   scorer.finish();
 }
 
+// Writes `text` to the file --out names, or to stdout without --out.
+void writeOut(const cli::Args& args, const std::string& text) {
+  const std::string out = args.text("out", "");
+  if (out.empty()) {
+    std::fputs(text.c_str(), stdout);
+  } else if (!(std::ofstream(out) << text)) {
+    throw cli::UsageError("--out: cannot write '" + out + "'");
+  }
+}
+
 int run(const cli::Args& args) {
+  if (args.has("report-reference")) {
+    if (!args.positionals().empty()) throw cli::UsageError("--report-reference takes no BAG");
+    writeOut(args, report::writeJson(report::reportReferenceJson()) + "\n");
+    return 0;
+  }
   if (args.positionals().size() != 1) throw cli::UsageError("expected one BAG");
   const std::string path = args.positionals().front();
   rosbag::Bag bag;
@@ -208,21 +254,25 @@ int run(const cli::Args& args) {
   const TickClock clock(MissionClock::fromIso8601(plant.mission.epoch_utc).epochUnixSeconds(),
                         plant.mission.control_period_s);
   BagScorer scorer(plant);
+  const std::string series_path = args.text("series", "");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> series(nullptr, &std::fclose);
+  if (!series_path.empty()) {
+    series.reset(std::fopen(series_path.c_str(), "w"));
+    if (series == nullptr) throw cli::UsageError("--series: cannot write '" + series_path + "'");
+    scorer.writeSeries(series.get());
+  }
   long refused = 0;
   read(bag, clock, scorer, refused);
+  if (series != nullptr && std::fclose(series.release()) != 0) {
+    throw std::runtime_error("--series: cannot write '" + series_path + "'");
+  }
   if (refused > 0 || scorer.late() > 0) {
     std::fprintf(stderr,
                  "adcs_bag_metrics: %ld message(s) refused, %ld after their tick was "
                  "scored; %ld tick(s) scored\n",
                  refused, scorer.late(), scorer.scored());
   }
-  const std::string text = report::summaryText(scorer.summary()) + "\n";
-  const std::string out = args.text("out", "");
-  if (out.empty()) {
-    std::fputs(text.c_str(), stdout);
-  } else if (!(std::ofstream(out) << text)) {
-    throw cli::UsageError("--out: cannot write '" + out + "'");
-  }
+  writeOut(args, report::summaryText(scorer.summary()) + "\n");
   return 0;
 }
 
@@ -233,7 +283,8 @@ int main(int argc, char** argv) {
     const adcs::cli::Args args(argc, argv, 1, kFlags);
     if (args.has("help")) {
       std::printf(
-          "usage: adcs_bag_metrics BAG [--out FILE] [--config DIR]\n"
+          "usage: adcs_bag_metrics BAG [--out FILE] [--config DIR] [--series CSV]\n"
+          "       adcs_bag_metrics --report-reference [--out FILE]\n"
           "The mission metrics of a recorded bag, as adcs_sim --summary-json writes "
           "them.\n%s",
           adcs::cli::describeFlags(kFlags).c_str());

@@ -148,4 +148,11 @@ std::string writeJson(const nlohmann::ordered_json& j) {
 
 std::string summaryText(const MissionSummary& s) { return writeJson(summaryJson(s)); }
 
+ordered_json reportReferenceJson() {
+  const ReportReference& ref = kReportReference;
+  return {{"detumble_time", ref.detumble_time},
+          {"rate_after_fine", ref.rate_after_fine},
+          {"propellant_per_orbit", ref.propellant_per_orbit}};
+}
+
 }  // namespace adcs::report

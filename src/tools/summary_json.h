@@ -23,4 +23,9 @@ std::string writeJson(const nlohmann::ordered_json& j);
 /// final newline).
 std::string summaryText(const MissionSummary& s);
 
+/// The report's numbers, kReportReference (the one table of them), as formatSummary prints
+/// them: {"detumble_time", "rate_after_fine", "propellant_per_orbit"}, each a string.
+/// adcs_bag_metrics --report-reference writes it for the bag analysis's summary.
+nlohmann::ordered_json reportReferenceJson();
+
 }  // namespace adcs::report

@@ -211,11 +211,6 @@ void requireTime(double t_s, double t_last_s, const char* where) {
 
 bool dampsRate(Mode mode) { return mode == Mode::DETUMBLE_COARSE; }
 
-bool isPointingMode(Mode mode) {
-  return mode == Mode::SLEW || mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING ||
-         mode == Mode::DESATURATION;
-}
-
 const char* modeName(Mode mode) {
   switch (mode) {
     case Mode::DETUMBLE_COARSE:

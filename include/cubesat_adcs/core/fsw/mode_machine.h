@@ -56,8 +56,14 @@ const char* modeName(Mode mode);
 bool dampsRate(Mode mode);
 /// True in the modes that point at an attitude target (SLEW, SUN_POINTING, EARTH_POINTING,
 /// DESATURATION): they need an attitude estimate and have an error angle; detumbling and SAFE
-/// have neither. The one definition the mode machine and the mission statistics use.
-bool isPointingMode(Mode mode);
+/// have neither. The one definition the mode machine and the mission statistics use; the
+/// registry's mode_sets.pointing, which the Python analysis reads, is the same set
+/// (adcs_bag_metrics static_asserts it against names.h names::mode::kPointing: the core may
+/// not include the bridge's header).
+constexpr bool isPointingMode(Mode mode) {
+  return mode == Mode::SLEW || mode == Mode::SUN_POINTING || mode == Mode::EARTH_POINTING ||
+         mode == Mode::DESATURATION;
+}
 /// Inverse of modeName (exact spelling); throws std::invalid_argument on unknown names.
 Mode modeFromName(const std::string& name);
 /// All modes in integer order.
