@@ -1,12 +1,18 @@
-"""The metrics and derived series of one mission bag, no plotting: the mission metrics come
-from adcs_bag_metrics (the C++ MissionStatistics, the summary adcs_sim writes), the series the
-figures draw and what only a bag has (its ticks, topics, lockstep, recording) from bagio."""
+"""The metrics and derived series of one mission bag, no plotting: the mission metrics and
+the per-tick error angles come from adcs_bag_metrics (the C++ MissionStatistics, the summary
+adcs_sim writes, and its error angles), the other series the figures draw and what only a bag
+has (its ticks, topics, lockstep, recording) from bagio."""
 
+import csv
 import json
 import os
+import shutil
 import subprocess
+import tempfile
 
 import numpy as np
+
+import adcs_names as names
 
 from . import bagio
 from . import metrics as mx
@@ -15,20 +21,21 @@ SOURCE_ROOT = os.path.normpath(
     os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..'))
 BAG_METRICS_RELATIVE = os.path.join('lib', 'cubesat_adcs', 'adcs_bag_metrics')
 
-# What each topic is needed for, to name the consequences of a missing topic.
-NEEDED_FOR = {
-    '/sim/state': 'figs 4-6, 8-11 (omega, A_ij, error angle, propellant, wheel momenta), '
-                  'estimation error, eclipse shading, any mission metric',
-    '/sim/disturbances': 'figs 2/3 (disturbance angular accelerations)',
-    '/sensors/star_tracker': 'star-tracker availability',
-    '/fsw/attitude': 'estimation error figure and metric, gyro-propagation intervals',
-    '/fsw/torque_command': 'actuator configuration, true error angle (figs 8/10), per-tick modes',
-    '/sim/applied_command': 'fig 7 (jet commands u_i)',
-    '/fsw/mode': 'mode transitions list',
-    '/diagnostics': 'lockstep statistics (late commands, real-time factor)',
-    '/sim/mission_status': 'how the run ended (complete or aborted)',
-    '/adcs/recorder_status': 'how the recording ended (what the recorder wrote and refused)',
-}
+# What each topic (bagio.TOPICS' logical names) is needed for, to name the consequences of a
+# missing topic.
+NEEDED_FOR = {bagio.TOPICS[k]: v for k, v in (
+    ('state', 'figs 4-6, 8-11 (omega, A_ij, error angle, propellant, wheel momenta), '
+              'estimation error, eclipse shading, any mission metric'),
+    ('disturbances', 'figs 2/3 (disturbance angular accelerations)'),
+    ('star_tracker', 'star-tracker availability'),
+    ('attitude', 'estimation error figure and metric, gyro-propagation intervals'),
+    ('torque', 'actuator configuration, true error angle (figs 8/10), per-tick modes'),
+    ('actuators', 'fig 7 (jet commands u_i)'),
+    ('mode', 'mode transitions list'),
+    ('diagnostics', 'lockstep statistics (late commands, real-time factor)'),
+    ('mission_status', 'how the run ended (complete or aborted)'),
+    ('recorder', 'how the recording ended (what the recorder wrote and refused)'),
+)}
 
 
 class BagAnalysis(object):
@@ -37,7 +44,8 @@ class BagAnalysis(object):
     Attributes: path, stem, data (bagio.BagData), cfg (config.AnalysisConfig), config_name
     ("wheels_and_jets", "jets" or "unknown"), prefix (file-name prefix), notes (list of
     human-readable remarks), series (name -> dict of arrays for the figures), metrics (dict,
-    JSON-serialisable), t_first_slew, t_end.
+    JSON-serialisable), t_first_slew, t_end, tick_series (the per-tick error angles of
+    adcs_bag_metrics, read_series, or None).
     """
 
     def __init__(self, data, cfg):
@@ -52,6 +60,7 @@ class BagAnalysis(object):
         self.prefix = self.stem + '_'
         self.t_first_slew = None
         self.t_end = None
+        self.tick_series = None
 
     def table(self, name):
         """The bagio.Table of a logical topic name, or None."""
@@ -89,24 +98,62 @@ def find_bag_metrics():
 
 
 def mission_metrics(path, config_dir):
-    """(summary, None) with the bag's mission metrics as adcs_sim --summary-json has them
-    (computed by adcs_bag_metrics, MissionStatistics), or (None, why not)."""
+    """(summary, None, tick series) with the bag's mission metrics as adcs_sim --summary-json
+    has them and each scored tick's error angles (read_series), both computed by
+    adcs_bag_metrics (MissionStatistics, the C++ error angles), or (None, why not, None)."""
     tool = find_bag_metrics()
     if tool is None:
-        return None, 'adcs_bag_metrics not found (build it with `make build`)'
-    proc = subprocess.run([tool, path, '--config', config_dir], stdout=subprocess.PIPE,
+        return None, 'adcs_bag_metrics not found (build it with `make build`)', None
+    tmp = tempfile.mkdtemp(prefix='adcs_analysis_')
+    try:
+        series_path = os.path.join(tmp, 'series.csv')
+        proc = subprocess.run([tool, path, '--config', config_dir, '--series', series_path],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        err = proc.stderr.decode('utf-8', 'replace').strip()
+        if proc.returncode != 0:
+            return None, 'adcs_bag_metrics failed: %s' % (
+                err.splitlines() or ['(no message)'])[-1], None
+        return json.loads(proc.stdout.decode()), err or None, read_series(series_path)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def read_series(path):
+    """adcs_bag_metrics --series CSV -> dict of arrays: k (tick), t [s], mode (number, -1 for a
+    name the registry lacks), error_deg and est_error_deg (nan where not defined)."""
+    with open(path, newline='') as f:
+        rows = list(csv.reader(f))
+    columns = dict(zip(rows[0], zip(*rows[1:]))) if len(rows) > 1 else {h: () for h in rows[0]}
+    return {'k': np.array(columns['tick'], dtype=np.int64),
+            't': np.array(columns['t'], dtype=float),
+            'mode': np.array([names.mode.numbers.get(m, -1) for m in columns['mode']],
+                             dtype=int),
+            'error_deg': np.array(columns['error_deg'], dtype=float),
+            'est_error_deg': np.array(columns['est_error_deg'], dtype=float)}
+
+
+def report_reference():
+    """(reference, None) with the report's reference numbers, the C++ kReportReference as
+    `adcs_bag_metrics --report-reference` writes it ({"detumble_time", "rate_after_fine",
+    "propellant_per_orbit"}, strings with their units), or ({}, why not)."""
+    tool = find_bag_metrics()
+    if tool is None:
+        return {}, 'adcs_bag_metrics not found (build it with `make build`)'
+    proc = subprocess.run([tool, '--report-reference'], stdout=subprocess.PIPE,
                           stderr=subprocess.PIPE)
-    err = proc.stderr.decode('utf-8', 'replace').strip()
     if proc.returncode != 0:
-        return None, 'adcs_bag_metrics failed: %s' % (err.splitlines() or ['(no message)'])[-1]
-    return json.loads(proc.stdout.decode()), err or None
+        err = proc.stderr.decode('utf-8', 'replace').strip().splitlines() or ['(no message)']
+        return {}, 'adcs_bag_metrics --report-reference failed: %s' % err[-1]
+    return json.loads(proc.stdout.decode()), None
 
 
-def analyze(data, cfg, summary=None, summary_note=None):
+def analyze(data, cfg, summary=None, summary_note=None, tick_series=None):
     """BagAnalysis of a bagio.BagData with the project config cfg. summary: the bag's mission
     metrics (mission_metrics), which metrics takes as they are; summary_note: why there are
-    none, or what adcs_bag_metrics said about the bag."""
+    none, or what adcs_bag_metrics said about the bag; tick_series: its per-tick error angles
+    (mission_metrics, read_series), which the error and estimation figures draw."""
     a = BagAnalysis(data, cfg)
+    a.tick_series = tick_series
     m = a.metrics
     _topic_notes(a)
     if summary_note:
@@ -158,7 +205,7 @@ def _configuration(a):
         m['software_version'] = a.data.metadata['software_version']
     elif torque is not None:
         a.config_name = mx.actuator_config(torque.mode, torque.actuators)
-        if not np.any(np.isin(torque.mode, mx.POINTING_MODES)):
+        if not np.any(np.isin(torque.mode, names.POINTING_MODES)):
             a.notes.append('no torque command in a pointing mode: configuration taken as "jets"')
     a.prefix = a.config_name + '_' if a.config_name != 'unknown' else a.prefix
     m['actuator_config'] = a.config_name
@@ -174,12 +221,12 @@ def _time_line(a):
     k_ref = state.k if state is not None else (torque.k if torque is not None else None)
     if k_ref is not None:
         modes_ref = a.modes_at(k_ref)
-        i = mx.first_index(modes_ref == mx.MODE_SLEW)
+        i = mx.first_index(modes_ref == names.mode.SLEW)
         if i is None:
-            i = mx.first_index(np.isin(modes_ref, mx.POINTING_MODES))
+            i = mx.first_index(np.isin(modes_ref, names.POINTING_MODES))
         a.t_first_slew = None if i is None else float(k_ref[i] * dt)
     elif data.transitions:
-        slews = [tr.t for tr in data.transitions if tr.mode in mx.POINTING_MODES]
+        slews = [tr.t for tr in data.transitions if tr.mode in names.POINTING_MODES]
         a.t_first_slew = slews[0] if slews else None
     a.metrics['first_slew_t_s'] = a.t_first_slew
     a.metrics['mode_transitions'] = [
@@ -207,31 +254,34 @@ def _state_series(a):
 
 
 def _error_series(a):
-    """True error angle for the figures: A_BN_truth A_TN^T where a target is set."""
-    state, torque = a.table('state'), a.table('torque')
-    if state is None or torque is None:
+    """True error angle for the figures where a target is set: adcs_bag_metrics' (the C++
+    error angle of A_BN_truth A_TN^T), with the command's mode and the flight software's own
+    estimate of it (TorqueCommand.error_angle)."""
+    s, torque = a.tick_series, a.table('torque')
+    if s is None or torque is None:
         return
-    _, i_s, i_c = mx.join(state.k, torque.k)
-    has_target = torque.target[i_c] != 0
-    i_s, i_c = i_s[has_target], i_c[has_target]
-    a.series['error'] = {'t': state.t[i_s],
-                         'alpha_deg': np.degrees(mx.relative_angle(state.A_BN[i_s],
-                                                                   torque.A_TN[i_c])),
+    has_target = np.isfinite(s['error_deg'])  # the tick's command is in the bag, with a target
+    _, i_s, i_c = mx.join(s['k'][has_target], torque.k)
+    a.series['error'] = {'t': s['t'][has_target][i_s],
+                         'alpha_deg': s['error_deg'][has_target][i_s],
                          'mode': torque.mode[i_c].astype(int),
                          'alpha_est_deg': np.degrees(torque.error_angle[i_c])}
 
 
 def _estimation_series(a):
-    """Estimation error A_est A_true^T where the estimate is valid, per BODY axis as the MEKF
-    defines it (A_true = exp(-[e x]) A_est), with the filter's own 1-sigma (zero for the
-    Wahba estimator)."""
-    state, att, m = a.table('state'), a.table('attitude'), a.metrics
+    """Estimation error where the estimate is valid: adcs_bag_metrics' (the C++ error angle of
+    A_est A_true^T); and per BODY axis as the MEKF defines it (A_true = exp(-[e x]) A_est),
+    with the filter's own 1-sigma (zero for the Wahba estimator)."""
+    s, state, att, m = a.tick_series, a.table('state'), a.table('attitude'), a.metrics
     if state is None or att is None:
         return
+    if s is not None:
+        valid = np.isfinite(s['est_error_deg'])
+        a.series['estimation'] = {'t': s['t'][valid], 'err_deg': s['est_error_deg'][valid]}
+        # Every valid estimate (the summary's estimation_error_* count from the first SLEW on).
+        m['estimation_error_all_deg'] = mx.stats(s['est_error_deg'][valid])
     _, i_s, i_a = mx.join(state.k, att.k)
     valid = att.attitude_valid[i_a] != 0
-    err = np.degrees(mx.relative_angle(att.A_BN[i_a], state.A_BN[i_s]))
-    a.series['estimation'] = {'t': state.t[i_s][valid], 'err_deg': err[valid]}
     M = np.einsum('nij,nkj->nik', state.A_BN[i_s], att.A_BN[i_a])
     axis = -0.5 * np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0],
                             M[:, 1, 0] - M[:, 0, 1]], axis=1)
@@ -243,8 +293,6 @@ def _estimation_series(a):
     if np.any(sigma[valid] > 0.0):
         inside = np.abs(axis[valid]) <= 3.0 * sigma[valid]
         m['estimation_inside_3sigma_fraction'] = float(np.mean(inside))
-    # Every valid estimate (the summary's estimation_error_* count from the first SLEW on).
-    m['estimation_error_all_deg'] = mx.stats(err[valid])
 
 
 def _sensor_and_lockstep_series(a):

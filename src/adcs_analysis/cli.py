@@ -98,8 +98,8 @@ EXIT_OK, EXIT_FAILED, EXIT_INCOMPLETE = 0, 1, 4
 
 
 def _read_bags(paths, cfg, config_dir, log):
-    """[(BagData with its cfg, its mission metrics, a note)] of every bag, or None when one is
-    unreadable (said in the log)."""
+    """[(BagData with its cfg, its mission metrics, a note, its per-tick error angles)] of
+    every bag (analysis.mission_metrics), or None when one is unreadable (said in the log)."""
     read, errors = [], []
     for path in paths:
         size = os.path.getsize(path) / 1e6 if os.path.exists(path) else 0.0
@@ -179,7 +179,8 @@ def main(argv=None, log=None):
         log('error: cannot create the output directory %s: %s' % (out, e))
         return 1
     started = time.time()
-    runs = [analysis.analyze(d, d.cfg, summary, note) for d, summary, note in read]
+    runs = [analysis.analyze(d, d.cfg, summary, note, series)
+            for d, summary, note, series in read]
     _unique_prefixes(runs)
     comparison, comparison_skipped, failed = _draw_figures(runs, out, args.jobs, log)
     metrics_path = report.write_metrics_json(runs, os.path.join(out, 'metrics.json'),

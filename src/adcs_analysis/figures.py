@@ -14,17 +14,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+import adcs_names as names  # noqa: E402
+
 from . import analysis  # noqa: E402
+from . import bagio  # noqa: E402
 from . import metrics as mx  # noqa: E402
 
 DPI = 110
 COMPONENT_COLORS = ['tab:blue', 'tab:orange', 'tab:green', 'tab:red']
 MODE_COLORS = {
-    mx.MODE_SLEW: '#ffd8a8',
-    mx.MODE_SUN_POINTING: '#fff3bf',
-    mx.MODE_EARTH_POINTING: '#d0ebff',
-    mx.MODE_DESATURATION: '#9775fa',
-    mx.MODE_SAFE: '#ffc9c9',
+    names.mode.SLEW: '#ffd8a8',
+    names.mode.SUN_POINTING: '#fff3bf',
+    names.mode.EARTH_POINTING: '#d0ebff',
+    names.mode.DESATURATION: '#9775fa',
+    names.mode.SAFE: '#ffc9c9',
 }
 DISTURBANCES = [('gravity_gradient', 'gravity gradient'), ('drag', 'aerodynamic drag'),
                 ('magnetic', 'magnetic'), ('srp', 'solar radiation pressure')]
@@ -40,11 +43,12 @@ class Skip(Exception):
 
 
 def _need(a, series=(), tables=()):
-    topics = {'state': '/sim/state', 'error': '/sim/state and /fsw/torque_command',
-              'disturbances': '/sim/disturbances',
-              'estimation': '/sim/state and /fsw/attitude',
-              'actuators': '/sim/applied_command',
-              'lockstep': '/diagnostics (truth lockstep status)'}
+    tp = bagio.TOPICS
+    topics = {'state': tp['state'], 'error': '%s and %s' % (tp['state'], tp['torque']),
+              'disturbances': tp['disturbances'],
+              'estimation': '%s and %s' % (tp['state'], tp['attitude']),
+              'actuators': tp['actuators'],
+              'lockstep': '%s (truth lockstep status)' % tp['diagnostics']}
     for s in series:
         if s not in a.series:
             raise Skip('needs %s' % topics.get(s, s))
@@ -126,7 +130,7 @@ def _detumble_window(a):
     return 0.0, end
 
 
-def _mode_transition_lines(ax, a, modes=(mx.MODE_DETUMBLE_FINE,)):
+def _mode_transition_lines(ax, a, modes=(names.mode.DETUMBLE_FINE,)):
     for tr in a.data.transitions:
         if tr.mode in modes:
             ax.axvline(tr.t, color='k', ls=':', lw=1)
@@ -275,7 +279,7 @@ def error_angle(a, path):
                  '(%s)' % _label(a))
     ax.legend(loc='upper right', fontsize=8, ncol=5, framealpha=0.9)
     ax = axes[0 + 1, 0]
-    steady = e['mode'] != mx.MODE_SLEW
+    steady = e['mode'] != names.mode.SLEW
     if np.any(steady):
         _shade_modes(ax, e['t'][steady], e['mode'][steady], dt)
         ax.plot(*_gapped(e['t'][steady], e['alpha_deg'][steady], dt), color='k', lw=0.7)
@@ -426,9 +430,9 @@ def mode_timeline(a, path):
     _shade(ax, ecl, '0.8', 'eclipse (lit fraction < 0.5)', alpha=0.7)
     known = modes >= 0
     ax.step(t[known], modes[known], where='post', color='tab:blue', lw=1.5, label='mode')
-    ax.set_yticks(range(len(mx.MODE_NAMES)))
-    ax.set_yticklabels(mx.MODE_NAMES, fontsize=8)
-    ax.set_ylim(-0.5, len(mx.MODE_NAMES) - 0.5)
+    ax.set_yticks(range(len(names.MODES)))
+    ax.set_yticklabels(names.MODES, fontsize=8)
+    ax.set_ylim(-0.5, len(names.MODES) - 0.5)
     ax.set_xlim(0, a.t_end)
     ax.set_xlabel('time t [s]')
     ax.set_title('Flight-software mode timeline (%s)%s' % (

@@ -6,29 +6,30 @@ returned in radians unless the name ends in _deg.
 
 import numpy as np
 
-# ModeStatus.MODE_* (msg/ModeStatus.msg).
-MODE_NAMES = ['DETUMBLE_COARSE', 'DETUMBLE_FINE', 'SLEW', 'SUN_POINTING', 'EARTH_POINTING',
-              'DESATURATION', 'SAFE']
-MODE_DETUMBLE_COARSE, MODE_DETUMBLE_FINE, MODE_SLEW, MODE_SUN_POINTING, \
-    MODE_EARTH_POINTING, MODE_DESATURATION, MODE_SAFE = range(7)
-# Modes in which the spacecraft points at a target (TorqueCommand.target != 0).
-POINTING_MODES = (MODE_SLEW, MODE_SUN_POINTING, MODE_EARTH_POINTING, MODE_DESATURATION)
-DETUMBLE_MODES = (MODE_DETUMBLE_COARSE, MODE_DETUMBLE_FINE)
-ACTUATORS_WHEELS_AND_JETS = 1  # TorqueCommand.ACTUATORS_WHEELS_AND_JETS
-SOURCE_GYRO_PROPAGATION = 2  # AttitudeEstimate.SOURCE_GYRO_PROPAGATION
+import adcs_names as names
+from cubesat_adcs.msg import AttitudeEstimate, TorqueCommand
+
+# The modes are the registry's (names.yaml modes and mode_sets, which msg/ModeStatus.msg and the
+# C++ adcs::Mode / isPointingMode agree with): names.mode.SLEW, names.MODES, names.POINTING_MODES
+# (with an attitude target, TorqueCommand.target != 0). The message constants are the
+# generated messages'.
+ACTUATORS_WHEELS_AND_JETS = TorqueCommand.ACTUATORS_WHEELS_AND_JETS
+SOURCE_GYRO_PROPAGATION = AttitudeEstimate.SOURCE_GYRO_PROPAGATION
 
 
 def mode_name(mode):
     """Name of a ModeStatus.MODE_* number ("UNKNOWN" for anything else)."""
     m = int(mode)
-    return MODE_NAMES[m] if 0 <= m < len(MODE_NAMES) else 'UNKNOWN'
+    return names.MODES[m] if 0 <= m < len(names.MODES) else 'UNKNOWN'
 
 
 def rotation_angle(R):
     """Rotation angle [rad] of DCMs R (..., 3, 3), in [0, pi].
 
     atan2(|axial vector of R - R^T| / 2, (tr R - 1) / 2): accurate for small angles too,
-    unlike acos((tr R - 1) / 2).
+    unlike acos((tr R - 1) / 2). The Python side's one implementation, for scripts/viz_markers
+    (the analysis takes its error angles from adcs_bag_metrics); test_metrics compares it with
+    adcs_sim's est_error_deg, the C++ error angle.
     """
     R = np.asarray(R, dtype=float)
     c = 0.5 * (np.trace(R, axis1=-2, axis2=-1) - 1.0)
@@ -39,8 +40,9 @@ def rotation_angle(R):
 
 
 def relative_angle(A, B):
-    """Rotation angle [rad] of A B^T for DCM stacks A, B (n, 3, 3): the angle between them."""
-    return rotation_angle(np.einsum('nij,nkj->nik', np.asarray(A), np.asarray(B)))
+    """Rotation angle [rad] of A B^T for DCMs A, B (..., 3, 3): the angle between them."""
+    return rotation_angle(np.einsum('...ij,...kj->...ik', np.asarray(A, dtype=float),
+                                    np.asarray(B, dtype=float)))
 
 
 def omega_dot_norm(torque_B, inertia):
@@ -126,7 +128,7 @@ def intervals(t, flag, dt_s, max_gap_s=None):
 def actuator_config(modes, actuators):
     """"wheels_and_jets" if any command in a pointing mode uses the wheels, else "jets"."""
     modes = np.asarray(modes)
-    pointing = np.isin(modes, POINTING_MODES)
+    pointing = np.isin(modes, names.POINTING_MODES)
     if np.any(np.asarray(actuators)[pointing] == ACTUATORS_WHEELS_AND_JETS):
         return 'wheels_and_jets'
     return 'jets'

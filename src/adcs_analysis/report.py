@@ -1,22 +1,20 @@
 """metrics.json and summary.md from analysed bags."""
 
+import functools
 import json
 import math
 import os
 
 import numpy as np
 
-from . import analysis
-from . import metrics as mx
+import adcs_names as names
 
-# The reference report's numbers (docs/model.md "Results the report gives").
-REPORT_REFERENCE = {
-    'detumble_time_s': '< 2500',
-    'rate_after_fine_deg_s': '~0.03',
-    'propellant_per_orbit_g': {'jets': 12.9, 'wheels_and_jets': 0.035},
-    'peak_wheel_momentum_nms': 'well below 0.020',
-    'error_angle': 'wheels + jets smaller than jets only',
-}
+from . import analysis
+from . import bagio
+
+# The report column: the report's numbers are the C++ table kReportReference
+# (analysis.report_reference), the wheel momentum's reference the configured limit.
+POINTING_ERROR_REFERENCE = 'smaller with wheels'  # the report compares, it gives no number
 PRETTY = {'wheels_and_jets': 'wheels + jets', 'jets': 'jets only', 'unknown': 'unknown'}
 
 
@@ -35,13 +33,32 @@ def clean(obj):
     return obj
 
 
+@functools.lru_cache(maxsize=1)
+def _report_reference():
+    """analysis.report_reference(), asked once."""
+    return analysis.report_reference()
+
+
+def report_reference(runs):
+    """The report column's numbers: the C++ table (analysis.report_reference; "n/a" entries
+    and a "missing" reason without adcs_bag_metrics) and the wheel momentum limit of the first
+    run's configuration ("wheel_momentum_limit_nms")."""
+    table, why = _report_reference()
+    ref = dict((k, table.get(k, 'n/a'))
+               for k in ('detumble_time', 'rate_after_fine', 'propellant_per_orbit'))
+    ref['wheel_momentum_limit_nms'] = runs[0].cfg.wheel_max_momentum_nms
+    if why:
+        ref['missing'] = why
+    return ref
+
+
 def write_metrics_json(runs, path, comparison_figures=()):
     """metrics.json: {"bags": [metrics of each bag, with its figures], "comparison_figures",
-    "report_reference"}."""
+    "report_reference" (report_reference)}."""
     doc = {'bags': [dict(a.metrics, figures=a.figures, figures_not_drawn=a.figures_skipped)
                     for a in runs],
            'comparison_figures': list(comparison_figures),
-           'report_reference': REPORT_REFERENCE}
+           'report_reference': report_reference(runs)}
     with open(path, 'w') as f:
         json.dump(clean(doc), f, indent=2, sort_keys=False)
         f.write('\n')
@@ -90,24 +107,22 @@ def _rows(runs):
 def _mission_rows(row, runs):
     """The mission's rows (the summary's keys, adcs_bag_metrics) through row(label, fn, ref)."""
     # The pointed modes the runs visited, in mode order (the summary's <MODE>_error_* keys).
-    modes = [name for name in mx.MODE_NAMES
+    ref = report_reference(runs)
+    modes = [name for name in names.MODES
              if any(a.metrics.get(name + '_error_mean_deg') is not None for a in runs)]
     row('detumble: first t with true abs(omega) < 1 deg/s [s]',
-        lambda m: _num(m.get('detumble_time_s'), '%.1f'), REPORT_REFERENCE['detumble_time_s'])
+        lambda m: _num(m.get('detumble_time_s'), '%.1f'), ref['detumble_time'])
     row('rate after the fine phase (first SLEW tick) [deg/s]',
-        lambda m: _num(m.get('rate_after_fine_deg_s'), '%.4f'),
-        REPORT_REFERENCE['rate_after_fine_deg_s'])
+        lambda m: _num(m.get('rate_after_fine_deg_s'), '%.4f'), ref['rate_after_fine'])
     row('first SLEW tick [s]', lambda m: _num(m.get('first_slew_t_s'), '%.1f'))
     for name in modes:
         row('error angle %s mean / p95 / max [deg]' % name,
             lambda m, n=name: _stats(analysis.summary_stats(m, n + '_error')))
     row('error angle after the slew (Sun, Earth, desat.) mean / p95 / max [deg]',
         lambda m: _stats(analysis.summary_stats(m, 'pointing_error')),
-        'smaller with wheels')
+        POINTING_ERROR_REFERENCE)
     row('propellant per orbit in pointing [g]',
-        lambda m: _num(m.get('propellant_per_orbit_g'), '%.4g'),
-        '%(jets)s (jets only), %(wheels_and_jets)s (wheels + jets)'
-        % REPORT_REFERENCE['propellant_per_orbit_g'])
+        lambda m: _num(m.get('propellant_per_orbit_g'), '%.4g'), ref['propellant_per_orbit'])
     row('propellant in detumbling (until the first SLEW tick) [g]',
         lambda m: _num(m.get('propellant_detumble_g'), '%.4g'))
     row('total propellant (after the last tick) [g]',
@@ -117,7 +132,7 @@ def _mission_rows(row, runs):
             _num(m.get('peak_wheel_momentum_nms'), '%.5f'),
             ', '.join('%.4f' % h for h in m['peak_wheel_momentum_per_wheel_nms']))
         if m.get('peak_wheel_momentum_per_wheel_nms') else 'n/a'),
-        REPORT_REFERENCE['peak_wheel_momentum_nms'])
+        'limit %s' % _num(ref['wheel_momentum_limit_nms'], '%.3f'))
     row('star-tracker availability from the first SLEW on',
         lambda m: _num(None if m.get('star_tracker_availability') is None
                        else 100 * m['star_tracker_availability'], '%.2f %%'))
@@ -157,9 +172,10 @@ def write_summary(runs, path, comparison_figures=(), comparison_skipped=None):
         lines += ['', '## %s: `%s`' % (PRETTY.get(a.config_name, a.config_name), a.path), '']
         notes = list(a.notes)
         if a.table('lockstep') is None:
-            notes.append('no lockstep statistics: the bag has no /diagnostics topic'
-                         if '/diagnostics' in a.data.missing else
-                         'no lockstep statistics: no lockstep status in /diagnostics')
+            diagnostics = bagio.TOPICS['diagnostics']
+            notes.append('no lockstep statistics: ' + (
+                'the bag has no %s topic' if diagnostics in a.data.missing else
+                'no lockstep status in %s') % diagnostics)
         for name, why in a.figures_skipped.items():
             notes.append('figure %s not drawn: %s' % (name, why))
         gaps = (a.metrics.get('ticks') or {}).get('gaps', [])

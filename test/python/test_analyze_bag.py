@@ -29,9 +29,12 @@ import genpy  # noqa: E402
 import genpy.dynamic  # noqa: E402
 import rosbag  # noqa: E402
 
+import adcs_names as names  # noqa: E402
+from adcs_analysis import analysis  # noqa: E402
 from adcs_analysis import bagfile  # noqa: E402
 from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import cli  # noqa: E402
+from adcs_analysis import config  # noqa: E402
 
 EPOCH = 1727009040  # docs/model.md "Epoch, time, Earth rotation, Sun": UNIX time of t0
 DT = 0.1  # config/mission.yaml control_period_s
@@ -102,8 +105,6 @@ class Mission(object):
         return self.RATE1 * min(t, 50.0) + self.RATE2 * max(t - 50.0, 0.0)
 
 
-MODE_NAMES = ['DETUMBLE_COARSE', 'DETUMBLE_FINE', 'SLEW', 'SUN_POINTING', 'EARTH_POINTING',
-              'DESATURATION']  # msg/ModeStatus.msg
 
 
 def stamp(k):
@@ -170,7 +171,7 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
         for k_mode, (t0, mode) in enumerate(Mission.MODES):
             k = int(round(t0 / DT))
             m = c['cubesat_adcs/ModeStatus'](
-                mode=mode, mode_name=MODE_NAMES[mode], reason='synthetic',
+                mode=mode, mode_name=names.MODES[mode], reason='synthetic',
                 previous_mode=Mission.MODES[k_mode - 1][1] if k_mode else mode)
             m.header.stamp = stamp(k)
             bag.write('/fsw/mode', m, stamp(max(k, 5)))
@@ -352,6 +353,23 @@ class AnalyzeBagTest(unittest.TestCase):
             self.assertAlmostEqual(b['propellant_per_orbit_g'], 0.05 / 50.1 * ORBIT_PERIOD_S,
                                    places=6)
 
+    def test_error_angles_per_tick_are_adcs_bag_metrics(self):
+        # The figures' error angles come from adcs_bag_metrics --series (the C++ error angles):
+        # the mission's alpha in each pointed mode where the tick's command is in the bag, the
+        # estimate's 0.01 deg where it is valid (from 10 s); nan elsewhere.
+        summary, note, s = analysis.mission_metrics(self.wheels, config.DEFAULT_CONFIG_DIR)
+        self.assertIsNotNone(summary, note)
+        ticks = Mission().ticks()
+        np.testing.assert_array_equal(s['k'], ticks)
+        np.testing.assert_allclose(s['t'], np.array(ticks) * DT, atol=1e-9)
+        m = Mission()
+        modes = [m.mode(k * DT) for k in ticks]
+        np.testing.assert_array_equal(s['mode'], modes)
+        alpha = np.array([m.ALPHA_DEG.get(mode, np.nan) for mode in modes])
+        np.testing.assert_allclose(s['error_deg'], alpha, rtol=1e-6)
+        est = np.where(np.array(ticks) >= 100, m.EST_ERR_DEG, np.nan)
+        np.testing.assert_allclose(s['est_error_deg'], est, rtol=1e-6)
+
     def test_wheels_availability_estimation_lockstep(self):
         w = self.by_config['wheels_and_jets']
         np.testing.assert_allclose(w['peak_wheel_momentum_per_wheel_nms'],
@@ -379,16 +397,26 @@ class AnalyzeBagTest(unittest.TestCase):
         self.assertEqual([line for line in log if 'read in' not in line and 'figures:' not in
                           line], [line.replace(self.out, out) for line in self.log
                                   if 'read in' not in line and 'figures:' not in line])
-        names = sorted(n for n in os.listdir(self.out) if n.endswith('.png'))
-        self.assertEqual(names, sorted(n for n in os.listdir(out) if n.endswith('.png')))
-        for name in names:
+        pngs = sorted(n for n in os.listdir(self.out) if n.endswith('.png'))
+        self.assertEqual(pngs, sorted(n for n in os.listdir(out) if n.endswith('.png')))
+        for name in pngs:
             with open(os.path.join(self.out, name), 'rb') as f1, \
                     open(os.path.join(out, name), 'rb') as f2:
                 self.assertEqual(f1.read(), f2.read(), name)
 
     def test_summary_side_by_side(self):
         self.assertIn('| quantity | wheels + jets | jets only | report |', self.summary)
-        self.assertIn('12.9 (jets only), 0.035 (wheels + jets)', self.summary)
+        # The report column is the C++ kReportReference (adcs_bag_metrics --report-reference)
+        # and the configured wheel limit, in summary.md and metrics.json.
+        ref, why = analysis.report_reference()
+        self.assertIsNone(why)
+        self.assertEqual(sorted(ref), ['detumble_time', 'propellant_per_orbit', 'rate_after_fine'])
+        self.assertIn('12.9 g jets only', ref['propellant_per_orbit'])
+        for key in ('detumble_time', 'rate_after_fine', 'propellant_per_orbit'):
+            self.assertIn(' | %s |' % ref[key], self.summary)
+        self.assertIn(' | limit 0.020 |', self.summary)
+        self.assertEqual(self.metrics['report_reference'],
+                         dict(ref, wheel_momentum_limit_nms=0.02))
         self.assertIn('0.5500', self.summary)  # total propellant [g], 4 decimals
 
     def test_one_bag_with_only_state_and_modes(self):

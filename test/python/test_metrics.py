@@ -4,13 +4,19 @@ Run: /usr/bin/python3 -m unittest discover -s test/python   or   nosetests3 test
 Every expected value is a closed form or a hand computation, stated next to it.
 """
 
+import csv
 import math
 import os
+import shutil
+import subprocess
 import sys
+import tempfile
 import unittest
 
 import numpy as np
 
+import adcs_names as names  # noqa: E402
+from adcs_analysis import analysis  # noqa: E402
 
 from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import config  # noqa: E402
@@ -51,6 +57,50 @@ class RotationAngleTest(unittest.TestCase):
         # (quaternion product: cos(theta/2) = cos^2(pi/4) = 1/2).
         R = rot_x(math.pi / 2) @ rot_z(math.pi / 2)
         self.assertAlmostEqual(float(mx.rotation_angle(R)), 2 * math.pi / 3, delta=1e-12)
+
+
+class RotationAngleAgainstCppTest(unittest.TestCase):
+    def test_estimation_error_is_adcs_sims(self):
+        # adcs_sim --out writes each tick's true A_BN (a11..a33), the estimate's (est_a11..)
+        # and est_error_deg, the C++ rotationAngle of A_est A_true^T (printed with 7 digits):
+        # relative_angle must give the same angles. 100 s of detumbling, a row a second.
+        tool = analysis.find_bag_metrics()
+        self.assertIsNotNone(tool, 'adcs_bag_metrics is not built (make build)')
+        tmp = tempfile.mkdtemp(prefix='test_metrics_')
+        self.addCleanup(shutil.rmtree, tmp)
+        path = os.path.join(tmp, 'run.csv')
+        proc = subprocess.run([os.path.join(os.path.dirname(tool), 'adcs_sim'), '--quiet',
+                               '--duration', '100', '--out', path, '--out-every', '1'],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        self.assertEqual(proc.returncode, 0, proc.stdout.decode('utf-8', 'replace'))
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f) if r['est_valid'] == '1']
+        self.assertGreaterEqual(len(rows), 100)
+        cells = ['a%d%d' % (i, j) for i in (1, 2, 3) for j in (1, 2, 3)]
+        A = np.array([[float(r[c]) for c in cells] for r in rows]).reshape(-1, 3, 3)
+        E = np.array([[float(r['est_' + c]) for c in cells] for r in rows]).reshape(-1, 3, 3)
+        cpp_deg = np.array([float(r['est_error_deg']) for r in rows])
+        self.assertGreater(np.min(cpp_deg), 1e-5)  # angles the comparison can resolve
+        # 7 printed digits of est_error_deg; the DCMs' 12 decimals move a 1e-4 rad angle by
+        # < 1e-8 relative
+        np.testing.assert_allclose(np.degrees(mx.relative_angle(E, A)), cpp_deg, rtol=2e-6)
+        # one pair (scripts/viz_markers) is the stack's element
+        self.assertEqual(float(mx.relative_angle(E[0], A[0])),
+                         float(mx.relative_angle(E[:1], A[:1])[0]))
+
+
+class RegistryModesTest(unittest.TestCase):
+    def test_modes_and_constants_are_the_registrys_and_the_messages(self):
+        # names.yaml mode_sets (which C++ isPointingMode is static_asserted against) and the
+        # generated messages' constants (msg/TorqueCommand.msg, AttitudeEstimate.msg).
+        from cubesat_adcs.msg import AttitudeEstimate, ModeStatus, TorqueCommand
+        self.assertEqual(names.POINTING_MODES, (ModeStatus.MODE_SLEW, ModeStatus.MODE_SUN_POINTING,
+                                                ModeStatus.MODE_EARTH_POINTING,
+                                                ModeStatus.MODE_DESATURATION))
+        self.assertEqual(names.DETUMBLING_MODES, (ModeStatus.MODE_DETUMBLE_COARSE,
+                                                  ModeStatus.MODE_DETUMBLE_FINE))
+        self.assertEqual(mx.ACTUATORS_WHEELS_AND_JETS, TorqueCommand.ACTUATORS_WHEELS_AND_JETS)
+        self.assertEqual(mx.SOURCE_GYRO_PROPAGATION, AttitudeEstimate.SOURCE_GYRO_PROPAGATION)
 
 
 class OmegaDotTest(unittest.TestCase):
