@@ -19,7 +19,7 @@ catkin_python_setup()
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
 add_message_files(FILES
-  ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg EstimatorHealth.msg FaultDeclaration.msg FaultStatus.msg
+  ActuationRecord.msg ActuatorCommand.msg AttitudeEstimate.msg Disturbances.msg EstimatorHealth.msg FaultDeclaration.msg FaultStatus.msg
   MissionMetadata.msg
   MissionStatus.msg ModeStatus.msg RecorderStatus.msg StarTrackerMeasurement.msg TorqueCommand.msg TruthState.msg
   WheelMeasurement.msg)

@@ -1,8 +1,9 @@
-# Output of the allocator (actuators/command), held by the truth over one tick.
-Header header               # stamp of the torque command (tick t_k)
-bool[4] jet_on              # jet j+1 open during the tick
-float64[4] h_dot_rw         # commanded wheel momentum rates (wheel torques) [N m]
-geometry_msgs/Vector3 jet_torque_B        # torque of the open jets, BODY [N m]
-geometry_msgs/Vector3 delivered_torque_B  # T_p = T_jets - A h_dot - w x A h, BODY [N m]
-float64 propellant_rate     # open jets x F / (Isp g0) [kg/s]
+# The hardware command (actuators/command): what the allocator tells the jets, the wheels
+# and the latch valve to do over one tick, and nothing the hardware does not use. The truth
+# holds it over the tick. The allocator's own record of it, with the torque it expects, is
+# fsw/allocation; the truth's record of what it applied is sim/applied_command (both
+# ActuationRecord).
+Header header               # stamp of the tick t_k the command holds from; frame_id "body"
+bool[] jet_on               # jet j+1 open during the tick; one per configured jet [-]
+float64[] h_dot_rw          # commanded wheel momentum rates (wheel torques) about their spin axes; one per configured wheel [N m]
 bool latch_valve_open       # the propulsion latch valve upstream of every jet; false: closed, no jet fires (a stuck-open one included)

@@ -4,10 +4,10 @@
 Header header                  # stamp of the tick t_k
 bool jet_fault_detected        # the momentum residual above threshold + bound for persistence_s
 bool jet_fault_pending         # detected, not yet isolated
-bool[4] jet_stuck_open         # jet j+1 isolated as stuck open
-bool[4] jet_stuck_closed       # jet j+1 isolated as stuck closed
+bool[] jet_stuck_open          # jet j+1 isolated as stuck open; one per configured jet
+bool[] jet_stuck_closed        # jet j+1 isolated as stuck closed; one per configured jet
 bool jet_fault_not_isolated    # a jet fault no hypothesis isolated: the latch valve must close
-bool[4] wheel_failed           # wheel i+1 declared failed
+bool[] wheel_failed            # wheel i+1 declared failed; one per configured wheel
 float64 residual               # |momentum residual|, BODY [N m]
 float64 residual_bound         # its model-error bound [N m]
 float64 threshold              # the stuck-jet threshold (the test: residual > threshold + bound) [N m]

@@ -4,7 +4,7 @@ Header header               # stamp = epoch (1727009040 s UNIX) + sim time; fram
 uint64 tick                 # lockstep tick index k, t = k * control_period
 float64[9] A_BN             # attitude DCM, ECI -> BODY components, row-major [-]
 geometry_msgs/Vector3 omega_BN_B   # body rate w.r.t. ECI, BODY axes [rad/s]
-float64[4] h_rw             # reaction-wheel momenta along their spin axes [N m s]
+float64[] h_rw              # reaction-wheel momenta along their spin axes; one per configured wheel [N m s]
 float64 propellant_used     # propellant burnt since t0 [kg]
 geometry_msgs/Point r_N     # spacecraft position, ECI [m]
 geometry_msgs/Vector3 v_N   # spacecraft velocity, ECI [m/s]

@@ -25,8 +25,8 @@ TOPICS = {k: names.absolute(v) for k, v in (
     ('star_tracker', names.topic.STAR_TRACKER),
     ('attitude', names.topic.ATTITUDE),
     ('torque', names.topic.TORQUE_COMMAND),
-    # What the hardware did, every tick in every recording profile (the allocator's own
-    # actuators/command is at 1 Hz in the default profile).
+    # What the hardware did (the truth's ActuationRecord), every tick in every recording
+    # profile (the allocator's own record fsw/allocation is at 1 Hz in the default profile).
     ('actuators', names.topic.APPLIED_COMMAND),
     ('mode', names.topic.MODE),
     ('diagnostics', names.topic.DIAGNOSTICS),
@@ -60,6 +60,10 @@ COLUMNS = {
     'lockstep': [('t', 1), ('tick', 1), ('late_commands', 1), ('rejected_commands', 1),
                  ('real_time_factor', 1)],
 }
+# Tables whose messages carry per-unit arrays (h_rw, jet_on, h_dot_rw: one element per wheel
+# or jet, variable length): no fixed layout for numpy, so decoded message by message; each
+# array must have its column width.
+PER_UNIT_TABLES = ('state', 'actuators')
 # Fields that bags recorded before the MEKF lack: zeros.
 OPTIONAL_FIELDS = {'attitude': ('gyro_bias_B', 'attitude_covariance')}
 
@@ -171,6 +175,9 @@ def _object_row(name, msg, t):
         if isinstance(value, genpy.Message):
             row.extend(getattr(value, slot) for slot in value.__slots__)
         elif isinstance(value, (list, tuple, bytes)):
+            if len(value) != width:
+                raise ValueError('%s.%s has %d values, not %d'
+                                 % (TOPICS[name], field, len(value), width))
             row.extend(value)
         else:
             row.append(value)
@@ -337,7 +344,8 @@ def _read_indexed(path, epoch_unix_s):
         data.bag_start_s = bag.start_time() - epoch_unix_s
         data.bag_end_s = bag.end_time() - epoch_unix_s
         name_of = _select_topics(data, bag.message_count)
-        messages = bag.read(list(name_of), fixed=[t for t, n in name_of.items() if n in COLUMNS])
+        messages = bag.read(list(name_of), fixed=[t for t, n in name_of.items()
+                                                  if n in COLUMNS and n not in PER_UNIT_TABLES])
     for topic, name in name_of.items():
         m = messages[topic]
         if m.objects is None:

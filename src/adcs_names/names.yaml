@@ -26,7 +26,12 @@ topics:
   clock: /clock
   truth_state: sim/state
   disturbances: sim/disturbances
-  applied_command: sim/applied_command
+  applied_command:
+    name: sim/applied_command
+    doc: >-
+      The truth's record of what the plant applied each tick (ActuationRecord): the command
+      after the injected faults and the latch valve, with the torques of the true geometry and
+      the propellant burnt; the mission recorder waits for it.
   mission_status: sim/mission_status
   gyro: sensors/gyro
   star_tracker: sensors/star_tracker
@@ -48,10 +53,14 @@ topics:
   allocation:
     name: fsw/allocation
     doc: >-
-      The allocator's own record of what it commanded each tick, with the torque it expects
-      the actuators to deliver (T_p): the estimator and the fault detection read it, never the
-      hardware command actuators/command.
-  actuator_command: actuators/command
+      The allocator's own record of what it commanded each tick (ActuationRecord), with the
+      torque it expects the actuators to deliver (T_p) and the propellant rate: the estimator
+      and the fault detection read it, never the hardware command actuators/command.
+  actuator_command:
+    name: actuators/command
+    doc: >-
+      The hardware command of each tick (ActuatorCommand): jets, wheel momentum rates and the
+      latch valve, nothing of the flight software's state; the truth holds it over the tick.
   ready: adcs/ready
   tf: /tf
   tf_static: /tf_static

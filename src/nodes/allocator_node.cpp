@@ -1,8 +1,9 @@
 // allocator: the accommodation of the fault verdicts and the allocation of the commanded
 // torque to the jets and wheels (AllocatorStage). It joins the torque command, the estimate,
-// the wheel tachometers and the fault verdicts (fsw/faults) of each tick and publishes
-// actuators/command, which the truth holds over the tick, and the same command with the
-// torque it expects delivered on fsw/allocation, the flight software's own record of it.
+// the wheel tachometers and the fault verdicts (fsw/faults) of each tick and publishes the
+// hardware command on actuators/command (ActuatorCommand: jets, wheel rates, latch valve),
+// which the truth holds over the tick, and its own record of it on fsw/allocation
+// (ActuationRecord: the command with the torque it expects delivered and the propellant).
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fsw_node_base.h"
@@ -14,7 +15,7 @@ class AllocatorNode : public FswNodeBase {
   AllocatorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : FswNodeBase(nh, pnh, names::node::kAllocator), stage_(onboard()) {
     pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kActuatorCommand);
-    allocation_pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kAllocation);
+    allocation_pub_ = advertiseTick<cubesat_adcs::ActuationRecord>(names::topic::kAllocation);
     joinTicks<cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
               cubesat_adcs::WheelMeasurement, cubesat_adcs::FaultStatus>(
         {names::topic::kTorqueCommand, names::topic::kAttitude, names::topic::kWheels,
@@ -33,9 +34,9 @@ class AllocatorNode : public FswNodeBase {
       ROS_WARN("allocator: t=%.1f s accommodation: %s", clock().time_s(k), event.text.c_str());
       diagnostics_.force_update();
     }
-    const cubesat_adcs::ActuatorCommand m = toMsg(out.command, clock().stamp(k));
-    publishShared(allocation_pub_, cubesat_adcs::ActuatorCommand(m));
-    publishShared(pub_, m);
+    const ros::Time stamp = clock().stamp(k);
+    publishShared(allocation_pub_, recordMsg(out.command, stamp));
+    publishShared(pub_, toMsg(out.command, stamp));
   }
 
   AllocatorStage stage_;

@@ -45,7 +45,7 @@ class EstimatorNode : public FswNodeBase {
           queue_.addInputs(k, {g, s, w});
           drain();
         });
-    subscribeTicks<cubesat_adcs::ActuatorCommand>(names::topic::kAllocation,
+    subscribeTicks<cubesat_adcs::ActuationRecord>(names::topic::kAllocation,
                                                   [this](long k, ActuatorCommand&& c) {
                                                     queue_.addCommand(k, std::move(c));
                                                     drain();

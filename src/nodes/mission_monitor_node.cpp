@@ -2,7 +2,9 @@
 // software). It prints each mode transition as it happens (fsw/mode), a progress line
 // every few seconds (sim time, mode, the error angle to the target or, while detumbling,
 // the body rate) and at the end the same summary as adcs_sim, from the same statistics code
-// (MissionStatistics). Its inputs are gated like every node's.
+// (MissionStatistics), the actuation from the allocator's record fsw/allocation (the
+// command with the propellant it expects, as adcs_sim scores it). Its inputs are gated like
+// every node's.
 #include <cstdio>
 #include <fstream>
 #include <pluginlib/class_list_macros.hpp>
@@ -22,9 +24,9 @@ class MissionMonitorNode : public GroundNodeBase {
     summary_file_ = param<std::string>("summary_file", "");
     progress_period_s_ = param("progress_period_s", 5.0);
     joinTicks<cubesat_adcs::TruthState, cubesat_adcs::TorqueCommand, cubesat_adcs::AttitudeEstimate,
-              cubesat_adcs::StarTrackerMeasurement, cubesat_adcs::ActuatorCommand>(
+              cubesat_adcs::StarTrackerMeasurement, cubesat_adcs::ActuationRecord>(
         {names::topic::kTruthState, names::topic::kTorqueCommand, names::topic::kAttitude,
-         names::topic::kStarTracker, names::topic::kActuatorCommand},
+         names::topic::kStarTracker, names::topic::kAllocation},
         [this](long k, const TruthSample& s, const TorqueCommand& c, const AttitudeEstimate& e,
                const StarTrackerMeasurement& st,
                const ActuatorCommand& u) { onTick(k, s, c, e, st, u); });

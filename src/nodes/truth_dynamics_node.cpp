@@ -33,7 +33,7 @@ class TruthDynamicsNode : public PlantNodeBase {
     state_pub_ = advertiseTick<cubesat_adcs::TruthState>(names::topic::kTruthState);
     disturbance_pub_ = advertiseTick<cubesat_adcs::Disturbances>(names::topic::kDisturbances);
     wheels_pub_ = advertiseTick<cubesat_adcs::WheelMeasurement>(names::topic::kWheels);
-    applied_pub_ = advertiseTick<cubesat_adcs::ActuatorCommand>(names::topic::kAppliedCommand);
+    applied_pub_ = advertiseTick<cubesat_adcs::ActuationRecord>(names::topic::kAppliedCommand);
     status_pub_ = nh_.advertise<cubesat_adcs::MissionStatus>(names::topic::kMissionStatus, 1, true);
     subscribeTicks<cubesat_adcs::ActuatorCommand>(
         names::topic::kActuatorCommand, [this](long k, ActuatorCommand&& u) { onCommand(k, u); });
@@ -138,7 +138,7 @@ class TruthDynamicsNode : public PlantNodeBase {
     held_ = u;
     const long k = stage_.tick();
     const ActuatorCommand applied = stage_.step(u);
-    publishShared(applied_pub_, toMsg(applied, clock().stamp(k)));
+    publishShared(applied_pub_, recordMsg(applied, clock().stamp(k)));
     diagnostics_.update();
     const TruthState& s = stage_.sample().state;
     go(lockstep_.afterStep(stage_.tick(), s.omega_BN_B.allFinite() && s.A_BN.allFinite(),

@@ -7,9 +7,10 @@
 //
 // Bags that hold the flight software's outputs at a lower rate (the default profile's 1 Hz)
 // or not at all still give the metrics of the truth (detumble time, propellant, wheel
-// momentum): a tick's record holds the latest estimate, command, star-tracker and actuator
-// message at or before it, its mode is the latest fsw/mode, and its error angles are NaN
-// (not counted) unless the estimate or command of that very tick is in the bag.
+// momentum): a tick's record holds the latest estimate, command, star-tracker and actuation
+// record (the allocator's, fsw/allocation) at or before it, its mode is the latest fsw/mode, and
+// its error angles are NaN (not counted) unless the estimate or command of that very tick is in the
+// bag.
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <unistd.h>
@@ -33,6 +34,7 @@ namespace {
 
 using namespace adcs;
 using adcs::bridge::TickClock;
+using adcs::bridge::UnitCounts;
 
 const std::vector<cli::FlagSpec> kFlags = {
     {"out", true, "write the metrics JSON here (default: stdout)"},
@@ -77,7 +79,7 @@ struct TickInputs {
   std::optional<TorqueCommand> command;
   std::optional<AttitudeEstimate> estimate;
   std::optional<StarTrackerMeasurement> star;
-  std::optional<ActuatorCommand> actuators;
+  std::optional<ActuatorCommand> actuators;  ///< the allocator's record (fsw/allocation)
   std::optional<ModeChange> mode;
   std::optional<FaultStatus> faults;  ///< the fault verdicts (fsw/faults): their declarations
 };
@@ -154,12 +156,12 @@ class BagScorer {
 
 // Converts one message into its tick's inputs; false when the instance is none of them.
 template <class Msg, class Field>
-bool take(const rosbag::MessageInstance& m, const TickClock& clock, BagScorer& scorer,
-          Field field) {
+bool take(const rosbag::MessageInstance& m, const TickClock& clock, const UnitCounts& units,
+          BagScorer& scorer, Field field) {
   const auto msg = m.instantiate<Msg>();
   if (msg == nullptr) return false;
   const long k = clock.tickOf(msg->header.stamp);
-  (scorer.at(k).*field).emplace(bridge::fromTickMsg(*msg, clock));
+  (scorer.at(k).*field).emplace(bridge::fromTickMsg(*msg, clock, units));
   return true;
 }
 
@@ -170,21 +172,22 @@ bool takeMode(const rosbag::MessageInstance& m, const TickClock& clock, BagScore
   return true;
 }
 
-void read(rosbag::Bag& bag, const TickClock& clock, BagScorer& scorer, long& refused) {
+void read(rosbag::Bag& bag, const TickClock& clock, const UnitCounts& units, BagScorer& scorer,
+          long& refused) {
   const std::vector<std::string> topics = {
-      bagTopic(names::topic::kTruthState),      bagTopic(names::topic::kTorqueCommand),
-      bagTopic(names::topic::kAttitude),        bagTopic(names::topic::kStarTracker),
-      bagTopic(names::topic::kActuatorCommand), bagTopic(names::topic::kMode),
+      bagTopic(names::topic::kTruthState), bagTopic(names::topic::kTorqueCommand),
+      bagTopic(names::topic::kAttitude),   bagTopic(names::topic::kStarTracker),
+      bagTopic(names::topic::kAllocation), bagTopic(names::topic::kMode),
       bagTopic(names::topic::kFaults)};
   rosbag::View view(bag, rosbag::TopicQuery(topics));
   for (const rosbag::MessageInstance& m : view) {
     try {
-      take<cubesat_adcs::TruthState>(m, clock, scorer, &TickInputs::truth) ||
-          take<cubesat_adcs::TorqueCommand>(m, clock, scorer, &TickInputs::command) ||
-          take<cubesat_adcs::AttitudeEstimate>(m, clock, scorer, &TickInputs::estimate) ||
-          take<cubesat_adcs::StarTrackerMeasurement>(m, clock, scorer, &TickInputs::star) ||
-          take<cubesat_adcs::ActuatorCommand>(m, clock, scorer, &TickInputs::actuators) ||
-          take<cubesat_adcs::FaultStatus>(m, clock, scorer, &TickInputs::faults) ||
+      take<cubesat_adcs::TruthState>(m, clock, units, scorer, &TickInputs::truth) ||
+          take<cubesat_adcs::TorqueCommand>(m, clock, units, scorer, &TickInputs::command) ||
+          take<cubesat_adcs::AttitudeEstimate>(m, clock, units, scorer, &TickInputs::estimate) ||
+          take<cubesat_adcs::StarTrackerMeasurement>(m, clock, units, scorer, &TickInputs::star) ||
+          take<cubesat_adcs::ActuationRecord>(m, clock, units, scorer, &TickInputs::actuators) ||
+          take<cubesat_adcs::FaultStatus>(m, clock, units, scorer, &TickInputs::faults) ||
           takeMode(m, clock, scorer);
     } catch (const std::invalid_argument& e) {  // BadMessage: what the graph would refuse
       if (refused++ < 3) {
@@ -209,7 +212,7 @@ int run(const cli::Args& args) {
                         plant.mission.control_period_s);
   BagScorer scorer(plant);
   long refused = 0;
-  read(bag, clock, scorer, refused);
+  read(bag, clock, bridge::unitCounts(plant.jets, plant.wheels), scorer, refused);
   if (refused > 0 || scorer.late() > 0) {
     std::fprintf(stderr,
                  "adcs_bag_metrics: %ld message(s) refused, %ld after their tick was "

@@ -13,8 +13,8 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String  # noqa: F401 (used by the tests)
 
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, ModeStatus, TorqueCommand,
-                              TruthState)
+from cubesat_adcs.msg import (ActuationRecord, ActuatorCommand, AttitudeEstimate, ModeStatus,
+                              TorqueCommand, TruthState)
 from cubesat_adcs.srv import InjectFault, InjectFaultRequest, SetMode
 
 import adcs_names as names
@@ -43,7 +43,7 @@ class GraphObserver:
         self.attitudes = {}    # tick -> AttitudeEstimate
         self.torques = {}      # tick -> TorqueCommand
         self.commands = {}     # tick -> ActuatorCommand (allocator)
-        self.applied = {}      # tick -> ActuatorCommand (as the truth applied it)
+        self.applied = {}      # tick -> ActuationRecord (as the truth applied it)
         self.modes = []        # ModeStatus in arrival order
         self.diagnostics = []  # (wall time, DiagnosticStatus)
         self.subs = []
@@ -53,7 +53,7 @@ class GraphObserver:
             "attitude": (root(names.topic.ATTITUDE), AttitudeEstimate, self._attitude),
             "torque": (root(names.topic.TORQUE_COMMAND), TorqueCommand, self._torque),
             "command": (root(names.topic.ACTUATOR_COMMAND), ActuatorCommand, self._command),
-            "applied": (root(names.topic.APPLIED_COMMAND), ActuatorCommand, self._applied),
+            "applied": (root(names.topic.APPLIED_COMMAND), ActuationRecord, self._applied),
             "mode": (root(names.topic.MODE), ModeStatus, self._mode),
             "diagnostics": (names.topic.DIAGNOSTICS, DiagnosticArray, self._diagnostics),
         }

@@ -8,8 +8,11 @@ Every one must be rejected and counted in the receiving nodes' diagnostics, the 
 stay finite, the mission must run to its end, and, since nothing malformed got through, the
 truth trajectory must be the headless runner's (adcs_sim, same seed) to the CSV's digits.
 
-Wrong array lengths are not sent: every array in these messages has a fixed length, so a
-wrong one is a wire-format error that roscpp's deserialiser refuses before any callback."""
+Wrong lengths of the per-unit arrays (one element per jet or per wheel: jet_on, h_dot_rw,
+h_rw, the fault verdicts' arrays; variable length for issue 25) are sent too: the wire format
+carries any length, so the receivers' conversions must refuse one that is not the
+configuration's. The fixed-size arrays (A_BN, ...) are not: a wrong length of those is a
+wire-format error that roscpp's deserialiser refuses before any callback."""
 import copy
 import csv
 import math
@@ -29,7 +32,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
 
 import graph_harness as gh
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, FaultStatus,
+from cubesat_adcs.msg import (ActuationRecord, ActuatorCommand, AttitudeEstimate, FaultStatus,
                               StarTrackerMeasurement, TorqueCommand, TruthState, WheelMeasurement)
 
 DURATION_S = 400.0
@@ -41,13 +44,16 @@ TOPICS = {
     "/sensors/gyro": (Imu, ["estimator"]),
     "/sensors/star_tracker": (StarTrackerMeasurement, ["estimator"]),
     "/actuators/command": (ActuatorCommand, ["truth_dynamics"]),
-    "/fsw/allocation": (ActuatorCommand, ["estimator"]),
+    "/fsw/allocation": (ActuationRecord, ["estimator"]),
     "/fsw/attitude": (AttitudeEstimate, ["mode_manager", "allocator"]),
     "/fsw/faults": (FaultStatus, ["mode_manager", "allocator"]),
     "/sensors/wheels": (WheelMeasurement, ["estimator", "mode_manager", "allocator"]),
     "/fsw/torque_command": (TorqueCommand, ["allocator"]),
 }
 BAD_NUMBERS = [float("nan"), float("inf"), float("-inf")]
+# The per-unit arrays: one element per configured jet or wheel (4 each).
+PER_UNIT = ("jet_on", "h_dot_rw", "h_rw", "jet_stuck_open", "jet_stuck_closed", "wheel_failed")
+WRONG_LENGTHS = [0, 3, 5, 12]
 
 
 def vector_fields(msg):
@@ -70,13 +76,17 @@ def array_fields(msg):
     return [s for s, t in zip(msg.__slots__, msg._slot_types) if t.startswith("float64[")]
 
 
+def unit_arrays(msg):
+    return [s for s in msg.__slots__ if s in PER_UNIT]
+
+
 class Fuzzer:
     def __init__(self, rng):
         self.rng = rng
 
     def content_defect(self, msg):
         """Break one field the receivers read; returns a description."""
-        kind = self.rng.choice(["number", "array", "dcm", "enum"])
+        kind = self.rng.choice(["number", "array", "dcm", "enum", "length"])
         if kind == "dcm" and hasattr(msg, "A_BN") and not isinstance(msg, TorqueCommand):
             if isinstance(msg, AttitudeEstimate):
                 msg.attitude_valid = True
@@ -91,6 +101,13 @@ class Fuzzer:
         if kind == "enum" and isinstance(msg, TorqueCommand):
             setattr(msg, self.rng.choice(["actuators", "mode", "target"]), 42)
             return "enum 42"
+        units = unit_arrays(msg)
+        if kind == "length" and units:
+            name = self.rng.choice(units)
+            values = list(getattr(msg, name))
+            n = self.rng.choice(WRONG_LENGTHS)
+            setattr(msg, name, (values * 4)[:n])
+            return "%s of %d elements" % (name, n)
         arrays = array_fields(msg)
         fields = vector_fields(msg)
         if (kind == "array" and arrays) or not fields:

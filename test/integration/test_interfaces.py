@@ -21,9 +21,9 @@ EXPECTED_TYPES = {
     "/fsw/torque_command": "cubesat_adcs/TorqueCommand",
     "/fsw/mode": "cubesat_adcs/ModeStatus",
     "/fsw/faults": "cubesat_adcs/FaultStatus",
-    "/fsw/allocation": "cubesat_adcs/ActuatorCommand",
+    "/fsw/allocation": "cubesat_adcs/ActuationRecord",
     "/actuators/command": "cubesat_adcs/ActuatorCommand",
-    "/sim/applied_command": "cubesat_adcs/ActuatorCommand",
+    "/sim/applied_command": "cubesat_adcs/ActuationRecord",
     "/sim/mission_status": "cubesat_adcs/MissionStatus",
     "/diagnostics": "diagnostic_msgs/DiagnosticArray",
 }

@@ -172,7 +172,7 @@ while not rospy.is_shutdown() and sent < int(sys.argv[1]):
     m = ActuatorCommand()
     m.header.stamp = rospy.Time.now()  # the tick the graph is on, as well as it can
     m.header.frame_id = "body"
-    m.propellant_rate = (float("nan"), 1e9, 0.0)[sent % 3]
+    m.h_dot_rw = [(float("nan"), 1e9, 0.0)[sent % 3]] * 4
     m.jet_on = [True] * 4
     if pub.get_num_connections() >= 2:  # the truth and the recorder
         pub.publish(m)
@@ -210,8 +210,8 @@ class StrayCommands(unittest.TestCase):
             self.assertGreater(refused.get("/actuators/command", 0), 800, refused)
             self.assertLessEqual(refused.get("/actuators/command", 0), 941, refused)
             self.assertEqual(len(commands), 3001)
-            self.assertTrue(all(math.isfinite(m.propellant_rate) and m.propellant_rate < 1.0
-                                for m in commands))
+            self.assertTrue(all(math.isfinite(x) and abs(x) < 1.0
+                                for m in commands for x in m.h_dot_rw))
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
 

@@ -22,7 +22,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import Imu
 
 import graph_harness as gh
-from cubesat_adcs.msg import ActuatorCommand, TruthState
+from cubesat_adcs.msg import ActuationRecord, ActuatorCommand, TruthState
 
 DURATION_S = 300.0
 
@@ -35,7 +35,7 @@ class StrayPublisher(unittest.TestCase):
         cls.cmd_pub = rospy.Publisher("/actuators/command", ActuatorCommand, queue_size=1000,
                                       tcp_nodelay=True)
         # ... and the flight software's own record of that command, which the estimator reads
-        cls.allocation_pub = rospy.Publisher("/fsw/allocation", ActuatorCommand, queue_size=1000,
+        cls.allocation_pub = rospy.Publisher("/fsw/allocation", ActuationRecord, queue_size=1000,
                                              tcp_nodelay=True)
         cls.gyro_pub = rospy.Publisher("/sensors/gyro", Imu, queue_size=1000, tcp_nodelay=True)
         cls.subs = [rospy.Subscriber("/sim/state", TruthState, cls.on_state, queue_size=gh.QUEUE,
@@ -60,9 +60,12 @@ class StrayPublisher(unittest.TestCase):
         cmd.header.stamp = m.header.stamp  # exactly the tick the truth waits for
         cmd.header.frame_id = "body"
         cmd.jet_on = [True, True, True, True]
-        cmd.propellant_rate = 4 * 3.399e-6
+        cmd.h_dot_rw = [0.0] * 4
+        cmd.latch_valve_open = True
+        record = ActuationRecord(header=cmd.header, jet_on=cmd.jet_on, h_dot_rw=cmd.h_dot_rw,
+                                 latch_valve_open=True, propellant_rate=4 * 3.399e-6)
         cls.cmd_pub.publish(cmd)
-        cls.allocation_pub.publish(cmd)
+        cls.allocation_pub.publish(record)
         imu = Imu()
         imu.header.stamp = m.header.stamp
         imu.orientation_covariance[0] = -1.0

@@ -38,7 +38,7 @@ DT = 0.1  # config/mission.yaml control_period_s
 ORBIT_PERIOD_S = 5676.978  # config/orbit.yaml -> 2 pi sqrt(a^3 / mu)
 TYPES = ['cubesat_adcs/TruthState', 'cubesat_adcs/Disturbances',
          'cubesat_adcs/StarTrackerMeasurement', 'cubesat_adcs/AttitudeEstimate',
-         'cubesat_adcs/TorqueCommand', 'cubesat_adcs/ActuatorCommand',
+         'cubesat_adcs/TorqueCommand', 'cubesat_adcs/ActuationRecord',
          'cubesat_adcs/ModeStatus', 'diagnostic_msgs/DiagnosticArray',
          'cubesat_adcs/MissionMetadata', 'cubesat_adcs/MissionStatus',
          'cubesat_adcs/RecorderStatus']
@@ -217,8 +217,8 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                                                  error_angle=math.radians(alpha or 0.0))
             tc.header.stamp = stamp(k)
             bag.write('/fsw/torque_command', tc, stamp(k))
-            ac = c['cubesat_adcs/ActuatorCommand'](jet_on=[k % 2 == 0, k % 3 == 0, False,
-                                                           mode == 0])
+            ac = c['cubesat_adcs/ActuationRecord'](jet_on=[k % 2 == 0, k % 3 == 0, False,
+                                                           mode == 0], h_dot_rw=[0.0] * 4)
             ac.header.stamp = stamp(k)
             bag.write('/sim/applied_command', ac, stamp(k))
             if with_diagnostics and k % 10 == 0:

@@ -945,7 +945,6 @@ LITERAL_EXCEPTIONS = {
     'test/python/test_campaign_faults.py': 'not converted yet (issue 24)',
     'test/python/test_metrics.py': 'not converted yet (issue 24)',
     'test/unit/test_lockstep.cpp': 'not converted yet (issue 24)',
-    'test/unit/test_msg_conversions.cpp': 'not converted yet (issue 24)',
 }
 
 

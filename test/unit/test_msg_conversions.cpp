@@ -1,6 +1,7 @@
 // The conversion layer (bridge/{common,plant,fsw,ground}/msg_conversions): every converter
 // round-trips a core struct through its message unchanged, and rejects a message with a bad
-// field with a BadMessage that names the field. No ROS master is needed.
+// field, a per-unit array among them whose length is not the configuration's, with a
+// BadMessage that names the field. No ROS master is needed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +25,11 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The mission epoch (2024-09-22T12:44:00Z, UNIX 1727009040 s) and the 0.1 s tick.
 const TickClock kClock(1727009040.0, 0.1);
 const long kTick = 12345;
+// The jets and wheels of the nominal configuration.
+const UnitCounts kUnits = unitCounts(JetSet(), WheelSet());
+
+/// A topic of the registry as the recorder names it (resolved in the root namespace).
+std::string resolved(const char* topic) { return std::string("/") + topic; }
 
 Mat3 someRotation() { return R3(0.3) * R1(-0.7) * R2(1.1); }
 
@@ -56,7 +62,7 @@ TEST(Conversions, TruthStateRoundTrip) {
   t.H_N_Nms = Vec3(1e-4, 2e-4, -3e-4);
   t.sensor_faults.star_tracker_blackout = true;
   t.sensor_faults.gyro_bias_rad_s = Vec3(1e-3, 0.0, 0.0);
-  const TruthSample back = fromMsg(toMsg(t, kClock.stamp(kTick)), kClock);
+  const TruthSample back = fromMsg(toMsg(t, kClock.stamp(kTick)), kClock, kUnits);
   EXPECT_EQ(back.tick, kTick);
   EXPECT_EQ(back.t_s, t.t_s);
   EXPECT_EQ(back.state.A_BN, t.state.A_BN);
@@ -73,23 +79,23 @@ TEST(Conversions, TruthStateRoundTrip) {
 
   cubesat_adcs::TruthState m = toMsg(t, kClock.stamp(kTick));
   m.omega_BN_B.y = kNaN;
-  expectBadField([&] { fromMsg(m, kClock); }, "omega_BN_B");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "omega_BN_B");
   m = toMsg(t, kClock.stamp(kTick));
   m.A_BN[0] = 2.0;
-  expectBadField([&] { fromMsg(m, kClock); }, "A_BN");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "A_BN");
   m = toMsg(t, kClock.stamp(kTick));
   m.tick = kTick + 1;
-  expectBadField([&] { fromMsg(m, kClock); }, "tick");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "tick");
   m = toMsg(t, kClock.stamp(kTick));
   m.header.stamp += ros::Duration(0.05);
-  expectBadField([&] { fromMsg(m, kClock); }, "header.stamp");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "header.stamp");
   m = toMsg(t, kClock.stamp(kTick));
   m.sun_dir_N.x = 2.0;
-  expectBadField([&] { fromMsg(m, kClock); }, "sun_dir_N");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "sun_dir_N");
   m = toMsg(t, kClock.stamp(kTick));
   m.r_N.x = 1000.0;
   m.r_N.y = m.r_N.z = 0.0;
-  expectBadField([&] { fromMsg(m, kClock); }, "r_N");
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "r_N");
 }
 
 TEST(Conversions, GyroRoundTripFollowsRep145) {
@@ -133,12 +139,14 @@ TEST(Conversions, StarTrackerRoundTrip) {
 }
 
 TEST(Conversions, WheelsAndActuatorCommandRoundTrip) {
+  EXPECT_EQ(kUnits.jets, 4u);
+  EXPECT_EQ(kUnits.wheels, 4u);
   WheelMeasurement w;
   w.h_rw_Nms = Vec4(1e-3, 2e-3, -3e-3, 4e-3);
-  EXPECT_EQ(fromMsg(toMsg(w, kClock.stamp(kTick))).h_rw_Nms, w.h_rw_Nms);
+  EXPECT_EQ(fromMsg(toMsg(w, kClock.stamp(kTick)), kUnits).h_rw_Nms, w.h_rw_Nms);
   cubesat_adcs::WheelMeasurement wm = toMsg(w, kClock.stamp(kTick));
   wm.h_rw[3] = kNaN;
-  expectBadField([&] { fromMsg(wm); }, "h_rw");
+  expectBadField([&] { fromMsg(wm, kUnits); }, "h_rw");
 
   ActuatorCommand c;
   c.jet_on = {true, false, true, false};
@@ -146,21 +154,158 @@ TEST(Conversions, WheelsAndActuatorCommandRoundTrip) {
   c.T_jets_B = Vec3(1e-4, 2e-4, 3e-4);
   c.T_p_B = Vec3(-1e-5, 2e-5, -3e-5);
   c.propellant_rate_kg_s = 6.8e-6;
-  const ActuatorCommand back = fromMsg(toMsg(c, kClock.stamp(kTick)));
+  c.latch_valve_open = false;
+  // The hardware command carries the jets, the wheel rates and the latch valve, no torque.
+  const cubesat_adcs::ActuatorCommand hw = toMsg(c, kClock.stamp(kTick));
+  EXPECT_EQ(hw.header.stamp, kClock.stamp(kTick));
+  EXPECT_EQ(hw.header.frame_id, names::frame::kBody);
+  const ActuatorCommand back = fromMsg(hw, kUnits);
   EXPECT_EQ(back.jet_on, c.jet_on);
   EXPECT_EQ(back.h_dot_rw_Nm, c.h_dot_rw_Nm);
-  EXPECT_EQ(back.T_jets_B, c.T_jets_B);
-  EXPECT_EQ(back.T_p_B, c.T_p_B);
-  EXPECT_EQ(back.propellant_rate_kg_s, c.propellant_rate_kg_s);
-  cubesat_adcs::ActuatorCommand m = toMsg(c, kClock.stamp(kTick));
+  EXPECT_FALSE(back.latch_valve_open);
+  EXPECT_EQ(back.T_jets_B, Vec3::Zero());
+  EXPECT_EQ(back.T_p_B, Vec3::Zero());
+  EXPECT_EQ(back.propellant_rate_kg_s, 0.0);
+  cubesat_adcs::ActuatorCommand bad_hw = hw;
+  bad_hw.h_dot_rw[0] = std::numeric_limits<double>::infinity();
+  expectBadField([&] { fromMsg(bad_hw, kUnits); }, "h_dot_rw");
+
+  // The record (fsw/allocation, sim/applied_command): the same command with its torques.
+  const cubesat_adcs::ActuationRecord r = recordMsg(c, kClock.stamp(kTick));
+  EXPECT_EQ(r.header, hw.header);
+  EXPECT_EQ(r.jet_on, hw.jet_on);
+  EXPECT_EQ(r.h_dot_rw, hw.h_dot_rw);
+  EXPECT_EQ(r.latch_valve_open, hw.latch_valve_open);
+  const ActuatorCommand record = fromMsg(r, kUnits);
+  EXPECT_EQ(record.jet_on, c.jet_on);
+  EXPECT_EQ(record.h_dot_rw_Nm, c.h_dot_rw_Nm);
+  EXPECT_FALSE(record.latch_valve_open);
+  EXPECT_EQ(record.T_jets_B, c.T_jets_B);
+  EXPECT_EQ(record.T_p_B, c.T_p_B);
+  EXPECT_EQ(record.propellant_rate_kg_s, c.propellant_rate_kg_s);
+  cubesat_adcs::ActuationRecord m = r;
   m.propellant_rate = -1.0;
-  expectBadField([&] { fromMsg(m); }, "propellant_rate");
-  m = toMsg(c, kClock.stamp(kTick));
+  expectBadField([&] { fromMsg(m, kUnits); }, "propellant_rate");
+  m = r;
   m.delivered_torque_B.x = kNaN;
-  expectBadField([&] { fromMsg(m); }, "delivered_torque_B");
-  m = toMsg(c, kClock.stamp(kTick));
+  expectBadField([&] { fromMsg(m, kUnits); }, "delivered_torque_B");
+  m = r;
+  m.jet_torque_B.z = kNaN;
+  expectBadField([&] { fromMsg(m, kUnits); }, "jet_torque_B");
+  m = r;
   m.h_dot_rw[0] = std::numeric_limits<double>::infinity();
-  expectBadField([&] { fromMsg(m); }, "h_dot_rw");
+  expectBadField([&] { fromMsg(m, kUnits); }, "h_dot_rw");
+}
+
+FaultStatus someFaultStatus() {
+  FaultStatus s;
+  s.t_s = kClock.time_s(kTick);
+  s.jet_fault_detected = true;
+  s.jet_stuck_open = {false, true, false, false};
+  s.jet_stuck_closed = {false, false, false, true};
+  s.wheel_failed = {false, false, true, false};
+  s.residual_Nm = 2e-4;
+  s.bound_Nm = 1e-5;
+  s.threshold_Nm = 1e-4;
+  FaultDeclaration d;
+  d.kind = FaultDeclaration::Kind::kWheelFailed;
+  d.unit = 3;
+  d.t_s = s.t_s;
+  d.text = "wheel 3 failed";
+  s.declared.push_back(d);
+  return s;
+}
+
+TEST(Conversions, FaultStatusRoundTrip) {
+  const FaultStatus s = someFaultStatus();
+  const FaultStatus back = fromMsg(toMsg(s, kClock.stamp(kTick)), kClock, kUnits);
+  EXPECT_EQ(back.t_s, s.t_s);
+  EXPECT_TRUE(back.jet_fault_detected);
+  EXPECT_EQ(back.jet_stuck_open, s.jet_stuck_open);
+  EXPECT_EQ(back.jet_stuck_closed, s.jet_stuck_closed);
+  EXPECT_EQ(back.wheel_failed, s.wheel_failed);
+  EXPECT_EQ(back.residual_Nm, s.residual_Nm);
+  ASSERT_EQ(back.declared.size(), 1u);
+  EXPECT_EQ(back.declared[0].unit, 3);
+  EXPECT_EQ(back.declared[0].text, "wheel 3 failed");
+  cubesat_adcs::FaultStatus m = toMsg(s, kClock.stamp(kTick));
+  m.residual = -1.0;
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "residual");
+  m = toMsg(s, kClock.stamp(kTick));
+  m.declared[0].unit = 5;
+  expectBadField([&] { fromMsg(m, kClock, kUnits); }, "declared[0].unit");
+}
+
+/// BadMessage naming `field`, its length `size` and the configuration's 4.
+template <class F>
+void expectBadLength(F&& f, const std::string& field, std::size_t size) {
+  expectBadField(std::forward<F>(f),
+                 field + ": " + std::to_string(size) + " elements, the configuration has 4");
+}
+
+// Issue 25's variable-length arrays: every per-jet and per-wheel array must have the
+// configuration's length; a shorter or longer one is refused naming the field and both
+// lengths (the node counts it and integrates nothing of it).
+TEST(Conversions, PerUnitArraysOfAnotherLengthAreRejected) {
+  for (const std::size_t size : {0u, 3u, 5u, 12u}) {
+    SCOPED_TRACE(size);
+    WheelMeasurement w;
+    cubesat_adcs::WheelMeasurement wm = toMsg(w, kClock.stamp(kTick));
+    wm.h_rw.resize(size);
+    expectBadLength([&] { fromMsg(wm, kUnits); }, "h_rw", size);
+
+    cubesat_adcs::ActuatorCommand hw = toMsg(ActuatorCommand(), kClock.stamp(kTick));
+    hw.jet_on.resize(size);
+    expectBadLength([&] { fromMsg(hw, kUnits); }, "jet_on", size);
+    hw = toMsg(ActuatorCommand(), kClock.stamp(kTick));
+    hw.h_dot_rw.resize(size);
+    expectBadLength([&] { fromMsg(hw, kUnits); }, "h_dot_rw", size);
+
+    cubesat_adcs::ActuationRecord r = recordMsg(ActuatorCommand(), kClock.stamp(kTick));
+    r.jet_on.resize(size);
+    expectBadLength([&] { fromMsg(r, kUnits); }, "jet_on", size);
+    r = recordMsg(ActuatorCommand(), kClock.stamp(kTick));
+    r.h_dot_rw.resize(size);
+    expectBadLength([&] { fromMsg(r, kUnits); }, "h_dot_rw", size);
+
+    TruthSample t;
+    t.tick = kTick;
+    t.state.A_BN = Mat3::Identity();
+    t.environment.orbit.r_N = Vec3(6.8e6, 0.0, 0.0);
+    t.environment.sun_dir_N = Vec3::UnitX();
+    cubesat_adcs::TruthState ts = toMsg(t, kClock.stamp(kTick));
+    ts.h_rw.resize(size);
+    expectBadLength([&] { fromMsg(ts, kClock, kUnits); }, "h_rw", size);
+
+    const cubesat_adcs::FaultStatus f = toMsg(someFaultStatus(), kClock.stamp(kTick));
+    for (const char* field : {"jet_stuck_open", "jet_stuck_closed", "wheel_failed"}) {
+      cubesat_adcs::FaultStatus bad = f;
+      const std::string name = field;
+      auto& flags = name == "jet_stuck_open"     ? bad.jet_stuck_open
+                    : name == "jet_stuck_closed" ? bad.jet_stuck_closed
+                                                 : bad.wheel_failed;
+      flags.resize(size);
+      expectBadLength([&] { fromMsg(bad, kClock, kUnits); }, name, size);
+    }
+  }
+}
+
+// The node base's one entry point picks the conversion each message has: the counts where it
+// has per-unit arrays, the clock where its core struct carries a time.
+TEST(Conversions, TickEntryPointChecksTheUnitCounts) {
+  cubesat_adcs::ActuationRecord r = recordMsg(ActuatorCommand(), kClock.stamp(kTick));
+  EXPECT_EQ(fromTickMsg(r, kClock, kUnits).jet_on, ActuatorCommand().jet_on);
+  r.jet_on.pop_back();
+  expectBadLength([&] { fromTickMsg(r, kClock, kUnits); }, "jet_on", 3);
+  const UnitCounts three_wheels{4, 3};
+  const cubesat_adcs::FaultStatus f = toMsg(someFaultStatus(), kClock.stamp(kTick));
+  try {
+    fromTickMsg(f, kClock, three_wheels);
+    ADD_FAILURE() << "no BadMessage";
+  } catch (const BadMessage& e) {
+    EXPECT_EQ(std::string(e.what()), "wheel_failed: 4 elements, the configuration has 3");
+  }
+  EXPECT_EQ(fromTickMsg(f, kClock, kUnits).t_s, kClock.time_s(kTick));
 }
 
 TEST(Conversions, AttitudeEstimateRoundTrip) {
@@ -359,7 +504,9 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
   const auto plan = [](RecordProfile p) {
     std::map<std::string, RecordRate> m;
     for (const RecordedTopic& t : recordPlan(p)) {
-      EXPECT_EQ(t.waited, t.name != "/diagnostics" && t.name != "/rosout_agg") << t.name;
+      EXPECT_EQ(t.waited,
+                t.name != names::topic::kDiagnostics && t.name != names::topic::kRosoutAgg)
+          << t.name;
       m[t.name] = t.rate;
     }
     return m;
@@ -375,16 +522,16 @@ TEST(RecordPlan, ProfilesHoldWhatTheReadmeSays) {
       {names::topic::kMissionStatus, RecordRate::kEvery}};
   EXPECT_EQ(minimal, expected_minimal);
   EXPECT_EQ(normal.count(names::topic::kClock), 0u);
-  EXPECT_EQ(normal.count("/tf"), 0u);
+  EXPECT_EQ(normal.count(names::topic::kTf), 0u);
   EXPECT_EQ(normal.count(names::topic::kGyro), 0u);
   EXPECT_EQ(normal.at(names::topic::kAttitude), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at(names::topic::kAllocation), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at(names::topic::kEstimatorHealth), RecordRate::kOneHertz);
   EXPECT_EQ(normal.at(names::topic::kFaults), RecordRate::kEvery);  // no declaration missed
   EXPECT_EQ(normal.at(names::topic::kDisturbances), RecordRate::kOneHertz);
-  EXPECT_EQ(normal.at("/diagnostics"), RecordRate::kOnChange);
+  EXPECT_EQ(normal.at(names::topic::kDiagnostics), RecordRate::kOnChange);
   EXPECT_EQ(normal.at(names::topic::kTruthState), RecordRate::kEvery);
-  EXPECT_EQ(normal.at("/tf_static"), RecordRate::kEvery);
+  EXPECT_EQ(normal.at(names::topic::kTfStatic), RecordRate::kEvery);
 }
 
 Mat3 rotationOf(const geometry_msgs::TransformStamped& t) {
@@ -506,11 +653,14 @@ TEST(Conversions, MissionStatusCarriesTheRunStatus) {
 }
 
 TEST(Conversions, RecorderStatusCarriesTheLedger) {
-  RecordLedger ledger("/sim/state", "/sim/applied_command", 50, 10);
-  ledger.arrived("/sim/state", 0, true);
-  ledger.arrived("/sim/state", 1, true);
-  ledger.arrived("/sim/applied_command", 0, true);
-  ledger.refused("/actuators/command");
+  const std::string state = resolved(names::topic::kTruthState),
+                    applied = resolved(names::topic::kAppliedCommand),
+                    command = resolved(names::topic::kActuatorCommand);
+  RecordLedger ledger(state, applied, 50, 10);
+  ledger.arrived(state, 0, true);
+  ledger.arrived(state, 1, true);
+  ledger.arrived(applied, 0, true);
+  ledger.refused(command);
   auto m = toMsg(ledger, 50, "/tmp/m.bag", kClock);
   EXPECT_EQ(m.state, cubesat_adcs::RecorderStatus::RECORDING);
   EXPECT_EQ(m.recorded_through, 1);
@@ -520,7 +670,7 @@ TEST(Conversions, RecorderStatusCarriesTheLedger) {
   EXPECT_EQ(m.messages_written, 3u);
   EXPECT_EQ(m.messages_refused, 1u);
   ASSERT_EQ(m.topics.size(), 3u);  // sorted by name
-  EXPECT_EQ(m.topics[0], "/actuators/command");
+  EXPECT_EQ(m.topics[0], command);
   EXPECT_EQ(m.refused[0], 1u);
   EXPECT_EQ(m.written[2], 2u);  // /sim/state
   const RecordProgress p = fromMsg(m);

@@ -1,6 +1,7 @@
 #include "cubesat_adcs/bridge/common/msg_conversions.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/core/common/rotations.h"
@@ -13,13 +14,51 @@ double finite(double x, const std::string& field) {
   return x;
 }
 
-Vec4 fromArray4(const boost::array<double, 4>& a, const std::string& field) {
+UnitCounts unitCounts(const JetSet& jets, const WheelSet& wheels) {
+  return {jets.direction_B.size(), static_cast<std::size_t>(wheels.A_rw.cols())};
+}
+
+void checkLength(std::size_t size, std::size_t expected, const std::string& field) {
+  if (size != expected) {
+    throw BadMessage(field + ": " + std::to_string(size) + " elements, the configuration has " +
+                     std::to_string(expected));
+  }
+}
+
+namespace {
+/// The core holds 4 units (Vec4, std::array<bool, 4>) until issue 25 generalises it; a
+/// configuration of another count cannot be built today.
+constexpr std::size_t kCoreUnits = 4;
+void checkCoreHolds(std::size_t units, const std::string& field) {
+  if (units != kCoreUnits) {
+    throw std::logic_error(field + ": the core holds " + std::to_string(kCoreUnits) +
+                           " units, the configuration has " + std::to_string(units));
+  }
+}
+}  // namespace
+
+Vec4 unitsFromMsg(const std::vector<double>& a, std::size_t units, const std::string& field) {
+  checkLength(a.size(), units, field);
+  checkCoreHolds(units, field);
   const Vec4 v(a[0], a[1], a[2], a[3]);
   if (!v.allFinite()) throw BadMessage(field + ": non-finite element");
   return v;
 }
 
-boost::array<double, 4> toArray4(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
+std::vector<double> toMsgArray(const Vec4& v) { return {v(0), v(1), v(2), v(3)}; }
+
+std::array<bool, 4> flagsFromMsg(const std::vector<std::uint8_t>& a, std::size_t units,
+                                 const std::string& field) {
+  checkLength(a.size(), units, field);
+  checkCoreHolds(units, field);
+  std::array<bool, 4> flags{};
+  for (std::size_t i = 0; i < kCoreUnits; ++i) flags[i] = a[i] != 0;
+  return flags;
+}
+
+std::vector<std::uint8_t> toMsgFlags(const std::array<bool, 4>& flags) {
+  return std::vector<std::uint8_t>(flags.begin(), flags.end());
+}
 
 namespace {
 /// A geometry_msgs type with fields x, y, z (Point, Vector3) from a vector.
@@ -160,41 +199,66 @@ StarTrackerMeasurement fromMsg(const cubesat_adcs::StarTrackerMeasurement& m) {
 cubesat_adcs::WheelMeasurement toMsg(const WheelMeasurement& w, const ros::Time& stamp) {
   cubesat_adcs::WheelMeasurement m;
   m.header = header(stamp, names::frame::kBody);
-  m.h_rw = toArray4(w.h_rw_Nms);
+  m.h_rw = toMsgArray(w.h_rw_Nms);
   return m;
 }
 
-WheelMeasurement fromMsg(const cubesat_adcs::WheelMeasurement& m) {
+WheelMeasurement fromMsg(const cubesat_adcs::WheelMeasurement& m, const UnitCounts& units) {
   WheelMeasurement w;
-  w.h_rw_Nms = fromArray4(m.h_rw, "h_rw");
+  w.h_rw_Nms = unitsFromMsg(m.h_rw, units.wheels, "h_rw");
   return w;
 }
 
+namespace {
+// The hardware command's fields, which ActuatorCommand and ActuationRecord both carry: one
+// conversion for both messages.
+template <class M>
+void commandToMsg(const ActuatorCommand& c, const ros::Time& stamp, M& m) {
+  m.header = header(stamp, names::frame::kBody);
+  m.jet_on = toMsgFlags(c.jet_on);
+  m.h_dot_rw = toMsgArray(c.h_dot_rw_Nm);
+  m.latch_valve_open = c.latch_valve_open;
+}
+template <class M>
+ActuatorCommand commandFromMsg(const M& m, const UnitCounts& units) {
+  ActuatorCommand c;
+  c.jet_on = flagsFromMsg(m.jet_on, units.jets, "jet_on");
+  c.h_dot_rw_Nm = unitsFromMsg(m.h_dot_rw, units.wheels, "h_dot_rw");
+  c.latch_valve_open = m.latch_valve_open;
+  return c;
+}
+}  // namespace
+
 cubesat_adcs::ActuatorCommand toMsg(const ActuatorCommand& c, const ros::Time& stamp) {
   cubesat_adcs::ActuatorCommand m;
-  m.header = header(stamp, names::frame::kBody);
-  for (std::size_t j = 0; j < 4; ++j) m.jet_on[j] = c.jet_on[j];
-  m.h_dot_rw = toArray4(c.h_dot_rw_Nm);
-  m.jet_torque_B = toMsg(c.T_jets_B);
-  m.delivered_torque_B = toMsg(c.T_p_B);
-  m.propellant_rate = c.propellant_rate_kg_s;
-  m.latch_valve_open = c.latch_valve_open;
+  commandToMsg(c, stamp, m);
   return m;
 }
 
-ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m) {
-  ActuatorCommand c;
-  for (std::size_t j = 0; j < 4; ++j) c.jet_on[j] = m.jet_on[j];
-  c.h_dot_rw_Nm = fromArray4(m.h_dot_rw, "h_dot_rw");
+ActuatorCommand fromMsg(const cubesat_adcs::ActuatorCommand& m, const UnitCounts& units) {
+  return commandFromMsg(m, units);
+}
+
+cubesat_adcs::ActuationRecord recordMsg(const ActuatorCommand& c, const ros::Time& stamp) {
+  cubesat_adcs::ActuationRecord m;
+  commandToMsg(c, stamp, m);
+  m.jet_torque_B = toMsg(c.T_jets_B);
+  m.delivered_torque_B = toMsg(c.T_p_B);
+  m.propellant_rate = c.propellant_rate_kg_s;
+  return m;
+}
+
+ActuatorCommand fromMsg(const cubesat_adcs::ActuationRecord& m, const UnitCounts& units) {
+  ActuatorCommand c = commandFromMsg(m, units);
   c.T_jets_B = fromMsg(m.jet_torque_B, "jet_torque_B");
   c.T_p_B = fromMsg(m.delivered_torque_B, "delivered_torque_B");
   if (!(std::isfinite(m.propellant_rate) && m.propellant_rate >= 0.0)) {
     throw BadMessage("propellant_rate: must be finite and non-negative");
   }
   c.propellant_rate_kg_s = m.propellant_rate;
-  c.latch_valve_open = m.latch_valve_open;
   return c;
 }
+
 // ------------------------------------------------------------------ diagnostics
 void toMsg(const StatusReport& r, diagnostic_msgs::DiagnosticStatus& status) {
   using diagnostic_msgs::DiagnosticStatus;

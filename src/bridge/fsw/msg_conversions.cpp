@@ -144,11 +144,9 @@ cubesat_adcs::FaultStatus toMsg(const FaultStatus& s, const ros::Time& stamp) {
   m.header.stamp = stamp;
   m.jet_fault_detected = s.jet_fault_detected;
   m.jet_fault_pending = s.jet_fault_pending;
-  for (std::size_t i = 0; i < 4; ++i) {
-    m.jet_stuck_open[i] = s.jet_stuck_open[i];
-    m.jet_stuck_closed[i] = s.jet_stuck_closed[i];
-    m.wheel_failed[i] = s.wheel_failed[i];
-  }
+  m.jet_stuck_open = toMsgFlags(s.jet_stuck_open);
+  m.jet_stuck_closed = toMsgFlags(s.jet_stuck_closed);
+  m.wheel_failed = toMsgFlags(s.wheel_failed);
   m.jet_fault_not_isolated = s.jet_fault_not_isolated;
   m.residual = s.residual_Nm;
   m.residual_bound = s.bound_Nm;
@@ -235,16 +233,15 @@ EstimatorHealth fromMsg(const cubesat_adcs::EstimatorHealth& m, const TickClock&
   return h;
 }
 
-FaultStatus fromMsg(const cubesat_adcs::FaultStatus& m, const TickClock& clock) {
+FaultStatus fromMsg(const cubesat_adcs::FaultStatus& m, const TickClock& clock,
+                    const UnitCounts& units) {
   FaultStatus s;
   s.t_s = timeOf(m.header, clock);
   s.jet_fault_detected = m.jet_fault_detected;
   s.jet_fault_pending = m.jet_fault_pending;
-  for (std::size_t i = 0; i < 4; ++i) {
-    s.jet_stuck_open[i] = m.jet_stuck_open[i];
-    s.jet_stuck_closed[i] = m.jet_stuck_closed[i];
-    s.wheel_failed[i] = m.wheel_failed[i];
-  }
+  s.jet_stuck_open = flagsFromMsg(m.jet_stuck_open, units.jets, "jet_stuck_open");
+  s.jet_stuck_closed = flagsFromMsg(m.jet_stuck_closed, units.jets, "jet_stuck_closed");
+  s.wheel_failed = flagsFromMsg(m.wheel_failed, units.wheels, "wheel_failed");
   s.jet_fault_not_isolated = m.jet_fault_not_isolated;
   s.residual_Nm = nonNegative(m.residual, "residual");
   s.bound_Nm = nonNegative(m.residual_bound, "residual_bound");

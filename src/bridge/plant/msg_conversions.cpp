@@ -37,7 +37,7 @@ cubesat_adcs::TruthState toMsg(const TruthSample& t, const ros::Time& stamp) {
   s.tick = static_cast<std::uint64_t>(t.tick);
   s.A_BN = toArray(t.state.A_BN);
   s.omega_BN_B = toMsg(t.state.omega_BN_B);
-  s.h_rw = toArray4(t.state.h_rw_Nms);
+  s.h_rw = toMsgArray(t.state.h_rw_Nms);
   s.propellant_used = t.state.propellant_used_kg;
   const EnvironmentSample& e = t.environment;
   s.r_N = toPoint(e.orbit.r_N);
@@ -53,7 +53,8 @@ cubesat_adcs::TruthState toMsg(const TruthSample& t, const ros::Time& stamp) {
   return s;
 }
 
-TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock) {
+TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock,
+                    const UnitCounts& units) {
   TruthSample t;
   t.t_s = timeOf(m.header, clock, &t.tick);
   if (m.tick != static_cast<std::uint64_t>(t.tick)) {
@@ -63,7 +64,7 @@ TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock) {
   t.state.t_s = t.t_s;
   t.state.A_BN = dcmFromArray(m.A_BN, "A_BN");
   t.state.omega_BN_B = fromMsg(m.omega_BN_B, "omega_BN_B");
-  t.state.h_rw_Nms = fromArray4(m.h_rw, "h_rw");
+  t.state.h_rw_Nms = unitsFromMsg(m.h_rw, units.wheels, "h_rw");
   if (!(std::isfinite(m.propellant_used) && m.propellant_used >= 0.0)) {
     throw BadMessage("propellant_used: must be finite and non-negative");
   }

@@ -45,8 +45,10 @@ EstimatorHealth fromMsg(const cubesat_adcs::EstimatorHealth& m, const TickClock&
 /// fsw/faults: the fault verdicts of the tick.
 cubesat_adcs::FaultStatus toMsg(const FaultStatus& s, const ros::Time& stamp);
 /// BadMessage naming the field: a kind outside FaultDeclaration.KIND_*, a unit outside 0..4
-/// (1..4 but for the unisolated jet fault), non-finite or negative numbers.
-FaultStatus fromMsg(const cubesat_adcs::FaultStatus& m, const TickClock& clock);
+/// (1..4 but for the unisolated jet fault), non-finite or negative numbers, per-jet and
+/// per-wheel arrays of another length than the configuration's.
+FaultStatus fromMsg(const cubesat_adcs::FaultStatus& m, const TickClock& clock,
+                    const UnitCounts& units);
 /// fsw/get_status: the latest mode change, the time in the mode, the latest error angle and
 /// the ticks the mode manager processed.
 cubesat_adcs::GetStatus::Response statusMsg(const ModeStage& stage, const TickClock& clock);

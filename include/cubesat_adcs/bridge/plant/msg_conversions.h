@@ -26,8 +26,9 @@ namespace adcs::bridge {
 
 // ---- the truth (sim/*)
 cubesat_adcs::TruthState toMsg(const TruthSample& truth, const ros::Time& stamp);
-/// Every field; tick must agree with header.stamp.
-TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock);
+/// Every field; tick must agree with header.stamp, h_rw has one element per wheel.
+TruthSample fromMsg(const cubesat_adcs::TruthState& m, const TickClock& clock,
+                    const UnitCounts& units);
 cubesat_adcs::Disturbances disturbancesMsg(const TruthSample& truth, const ros::Time& stamp);
 /// The moving frames of tick `truth` for tf, each a child of eci (names.h): ecef (origin at
 /// the Earth's centre), lvlh, sun and body (origin at the spacecraft).
