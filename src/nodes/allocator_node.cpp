@@ -1,9 +1,8 @@
 // allocator: the accommodation of the fault verdicts and the allocation of the commanded
 // torque to the jets and wheels (AllocatorStage). It joins the torque command, the estimate,
 // the wheel tachometers and the fault verdicts (fsw/faults) of each tick and publishes the
-// hardware command on actuators/command (ActuatorCommand: jets, wheel rates, latch valve),
-// which the truth holds over the tick, and its own record of it on fsw/allocation
-// (ActuationRecord: the command with the torque it expects delivered and the propellant).
+// hardware command actuators/command (ActuatorCommand), which the truth holds over the tick,
+// and its own record fsw/allocation (ActuationRecord: with the torque it expects delivered).
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fsw_node_base.h"
@@ -34,9 +33,8 @@ class AllocatorNode : public FswNodeBase {
       ROS_WARN("allocator: t=%.1f s accommodation: %s", clock().time_s(k), event.text.c_str());
       diagnostics_.force_update();
     }
-    const ros::Time stamp = clock().stamp(k);
-    publishShared(allocation_pub_, recordMsg(out.command, stamp));
-    publishShared(pub_, toMsg(out.command, stamp));
+    publishShared(allocation_pub_, recordMsg(out.command, clock().stamp(k)));
+    publishShared(pub_, toMsg(out.command, clock().stamp(k)));
   }
 
   AllocatorStage stage_;

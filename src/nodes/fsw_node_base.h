@@ -35,7 +35,7 @@ class FswNodeBase : public NodeBase {
  private:
   FswNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, FswSide side)
       : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.onboard.epoch_utc,
-                 side.onboard.control_period_s, unitCounts(side.onboard.jets, side.onboard.wheels)),
+                 side.onboard.control_period_s, side.onboard.jets, side.onboard.wheels),
         onboard_(std::move(side.onboard)) {}
 
   OnboardConfig onboard_;

@@ -35,8 +35,7 @@ class GroundNodeBase : public NodeBase {
  private:
   GroundNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, GroundSide side)
       : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.mission.epoch_utc,
-                 side.plant.mission.control_period_s,
-                 unitCounts(side.plant.jets, side.plant.wheels)),
+                 side.plant.mission.control_period_s, side.plant.jets, side.plant.wheels),
         plant_(std::move(side.plant)),
         onboard_(std::move(side.onboard)) {}
 

@@ -2,9 +2,8 @@
 // software). It prints each mode transition as it happens (fsw/mode), a progress line
 // every few seconds (sim time, mode, the error angle to the target or, while detumbling,
 // the body rate) and at the end the same summary as adcs_sim, from the same statistics code
-// (MissionStatistics), the actuation from the allocator's record fsw/allocation (the
-// command with the propellant it expects, as adcs_sim scores it). Its inputs are gated like
-// every node's.
+// (MissionStatistics; the actuation is the allocator's record fsw/allocation, as in adcs_sim).
+// Its inputs are gated like every node's.
 #include <cstdio>
 #include <fstream>
 #include <pluginlib/class_list_macros.hpp>

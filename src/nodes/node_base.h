@@ -68,9 +68,6 @@ class NodeBase {
   /// The standalone executable's exit status once the node has ended (0: normal end).
   virtual int exitCode() const { return 0; }
   const TickClock& clock() const { return clock_; }
-  /// The jets and wheels of the node's configuration: the length of every per-unit array
-  /// its inputs must have.
-  const UnitCounts& units() const { return units_; }
   std::mutex& mutex() { return mutex_; }
   /// The caller id a message on `topic` must carry ("": any) when one node publishes it
   /// (names.h kTopicPublishers, kEventTopicPublishers): /adcs/trusted_publisher if set, else
@@ -88,11 +85,11 @@ class NodeBase {
 
  protected:
   /// `params`: the node's configuration, loaded and checked by its side's node base; the
-  /// tick clock starts at `epoch_utc` with ticks of control_period_s; `units`: the jets and
-  /// wheels of that configuration. Throws ConfigError naming the key of an invalid private
-  /// parameter.
+  /// tick clock starts at `epoch_utc` with ticks of control_period_s; `jets`, `wheels` its
+  /// units. Throws ConfigError naming the key of an invalid private parameter.
   NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, MapParamSource params,
-           const std::string& epoch_utc, double control_period_s, UnitCounts units);
+           const std::string& epoch_utc, double control_period_s, const JetSet& jets,
+           const WheelSet& wheels);
 
   /// The private parameter ~key (`fallback` when absent), passed through `check`, which
   /// returns the value to use or throws std::invalid_argument saying what is wrong: that
@@ -117,8 +114,8 @@ class NodeBase {
   /// A gated per-tick input on `topic`: deliver(k, core struct) for each message that passes
   /// the gate, with the node's mutex held. The gate: the publisher must be the trusted one
   /// (trustedPublisher), the stamp on the tick grid and accepted by the topic's TickGate,
-  /// and every field valid, per-unit arrays of the configured length (fromTickMsg). Rejections are
-  /// counted in health_ and never delivered.
+  /// and every field valid (fromTickMsg; per-unit arrays of the configured length). Rejections
+  /// are counted in health_ and never delivered.
   template <class Msg, class F>
   ros::Subscriber& subscribeTicks(const std::string& topic, F&& deliver) {
     auto gate = std::make_shared<TickGate>();
@@ -137,7 +134,7 @@ class NodeBase {
           try {
             const long k = clock().tickOf(event.getConstMessage()->header.stamp);
             gate->check(k);
-            CoreOf<Msg> core = fromTickMsg(*event.getConstMessage(), clock(), units());
+            CoreOf<Msg> core = fromTickMsg(*event.getConstMessage(), clock(), units_);
             gate->accepted(k);
             deliver(k, std::move(core));
           } catch (const std::invalid_argument& e) {
@@ -190,7 +187,7 @@ class NodeBase {
   std::string name_;
   MapParamSource params_;
   TickClock clock_;
-  UnitCounts units_;
+  UnitCounts units_;  ///< the configuration's jets and wheels: the per-unit arrays' length
   /// /diagnostics advertised with the tick queue before diagnostics_ advertises it with a
   /// queue of 1: roscpp keeps the first advertisement's queue for the process's publication,
   /// so a recorder behind the graph loses no status.

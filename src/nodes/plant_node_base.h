@@ -62,8 +62,7 @@ class PlantNodeBase : public NodeBase {
  private:
   PlantNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, PlantSide side)
       : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.mission.epoch_utc,
-                 side.plant.mission.control_period_s,
-                 unitCounts(side.plant.jets, side.plant.wheels)),
+                 side.plant.mission.control_period_s, side.plant.jets, side.plant.wheels),
         plant_(std::move(side.plant)) {}
 
   PlantConfig plant_;
