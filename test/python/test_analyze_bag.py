@@ -556,7 +556,7 @@ class IndexedReaderTest(unittest.TestCase):
         with rosbag.Bag(path, 'w', chunk_threshold=2000) as bag:
             for i, k in enumerate([0, 1, 2, 3, 5, 4, 6, 7, 9, 8]):
                 for topic, tick in (('/sim/state', k), ('/sim/statX', 100 + k)):
-                    s = c['cubesat_adcs/TruthState'](tick=tick)
+                    s = c['cubesat_adcs/TruthState'](tick=tick, h_rw=[0.0] * 4)
                     s.header.stamp = stamp(k if i % 3 else k + 1)
                     bag.write(topic, s, stamp(i // 2))
         with open(path, 'rb') as f:
