@@ -103,6 +103,11 @@ params:
     doc: >-
       If set, every node accepts inputs only from this publisher (e.g. /player for a replayed
       bag); "*" accepts any publisher (the fuzz test, to reach the content checks).
+  failures:
+    name: /adcs/failures
+    doc: >-
+      Why a node ended with an error: the node base sets <this>/<node> (a graph process also
+      <this>/<process>) to the reason, where adcs_launch reads it for its last line.
 
 # Each list holds one kind of entry: node keys (nodes), (topic key, node key) pairs
 # (topic_nodes) or plain strings (strings).

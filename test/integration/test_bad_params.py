@@ -34,10 +34,12 @@ import rospy
 import rostest
 import yaml
 
+import adcs_names as names
+
 SECTIONS = ["mission", "orbit", "environment", "spacecraft", "actuators", "sensors",
             "estimator", "control", "allocation"]
-PLANT_NODES = ["truth_dynamics", "gyro", "star_tracker"]
-FSW_NODES = ["estimator", "mode_manager", "allocator"]
+PLANT_NODES = [names.node.TRUTH_DYNAMICS, names.node.GYRO, names.node.STAR_TRACKER]
+FSW_NODES = [names.node.ESTIMATOR, names.node.MODE_MANAGER, names.node.ALLOCATOR]
 NODES = PLANT_NODES + FSW_NODES
 # What the flight software reads (OnboardConfig): its own sections, and of the others only
 # these keys of mission and environment (the whole orbit, spacecraft, actuators, sensors).
@@ -108,26 +110,27 @@ def yaml_leaves(text):
 # (adcs_sim's, which the node must give word for word).
 UNKNOWN = ": unknown key (did you mean %s?)"
 SAME_MESSAGE = [
-    ("truth_dynamics", "plant: {spacecraft: {mass_kgg: 8.4}}\n",
+    (names.node.TRUTH_DYNAMICS, "plant: {spacecraft: {mass_kgg: 8.4}}\n",
      "plant/spacecraft/mass_kgg" + UNKNOWN % "plant/spacecraft/mass_kg"),
-    ("gyro", "spacecraft: {drag_coefficent: 2.2}\n",
+    (names.node.GYRO, "spacecraft: {drag_coefficent: 2.2}\n",
      "spacecraft/drag_coefficent" + UNKNOWN % "spacecraft/drag_coefficient"),
-    ("estimator", "onboard: {estimator: {k_a_1s: 0.1}}\n",
+    (names.node.ESTIMATOR, "onboard: {estimator: {k_a_1s: 0.1}}\n",
      "onboard/estimator/k_a_1s" + UNKNOWN % "onboard/estimator/k_a_1_s"),
-    ("mode_manager", "control: {modes: {slew_done_dg: 3.0}}\n",
+    (names.node.MODE_MANAGER, "control: {modes: {slew_done_dg: 3.0}}\n",
      "control/modes/slew_done_dg" + UNKNOWN % "control/modes/slew_done_deg"),
-    ("truth_dynamics", "plant: {spacecraft: {mass_kg: .nan}}\n",
+    (names.node.TRUTH_DYNAMICS, "plant: {spacecraft: {mass_kg: .nan}}\n",
      "plant/spacecraft/mass_kg: must be a finite number"),
-    ("star_tracker", "spacecraft: {mass_kg: heavy}\n",
+    (names.node.STAR_TRACKER, "spacecraft: {mass_kg: heavy}\n",
      "spacecraft/mass_kg: must be a number, got 'heavy'"),
-    ("allocator", "mission: {control_period_s: yes}\n",
+    (names.node.ALLOCATOR, "mission: {control_period_s: yes}\n",
      "mission/control_period_s: must be a number, got true"),
-    ("truth_dynamics", "mission: {physics_substeps: 0}\n",
+    (names.node.TRUTH_DYNAMICS, "mission: {physics_substeps: 0}\n",
      "mission/physics_substeps: must be an integer in [1, 1000], got 0"),
-    ("estimator", "estimator: {wahba_weights: [0.5, a, 0.5]}\n",
+    (names.node.ESTIMATOR, "estimator: {wahba_weights: [0.5, a, 0.5]}\n",
      "estimator/wahba_weights: a list must hold only numbers or only strings"),
 ]
-MISSING = ("truth_dynamics", "orbit/mu_km3_s2", "orbit/mu_km3_s2: missing (expected a number)")
+MISSING = (names.node.TRUTH_DYNAMICS, "orbit/mu_km3_s2",
+           "orbit/mu_km3_s2: missing (expected a number)")
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 
 
@@ -240,17 +243,18 @@ class BadParameters(unittest.TestCase):
             out.append(Case("%s %s" % (what, key), nodes[j % len(nodes)], ("set", key, value),
                             expect))
         out += [
-            Case("bad ~actuators", "mode_manager", None, "actuators", {"actuators": "rockets"}),
-            Case("negative ~command_wait_ticks", "estimator", None, "command_wait_ticks",
+            Case("bad ~actuators", names.node.MODE_MANAGER, None, "actuators",
+                 {"actuators": "rockets"}),
+            Case("negative ~command_wait_ticks", names.node.ESTIMATOR, None, "command_wait_ticks",
                  {"command_wait_ticks": -1}),
-            Case("missing ~bag", "mission_recorder", None, "bag", {}),
-            Case("bad recorder ~actuators", "mission_recorder", None, "actuators",
+            Case("missing ~bag", names.node.MISSION_RECORDER, None, "bag", {}),
+            Case("bad recorder ~actuators", names.node.MISSION_RECORDER, None, "actuators",
                  {"bag": "/tmp/adcs_bad_params_never_written.bag", "actuators": "rockets"}),
-            Case("bad ~profile", "mission_recorder", None, "profile",
+            Case("bad ~profile", names.node.MISSION_RECORDER, None, "profile",
                  {"bag": "/tmp/adcs_bad_params_never_written.bag", "profile": "everything"}),
         ]
         out += [Case("negative ~stale_after_s", n, None, "stale_after_s", {"stale_after_s": -1.0})
-                for n in ["gyro", "star_tracker", "estimator", "mode_manager", "allocator"]]
+                for n in NODES if n != names.node.TRUTH_DYNAMICS]
         return out
 
     def start(self, index, case):
@@ -320,7 +324,7 @@ class BadParameters(unittest.TestCase):
         rospy.loginfo("bad_params: %d cases, every node refused every one", len(cases))
 
     def test_unknown_keys_and_every_kind_of_error_read_as_adcs_sim_reads_them(self):
-        config_dir = rospy.get_param("/adcs/config_dir")
+        config_dir = rospy.get_param(names.param.CONFIG_DIR)
         cases = []
         for node, overrides, message in SAME_MESSAGE:
             code, sim = tool_message(config_dir, overrides=overrides)
@@ -337,7 +341,7 @@ class BadParameters(unittest.TestCase):
         # concerned with the plant's overrides.
         misspelt = SAME_MESSAGE[0]
         cases += [Case("misspelt override", n, None, misspelt[2], overrides=misspelt[1],
-                       exact=True) for n in PLANT_NODES + ["mission_monitor"]]
+                       exact=True) for n in PLANT_NODES + [names.node.MISSION_MONITOR]]
         failures = self.refusal_failures(self.run_cases(cases, first_index=2000))
         self.assertEqual(failures, [], "\n".join(failures))
         # A misspelt top level of an overrides file: adcs_sim reads the whole file; on the
@@ -385,14 +389,15 @@ class BadParameters(unittest.TestCase):
         procs = [(n, self.start(1000 + i, Case("control", n, None, ""))) for i, n in
                  enumerate(NODES)]
         # The simulator never reads the flight software's tuning: a broken one leaves it be.
-        for i, (n, key) in enumerate([("truth_dynamics", "control/modes/slew_done_deg"),
-                                      ("gyro", "estimator/k_a_1_s"),
-                                      ("star_tracker", "allocation/desaturation_tau_s")]):
+        for i, (n, key) in enumerate([
+                (names.node.TRUTH_DYNAMICS, "control/modes/slew_done_deg"),
+                (names.node.GYRO, "estimator/k_a_1_s"),
+                (names.node.STAR_TRACKER, "allocation/desaturation_tau_s")]):
             procs.append((n + " with a broken " + key,
                           self.start(1100 + i, Case("ignored", n, ("set", key, float("nan")), ""))))
         # Nor does the flight software own the plant's overrides (the simulator refuses them).
         procs.append(("allocator with a misspelt plant override", self.start(1200, Case(
-            "ignored", "allocator", None, "", overrides=SAME_MESSAGE[0][1]))))
+            "ignored", names.node.ALLOCATOR, None, "", overrides=SAME_MESSAGE[0][1]))))
         time.sleep(5.0)
         try:
             for n, p in procs:

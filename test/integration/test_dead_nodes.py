@@ -15,6 +15,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticStatus
 
+import adcs_names as names
 import graph_harness as gh
 from cubesat_adcs.msg import ModeStatus
 
@@ -32,7 +33,7 @@ class DeadNodes(unittest.TestCase):
         cls.obs.wait_sim(cls.t_pointing + 20.0)
 
     def late_commands(self):
-        values = [s for s in self.obs.statuses("truth_dynamics: lockstep")]
+        values = [s for s in self.obs.statuses(names.node.TRUTH_DYNAMICS + ": lockstep")]
         if not values:
             return 0
         return int({kv.key: kv.value for kv in values[-1].values}["late commands"])
@@ -62,7 +63,7 @@ class DeadNodes(unittest.TestCase):
         return t_kill
 
     def test_a_estimator_restarts_from_the_next_star_fix(self):
-        t_kill = self.kill_and_recover("estimator")
+        t_kill = self.kill_and_recover(names.node.ESTIMATOR)
         obs = self.obs
         with obs.lock:
             after = sorted(k for k in obs.attitudes if k * gh.DT_S > t_kill)
@@ -74,11 +75,11 @@ class DeadNodes(unittest.TestCase):
         self.assertLess(obs.estimation_error_deg(after[0]), 0.2)
 
     def test_b_mode_manager_resumes_pointing(self):
-        t_kill = self.kill_and_recover("mode_manager")
+        t_kill = self.kill_and_recover(names.node.MODE_MANAGER)
         with self.obs.lock:
             resumed = [m for m in self.obs.modes
                        if gh.sim_time(m.header.stamp) > t_kill and "restarted" in m.reason]
-        self.assertTrue(resumed, "no resume transition on fsw/mode")
+        self.assertTrue(resumed, "no resume transition on " + names.topic.MODE)
         self.assertIn(resumed[0].mode, POINTING, resumed[0].reason)
         with self.obs.lock:
             detumble = [m for m in self.obs.modes if gh.sim_time(m.header.stamp) > t_kill and
@@ -86,12 +87,13 @@ class DeadNodes(unittest.TestCase):
         self.assertEqual(detumble, [], "detumbling started over")
 
     def test_c_allocator_restarts(self):
-        self.kill_and_recover("allocator")
+        self.kill_and_recover(names.node.ALLOCATOR)
 
     def test_d_dead_truth_makes_the_flight_software_report_stale_inputs(self):
         obs = self.obs
-        pids = {n: gh.node_pid("/" + n) for n in ("estimator", "mode_manager", "allocator")}
-        gh.kill_node("/truth_dynamics")
+        pids = {n: gh.node_pid("/" + n) for n in (names.node.ESTIMATOR, names.node.MODE_MANAGER,
+                                                  names.node.ALLOCATOR)}
+        gh.kill_node("/" + names.node.TRUTH_DYNAMICS)
         t_kill = time.monotonic()
         for node in pids:
             obs.wait_until(lambda n=node: any(

@@ -11,6 +11,7 @@ import unittest
 
 import rosbag
 
+import adcs_names as names
 # catkin runs nosetests from elsewhere: the shared helper sits next to this file.
 from adcs_analysis.launching import ROOT, free_port, record_mission, ros_env
 
@@ -71,7 +72,8 @@ class Replay(unittest.TestCase):
     def test_replayed_estimate_equals_the_recorded_one(self):
         self.assertEqual(self.replay_code, 0, self.replay_output.decode()[-3000:])
         with rosbag.Bag(self.bag) as bag:
-            recorded = {m.header.stamp.to_nsec(): m for _, m, _ in bag.read_messages(topics=["/fsw/attitude"])}
+            recorded = {m.header.stamp.to_nsec(): m for _, m, _ in bag.read_messages(
+                topics=[names.absolute(names.topic.ATTITUDE)])}
         self.assertGreater(len(recorded), DURATION_S / 0.1)
         # Every tick replayed (the subscriber may join a few ticks late, never drop one after).
         common = sorted(set(recorded) & set(self.replayed))

@@ -16,6 +16,7 @@ import shutil
 import tempfile
 import unittest
 
+import adcs_names as names
 from adcs_campaign import campaign, faults, paths, report
 from adcs_campaign import requirements as req_mod
 from adcs_campaign.errors import SpecError
@@ -116,10 +117,10 @@ class TestShippedSpecs(unittest.TestCase):
         self.assertEqual(s['runs_ok'], 24, s['failed_runs'])
         for v in s['requirements']:
             self.assertIn(v['verdict'], GOOD, v)
-        names = set(v['metric'] for v in s['requirements'])
+        metrics = set(v['metric'] for v in s['requirements'])
         for m in ('rate_after_fine_deg_s', 'propellant_detumble_g', 'safe_entries',
                   'peak_wheel_momentum_fraction', 'DETUMBLE_FINE_time_s'):
-            self.assertIn(m, names)
+            self.assertIn(m, metrics)
         self.assertEqual(s['false_alarms']['alarms'], 0)
         self.assertEqual(s['ended_unpointed'], [])
 
@@ -139,7 +140,7 @@ class TestShippedSpecs(unittest.TestCase):
         self.assertEqual(sum(f['wrong_isolations'] for f in s['faults']), 0)
         # SAFE only where a jet fault was found; each SAFE run is named with its reason.
         for e in s['ended_unpointed']:
-            self.assertEqual(e['final_mode'], 'SAFE', e)
+            self.assertEqual(e['final_mode'], names.MODES[names.mode.SAFE], e)
             self.assertIn('actuator fault', e['reason'])
 
 
