@@ -28,6 +28,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
 
+import adcs_names as names
 import graph_harness as gh
 from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, FaultStatus,
                               StarTrackerMeasurement, TorqueCommand, TruthState, WheelMeasurement)
@@ -36,16 +37,19 @@ DURATION_S = 400.0
 PER_TOPIC = 500  # 9 topics: 4,500 malformed messages
 SEED = 20261213
 
+# Each input topic (at the root namespace), its message and the nodes that read it.
+_T, _N = names.topic, names.node
+STATE_TOPIC = names.absolute(_T.TRUTH_STATE)
 TOPICS = {
-    "/sim/state": (TruthState, ["gyro", "star_tracker"]),
-    "/sensors/gyro": (Imu, ["estimator"]),
-    "/sensors/star_tracker": (StarTrackerMeasurement, ["estimator"]),
-    "/actuators/command": (ActuatorCommand, ["truth_dynamics"]),
-    "/fsw/allocation": (ActuatorCommand, ["estimator"]),
-    "/fsw/attitude": (AttitudeEstimate, ["mode_manager", "allocator"]),
-    "/fsw/faults": (FaultStatus, ["mode_manager", "allocator"]),
-    "/sensors/wheels": (WheelMeasurement, ["estimator", "mode_manager", "allocator"]),
-    "/fsw/torque_command": (TorqueCommand, ["allocator"]),
+    STATE_TOPIC: (TruthState, [_N.GYRO, _N.STAR_TRACKER]),
+    names.absolute(_T.GYRO): (Imu, [_N.ESTIMATOR]),
+    names.absolute(_T.STAR_TRACKER): (StarTrackerMeasurement, [_N.ESTIMATOR]),
+    names.absolute(_T.ACTUATOR_COMMAND): (ActuatorCommand, [_N.TRUTH_DYNAMICS]),
+    names.absolute(_T.ALLOCATION): (ActuatorCommand, [_N.ESTIMATOR]),
+    names.absolute(_T.ATTITUDE): (AttitudeEstimate, [_N.MODE_MANAGER, _N.ALLOCATOR]),
+    names.absolute(_T.FAULTS): (FaultStatus, [_N.MODE_MANAGER, _N.ALLOCATOR]),
+    names.absolute(_T.WHEELS): (WheelMeasurement, [_N.ESTIMATOR, _N.MODE_MANAGER, _N.ALLOCATOR]),
+    names.absolute(_T.TORQUE_COMMAND): (TorqueCommand, [_N.ALLOCATOR]),
 }
 BAD_NUMBERS = [float("nan"), float("inf"), float("-inf")]
 
@@ -132,10 +136,11 @@ class Fuzz(unittest.TestCase):
         cls.now_tick = 0
         cls.subs = [rospy.Subscriber(t, c, cls.keep, callback_args=t, queue_size=gh.QUEUE)
                     for t, (c, _) in TOPICS.items()]
-        cls.subs.append(rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag,
+        cls.subs.append(rospy.Subscriber(names.topic.DIAGNOSTICS, DiagnosticArray, cls.on_diag,
                                          queue_size=gh.QUEUE))
         cls.pubs = {t: rospy.Publisher(t, c, queue_size=10000) for t, (c, _) in TOPICS.items()}
-        cls.ready = rospy.Publisher("/adcs/ready", gh.String, queue_size=1, latch=True)
+        cls.ready = rospy.Publisher(names.absolute(names.topic.READY), gh.String, queue_size=1,
+                                    latch=True)
         deadline = time.monotonic() + 60.0
         while not all(s.get_num_connections() > 0 for s in cls.subs):
             assert time.monotonic() < deadline, "the graph's topics never connected"
@@ -148,7 +153,7 @@ class Fuzz(unittest.TestCase):
         if msg._connection_header["callerid"] == rospy.get_name():
             return
         cls.templates[topic] = msg
-        if topic == "/sim/state":
+        if topic == STATE_TOPIC:
             cls.now_tick = msg.tick
             cls.truth[msg.tick] = msg
             values = list(msg.A_BN) + [msg.omega_BN_B.x, msg.omega_BN_B.y, msg.omega_BN_B.z]
@@ -161,8 +166,9 @@ class Fuzz(unittest.TestCase):
             cls.last[s.name] = {kv.key: kv.value for kv in s.values}
 
     def rejected(self, node):
-        key = "rejected commands" if node == "truth_dynamics" else "rejected messages"
-        name = "truth_dynamics: lockstep" if node == "truth_dynamics" else node + ": inputs"
+        truth = node == names.node.TRUTH_DYNAMICS
+        key = "rejected commands" if truth else "rejected messages"
+        name = node + (": lockstep" if truth else ": inputs")
         return int(self.last.get(name, {}).get(key, "0"))
 
     def test_malformed_messages_are_rejected_counted_and_change_nothing(self):

@@ -18,6 +18,7 @@
 #include "cubesat_adcs/ModeStatus.h"
 #include "cubesat_adcs/TorqueCommand.h"
 #include "cubesat_adcs/TruthState.h"
+#include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/bridge/ros_param_source.h"
 #include "cubesat_adcs/core/common/epoch.h"
 #include "cubesat_adcs/core/common/rotations.h"
@@ -59,11 +60,12 @@ class GraphMatchesSim : public ::testing::Test {
     // The checker is not in the lockstep loop: on a loaded machine it may fall behind the
     // graph for a while, so its queues must hold a long backlog (a dropped state would be
     // a gap, and the comparison would stop there).
-    sub_ = nh.subscribe("sim/state", kBacklog, &GraphMatchesSim::onState, this,
+    sub_ = nh.subscribe(adcs::names::topic::kTruthState, kBacklog, &GraphMatchesSim::onState, this,
                         ros::TransportHints().tcpNoDelay());
-    torque_sub_ = nh.subscribe("fsw/torque_command", kBacklog, &GraphMatchesSim::onTorque, this,
-                               ros::TransportHints().tcpNoDelay());
-    mode_sub_ = nh.subscribe("fsw/mode", 100, &GraphMatchesSim::onMode, this);
+    torque_sub_ =
+        nh.subscribe(adcs::names::topic::kTorqueCommand, kBacklog, &GraphMatchesSim::onTorque, this,
+                     ros::TransportHints().tcpNoDelay());
+    mode_sub_ = nh.subscribe(adcs::names::topic::kMode, 100, &GraphMatchesSim::onMode, this);
     ready_ = std::make_unique<ReadyAnnouncer>(
         nh, "graph_check", std::vector<ros::Subscriber*>{&sub_, &torque_sub_, &mode_sub_});
   }

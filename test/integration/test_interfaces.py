@@ -10,39 +10,48 @@ import rosgraph
 import rospy
 import rostest
 
+import adcs_names as names
+
+_T, root = names.topic, names.absolute  # the topics at the root namespace
+# The nodes' caller ids.
+TRUTH, GYRO, STAR_TRACKER, ESTIMATOR, MODE_MANAGER, ALLOCATOR = ("/" + n for n in (
+    names.node.TRUTH_DYNAMICS, names.node.GYRO, names.node.STAR_TRACKER, names.node.ESTIMATOR,
+    names.node.MODE_MANAGER, names.node.ALLOCATOR))
+
 EXPECTED_TYPES = {
-    "/clock": "rosgraph_msgs/Clock",
-    "/sim/state": "cubesat_adcs/TruthState",
-    "/sim/disturbances": "cubesat_adcs/Disturbances",
-    "/sensors/gyro": "sensor_msgs/Imu",
-    "/sensors/star_tracker": "cubesat_adcs/StarTrackerMeasurement",
-    "/sensors/wheels": "cubesat_adcs/WheelMeasurement",
-    "/fsw/attitude": "cubesat_adcs/AttitudeEstimate",
-    "/fsw/torque_command": "cubesat_adcs/TorqueCommand",
-    "/fsw/mode": "cubesat_adcs/ModeStatus",
-    "/fsw/faults": "cubesat_adcs/FaultStatus",
-    "/fsw/allocation": "cubesat_adcs/ActuatorCommand",
-    "/actuators/command": "cubesat_adcs/ActuatorCommand",
-    "/sim/applied_command": "cubesat_adcs/ActuatorCommand",
-    "/sim/mission_status": "cubesat_adcs/MissionStatus",
-    "/diagnostics": "diagnostic_msgs/DiagnosticArray",
+    root(_T.CLOCK): "rosgraph_msgs/Clock",
+    root(_T.TRUTH_STATE): "cubesat_adcs/TruthState",
+    root(_T.DISTURBANCES): "cubesat_adcs/Disturbances",
+    root(_T.GYRO): "sensor_msgs/Imu",
+    root(_T.STAR_TRACKER): "cubesat_adcs/StarTrackerMeasurement",
+    root(_T.WHEELS): "cubesat_adcs/WheelMeasurement",
+    root(_T.ATTITUDE): "cubesat_adcs/AttitudeEstimate",
+    root(_T.TORQUE_COMMAND): "cubesat_adcs/TorqueCommand",
+    root(_T.MODE): "cubesat_adcs/ModeStatus",
+    root(_T.FAULTS): "cubesat_adcs/FaultStatus",
+    root(_T.ALLOCATION): "cubesat_adcs/ActuatorCommand",
+    root(_T.ACTUATOR_COMMAND): "cubesat_adcs/ActuatorCommand",
+    root(_T.APPLIED_COMMAND): "cubesat_adcs/ActuatorCommand",
+    root(_T.MISSION_STATUS): "cubesat_adcs/MissionStatus",
+    root(_T.DIAGNOSTICS): "diagnostic_msgs/DiagnosticArray",
 }
 PUBLISHER = {
-    "/clock": "/truth_dynamics",
-    "/sim/state": "/truth_dynamics",
-    "/sensors/wheels": "/truth_dynamics",
-    "/sensors/gyro": "/gyro",
-    "/sensors/star_tracker": "/star_tracker",
-    "/fsw/attitude": "/estimator",
-    "/fsw/torque_command": "/mode_manager",
-    "/fsw/mode": "/mode_manager",
-    "/fsw/faults": "/estimator",
-    "/fsw/allocation": "/allocator",
-    "/actuators/command": "/allocator",
-    "/sim/applied_command": "/truth_dynamics",
-    "/sim/mission_status": "/truth_dynamics",
+    root(_T.CLOCK): TRUTH,
+    root(_T.TRUTH_STATE): TRUTH,
+    root(_T.WHEELS): TRUTH,
+    root(_T.GYRO): GYRO,
+    root(_T.STAR_TRACKER): STAR_TRACKER,
+    root(_T.ATTITUDE): ESTIMATOR,
+    root(_T.TORQUE_COMMAND): MODE_MANAGER,
+    root(_T.MODE): MODE_MANAGER,
+    root(_T.FAULTS): ESTIMATOR,
+    root(_T.ALLOCATION): ALLOCATOR,
+    root(_T.ACTUATOR_COMMAND): ALLOCATOR,
+    root(_T.APPLIED_COMMAND): TRUTH,
+    root(_T.MISSION_STATUS): TRUTH,
 }
-FLIGHT_SOFTWARE = ["/estimator", "/mode_manager", "/allocator"]
+FLIGHT_SOFTWARE = [ESTIMATOR, MODE_MANAGER, ALLOCATOR]
+SIM_PREFIX = root(_T.TRUTH_STATE).rsplit("/", 1)[0] + "/"  # /sim/
 
 
 class Interfaces(unittest.TestCase):
@@ -70,28 +79,28 @@ class Interfaces(unittest.TestCase):
 
     def test_flight_software_never_reads_the_simulator(self):
         for topic, nodes in self.subs:
-            if topic.startswith("/sim/"):
+            if topic.startswith(SIM_PREFIX):
                 for node in FLIGHT_SOFTWARE:
                     self.assertNotIn(node, nodes, "%s subscribes to %s" % (node, topic))
         # ... and does read its sensors
         subs = {t: nodes for t, nodes in self.subs}
-        self.assertIn("/estimator", subs.get("/sensors/gyro", []))
-        self.assertIn("/estimator", subs.get("/sensors/star_tracker", []))
-        self.assertIn("/mode_manager", subs.get("/fsw/attitude", []))
-        self.assertIn("/allocator", subs.get("/fsw/torque_command", []))
+        self.assertIn(ESTIMATOR, subs.get(root(_T.GYRO), []))
+        self.assertIn(ESTIMATOR, subs.get(root(_T.STAR_TRACKER), []))
+        self.assertIn(MODE_MANAGER, subs.get(root(_T.ATTITUDE), []))
+        self.assertIn(ALLOCATOR, subs.get(root(_T.TORQUE_COMMAND), []))
         # ... and only the flight software's own record of its command, never the hardware
         # command (actuators/command) read back; the fault verdicts from their one owner.
-        self.assertIn("/estimator", subs.get("/fsw/allocation", []))
-        self.assertNotIn("/estimator", subs.get("/actuators/command", []))
-        for node in ("/mode_manager", "/allocator"):
-            self.assertIn(node, subs.get("/fsw/faults", []))
+        self.assertIn(ESTIMATOR, subs.get(root(_T.ALLOCATION), []))
+        self.assertNotIn(ESTIMATOR, subs.get(root(_T.ACTUATOR_COMMAND), []))
+        for node in (MODE_MANAGER, ALLOCATOR):
+            self.assertIn(node, subs.get(root(_T.FAULTS), []))
 
     def test_services(self):
         import rosservice
         expected = {
-            "/fsw/set_mode": "cubesat_adcs/SetMode",
-            "/fsw/get_status": "cubesat_adcs/GetStatus",
-            "/sim/inject_fault": "cubesat_adcs/InjectFault",
+            names.absolute(names.service.SET_MODE): "cubesat_adcs/SetMode",
+            names.absolute(names.service.GET_STATUS): "cubesat_adcs/GetStatus",
+            names.absolute(names.service.INJECT_FAULT): "cubesat_adcs/InjectFault",
         }
         for name, srv_type in expected.items():
             rospy.wait_for_service(name, timeout=30.0)
@@ -100,8 +109,9 @@ class Interfaces(unittest.TestCase):
     def test_lockstep_rates_in_sim_time(self):
         from cubesat_adcs.msg import ActuatorCommand, TruthState
         stamps = {"state": [], "command": []}
-        rospy.Subscriber("/sim/state", TruthState, lambda m: stamps["state"].append(m.header.stamp.to_sec()))
-        rospy.Subscriber("/actuators/command", ActuatorCommand,
+        rospy.Subscriber(root(_T.TRUTH_STATE), TruthState,
+                         lambda m: stamps["state"].append(m.header.stamp.to_sec()))
+        rospy.Subscriber(root(_T.ACTUATOR_COMMAND), ActuatorCommand,
                          lambda m: stamps["command"].append(m.header.stamp.to_sec()))
         deadline = time.time() + 60.0
         while time.time() < deadline and len(stamps["state"]) < 200:

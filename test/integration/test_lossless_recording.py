@@ -25,17 +25,23 @@ import unittest
 
 import rosbag
 
+import adcs_names as names
 from adcs_analysis.launching import ROOT, free_port, record_mission, ros_env
 
 DURATION_S = 3000
 TICKS = int(DURATION_S / 0.1)  # the final tick; ticks 0..TICKS are states
 CLOSED, FAILED = 2, 1  # msg/RecorderStatus.msg
 # What each profile records at every tick (src/bridge/record_plan.cpp).
+# The topics at the root namespace, as the bag holds them.
+STATE, APPLIED, COMMAND, RECORDER_STATUS = (names.absolute(t) for t in (
+    names.topic.TRUTH_STATE, names.topic.APPLIED_COMMAND, names.topic.ACTUATOR_COMMAND,
+    names.topic.RECORDER_STATUS))
 EVERY_TICK = {
-    "full": ["/sim/state", "/sim/disturbances", "/sensors/wheels", "/sensors/gyro",
-             "/sensors/star_tracker", "/fsw/attitude", "/fsw/torque_command",
-             "/actuators/command", "/clock"],
-    "default": ["/sim/state"],
+    "full": [names.absolute(t) for t in (
+        names.topic.TRUTH_STATE, names.topic.DISTURBANCES, names.topic.WHEELS, names.topic.GYRO,
+        names.topic.STAR_TRACKER, names.topic.ATTITUDE, names.topic.TORQUE_COMMAND,
+        names.topic.ACTUATOR_COMMAND, names.topic.CLOCK)],
+    "default": [STATE],
 }
 
 
@@ -66,7 +72,7 @@ class Load(object):
 
 def final_recorder_status(bag):
     last = None
-    for _, m, _ in bag.read_messages(topics=["/adcs/recorder_status"]):
+    for _, m, _ in bag.read_messages(topics=[RECORDER_STATUS]):
         last = m
     return last
 
@@ -103,7 +109,7 @@ class LosslessUnderLoad(unittest.TestCase):
         print("%s: %.0f s wall; %s" % (name, time.monotonic() - started, out.splitlines()[-1]))
         for topic in EVERY_TICK[profile]:
             self.assertEqual(counts.get(topic), TICKS + 1, "%s %s" % (name, topic))
-        self.assertEqual(counts.get("/sim/applied_command"), TICKS, name)
+        self.assertEqual(counts.get(APPLIED), TICKS, name)
         self.assertEqual(status.state, CLOSED, name)
         self.assertEqual(status.recorded_through, TICKS, name)
         self.assertEqual(sum(status.ticks_missing), 0, list(zip(status.topics,
@@ -146,7 +152,7 @@ class FullDisk(unittest.TestCase):
         self.assertIn("cannot write the bag %s: its file system is full" % bag_path, last)
         with rosbag.Bag(bag_path) as bag:  # closed and indexed: no reindex needed
             status = final_recorder_status(bag)
-            states = bag.get_type_and_topic_info().topics["/sim/state"].message_count
+            states = bag.get_type_and_topic_info().topics[STATE].message_count
         self.assertEqual(status.state, FAILED)
         # What it says it holds is there: every tick 0..recorded_through (the states of a few
         # later ticks may have gone in before the other topics of those ticks).
@@ -166,7 +172,7 @@ import sys, time
 import rospy
 from cubesat_adcs.msg import ActuatorCommand
 rospy.init_node("stray", anonymous=True)
-pub = rospy.Publisher("/actuators/command", ActuatorCommand, queue_size=1000)
+pub = rospy.Publisher(sys.argv[2], ActuatorCommand, queue_size=1000)
 sent = 0
 while not rospy.is_shutdown() and sent < int(sys.argv[1]):
     m = ActuatorCommand()
@@ -193,7 +199,7 @@ class StrayCommands(unittest.TestCase):
                 tmp, "monitor:=false", "duration:=300", "realtime_factor:=15",
                 "record_profile:=full", port=port)))
             mission.start()
-            stray = subprocess.run(["/usr/bin/python3", "-c", STRAY, "941"],
+            stray = subprocess.run(["/usr/bin/python3", "-c", STRAY, "941", COMMAND],
                                    env=ros_env(port, os.path.join(tmp, "log")),
                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=300)
             mission.join()
@@ -201,14 +207,14 @@ class StrayCommands(unittest.TestCase):
             self.assertEqual(stray.stdout.decode().split()[-1], "941", stray.stdout.decode())
             self.assertEqual(launch.returncode, 0, launch.stdout.decode()[-3000:])
             with rosbag.Bag(bag_path) as bag:
-                commands = [m for _, m, _ in bag.read_messages(topics=["/actuators/command"])]
+                commands = [m for _, m, _ in bag.read_messages(topics=[COMMAND])]
                 status = final_recorder_status(bag)
             refused = dict(zip(status.topics, status.refused))
             print("stray commands sent 941, refused by the recorder: %s" % refused)
             # Every one the recorder received is refused; none is in the bag, which holds the
             # allocator's command of each tick, 0..3000.
-            self.assertGreater(refused.get("/actuators/command", 0), 800, refused)
-            self.assertLessEqual(refused.get("/actuators/command", 0), 941, refused)
+            self.assertGreater(refused.get(COMMAND, 0), 800, refused)
+            self.assertLessEqual(refused.get(COMMAND, 0), 941, refused)
             self.assertEqual(len(commands), 3001)
             self.assertTrue(all(math.isfinite(m.propellant_rate) and m.propellant_rate < 1.0
                                 for m in commands))

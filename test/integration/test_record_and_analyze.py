@@ -16,10 +16,21 @@ import unittest
 
 import rosbag
 
+import adcs_names as names
 # catkin runs nosetests from elsewhere: the shared helper sits next to this file.
 from adcs_analysis.launching import ROOT, record_mission
 from adcs_campaign.paths import find_adcs_sim
 
+# The topics at the root namespace, as the bag holds them.
+_T = names.topic
+STATE, COMMAND, APPLIED, ATTITUDE, HEALTH, MODE, METADATA = (names.absolute(t) for t in (
+    _T.TRUTH_STATE, _T.ACTUATOR_COMMAND, _T.APPLIED_COMMAND, _T.ATTITUDE, _T.ESTIMATOR_HEALTH,
+    _T.MODE, _T.METADATA))
+DIAGNOSTICS = _T.DIAGNOSTICS
+# Diagnostic statuses ("<node>: <what>").
+TRUTH_FAULTS = names.node.TRUTH_DYNAMICS + ": faults"
+ESTIMATOR_ATTITUDE = names.node.ESTIMATOR + ": attitude"
+ACTUATOR_HEALTH = names.node.ALLOCATOR + ": actuator health"
 DT_S = 0.1
 DEFAULT_TICKS = 139140  # detumbling (2500 + 60 s) plus two orbits of 5676.98 s, in 0.1 s ticks
 
@@ -49,10 +60,9 @@ class RecordAndAnalyze(unittest.TestCase):
         ticks = DEFAULT_TICKS
         commanded, applied = {}, {}
         with rosbag.Bag(self.bag) as bag:
-            states = [m.tick for _, m, _ in bag.read_messages(topics=["/sim/state"])]
-            for topic, m, _ in bag.read_messages(topics=["/actuators/command",
-                                                         "/sim/applied_command"]):
-                (commanded if topic == "/actuators/command" else applied)[tick_of(m)] = m
+            states = [m.tick for _, m, _ in bag.read_messages(topics=[STATE])]
+            for topic, m, _ in bag.read_messages(topics=[COMMAND, APPLIED]):
+                (commanded if topic == COMMAND else applied)[tick_of(m)] = m
         # Ticks 0..N: the N integrated states plus the final one.
         self.assertEqual(states, list(range(ticks + 1)))
         # One applied command per integrated tick, each the allocator's command of that tick
@@ -68,7 +78,7 @@ class RecordAndAnalyze(unittest.TestCase):
         self.assertEqual(self.analysis.returncode, 0, self.analysis.stdout.decode()[-3000:])
         with rosbag.Bag(self.bag) as bag:
             last = None
-            for _, m, _ in bag.read_messages(topics=["/sim/state"]):
+            for _, m, _ in bag.read_messages(topics=[STATE]):
                 last = m
         with open(os.path.join(self.dir, "analysis", "metrics.json")) as f:
             metrics = json.load(f)["bags"][0]
@@ -119,14 +129,14 @@ class RecordDefaultProfile(unittest.TestCase):
         self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
         with rosbag.Bag(self.bag) as bag:
             topics = bag.get_type_and_topic_info().topics
-            states = [m.tick for _, m, _ in bag.read_messages(topics=["/sim/state"])]
-            applied = [tick_of(m) for _, m, _ in bag.read_messages(topics=["/sim/applied_command"])]
-            attitude = [tick_of(m) for _, m, _ in bag.read_messages(topics=["/fsw/attitude"])]
-            meta = [m for _, m, _ in bag.read_messages(topics=["/adcs/metadata"])]
+            states = [m.tick for _, m, _ in bag.read_messages(topics=[STATE])]
+            applied = [tick_of(m) for _, m, _ in bag.read_messages(topics=[APPLIED])]
+            attitude = [tick_of(m) for _, m, _ in bag.read_messages(topics=[ATTITUDE])]
+            meta = [m for _, m, _ in bag.read_messages(topics=[METADATA])]
         self.assertEqual(states, list(range(3001)))
         self.assertEqual(applied, list(range(3000)))
         self.assertEqual(attitude, list(range(0, 3001, 10)))
-        for absent in ("/tf", "/clock", "/sensors/gyro", "/rosout_agg"):
+        for absent in (_T.TF, _T.CLOCK, names.absolute(_T.GYRO), _T.ROSOUT_AGG):
             self.assertNotIn(absent, topics)
         self.assertEqual(len(meta), 1)
         self.assertEqual(meta[0].actuators, "wheels_and_jets")
@@ -142,7 +152,7 @@ class RecordDefaultProfile(unittest.TestCase):
         # tested star sample per tick, each counted as accepted or rejected.
         self.assertEqual(self.launch.returncode, 0, self.launch.stdout.decode()[-3000:])
         with rosbag.Bag(self.bag) as bag:
-            health = [m for _, m, _ in bag.read_messages(topics=["/fsw/estimator_health"])]
+            health = [m for _, m, _ in bag.read_messages(topics=[HEALTH])]
         self.assertEqual([tick_of(m) for m in health], list(range(0, 3001, 10)))
         last = health[-1]
         self.assertEqual(last.estimator_type, last.TYPE_MEKF)
@@ -168,15 +178,14 @@ class RecordFaults(unittest.TestCase):
         cls.modes, cls.attitude, cls.applied, cls.commanded = [], {}, {}, {}
         with rosbag.Bag(cls.bag) as bag:
             for topic, m, _ in bag.read_messages(topics=[
-                    "/diagnostics", "/fsw/mode", "/fsw/attitude", "/sim/applied_command",
-                    "/actuators/command"]):
-                if topic == "/diagnostics":
+                    DIAGNOSTICS, MODE, ATTITUDE, APPLIED, COMMAND]):
+                if topic == DIAGNOSTICS:
                     cls.diag.extend(m.status)
-                elif topic == "/fsw/mode":
+                elif topic == MODE:
                     cls.modes.append(m)
-                elif topic == "/fsw/attitude":
+                elif topic == ATTITUDE:
                     cls.attitude[tick_of(m)] = m
-                elif topic == "/actuators/command":
+                elif topic == COMMAND:
                     cls.commanded[tick_of(m)] = m
                 else:
                     cls.applied[tick_of(m)] = m
@@ -194,8 +203,8 @@ class RecordFaults(unittest.TestCase):
     def test_blackout_and_gyro_propagation_are_in_the_bag(self):
         # The truth owns the fault schedule; the sensor faults travel with sim/state.
         self.assertTrue(any("star_tracker_blackout" in m
-                            for m in self.messages("truth_dynamics: faults")))
-        self.assertIn("gyro propagation", self.messages("estimator: attitude"))
+                            for m in self.messages(TRUTH_FAULTS)))
+        self.assertIn("gyro propagation", self.messages(ESTIMATOR_ATTITUDE))
         for k in range(500, 900):
             self.assertEqual(self.attitude[k].source, 2, k)  # SOURCE_GYRO_PROPAGATION
         self.assertEqual(self.attitude[905].source, 1)  # SOURCE_STAR_TRACKER again
@@ -210,8 +219,8 @@ class RecordFaults(unittest.TestCase):
             self.assertFalse(self.applied[k].jet_on[1], k)
             refused += self.commanded[k].jet_on[1]
         self.assertGreater(refused, 0, "jet_2 was never commanded during the fault")
-        self.assertTrue(any("jet_stuck_off jet_2" in m for m in self.messages("truth_dynamics: faults")))
-        health = self.messages("allocator: actuator health")
+        self.assertTrue(any("jet_stuck_off jet_2" in m for m in self.messages(TRUTH_FAULTS)))
+        health = self.messages(ACTUATOR_HEALTH)
         self.assertTrue(any("stuck closed: jet_2" in m for m in health), set(health))
         self.assertFalse(any("jet_4" in m for m in health))
         for k in range(1030, 1500):  # never selected again; the latch valve stays open
@@ -226,10 +235,9 @@ class RecordFaults(unittest.TestCase):
         for k in range(1520, 3000):
             self.assertFalse(self.commanded[k].latch_valve_open, k)
             self.assertFalse(any(self.applied[k].jet_on), k)
-        self.assertTrue(any("jet_stuck_on jet_1" in m for m in self.messages("truth_dynamics: faults")))
-        self.assertTrue(any("stuck open: jet_1" in m
-                            for m in self.messages("allocator: actuator health")))
-        safe = [m for m in self.modes if m.mode_name == "SAFE"]
+        self.assertTrue(any("jet_stuck_on jet_1" in m for m in self.messages(TRUTH_FAULTS)))
+        self.assertTrue(any("stuck open: jet_1" in m for m in self.messages(ACTUATOR_HEALTH)))
+        safe = [m for m in self.modes if m.mode_name == names.MODES[names.mode.SAFE]]
         self.assertTrue(safe)
         self.assertIn("actuator fault", safe[0].reason)
 

@@ -21,10 +21,15 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import Imu
 
+import adcs_names as names
 import graph_harness as gh
 from cubesat_adcs.msg import ActuatorCommand, TruthState
 
 DURATION_S = 300.0
+# The topics at the root namespace.
+COMMAND, ALLOCATION, GYRO, STATE, READY = (names.absolute(t) for t in (
+    names.topic.ACTUATOR_COMMAND, names.topic.ALLOCATION, names.topic.GYRO,
+    names.topic.TRUTH_STATE, names.topic.READY))
 
 
 class StrayPublisher(unittest.TestCase):
@@ -32,15 +37,15 @@ class StrayPublisher(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("stray")
         cls.truth, cls.sent, cls.last = {}, {"command": 0, "gyro": 0}, {}
-        cls.cmd_pub = rospy.Publisher("/actuators/command", ActuatorCommand, queue_size=1000,
+        cls.cmd_pub = rospy.Publisher(COMMAND, ActuatorCommand, queue_size=1000,
                                       tcp_nodelay=True)
         # ... and the flight software's own record of that command, which the estimator reads
-        cls.allocation_pub = rospy.Publisher("/fsw/allocation", ActuatorCommand, queue_size=1000,
+        cls.allocation_pub = rospy.Publisher(ALLOCATION, ActuatorCommand, queue_size=1000,
                                              tcp_nodelay=True)
-        cls.gyro_pub = rospy.Publisher("/sensors/gyro", Imu, queue_size=1000, tcp_nodelay=True)
-        cls.subs = [rospy.Subscriber("/sim/state", TruthState, cls.on_state, queue_size=gh.QUEUE,
+        cls.gyro_pub = rospy.Publisher(GYRO, Imu, queue_size=1000, tcp_nodelay=True)
+        cls.subs = [rospy.Subscriber(STATE, TruthState, cls.on_state, queue_size=gh.QUEUE,
                                      tcp_nodelay=True),
-                    rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag,
+                    rospy.Subscriber(names.topic.DIAGNOSTICS, DiagnosticArray, cls.on_diag,
                                      queue_size=gh.QUEUE)]
         deadline = time.monotonic() + 60.0
         while not (all(s.get_num_connections() > 0 for s in cls.subs) and
@@ -49,7 +54,7 @@ class StrayPublisher(unittest.TestCase):
                    cls.gyro_pub.get_num_connections() >= 1):
             assert time.monotonic() < deadline, "the graph's topics never connected"
             time.sleep(0.05)
-        rospy.Publisher("/adcs/ready", gh.String, queue_size=1, latch=True).publish(
+        rospy.Publisher(READY, gh.String, queue_size=1, latch=True).publish(
             gh.String(data="stray"))
         cls.ready_time = time.monotonic()
 
@@ -58,7 +63,7 @@ class StrayPublisher(unittest.TestCase):
         cls.truth[m.tick] = m
         cmd = ActuatorCommand()
         cmd.header.stamp = m.header.stamp  # exactly the tick the truth waits for
-        cmd.header.frame_id = "body"
+        cmd.header.frame_id = names.frame.BODY
         cmd.jet_on = [True, True, True, True]
         cmd.propellant_rate = 4 * 3.399e-6
         cls.cmd_pub.publish(cmd)
@@ -87,8 +92,10 @@ class StrayPublisher(unittest.TestCase):
         time.sleep(2.0)  # the last diagnostics
         self.assertIn(ticks, self.truth, "the mission did not reach its end")
         self.assertGreater(self.sent["command"], ticks // 2)
-        truth_untrusted = self.untrusted("truth_dynamics: lockstep", "untrusted commands")
-        estimator_untrusted = self.untrusted("estimator: inputs", "untrusted messages")
+        truth_untrusted = self.untrusted(names.node.TRUTH_DYNAMICS + ": lockstep",
+                                        "untrusted commands")
+        estimator_untrusted = self.untrusted(names.node.ESTIMATOR + ": inputs",
+                                            "untrusted messages")
         rospy.loginfo("stray: %d commands and %d gyro samples sent; the truth ignored %d, the "
                       "estimator %d", self.sent["command"], self.sent["gyro"], truth_untrusted,
                       estimator_untrusted)

@@ -926,25 +926,12 @@ NOT_SCANNED = ('src/adcs_names/', 'test/python/test_names.py', 'src/core/',
 # Files that still spell registry names as literals, each with the reason it may for now; the
 # test fails once a file no longer needs its entry, so the table only shrinks.
 LITERAL_EXCEPTIONS = {
-    'scripts/adcs_launch': 'not converted yet (issue 24)',
-    'scripts/results_numbers': 'not converted yet (issue 24)',
     'src/adcs_analysis/analysis.py': 'another helper rewrites it (issue 24)',
     'src/adcs_analysis/figures.py': 'not converted yet (issue 24)',
     'src/adcs_analysis/metrics.py': 'another helper rewrites it (issue 24)',
     'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
-    'test/integration/test_bad_params.py': 'not converted yet (issue 24)',
-    'test/integration/test_dead_nodes.py': 'not converted yet (issue 24)',
-    'test/integration/test_fuzz.py': 'not converted yet (issue 24)',
-    'test/integration/test_graph_matches_sim.cpp': 'not converted yet (issue 24)',
-    'test/integration/test_interfaces.py': 'not converted yet (issue 24)',
-    'test/integration/test_lossless_recording.py': 'not converted yet (issue 24)',
-    'test/integration/test_record_and_analyze.py': 'not converted yet (issue 24)',
-    'test/integration/test_replay.py': 'not converted yet (issue 24)',
-    'test/integration/test_stray_publisher.py': 'not converted yet (issue 24)',
     'test/python/test_analyze_bag.py': 'not converted yet (issue 24)',
-    'test/python/test_campaign_faults.py': 'not converted yet (issue 24)',
     'test/python/test_metrics.py': 'not converted yet (issue 24)',
-    'test/unit/test_lockstep.cpp': 'not converted yet (issue 24)',
     'test/unit/test_msg_conversions.cpp': 'not converted yet (issue 24)',
 }
 
