@@ -910,9 +910,13 @@ def all_problems(graph, n, roots=()):
 # What is scanned: C++ (src/, include/, test/: .cpp, .h) and Python (src/, test/: .py, and the
 # Python scripts of scripts/). A string literal is a name literal when its whole text is
 #   - a topic, service or parameter of the registry, a relative one also with a leading '/';
+#   - such a name with a ROS name below it ("/sim/mission_status/state" for rostopic echo,
+#     "/adcs/failures/" + node), unless the whole is a key of config/*.yaml
+#     ("sensors/gyro/rate_hz");
 #   - a node or frame name of the registry, or a frame prefix followed by a digit (jet_1),
-#     unless it is also a key of config/*.yaml (at any depth) or a configuration namespace,
-#     which the configuration code spells as such ("gyro" of sensors/gyro, "estimator");
+#     a node name also as its caller id ("/allocator"), unless it is also (without the '/')
+#     a key of config/*.yaml (at any depth) or a configuration namespace, which the
+#     configuration code spells as such ("gyro" of sensors/gyro, "estimator");
 #   - in Python, a mode name of the registry (adcs_names.mode / MODES, or the message's
 #     MODE_* constants, say it).
 # Not scanned: the registry and its generator (src/adcs_names/), this test (its self-tests spell
@@ -930,6 +934,10 @@ LITERAL_EXCEPTIONS = {
     'src/adcs_analysis/figures.py': 'not converted yet (issue 24)',
     'src/adcs_analysis/metrics.py': 'another helper rewrites it (issue 24)',
     'src/adcs_analysis/report.py': 'another helper rewrites it (issue 24)',
+    'src/nodes/node_base.cpp': 'not converted yet: "/adcs/failures/" (issue 24, params.failures)',
+    'test/integration/test_hil_net.py': 'not converted yet: the caller id "/allocator" (issue 24)',
+    'test/integration/test_signals.py': 'not converted yet: "/sim/mission_status/state" (issue '
+                                        '24)',
     'test/python/test_analyze_bag.py': 'not converted yet (issue 24)',
     'test/python/test_metrics.py': 'not converted yet (issue 24)',
     'test/unit/test_msg_conversions.cpp': 'not converted yet (issue 24)',
@@ -1024,12 +1032,23 @@ def name_literal_kind(value, n, language):
         for key, name in reg.sections[section].items():
             if value == name or value == '/' + name:  # a relative name, or at the root
                 return '%s.%s' % (section, key)
-    if value in config_keys() or value in n.namespaces:
+            # A name below it: a message field (rostopic echo /sim/mission_status/state) or
+            # a parameter per node (/adcs/failures/); a config key (sensors/gyro/rate_hz)
+            # is not one.
+            rest = value[len(name):] if value.startswith(name) else (
+                value[len(name) + 1:] if value.startswith('/' + name) else None)
+            if rest and re.fullmatch(r'(/[a-z_]\w*)+/?|/', rest) and not config_has(
+                    value.strip('/').split('/')):
+                return '%s.%s (with "%s")' % (section, key, rest)
+    bare = value[1:] if value.startswith('/') else value
+    if bare in config_keys() or bare in n.namespaces:
         return None
     for section in ('nodes', 'frames'):
         for key, name in reg.sections[section].items():
             if value == name or (key.endswith('_prefix') and re.fullmatch(
                     re.escape(name) + r'\d+', value)):
+                return '%s.%s' % (section, key)
+            if section == 'nodes' and value == '/' + name:  # its caller id
                 return '%s.%s' % (section, key)
     if language == 'py' and value in reg.MODES:
         return 'modes.%s' % value
@@ -1186,11 +1205,15 @@ class RegistryTest(unittest.TestCase):
     def test_name_literals_are_found(self):
         n = names()
         cpp = ('// "sim/state" in a comment\nconst char* a = "/sim/state"; char c = \'"\';\n'
-               'auto b = R"x(body)x"; f("sensors/gyro/arw_deg_sqrt_h", "gyro", "jet_7");\n')
+               'auto b = R"x(body)x"; f("sensors/gyro/arw_deg_sqrt_h", "gyro", "jet_7");\n'
+               'g("/allocator", "/gyro", "/sim/mission_status/state", "/adcs/failures/");\n')
         self.assertEqual([(line, v, name_literal_kind(v, n, 'cpp')) for line, v in
                           cpp_literals(cpp) if name_literal_kind(v, n, 'cpp')],
                          [(2, '/sim/state', 'topics.truth_state'), (3, 'body', 'frames.body'),
-                          (3, 'jet_7', 'frames.jet_prefix')])
+                          (3, 'jet_7', 'frames.jet_prefix'), (4, '/allocator', 'nodes.allocator'),
+                          (4, '/sim/mission_status/state',
+                           'topics.mission_status (with "/state")'),
+                          (4, '/adcs/failures/', 'params.failures (with "/")')])
         py = ('x = {"fsw/set_mode": 1, \'SAFE\': f"{a}body"}  # "eci"\ny = """lvlh"""\n')
         self.assertEqual([(line, v, name_literal_kind(v, n, 'py')) for line, v in
                           py_literals(py) if name_literal_kind(v, n, 'py')],
