@@ -228,6 +228,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_repository ${ADCS_NODE_EXECUTABLES})
   # The graph plumbing, without ROS.
   target_link_libraries(test_graph_plumbing adcs_graph_plumbing)
+  # The lockstep and recorder tests spell the graph's names from the generated names.h.
+  add_dependencies(test_lockstep adcs_names_header)
   # The conversion layer needs the generated messages but no master.
   target_link_libraries(test_msg_conversions adcs_bridge_ground)
 endif()

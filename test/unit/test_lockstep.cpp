@@ -9,8 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "cubesat_adcs/bridge/names.h"
 #include "cubesat_adcs/config/yaml_config.h"
 #include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/core/fsw/stages.h"
@@ -22,6 +24,18 @@
 namespace adcs {
 namespace {
 
+// The graph's names (names.yaml) as the recorder sees the topics: at the root namespace.
+std::string absolute(const char* name) {
+  return name[0] == '/' ? std::string(name) : std::string("/") + name;
+}
+const std::string kState = absolute(names::topic::kTruthState);
+const std::string kApplied = absolute(names::topic::kAppliedCommand);
+const std::string kAttitude = absolute(names::topic::kAttitude);
+const std::string kCommand = absolute(names::topic::kActuatorCommand);
+const std::string kGyro = names::node::kGyro;
+const std::string kAllocator = names::node::kAllocator;
+const std::string kRecorder = names::node::kMissionRecorder;
+
 MissionParams unpaced() {
   MissionParams m;
   m.control_period_s = 0.1;
@@ -30,13 +44,13 @@ MissionParams unpaced() {
 }
 
 TEST(Lockstep, StartsOnlyWhenEveryRequiredNodeIsReadyAndTheCommandConnected) {
-  Lockstep l({"gyro", "allocator"}, 100, unpaced());
-  EXPECT_EQ(l.missing(), "allocator gyro");  // sorted, space-separated
+  Lockstep l({kGyro, kAllocator}, 100, unpaced());
+  EXPECT_EQ(l.missing(), kAllocator + " " + kGyro);  // sorted, space-separated
   EXPECT_FALSE(l.canStart(true));
-  l.ready("gyro");
+  l.ready(kGyro);
   l.ready("someone_else");  // not required: changes nothing
-  EXPECT_EQ(l.missing(), "allocator");
-  l.ready("allocator");
+  EXPECT_EQ(l.missing(), kAllocator);
+  l.ready(kAllocator);
   EXPECT_EQ(l.missing(), "");
   EXPECT_FALSE(l.canStart(false));  // nobody publishes the command yet
   EXPECT_TRUE(l.canStart(true));
@@ -196,11 +210,11 @@ RecordProgress through(long k, RecordState state = RecordState::kRecording) {
 }
 
 TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
-  Lockstep unrecorded({"gyro"}, 100, recordedParams(), "mission_recorder");
+  Lockstep unrecorded({kGyro}, 100, recordedParams(), kRecorder);
   EXPECT_FALSE(unrecorded.recorded());  // the recorder is not among the required nodes
   EXPECT_EQ(unrecorded.afterStep(50, true, 0.0), Lockstep::Next::kNow);
 
-  Lockstep l({"gyro", "mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep l({kGyro, kRecorder}, 100, recordedParams(), kRecorder);
   ASSERT_TRUE(l.recorded());
   l.start(0.0);
   // Nothing in the bag yet (through -1): ticks up to -1 + 10 = 9 go, tick 10 waits.
@@ -224,7 +238,7 @@ TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
 }
 
 TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
-  Lockstep l({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep l({kRecorder}, 100, recordedParams(), kRecorder);
   l.start(0.0);
   EXPECT_EQ(l.recorderProgress(through(4), 5, 1.0), Lockstep::Next::kRecorder);
   // A failure aborts whether or not the truth waits, with the recorder's reason and what
@@ -235,7 +249,7 @@ TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
             "recording failed: cannot write the bag /x.bag: disk full (the bag holds ticks 0 to "
             "6 of 0 to 100)");
 
-  Lockstep quiet({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep quiet({kRecorder}, 100, recordedParams(), kRecorder);
   quiet.start(0.0);
   EXPECT_FALSE(quiet.recorderOverdue(1000.0));  // not waiting: no timeout
   EXPECT_EQ(quiet.afterStep(20, true, 10.0), Lockstep::Next::kRecorder);
@@ -258,30 +272,30 @@ TEST(Lockstep, TheFinalStateTakesNoCommand) {
 
 // The recorder's ledger: ticks 0..k of the state and the commands applied to reach them.
 TEST(RecordLedger, ThroughIsTheLastTruthTickWithItsCommandAndNoGap) {
-  RecordLedger ledger("/sim/state", "/sim/applied_command", 6, 2);
+  RecordLedger ledger(kState, kApplied, 6, 2);
   EXPECT_EQ(ledger.progress().through, -1);
   EXPECT_FALSE(ledger.progressDue());  // nothing moved (the recorder announces at start-up)
-  ledger.arrived("/sim/state", 0, true);
+  ledger.arrived(kState, 0, true);
   EXPECT_EQ(ledger.progress().through, 0);  // tick 0 needs no command
-  ledger.arrived("/sim/state", 1, true);
+  ledger.arrived(kState, 1, true);
   EXPECT_EQ(ledger.progress().through, 0);  // tick 1's command (applied at tick 0) not in yet
-  ledger.arrived("/sim/applied_command", 0, true);
+  ledger.arrived(kApplied, 0, true);
   EXPECT_EQ(ledger.progress().through, 1);
   EXPECT_TRUE(ledger.progressDue());  // 1 >= -1 + 2
   EXPECT_FALSE(ledger.progressDue());
-  ledger.arrived("/fsw/attitude", 1, false);  // decimated: received, not written
-  ledger.arrived("/fsw/attitude", 4, true);   // ticks 2, 3 never came
-  ledger.arrived("/diagnostics", -1, true);   // not per tick
-  ledger.refused("/actuators/command");
-  for (long k = 2; k <= 6; ++k) ledger.arrived("/sim/state", k, true);
-  for (long k = 1; k <= 5; ++k) ledger.arrived("/sim/applied_command", k, true);
+  ledger.arrived(kAttitude, 1, false);                   // decimated: received, not written
+  ledger.arrived(kAttitude, 4, true);                    // ticks 2, 3 never came
+  ledger.arrived(names::topic::kDiagnostics, -1, true);  // not per tick
+  ledger.refused(kCommand);
+  for (long k = 2; k <= 6; ++k) ledger.arrived(kState, k, true);
+  for (long k = 1; k <= 5; ++k) ledger.arrived(kApplied, k, true);
   EXPECT_EQ(ledger.progress().through, 6);
   EXPECT_TRUE(ledger.progressDue());
-  const auto& att = ledger.topics().at("/fsw/attitude");
+  const auto& att = ledger.topics().at(kAttitude);
   EXPECT_EQ(att.written, 1);
   EXPECT_EQ(att.received, 2);
   EXPECT_EQ(att.missing, 2);
-  EXPECT_EQ(ledger.topics().at("/actuators/command").untrusted, 1);
+  EXPECT_EQ(ledger.topics().at(kCommand).untrusted, 1);
   EXPECT_EQ(ledger.written(), 7 + 6 + 1 + 1);
   EXPECT_EQ(ledger.refused(), 1);
   const StatusReport r = ledger.report();
@@ -291,15 +305,15 @@ TEST(RecordLedger, ThroughIsTheLastTruthTickWithItsCommandAndNoGap) {
 }
 
 TEST(RecordLedger, AGapInATruthTopicOrAWriteErrorFailsTheRecording) {
-  RecordLedger ledger("/sim/state", "/sim/applied_command", 100, 10);
-  ledger.arrived("/sim/state", 0, true);
-  ledger.arrived("/sim/state", 3, true);
+  RecordLedger ledger(kState, kApplied, 100, 10);
+  ledger.arrived(kState, 0, true);
+  ledger.arrived(kState, 3, true);
   EXPECT_EQ(ledger.progress().state, RecordState::kFailed);
-  EXPECT_EQ(ledger.progress().reason, "/sim/state: ticks 1 to 2 never arrived");
+  EXPECT_EQ(ledger.progress().reason, kState + ": ticks 1 to 2 never arrived");
   EXPECT_EQ(ledger.progress().through, -1);  // a gap holds it where the gap is
   EXPECT_TRUE(ledger.progressDue());         // the state changed
   ledger.fail("cannot write the bag /x.bag: disk full");
-  EXPECT_EQ(ledger.progress().reason, "/sim/state: ticks 1 to 2 never arrived");  // the first
+  EXPECT_EQ(ledger.progress().reason, kState + ": ticks 1 to 2 never arrived");  // the first
   EXPECT_EQ(ledger.report().level, StatusReport::Level::kError);
   ledger.close();  // a failed recording stays failed
   EXPECT_EQ(ledger.progress().state, RecordState::kFailed);
@@ -316,13 +330,15 @@ TEST(RecordFilter, OneHertzKeepsWholeSecondsOfEveryControlRate) {
 
 TEST(RecordFilter, StatusChangeFilterKeepsChangesAndAMinutelyLine) {
   StatusChangeFilter f(60.0);
-  EXPECT_TRUE(f.keep("gyro: inputs", 0, "inputs ok", 0.0));
-  EXPECT_FALSE(f.keep("gyro: inputs", 0, "inputs ok", 30.0));
-  EXPECT_TRUE(f.keep("allocator: inputs", 0, "inputs ok", 30.0));  // another status
-  EXPECT_TRUE(f.keep("gyro: inputs", 1, "inputs ok", 31.0));       // level changed
-  EXPECT_TRUE(f.keep("gyro: inputs", 1, "rejected", 32.0));        // message changed
-  EXPECT_FALSE(f.keep("gyro: inputs", 1, "rejected", 91.9));
-  EXPECT_TRUE(f.keep("gyro: inputs", 1, "rejected", 92.0));  // 60 s since the last kept
+  const std::string gyro = kGyro + ": inputs";  // diagnostic status names
+  const std::string allocator = kAllocator + ": inputs";
+  EXPECT_TRUE(f.keep(gyro, 0, "inputs ok", 0.0));
+  EXPECT_FALSE(f.keep(gyro, 0, "inputs ok", 30.0));
+  EXPECT_TRUE(f.keep(allocator, 0, "inputs ok", 30.0));  // another status
+  EXPECT_TRUE(f.keep(gyro, 1, "inputs ok", 31.0));       // level changed
+  EXPECT_TRUE(f.keep(gyro, 1, "rejected", 32.0));        // message changed
+  EXPECT_FALSE(f.keep(gyro, 1, "rejected", 91.9));
+  EXPECT_TRUE(f.keep(gyro, 1, "rejected", 92.0));  // 60 s since the last kept
 }
 
 TEST(StatusReportTest, FormatsValuesAsDiagnosticsDo) {
