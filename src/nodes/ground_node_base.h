@@ -34,8 +34,8 @@ class GroundNodeBase : public NodeBase {
 
  private:
   GroundNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, GroundSide side)
-      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.mission.epoch_utc,
-                 side.plant.mission.control_period_s),
+      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.epoch_utc,
+                 side.plant.control_period_s),
         plant_(std::move(side.plant)),
         onboard_(std::move(side.onboard)) {}
 

@@ -61,8 +61,8 @@ class PlantNodeBase : public NodeBase {
 
  private:
   PlantNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, PlantSide side)
-      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.mission.epoch_utc,
-                 side.plant.mission.control_period_s),
+      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.epoch_utc,
+                 side.plant.control_period_s),
         plant_(std::move(side.plant)) {}
 
   PlantConfig plant_;

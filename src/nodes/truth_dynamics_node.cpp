@@ -26,7 +26,8 @@ class TruthDynamicsNode : public PlantNodeBase {
         stage_(plant()),
         lockstep_(param("required_nodes", std::vector<std::string>(names::kRequiredNodes.begin(),
                                                                    names::kRequiredNodes.end())),
-                  stage_.ticks(), plant().mission, names::node::kMissionRecorder) {
+                  stage_.ticks(), plant().mission, plant().control_period_s,
+                  names::node::kMissionRecorder) {
     end_on_completion_ = param("end_on_completion", true);
     clock_pub_ = advertiseTick<rosgraph_msgs::Clock>(names::topic::kClock);
     tf_pub_ = advertiseTf();

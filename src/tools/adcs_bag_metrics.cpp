@@ -205,8 +205,8 @@ int run(const cli::Args& args) {
     throw std::runtime_error("cannot read the bag " + path + ": " + e.what());
   }
   const PlantConfig plant = runConfiguration(bag, args);
-  const TickClock clock(MissionClock::fromIso8601(plant.mission.epoch_utc).epochUnixSeconds(),
-                        plant.mission.control_period_s);
+  const TickClock clock(MissionClock::fromIso8601(plant.epoch_utc).epochUnixSeconds(),
+                        plant.control_period_s);
   BagScorer scorer(plant);
   long refused = 0;
   read(bag, clock, scorer, refused);

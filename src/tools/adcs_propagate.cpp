@@ -71,7 +71,7 @@ int run(const cli::Args& args) {
       throw cli::UsageError(std::string("--torques: ") + e.what());
     }
   }
-  const double dt = args.positiveNumber("dt", plant.mission.control_period_s);
+  const double dt = args.positiveNumber("dt", plant.control_period_s);
   const std::unique_ptr<Environment> env = makeEnvironment(plant);
   const double duration = args.positiveNumber("duration", env->orbit().period_s());
   const double out_every = args.positiveNumber("out-every", 1.0);

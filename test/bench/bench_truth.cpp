@@ -15,7 +15,7 @@ void BM_TruthOneOrbit(benchmark::State& state) {
   const MapParamSource cfg = loadConfigDirectory(ADCS_CONFIG_DIR);
   const PlantConfig plant = loadPlantConfig(cfg);
   const std::unique_ptr<Environment> env = makeEnvironment(plant);
-  const double dt = plant.mission.control_period_s;
+  const double dt = plant.control_period_s;
   const double period = env->orbit().period_s();
   const long steps = static_cast<long>(period / dt);
   double simulated = 0.0;

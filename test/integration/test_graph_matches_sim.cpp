@@ -50,10 +50,9 @@ class GraphMatchesSim : public ::testing::Test {
     ticks_ = plant_.ticks();
     fine_end_tick_ = std::lround(
         (flight_.modes.detumble_coarse_duration_s + flight_.modes.detumble_fine_duration_s) /
-        plant_.mission.control_period_s);
+        plant_.control_period_s);
     clock_ = std::make_unique<TickClock>(
-        MissionClock::fromIso8601(plant_.mission.epoch_utc).epochUnixSeconds(),
-        plant_.mission.control_period_s);
+        MissionClock::fromIso8601(plant_.epoch_utc).epochUnixSeconds(), plant_.control_period_s);
     jets_only_ = actuators == "jets";
     pnh.param("mission_checks", mission_checks_, false);
     // The checker is not in the lockstep loop: on a loaded machine it may fall behind the
@@ -94,7 +93,7 @@ class GraphMatchesSim : public ::testing::Test {
   void record(long k, const cubesat_adcs::TruthState& msg) {
     const Vec3 w(msg.omega_BN_B.x, msg.omega_BN_B.y, msg.omega_BN_B.z);
     const double rate_deg_s = w.norm() * kRadToDeg;
-    const double t = k * plant_.mission.control_period_s;
+    const double t = k * plant_.control_period_s;
     if (t_below_1deg_ < 0.0 && rate_deg_s < 1.0) t_below_1deg_ = t;
     if (k == fine_end_tick_) rate_after_fine_deg_s_ = rate_deg_s;
     h_max_[k] = 0.0;
@@ -182,8 +181,7 @@ void GraphMatchesSim::checkMission() {
   ASSERT_GE(seq.size(), expected.size());
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), seq.begin()));
   EXPECT_EQ(std::count(seq.begin(), seq.end(), MS::MODE_SAFE), 0);
-  const double orbits =
-      (ticks_ - fine_end_tick_) * plant_.mission.control_period_s / sim_->orbitPeriod_s();
+  const double orbits = (ticks_ - fine_end_tick_) * plant_.control_period_s / sim_->orbitPeriod_s();
   const double per_orbit_g = (propellant_end_ - propellant_at_fine_end_) * 1e3 / orbits;
   ROS_INFO(
       "graph_check: |w| < 1 deg/s at %.1f s, %.4f deg/s after the fine phase, pointing mean %.3f "
@@ -218,7 +216,7 @@ void GraphMatchesSim::checkMission() {
                  k1 = clock_->tickOf(modes_[i + 1]->header.stamp);
       ASSERT_TRUE(h_max_.count(k0) && h_max_.count(k1));
       EXPECT_LT(h_max_[k1], h_max_[k0])
-          << "desaturation at " << k0 * plant_.mission.control_period_s << " s";
+          << "desaturation at " << k0 * plant_.control_period_s << " s";
     }
     EXPECT_GE(desats, 1);
   }

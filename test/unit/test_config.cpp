@@ -6,12 +6,15 @@
 // (adcs_sim) or from the parameter server (the node graph).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -143,9 +146,9 @@ TEST(ShippedConfig, EveryLoaderAcceptsIt) {
 TEST(ShippedConfig, MissionAndOrbitAreTheDecisionsDefaults) {
   const PlantConfig c = loadPlantConfig(shippedConfig());
   // docs/model.md "Epoch, time, Earth rotation, Sun": t0 = 2024-09-22T12:44:00Z.
-  EXPECT_EQ(c.mission.epoch_utc, "2024-09-22T12:44:00");
+  EXPECT_EQ(c.epoch_utc, "2024-09-22T12:44:00");
   // docs/model.md "Actuators": one control tick of 0.1 s.
-  EXPECT_DOUBLE_EQ(c.mission.control_period_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.control_period_s, 0.1);
   // docs/model.md "Control": w0 = [12, -9, -11] deg/s, A_BN(0) = identity.
   EXPECT_LE((c.mission.initial_omega_BN_B - Vec3(12.0, -9.0, -11.0) * kDeg).norm(), 1e-15);
   EXPECT_EQ(c.mission.initial_A_BN, Mat3::Identity());
@@ -599,6 +602,18 @@ std::vector<double> outside(const Bounds& b) {
   return v;
 }
 
+// check(bad) throws std::invalid_argument naming `member` ("Type.member").
+template <class S>
+void expectRejected(const std::function<void(const S&)>& check, const S& bad,
+                    const std::string& key, double v, const std::string& member) {
+  try {
+    check(bad);
+    ADD_FAILURE() << key << " = " << v << ": validate accepted it";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(member), std::string::npos) << e.what();
+  }
+}
+
 // For every field of `table` with a key: the shipped configuration loads; each value outside
 // the field's bounds makes the loader throw "<prefix>/<key>: <violation>" and validate() of
 // the loaded struct with that value (converted to the member's unit) throw naming the member.
@@ -618,19 +633,25 @@ void expectOneBoundPerField(const ParamTable<S>& table, const std::string& prefi
       S bad = good;
       if (f.real != nullptr) {
         bad.*(f.real) = f.unit.to_si(v);
-      } else if (v == std::floor(v)) {
+      } else if (v == std::floor(v) && std::abs(v) <= std::numeric_limits<int>::max()) {
         bad.*(f.whole) = static_cast<int>(v);
       } else {
         continue;  // an int member cannot hold it
       }
-      try {
-        check(bad);
-        ADD_FAILURE() << key << " = " << v << ": validate accepted it";
-      } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find(std::string(table.type) + "." + f.member),
-                  std::string::npos)
-            << e.what();
-      }
+      expectRejected(check, bad, key, v, std::string(table.type) + "." + f.member);
+    }
+  }
+  for (const Vec3Field<S>& f : table.vectors) {
+    if (f.key == nullptr) continue;
+    const std::string key = prefix + "/" + f.key;
+    for (double v : outside(f.bounds)) {
+      MapParamSource source = shippedConfig();
+      source.set(key, std::vector<double>{v, v, v});
+      EXPECT_EQ(configErrorOf([&] { load(source); }),
+                key + ": every element " + f.bounds.violation(v));
+      S bad = good;
+      bad.*(f.vec) = Vec3::Constant(f.unit.to_si(v));
+      expectRejected(check, bad, key, v, std::string(table.type) + "." + f.member);
     }
   }
 }
@@ -662,7 +683,182 @@ TEST(ParamTable, LoaderAndValidateShareEveryBound) {
       [](const StarTrackerParams& p) { validate(p); });
 }
 
+TEST(ParamTable, SpacecraftActuatorsAndOrbitShareEveryBound) {
+  expectOneBoundPerField<Spacecraft>(
+      spacecraftParamTable(), "spacecraft",
+      [](const MapParamSource& s) { return loadPlantConfig(s).spacecraft; },
+      [](const Spacecraft& p) { finalizeSpacecraft(p); });
+  // One surface of the shipped set, checked as part of its spacecraft.
+  const Spacecraft shipped = loadPlantConfig(shippedConfig()).spacecraft;
+  expectOneBoundPerField<Surface>(
+      surfaceParamTable(), "spacecraft/surfaces/x_plus",
+      [](const MapParamSource& s) {
+        for (const Surface& f : loadPlantConfig(s).spacecraft.surfaces) {
+          if (f.name == "x_plus") return f;
+        }
+        throw std::logic_error("no surface x_plus");
+      },
+      [&shipped](const Surface& f) {
+        Spacecraft sc = shipped;
+        sc.surfaces = {f};
+        finalizeSpacecraft(sc);
+      });
+  expectOneBoundPerField<JetSet>(
+      jetSetTable(), "actuators/jets",
+      [](const MapParamSource& s) { return loadPlantConfig(s).jets; },
+      [](const JetSet& j) {
+        std::array<Vec3, 4> positions_G;
+        positions_G.fill(Vec3::Zero());
+        makeJetSet(j.thrust_N, j.isp_s, j.min_impulse_bit_Ns, positions_G, {}, Vec3::Zero());
+      });
+  expectOneBoundPerField<WheelSet>(
+      wheelSetTable(), "actuators/wheels",
+      [](const MapParamSource& s) { return loadPlantConfig(s).wheels; },
+      [](const WheelSet& w) {
+        std::array<Vec3, 4> axes;
+        for (int i = 0; i < 4; ++i) axes[i] = w.A_rw.col(i);
+        makeWheelSet(axes, w.max_torque_Nm, w.max_momentum_Nms);
+      });
+  expectOneBoundPerField<OrbitParams>(
+      orbitParamTable(), "orbit", [](const MapParamSource& s) { return loadPlantConfig(s).orbit; },
+      [](const OrbitParams& p) { KeplerOrbit check(p); });
+}
+
+TEST(ParamTable, EnvironmentControlAndMissionShareEveryBound) {
+  // Each Sun table checked with its model chosen (validate checks the models in use).
+  const auto sunWith = [](SunModelKind model, EclipseModelKind eclipse) {
+    return [model, eclipse](const SunParams& p) {
+      SunParams q = p;
+      q.model = model;
+      q.eclipse = eclipse;
+      validate(q);
+    };
+  };
+  const auto onboardSun = [](const MapParamSource& s) { return loadOnboardConfig(s).sun; };
+  expectOneBoundPerField<SunParams>(sunReportTable(), "environment", onboardSun,
+                                    sunWith(SunModelKind::kReport, EclipseModelKind::kCylindrical));
+  expectOneBoundPerField<SunParams>(
+      sunEphemerisTable(), "environment", onboardSun,
+      sunWith(SunModelKind::kEphemeris, EclipseModelKind::kCylindrical));
+  expectOneBoundPerField<SunParams>(sunConicalTable(), "environment", onboardSun,
+                                    sunWith(SunModelKind::kEphemeris, EclipseModelKind::kConical));
+  expectOneBoundPerField<EnvironmentParams>(
+      environmentParamTable(), "environment",
+      [](const MapParamSource& s) { return loadPlantConfig(s).environment; },
+      [](const EnvironmentParams& p) { validate(p); });
+  expectOneBoundPerField<DetumbleParams>(
+      detumbleParamTable(), "control/detumble",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).control.detumble; },
+      [](const DetumbleParams& p) { validate(p); });
+  const PointingParams pointing = loadOnboardConfig(shippedConfig()).control.pointing;
+  for (const ActuatorConfig config : {ActuatorConfig::kJets, ActuatorConfig::kWheelsAndJets}) {
+    const bool jets = config == ActuatorConfig::kJets;
+    expectOneBoundPerField<PointingGainSet>(
+        pointingGainSetTable(config), "control",
+        [jets](const MapParamSource& s) {
+          const PointingParams p = loadOnboardConfig(s).control.pointing;
+          return jets ? p.jets : p.wheels;
+        },
+        [jets, &pointing](const PointingGainSet& g) {
+          PointingParams p = pointing;
+          (jets ? p.jets : p.wheels) = g;
+          validate(p);
+        });
+  }
+  expectOneBoundPerField<PointingParams>(
+      pointingParamTable(), "control/pointing",
+      [](const MapParamSource& s) { return loadOnboardConfig(s).control.pointing; },
+      [](const PointingParams& p) { validate(p); });
+  expectOneBoundPerField<MissionParams>(
+      missionParamTable(), "mission",
+      [](const MapParamSource& s) { return loadPlantConfig(s).mission; },
+      [](const MissionParams& p) { validate(p); });
+}
+
+TEST(ParamTable, KeysOutsideTheTablesKeepTheirChecks) {
+  // A detumble gain is a scale times weights; both are checked by key, their product by
+  // validate().
+  MapParamSource s = shippedConfig();
+  s.set("control/detumble/coarse_gain_nms", -0.8);
+  EXPECT_EQ(configErrorOf([&] { loadOnboardConfig(s); }),
+            "control/detumble/coarse_gain_nms: must be positive, got -0.8");
+  s = shippedConfig();
+  s.set("control/detumble/fine_axis_weights", std::vector<double>{0.5, 0.0, 1.0});
+  EXPECT_EQ(configErrorOf([&] { loadOnboardConfig(s); }),
+            "control/detumble/fine_axis_weights: every element must be positive, got 0");
+  DetumbleParams d = loadOnboardConfig(shippedConfig()).control.detumble;
+  d.k_w2_Nms(1) = 0.0;
+  EXPECT_THROW(validate(d), std::invalid_argument);
+  // An override names the key as written.
+  s = shippedConfig();
+  s.set("plant/orbit/mu_km3_s2", -1.0);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(s); }),
+            "plant/orbit/mu_km3_s2: must be positive, got -1");
+  s = shippedConfig();
+  s.set("plant/spacecraft/mass_kg", 0.0);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(s); }),
+            "plant/spacecraft/mass_kg: must be positive, got 0");
+  // The apocenter below the pericenter: both the loader and validate() refuse it.
+  s = shippedConfig();
+  s.set("orbit/apocenter_altitude_km", 100.0);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(s); }),
+            "orbit/apocenter_altitude_km: must not be below pericenter_altitude_km");
+  OrbitParams o = loadPlantConfig(shippedConfig()).orbit;
+  o.apocenter_altitude_m = 0.5 * o.pericenter_altitude_m;
+  EXPECT_THROW(validate(o), std::invalid_argument);
+}
+
+TEST(ParamTable, AtmosphereColumnsAndRowsShareTheRowBounds) {
+  // A column is a list, one element per row: each element against its member's bounds.
+  MapParamSource s = shippedConfig();
+  std::vector<double> rho = s.getDoubleList("environment/atmosphere/density_kg_km3");
+  rho[1] = 0.0;
+  s.set("environment/atmosphere/density_kg_km3", rho);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(s); }),
+            "environment/atmosphere/density_kg_km3: every element must be positive, got 0");
+  std::vector<AtmosphereRow> rows = loadPlantConfig(shippedConfig()).atmosphere->rows();
+  rows[1].scale_height_m = -1.0;
+  try {
+    ExponentialAtmosphere bad(rows);
+    ADD_FAILURE() << "a negative scale height accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("row 1: AtmosphereRow.scale_height_m"), std::string::npos)
+        << e.what();
+  }
+  // A density scale of 0 leaves no exponential atmosphere: refused by its key (the loader
+  // once took [0, 100], and the rows' check then refused it under altitude_km).
+  s = shippedConfig();
+  s.set("environment/atmosphere/density_scale", 0.0);
+  EXPECT_EQ(configErrorOf([&] { loadPlantConfig(s); }),
+            "environment/atmosphere/density_scale: must be in (0, 100], got 0");
+}
+
+TEST(ParamTable, AnInfiniteEndMapsThroughADecreasingUnitToAnOpenEnd) {
+  // The Earth's rotation period (0, inf) [s] is a rate 2 pi / T in (0, inf) [rad/s].
+  const Bounds rate = Bounds::positive().mapped(units::periodToRate().to_si);
+  EXPECT_EQ(rate.lo, 0.0);
+  EXPECT_TRUE(rate.lo_open);
+  EXPECT_FALSE(std::isfinite(rate.hi));
+  EXPECT_TRUE(rate.contains(7.29e-5));
+  EXPECT_FALSE(rate.contains(0.0));
+  const Bounds day = Bounds::closed(1.0, 2.0).mapped(units::periodToRate().to_si);
+  EXPECT_EQ(day.lo, kTwoPi / 2.0);
+  EXPECT_EQ(day.hi, kTwoPi);
+}
+
 TEST(ParamTable, TheBoundsTheTwoValidationsOnceDisagreedOn) {
+  // The dipole noise's correlation time is positive even without noise (finalizeSpacecraft
+  // once asked for it only with sigma > 0; the loader always did).
+  Spacecraft sc = loadPlantConfig(shippedConfig()).spacecraft;
+  sc.dipole_noise_sigma_Am2 = 0.0;
+  sc.dipole_noise_tau_s = 0.0;
+  EXPECT_THROW(finalizeSpacecraft(sc), std::invalid_argument);
+  // The Sun model's keys are bounded as the loader bounds them: the ephemeris knot in
+  // [1e-3, 3600] s (SunModel once took any positive knot).
+  SunParams sun = loadOnboardConfig(shippedConfig()).sun;
+  sun.ephemeris_knot_s = 1e-4;
+  EXPECT_THROW(validate(sun), std::invalid_argument);
+
   // Fractions of a torque are open at both ends (the loader once took [1e-3, 0.99]).
   MapParamSource s = shippedConfig();
   s.set("allocation/fault_detection/stuck_jet_torque_fraction", 0.995);
@@ -685,9 +881,9 @@ TEST(SharedConfig, BothSidesReadTheSharedKeysThroughOneLoader) {
   const SharedConfig plant = loadSharedConfig(sideView(config, ConfigSide::kPlant));
   const PlantConfig p = loadPlantConfig(config);
   const OnboardConfig o = loadOnboardConfig(config);
-  EXPECT_EQ(p.mission.epoch_utc, plant.epoch_utc);
+  EXPECT_EQ(p.epoch_utc, plant.epoch_utc);
   EXPECT_EQ(o.epoch_utc, plant.epoch_utc);
-  EXPECT_EQ(p.mission.control_period_s, plant.control_period_s);
+  EXPECT_EQ(p.control_period_s, plant.control_period_s);
   EXPECT_EQ(o.control_period_s, plant.control_period_s);
   // The same message for either side; an override names its side's key as written.
   MapParamSource bad = config;

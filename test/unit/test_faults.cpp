@@ -238,7 +238,7 @@ constexpr std::array<bool, 4> kNoJets{};
 TEST(StuckJetDetector, IsolatesAStuckOpenJetAfterExactlyThePersistenceAndIgnoresSmallResiduals) {
   const Configured& c = config();
   const FaultDetectionParams& p = c.flight.fault_detection;
-  const double dt = c.plant.mission.control_period_s;
+  const double dt = c.plant.control_period_s;
   const long n = std::lround(p.persistence_s / dt);
   StuckJetDetector d(c.plant.jets, p, dt);
   double smallest = kInf;
@@ -270,7 +270,7 @@ TEST(StuckJetDetector, IsolatesAStuckOpenJetAfterExactlyThePersistenceAndIgnores
 // (config/allocation.yaml).
 TEST(FaultMonitor, StatesTypedVerdictsThatTheAllocatorAppliesOnce) {
   const Configured& c = config();
-  const double dt = c.plant.mission.control_period_s;
+  const double dt = c.plant.control_period_s;
   const long n = std::lround(c.flight.fault_detection.persistence_s / dt);
   FaultMonitor m(c.flight.jets, c.flight.fault_detection, dt);
   ActuatorCommand none;  // nothing commanded, valve open
@@ -320,7 +320,7 @@ TEST(FaultMonitor, StatesTypedVerdictsThatTheAllocatorAppliesOnce) {
 
 TEST(FaultMonitor, AFailedWheelIsTestedAgainstThePreviousTicksCommandOnly) {
   const Configured& c = config();
-  const double dt = c.plant.mission.control_period_s;
+  const double dt = c.plant.control_period_s;
   const long n = std::lround(c.flight.fault_detection.persistence_s / dt);
   FaultMonitor m(c.flight.jets, c.flight.fault_detection, dt);
   ActuatorCommand u;
@@ -352,7 +352,7 @@ TEST(FaultMonitor, AFailedWheelIsTestedAgainstThePreviousTicksCommandOnly) {
 TEST(StuckJetDetector, AStuckClosedJetIsToldFromItsMirrorStuckOpenByTheCommands) {
   const Configured& c = config();
   const FaultDetectionParams& p = c.flight.fault_detection;
-  const double dt = c.plant.mission.control_period_s;
+  const double dt = c.plant.control_period_s;
   const Mat34& T = c.plant.jets.torque_B;
   ASSERT_LT((-T.col(1) - T.col(3)).norm(), p.stuck_jet_torque_fraction * T.col(3).norm());
   const std::array<bool, 4> jet2{false, true, false, false};
@@ -697,14 +697,14 @@ TEST(MissionFaults, GyroBiasStepAppearsInTheGyroOutput) {
 
 TEST(ModeManagerResume, RestartDuringSunPointingResumesSunPointing) {
   const Configured& c = config();
-  const double dt = c.plant.mission.control_period_s;
+  const double dt = c.plant.control_period_s;
   ModeManager m(c.flight.modes, c.flight.control, c.plant.spacecraft.inertia_B, c.plant.jets,
                 c.plant.wheels, ActuatorConfig::kWheelsAndJets, c.flight.allocation, dt,
                 OnboardGuidance(c.plant.orbit, c.plant.environment.sun,
-                                MissionClock::fromIso8601(c.plant.mission.epoch_utc)),
+                                MissionClock::fromIso8601(c.plant.epoch_utc)),
                 Mode::DETUMBLE_COARSE, 0.0);
   OnboardGuidance g(c.plant.orbit, c.plant.environment.sun,
-                    MissionClock::fromIso8601(c.plant.mission.epoch_utc));
+                    MissionClock::fromIso8601(c.plant.epoch_utc));
   AttitudeEstimate e;
   e.t_s = 3000.0;  // sunlit: the default mission Sun-points from 2670.6 s to past 4000 s
   const GuidanceSample s = g.at(e.t_s);

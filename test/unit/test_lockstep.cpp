@@ -24,13 +24,12 @@ namespace {
 
 MissionParams unpaced() {
   MissionParams m;
-  m.control_period_s = 0.1;
   m.command_timeout_s = 5.0;
   return m;
 }
 
 TEST(Lockstep, StartsOnlyWhenEveryRequiredNodeIsReadyAndTheCommandConnected) {
-  Lockstep l({"gyro", "allocator"}, 100, unpaced());
+  Lockstep l({"gyro", "allocator"}, 100, unpaced(), 0.1);
   EXPECT_EQ(l.missing(), "allocator gyro");  // sorted, space-separated
   EXPECT_FALSE(l.canStart(true));
   l.ready("gyro");
@@ -46,7 +45,7 @@ TEST(Lockstep, StartsOnlyWhenEveryRequiredNodeIsReadyAndTheCommandConnected) {
 }
 
 TEST(Lockstep, AcceptsOnlyTheCommandOfTheCurrentTickWhileRunning) {
-  Lockstep l({}, 100, unpaced());
+  Lockstep l({}, 100, unpaced(), 0.1);
   EXPECT_NE(l.refuse(0, 0), "");  // not started
   l.start(0.0);
   EXPECT_EQ(l.refuse(7, 7), "");
@@ -60,7 +59,7 @@ TEST(Lockstep, AcceptsOnlyTheCommandOfTheCurrentTickWhileRunning) {
 TEST(Lockstep, TheFlightSoftwareIsLostAfterItsTimeoutWithoutACommandHeldTicksIncluded) {
   MissionParams m = unpaced();
   m.fsw_lost_timeout_s = 8.0;
-  Lockstep l({}, 100, m);
+  Lockstep l({}, 100, m, 0.1);
   l.start(0.0);
   EXPECT_FALSE(l.fswLost(100.0));  // no tick out yet
   l.tickStarted(0, 1.0);
@@ -80,14 +79,14 @@ TEST(Lockstep, TheFlightSoftwareIsLostAfterItsTimeoutWithoutACommandHeldTicksInc
   l.stepped();
   EXPECT_FALSE(l.fswLost(50.0));
   m.fsw_lost_timeout_s = 0.0;  // never
-  Lockstep never({}, 100, m);
+  Lockstep never({}, 100, m, 0.1);
   never.start(0.0);
   never.tickStarted(0, 0.0);
   EXPECT_FALSE(never.fswLost(1e6));
 }
 
 TEST(Lockstep, HoldsOnlyAfterTheTimeoutOfAnAwaitedTick) {
-  Lockstep l({}, 100, unpaced());
+  Lockstep l({}, 100, unpaced(), 0.1);
   l.start(0.0);
   EXPECT_FALSE(l.commandOverdue(100.0));  // no tick out yet
   l.tickStarted(0, 1.0);
@@ -102,7 +101,7 @@ TEST(Lockstep, HoldsOnlyAfterTheTimeoutOfAnAwaitedTick) {
 }
 
 TEST(Lockstep, WhatFollowsAStep) {
-  Lockstep l({}, 100, unpaced());
+  Lockstep l({}, 100, unpaced(), 0.1);
   l.start(0.0);
   EXPECT_EQ(l.afterStep(5, true, 0.0), Lockstep::Next::kNow);
   EXPECT_EQ(l.afterStep(100, true, 0.0), Lockstep::Next::kFinalState);
@@ -113,7 +112,7 @@ TEST(Lockstep, WhatFollowsAStep) {
   MissionParams m = unpaced();
   m.realtime_factor = 2.0;
   m.pacing_jitter_limit_s = 0.001;
-  Lockstep p({}, 100, m);
+  Lockstep p({}, 100, m, 0.1);
   ASSERT_TRUE(p.paced());
   p.start(10.0);
   EXPECT_DOUBLE_EQ(p.due_s(4), 10.2);
@@ -122,7 +121,7 @@ TEST(Lockstep, WhatFollowsAStep) {
 }
 
 TEST(Lockstep, StatusAndReportCountWhatHappened) {
-  Lockstep l({}, 100, unpaced());
+  Lockstep l({}, 100, unpaced(), 0.1);
   InputHealth commands;
   RunStatus s = l.status(0, 0.0, 3.0, commands);
   EXPECT_EQ(s.state, RunState::kWaiting);
@@ -160,7 +159,7 @@ TEST(Lockstep, PacedStatusCarriesTheJitter) {
   MissionParams m = unpaced();
   m.realtime_factor = 1.0;
   m.pacing_jitter_limit_s = 0.001;
-  Lockstep l({}, 100, m);
+  Lockstep l({}, 100, m, 0.1);
   l.start(0.0);
   l.tickStarted(0, 0.0);
   l.tickStarted(1, 0.1 + 0.0005);  // 500 us late: not late by the 1 ms limit
@@ -175,7 +174,7 @@ TEST(Lockstep, RejectsPacingLimitsOutOfRange) {
   MissionParams m = unpaced();
   m.realtime_factor = 1.0;
   m.pacing_jitter_limit_s = 0.0;  // must be positive when paced
-  EXPECT_THROW(Lockstep({}, 100, m), std::invalid_argument);
+  EXPECT_THROW(Lockstep({}, 100, m, 0.1), std::invalid_argument);
 }
 
 // A recorded run (the recorder among the required nodes): the truth runs at most the
@@ -196,11 +195,11 @@ RecordProgress through(long k, RecordState state = RecordState::kRecording) {
 }
 
 TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
-  Lockstep unrecorded({"gyro"}, 100, recordedParams(), "mission_recorder");
+  Lockstep unrecorded({"gyro"}, 100, recordedParams(), 0.1, "mission_recorder");
   EXPECT_FALSE(unrecorded.recorded());  // the recorder is not among the required nodes
   EXPECT_EQ(unrecorded.afterStep(50, true, 0.0), Lockstep::Next::kNow);
 
-  Lockstep l({"gyro", "mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep l({"gyro", "mission_recorder"}, 100, recordedParams(), 0.1, "mission_recorder");
   ASSERT_TRUE(l.recorded());
   l.start(0.0);
   // Nothing in the bag yet (through -1): ticks up to -1 + 10 = 9 go, tick 10 waits.
@@ -224,7 +223,7 @@ TEST(Lockstep, ARecordedRunWaitsAWindowAheadOfTheBag) {
 }
 
 TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
-  Lockstep l({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep l({"mission_recorder"}, 100, recordedParams(), 0.1, "mission_recorder");
   l.start(0.0);
   EXPECT_EQ(l.recorderProgress(through(4), 5, 1.0), Lockstep::Next::kRecorder);
   // A failure aborts whether or not the truth waits, with the recorder's reason and what
@@ -235,7 +234,7 @@ TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
             "recording failed: cannot write the bag /x.bag: disk full (the bag holds ticks 0 to "
             "6 of 0 to 100)");
 
-  Lockstep quiet({"mission_recorder"}, 100, recordedParams(), "mission_recorder");
+  Lockstep quiet({"mission_recorder"}, 100, recordedParams(), 0.1, "mission_recorder");
   quiet.start(0.0);
   EXPECT_FALSE(quiet.recorderOverdue(1000.0));  // not waiting: no timeout
   EXPECT_EQ(quiet.afterStep(20, true, 10.0), Lockstep::Next::kRecorder);
@@ -249,7 +248,7 @@ TEST(Lockstep, ARecorderFailureOrSilenceAbortsTheRun) {
 }
 
 TEST(Lockstep, TheFinalStateTakesNoCommand) {
-  Lockstep l({}, 100, unpaced());
+  Lockstep l({}, 100, unpaced(), 0.1);
   l.start(0.0);
   EXPECT_FALSE(l.ended(99));
   EXPECT_TRUE(l.ended(100));  // a recorded run waits there for the bag, still running

@@ -40,7 +40,7 @@ struct Window {
 double quantum_Nms(const PlantConfig& p) {
   double q = INFINITY;
   for (int j = 0; j < 4; ++j) q = std::min(q, p.jets.torque_B.col(j).norm());
-  return q * p.mission.control_period_s;
+  return q * p.control_period_s;
 }
 
 struct MissionRun {

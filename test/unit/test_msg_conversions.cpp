@@ -551,8 +551,8 @@ TEST(Conversions, MetadataDescribesTheRun) {
   const auto m = metadataMsg(plant, params, "jets", "v1", kClock.stamp(0));
   EXPECT_EQ(m.software_version, "v1");
   EXPECT_EQ(m.actuators, "jets");
-  EXPECT_EQ(m.epoch_utc, plant.mission.epoch_utc);
-  EXPECT_EQ(m.control_period, plant.mission.control_period_s);
+  EXPECT_EQ(m.epoch_utc, plant.epoch_utc);
+  EXPECT_EQ(m.control_period, plant.control_period_s);
   EXPECT_EQ(m.orbit_period, plant.orbitPeriod_s());
   EXPECT_EQ(m.seed, plant.mission.seed);
   EXPECT_NE(m.plant_config_yaml.find("mission"), std::string::npos);

@@ -12,8 +12,8 @@ cubesat_adcs::MissionMetadata metadataMsg(const PlantConfig& plant, const MapPar
   cubesat_adcs::MissionMetadata m;
   m.header.stamp = stamp;
   m.software_version = software_version;
-  m.epoch_utc = plant.mission.epoch_utc;
-  m.control_period = plant.mission.control_period_s;
+  m.epoch_utc = plant.epoch_utc;
+  m.control_period = plant.control_period_s;
   m.duration = plant.duration_s();
   m.orbit_period = plant.orbitPeriod_s();
   m.seed = plant.mission.seed;

@@ -38,14 +38,6 @@ constexpr double kWheelRankRelativeTolerance = 1e-12;
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
-void requirePositive(double value, const std::string& name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    std::ostringstream os;
-    os << name << ": must be a positive finite number, got " << value;
-    throw std::invalid_argument(os.str());
-  }
-}
-
 // Names of the per-unit maps of `parent/group`: every child that is not one of the group's
 // scalar keys, in the sorted order of ParamSource::childKeys. Exactly four are required.
 std::vector<std::string> unitNames(const ParamReader& parent, const std::string& group,
@@ -64,18 +56,38 @@ std::vector<std::string> unitNames(const ParamReader& parent, const std::string&
 
 }  // namespace
 
+const ParamTable<JetSet>& jetSetTable() {
+  using P = JetSet;
+  static const ParamTable<P> table{
+      "JetSet",
+      {{"thrust_n", "thrust_N", &P::thrust_N, units::si("N"), Bounds::positive(),
+        "thrust of one open jet"},
+       {"isp_s", "isp_s", &P::isp_s, units::si("s"), Bounds::positive(), "specific impulse"},
+       {"min_impulse_bit_ns", "min_impulse_bit_Ns", &P::min_impulse_bit_Ns, units::si("N s"),
+        Bounds::positive(), "smallest impulse a jet delivers"}}};
+  return table;
+}
+
+const ParamTable<WheelSet>& wheelSetTable() {
+  using P = WheelSet;
+  static const ParamTable<P> table{
+      "WheelSet",
+      {{"max_torque_nm", "max_torque_Nm", &P::max_torque_Nm, units::si("N m"), Bounds::positive(),
+        "per-wheel torque limit"},
+       {"max_momentum_nms", "max_momentum_Nms", &P::max_momentum_Nms, units::si("N m s"),
+        Bounds::positive(), "per-wheel momentum limit"}}};
+  return table;
+}
+
 JetSet makeJetSet(double thrust_N, double isp_s, double min_impulse_bit_Ns,
                   const std::array<Vec3, 4>& positions_G,
                   const std::array<double, 4>& inclinations_rad, const Vec3& com_G) {
-  requirePositive(thrust_N, "thrust_N");
-  requirePositive(isp_s, "isp_s");
-  requirePositive(min_impulse_bit_Ns, "min_impulse_bit_Ns");
-  if (!finite(com_G)) throw std::invalid_argument("com_G: must be finite");
-
   JetSet jets;
   jets.thrust_N = thrust_N;
   jets.isp_s = isp_s;
   jets.min_impulse_bit_Ns = min_impulse_bit_Ns;
+  validateFields(jetSetTable(), jets);
+  if (!finite(com_G)) throw std::invalid_argument("com_G: must be finite");
   for (int j = 0; j < 4; ++j) {
     const std::string idx = std::to_string(j + 1);
     if (!finite(positions_G[j])) {
@@ -96,10 +108,10 @@ JetSet makeJetSet(double thrust_N, double isp_s, double min_impulse_bit_Ns,
 
 WheelSet makeWheelSet(const std::array<Vec3, 4>& axes_B, double max_torque_Nm,
                       double max_momentum_Nms) {
-  requirePositive(max_torque_Nm, "max_torque_Nm");
-  requirePositive(max_momentum_Nms, "max_momentum_Nms");
-
   WheelSet wheels;
+  wheels.max_torque_Nm = max_torque_Nm;
+  wheels.max_momentum_Nms = max_momentum_Nms;
+  validateFields(wheelSetTable(), wheels);
   for (int i = 0; i < 4; ++i) {
     const double n = axes_B[i].norm();
     if (!(std::isfinite(n) && n > 0.0)) {
@@ -119,16 +131,13 @@ WheelSet makeWheelSet(const std::array<Vec3, 4>& axes_B, double max_torque_Nm,
     throw std::invalid_argument(os.str());
   }
   wheels.A_rw_pinv = wheels.A_rw.transpose() * AAt.inverse();
-  wheels.max_torque_Nm = max_torque_Nm;
-  wheels.max_momentum_Nms = max_momentum_Nms;
   return wheels;
 }
 
 JetSet loadJetSet(const ParamReader& actuators, const Vec3& com_G) {
   const ParamReader jets = actuators.sub("jets");
-  const double thrust_N = jets.positive("thrust_n");
-  const double isp_s = jets.positive("isp_s");
-  const double min_impulse_bit_Ns = jets.positive("min_impulse_bit_ns");
+  JetSet scalars;
+  loadFields(jets, jetSetTable(), scalars);
   const std::vector<std::string> names = unitNames(
       actuators, "jets", {"thrust_n", "isp_s", "min_impulse_bit_ns", "latch_valve"}, "jet");
   std::array<Vec3, 4> positions_G;
@@ -138,16 +147,16 @@ JetSet loadJetSet(const ParamReader& actuators, const Vec3& com_G) {
     positions_G[j] = jet.vec3("position_m");
     inclinations_rad[j] = jet.number("inclination_deg") * kDegToRad;
   }
-  JetSet set =
-      makeJetSet(thrust_N, isp_s, min_impulse_bit_Ns, positions_G, inclinations_rad, com_G);
+  JetSet set = makeJetSet(scalars.thrust_N, scalars.isp_s, scalars.min_impulse_bit_Ns, positions_G,
+                          inclinations_rad, com_G);
   set.latch_valve = jets.flag("latch_valve");
   return set;
 }
 
 WheelSet loadWheelSet(const ParamReader& actuators) {
   const ParamReader wheels = actuators.sub("wheels");
-  const double max_torque_Nm = wheels.positive("max_torque_nm");
-  const double max_momentum_Nms = wheels.positive("max_momentum_nms");
+  WheelSet limits;
+  loadFields(wheels, wheelSetTable(), limits);
   const std::vector<std::string> names =
       unitNames(actuators, "wheels", {"max_torque_nm", "max_momentum_nms"}, "wheel");
   std::array<Vec3, 4> axes_B;
@@ -157,7 +166,7 @@ WheelSet loadWheelSet(const ParamReader& actuators) {
     if (!(axes_B[i].norm() > 0.0)) wheel.fail("axis", "must be a non-zero vector");
   }
   try {
-    return makeWheelSet(axes_B, max_torque_Nm, max_momentum_Nms);
+    return makeWheelSet(axes_B, limits.max_torque_Nm, limits.max_momentum_Nms);
   } catch (const std::invalid_argument& e) {
     actuators.fail("wheels", e.what());
   }

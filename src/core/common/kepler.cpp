@@ -3,33 +3,53 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/rotations.h"
 
 namespace adcs {
 
+const ParamTable<OrbitParams>& orbitParamTable() {
+  using P = OrbitParams;
+  const Bounds angle = Bounds::closed(-360.0, 360.0);
+  static const ParamTable<P> table{
+      "OrbitParams",
+      {{"earth_radius_km", "earth_radius_m", &P::earth_radius_m, units::km(), Bounds::positive(),
+        "equatorial radius, the altitudes' reference"},
+       {"mu_km3_s2", "mu_m3_s2", &P::mu_m3_s2, units::km3PerS2(), Bounds::positive(),
+        "gravitational parameter"},
+       {"pericenter_altitude_km", "pericenter_altitude_m", &P::pericenter_altitude_m, units::km(),
+        Bounds::positive(), "above earth_radius"},
+       {"apocenter_altitude_km", "apocenter_altitude_m", &P::apocenter_altitude_m, units::km(),
+        Bounds::positive(), "above earth_radius, not below the pericenter's"},
+       {"inclination_deg", "inclination_rad", &P::inclination_rad, units::deg(),
+        Bounds::closed(0.0, 180.0), "inclination"},
+       {"raan_deg", "raan_rad", &P::raan_rad, units::deg(), angle, "right ascension of the node"},
+       {"arg_perigee_deg", "arg_perigee_rad", &P::arg_perigee_rad, units::deg(), angle,
+        "argument of perigee"},
+       {"true_anomaly0_deg", "true_anomaly0_rad", &P::true_anomaly0_rad, units::deg(), angle,
+        "true anomaly at t = 0"}}};
+  return table;
+}
+
+void validate(const OrbitParams& p) {
+  validateFields(orbitParamTable(), p);
+  if (!(p.apocenter_altitude_m >= p.pericenter_altitude_m)) {
+    throw std::invalid_argument(
+        "OrbitParams.apocenter_altitude_m: must not be below pericenter_altitude_m");
+  }
+}
+
 OrbitParams loadOrbitParams(const ParamReader& r) {
   OrbitParams p;
-  p.earth_radius_m = r.positive("earth_radius_km") * 1e3;
-  p.mu_m3_s2 = r.positive("mu_km3_s2") * 1e9;
-  p.pericenter_altitude_m = r.positive("pericenter_altitude_km") * 1e3;
-  p.apocenter_altitude_m = r.positive("apocenter_altitude_km") * 1e3;
+  loadFields(r, orbitParamTable(), p);
   if (p.apocenter_altitude_m < p.pericenter_altitude_m) {
     r.fail("apocenter_altitude_km", "must not be below pericenter_altitude_km");
   }
-  p.inclination_rad = r.inRange("inclination_deg", 0.0, 180.0) * kDegToRad;
-  p.raan_rad = r.inRange("raan_deg", -360.0, 360.0) * kDegToRad;
-  p.arg_perigee_rad = r.inRange("arg_perigee_deg", -360.0, 360.0) * kDegToRad;
-  p.true_anomaly0_rad = r.inRange("true_anomaly0_deg", -360.0, 360.0) * kDegToRad;
   return p;
 }
 
 KeplerOrbit::KeplerOrbit(const OrbitParams& p) {
-  if (!(p.earth_radius_m > 0.0) || !(p.mu_m3_s2 > 0.0)) {
-    throw std::invalid_argument("orbit: earth_radius and mu must be positive");
-  }
-  if (!(p.pericenter_altitude_m > 0.0) || !(p.apocenter_altitude_m >= p.pericenter_altitude_m)) {
-    throw std::invalid_argument("orbit: need 0 < pericenter altitude <= apocenter altitude");
-  }
+  validate(p);
   const double rp = p.earth_radius_m + p.pericenter_altitude_m;
   const double ra = p.earth_radius_m + p.apocenter_altitude_m;
   a_ = 0.5 * (rp + ra);

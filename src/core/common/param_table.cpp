@@ -51,8 +51,23 @@ std::string Bounds::violation(double v) const {
 
 Bounds Bounds::mapped(double (*to_si)(double)) const {
   Bounds b = *this;
-  if (std::isfinite(lo)) b.lo = to_si(lo);
-  if (std::isfinite(hi)) b.hi = to_si(hi);
+  // Every conversion is monotonic: two points tell increasing from decreasing. An infinite end is
+  // never reached (every bound requires a finite number): open.
+  const bool lo_end_open = lo_open || !std::isfinite(lo);
+  const bool hi_end_open = hi_open || !std::isfinite(hi);
+  const double a = std::isfinite(lo) ? to_si(lo) : lo;
+  const double c = std::isfinite(hi) ? to_si(hi) : hi;
+  if (to_si(1.0) <= to_si(2.0)) {
+    b.lo = a;
+    b.hi = c;
+    b.lo_open = lo_open;
+    b.hi_open = hi_open;
+  } else {  // decreasing: the image of an infinite end is the limit of the conversion there
+    b.lo = std::isfinite(hi) ? c : to_si(hi);
+    b.hi = std::isfinite(lo) ? a : to_si(lo);
+    b.lo_open = hi_end_open;
+    b.hi_open = lo_end_open;
+  }
   return b;
 }
 
@@ -84,6 +99,19 @@ Unit km() {
 }
 Unit km3PerS2() {
   return {"km^3/s^2", [](double v) { return v * 1e9; }, [](double v) { return v * 1e-9; }};
+}
+Unit days() {
+  return {"d", [](double v) { return v * kSecondsPerDay; },
+          [](double v) { return v / kSecondsPerDay; }};
+}
+Unit kmPerH() {
+  return {"km/h", [](double v) { return v / 3.6; }, [](double v) { return v * 3.6; }};
+}
+Unit us() {
+  return {"us", [](double v) { return v * 1e-6; }, [](double v) { return v * 1e6; }};
+}
+Unit periodToRate() {
+  return {"s (period)", [](double v) { return kTwoPi / v; }, [](double v) { return kTwoPi / v; }};
 }
 }  // namespace units
 

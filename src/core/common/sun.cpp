@@ -6,21 +6,66 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/rotations.h"
 
 namespace adcs {
+
+const ParamTable<SunParams>& sunParamTable() {
+  using P = SunParams;
+  static const ParamTable<P> table{"SunParams",
+                                   {{nullptr, "earth_radius_m", &P::earth_radius_m, units::si("m"),
+                                     Bounds::positive(), "shadow radius (orbit/earth_radius_km)"}}};
+  return table;
+}
+
+const ParamTable<SunParams>& sunReportTable() {
+  using P = SunParams;
+  static const ParamTable<P> table{
+      "SunParams",
+      {{"report_sun_lambda0_deg", "report_lambda0_rad", &P::report_lambda0_rad, units::deg(),
+        Bounds::closed(-360.0, 360.0), "ecliptic longitude of the Sun at t = 0"},
+       {"year_length_days", "year_length_s", &P::year_length_s, units::days(), Bounds::positive(),
+        "T_year"}}};
+  return table;
+}
+
+const ParamTable<SunParams>& sunEphemerisTable() {
+  using P = SunParams;
+  static const ParamTable<P> table{
+      "SunParams",
+      {{"sun_ephemeris_knot_s", "ephemeris_knot_s", &P::ephemeris_knot_s, units::si("s"),
+        Bounds::closed(1e-3, 3600.0), "ERFA every knot, interpolated between"}}};
+  return table;
+}
+
+const ParamTable<SunParams>& sunConicalTable() {
+  using P = SunParams;
+  static const ParamTable<P> table{"SunParams",
+                                   {{"sun_radius_km", "sun_radius_m", &P::sun_radius_m, units::km(),
+                                     Bounds::positive(), "the Sun's radius"}}};
+  return table;
+}
+
+void validate(const SunParams& p) {
+  validateFields(sunParamTable(), p);
+  if (p.model == SunModelKind::kReport) validateFields(sunReportTable(), p);
+  if (p.model == SunModelKind::kEphemeris) validateFields(sunEphemerisTable(), p);
+  if (p.eclipse == EclipseModelKind::kConical) validateFields(sunConicalTable(), p);
+}
 
 SunParams loadSunParams(const ParamReader& r, double earth_radius_m) {
   SunParams p;
   const std::string model = r.choice("sun_model", {"ephemeris", "report"});
   p.model = model == "report" ? SunModelKind::kReport : SunModelKind::kEphemeris;
-  p.report_lambda0_rad = r.inRange("report_sun_lambda0_deg", -360.0, 360.0) * kDegToRad;
-  p.year_length_s = r.positive("year_length_days") * kSecondsPerDay;
-  p.ephemeris_knot_s = r.inRange("sun_ephemeris_knot_s", 1e-3, 3600.0);
   const std::string eclipse = r.choice("eclipse_model", {"cylindrical", "conical"});
   p.eclipse = eclipse == "conical" ? EclipseModelKind::kConical : EclipseModelKind::kCylindrical;
+  // Every model's keys, whichever model is chosen: a switch of model in an override file
+  // finds them valid.
+  loadFields(r, sunReportTable(), p);
+  loadFields(r, sunEphemerisTable(), p);
+  loadFields(r, sunConicalTable(), p);
   p.earth_radius_m = earth_radius_m;
-  p.sun_radius_m = r.positive("sun_radius_km") * 1e3;
   return p;
 }
 
@@ -32,17 +77,8 @@ SunModel::SunModel(const SunParams& p, const MissionClock& clock)
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) precession_(i, j) = rbp[i][j];
   }
-  if (!(p.earth_radius_m > 0.0)) throw std::invalid_argument("sun: earth_radius must be positive");
-  if (p.model == SunModelKind::kReport) {
-    if (!(p.year_length_s > 0.0)) throw std::invalid_argument("sun: year_length must be positive");
-    n_sun_rad_s_ = kTwoPi / p.year_length_s;
-  }
-  if (p.model == SunModelKind::kEphemeris && !(p.ephemeris_knot_s > 0.0)) {
-    throw std::invalid_argument("sun: ephemeris_knot_s must be positive");
-  }
-  if (p.eclipse == EclipseModelKind::kConical && !(p.sun_radius_m > 0.0)) {
-    throw std::invalid_argument("sun: sun_radius must be positive for the conical shadow");
-  }
+  validate(p);
+  if (p.model == SunModelKind::kReport) n_sun_rad_s_ = kTwoPi / p.year_length_s;
 }
 
 Vec3 SunModel::position_N(double t_s) {

@@ -3,27 +3,37 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/rotations.h"
 
 namespace adcs {
 
 namespace {
 
-// Per-axis weights of a detumble gain: every weight must be positive.
-Vec3 axisWeights(const ParamReader& r, const std::string& name) {
-  const Vec3 w = r.vec3(name);
-  for (int i = 0; i < 3; ++i) {
-    if (!(w(i) > 0.0)) r.fail(name, "every weight must be positive");
-  }
-  return w;
+/// A detumble gain as configured: a scale times per-axis weights (the member is their product).
+struct AxisGain {
+  double gain_Nms = 0.0;
+  Vec3 weights = Vec3::Zero();
+};
+
+const ParamTable<AxisGain>& axisGainTable(bool coarse) {
+  using P = AxisGain;
+  const auto make = [](const char* gain_key, const char* weights_key) {
+    return ParamTable<P>{"AxisGain",
+                         {{gain_key, "gain_Nms", &P::gain_Nms, units::si("N m s"),
+                           Bounds::positive(), "rate gain scale"}},
+                         {{weights_key, "weights", &P::weights, units::si("-"), Bounds::positive(),
+                           "per-axis weights of the scale"}}};
+  };
+  static const ParamTable<P> coarse_table = make("coarse_gain_nms", "coarse_axis_weights");
+  static const ParamTable<P> fine_table = make("fine_gain_nms", "fine_axis_weights");
+  return coarse ? coarse_table : fine_table;
 }
 
-PointingGainSet loadGainSet(const ParamReader& r) {
-  PointingGainSet g;
-  g.kp_Nm = r.positive("kp_nm");
-  g.kd_Nms = r.positive("kd_nms");
-  g.max_torque_Nm = r.positive("max_torque_nm");
-  return g;
+Vec3 loadAxisGain(const ParamReader& r, bool coarse) {
+  AxisGain g;
+  loadFields(r, axisGainTable(coarse), g);
+  return g.gain_Nms * g.weights;
 }
 
 void requirePositive(double value, const std::string& name) {
@@ -40,18 +50,67 @@ Vec3 rateDamping(const Vec3& k_Nms, double cutoff_rad_s, const Vec3& omega_B, co
 
 }  // namespace
 
+const ParamTable<DetumbleParams>& detumbleParamTable() {
+  using P = DetumbleParams;
+  static const ParamTable<P> table{
+      "DetumbleParams",
+      {{"coarse_cutoff_rad_s", "coarse_cutoff_rad_s", &P::coarse_cutoff_rad_s, units::si("rad/s"),
+        Bounds::nonNegative(), "phase 1 off below this |w_gyro|"},
+       {"fine_cutoff_rad_s", "fine_cutoff_rad_s", &P::fine_cutoff_rad_s, units::si("rad/s"),
+        Bounds::nonNegative(), "phase 2 off below this |w_est|"}},
+      {{nullptr, "k_w1_Nms", &P::k_w1_Nms, units::si("N m s"), Bounds::positive(),
+        "coarse_gain_nms * coarse_axis_weights"},
+       {nullptr, "k_w2_Nms", &P::k_w2_Nms, units::si("N m s"), Bounds::positive(),
+        "fine_gain_nms * fine_axis_weights"}}};
+  return table;
+}
+
+const ParamTable<PointingGainSet>& pointingGainSetTable(ActuatorConfig config) {
+  using P = PointingGainSet;
+  // Keys relative to "control": the set's name is part of each.
+  const auto make = [](const char* kp, const char* kd, const char* max_torque) {
+    return ParamTable<P>{"PointingGainSet",
+                         {{kp, "kp_Nm", &P::kp_Nm, units::si("N m/rad"), Bounds::positive(),
+                           "proportional gain scale"},
+                          {kd, "kd_Nms", &P::kd_Nms, units::si("N m s/rad"), Bounds::positive(),
+                           "derivative gain scale"},
+                          {max_torque, "max_torque_Nm", &P::max_torque_Nm, units::si("N m"),
+                           Bounds::positive(), "per-axis torque bound scale"}}};
+  };
+  static const ParamTable<P> jets =
+      make("pointing/jets/kp_nm", "pointing/jets/kd_nms", "pointing/jets/max_torque_nm");
+  static const ParamTable<P> wheels =
+      make("pointing/wheels/kp_nm", "pointing/wheels/kd_nms", "pointing/wheels/max_torque_nm");
+  return config == ActuatorConfig::kJets ? jets : wheels;
+}
+
+const ParamTable<PointingParams>& pointingParamTable() {
+  using P = PointingParams;
+  static const ParamTable<P> table{
+      "PointingParams",
+      {{"dead_zone_nm", "dead_zone_Nm", &P::dead_zone_Nm, units::si("N m"), Bounds::nonNegative(),
+        "T_c zeroed below this |T_c|"}}};
+  return table;
+}
+
+void validate(const DetumbleParams& p) { validateFields(detumbleParamTable(), p); }
+
+void validate(const PointingParams& p) {
+  validateFields(pointingParamTable(), p);
+  validateFields(pointingGainSetTable(ActuatorConfig::kJets), p.jets);
+  validateFields(pointingGainSetTable(ActuatorConfig::kWheelsAndJets), p.wheels);
+}
+
 ControlParams loadControlParams(const ParamReader& control) {
   ControlParams p;
   const ParamReader d = control.sub("detumble");
-  p.detumble.k_w1_Nms = d.positive("coarse_gain_nms") * axisWeights(d, "coarse_axis_weights");
-  p.detumble.coarse_cutoff_rad_s = d.nonNegative("coarse_cutoff_rad_s");
-  p.detumble.k_w2_Nms = d.positive("fine_gain_nms") * axisWeights(d, "fine_axis_weights");
-  p.detumble.fine_cutoff_rad_s = d.nonNegative("fine_cutoff_rad_s");
+  p.detumble.k_w1_Nms = loadAxisGain(d, true);
+  p.detumble.k_w2_Nms = loadAxisGain(d, false);
+  loadFields(d, detumbleParamTable(), p.detumble);
 
-  const ParamReader pt = control.sub("pointing");
-  p.pointing.jets = loadGainSet(pt.sub("jets"));
-  p.pointing.wheels = loadGainSet(pt.sub("wheels"));
-  p.pointing.dead_zone_Nm = pt.nonNegative("dead_zone_nm");
+  loadFields(control, pointingGainSetTable(ActuatorConfig::kJets), p.pointing.jets);
+  loadFields(control, pointingGainSetTable(ActuatorConfig::kWheelsAndJets), p.pointing.wheels);
+  loadFields(control.sub("pointing"), pointingParamTable(), p.pointing);
   return p;
 }
 
@@ -59,13 +118,8 @@ PointingGains makePointingGains(const PointingParams& params, ActuatorConfig con
                                 const Mat3& inertia_B) {
   const bool jets = config == ActuatorConfig::kJets;
   const PointingGainSet& s = jets ? params.jets : params.wheels;
-  const std::string set = jets ? "pointing/jets/" : "pointing/wheels/";
-  requirePositive(s.kp_Nm, set + "kp_nm");
-  requirePositive(s.kd_Nms, set + "kd_nms");
-  requirePositive(s.max_torque_Nm, set + "max_torque_nm");
-  if (!(params.dead_zone_Nm >= 0.0) || !std::isfinite(params.dead_zone_Nm)) {
-    throw std::invalid_argument("pointing/dead_zone_nm must be finite and non-negative");
-  }
+  validateFields(pointingGainSetTable(config), s);
+  validateFields(pointingParamTable(), params);
   requirePositive(inertia_B(0, 0), "inertia Ixx");
   requirePositive(inertia_B(1, 1), "inertia Iyy");
   requirePositive(inertia_B(2, 2), "inertia Izz");

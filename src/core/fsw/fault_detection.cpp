@@ -207,6 +207,7 @@ void FaultMonitor::declareJet(const JetFault& f, double residual_Nm) {
   const bool open = f.kind == FaultDeclaration::Kind::kJetStuckOpen;
   (open ? status_.jet_stuck_open : status_.jet_stuck_closed)[static_cast<std::size_t>(f.unit - 1)] =
       true;
+  if (open && latch_valve_) valve_closed_ = true;
   status_.declared.push_back({f.kind, f.unit, status_.t_s, residual_Nm,
                               "jet_" + std::to_string(f.unit) + " isolated as stuck " +
                                   (open ? "open" : "closed") + " (|residual| " +
@@ -230,13 +231,10 @@ const FaultStatus& FaultMonitor::update(double t_s, const Vec3& residual_B, doub
   // A jet fault that the residual does not match to one hypothesis while it stays up for
   // another persistence_s: the latch valve closes all the same (it is closed already once a
   // stuck-open jet was isolated).
-  const bool valve_closed =
-      latch_valve_ && (status_.jet_fault_not_isolated ||
-                       std::find(status_.jet_stuck_open.begin(), status_.jet_stuck_open.end(),
-                                 true) != status_.jet_stuck_open.end());
   unisolated_ticks_ = jets_.pending() && jets_.residualHigh() ? unisolated_ticks_ + 1 : 0;
-  if (unisolated_ticks_ >= needed_ticks_ && !valve_closed && latch_valve_) {
+  if (unisolated_ticks_ >= needed_ticks_ && !valve_closed_ && latch_valve_) {
     status_.jet_fault_not_isolated = true;
+    valve_closed_ = true;
     status_.declared.push_back(
         {FaultDeclaration::Kind::kJetNotIsolated, 0, t_s, residual_Nm,
          "jet fault not isolated (|residual| " + std::to_string(residual_Nm) + " N m)"});

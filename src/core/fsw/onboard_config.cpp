@@ -9,15 +9,7 @@ namespace adcs {
 OnboardConfig loadOnboardConfig(const MapParamSource& config) {
   const MapParamSource source = sideView(config, ConfigSide::kOnboard);
   OnboardConfig c;
-  const SharedConfig shared = loadSharedConfig(source);
-  c.epoch_utc = shared.epoch_utc;
-  c.control_period_s = shared.control_period_s;
-  c.spacecraft = shared.spacecraft;
-  c.jets = shared.jets;
-  c.wheels = shared.wheels;
-  c.orbit = shared.orbit;
-  c.gyro = shared.gyro;
-  c.star_tracker = shared.star_tracker;
+  static_cast<SharedConfig&>(c) = loadSharedConfig(source);
   c.sun = loadSunParams(ParamReader(source, "environment"), c.orbit.earth_radius_m);
   c.estimator = loadEstimatorParams(ParamReader(source, "estimator"));
   // The filter's noise model is the on-board sensor datasheet.

@@ -1,5 +1,6 @@
 #include "cubesat_adcs/core/fsw/stages.h"
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,33 @@ void requireAdvance(long k, long last, const char* stage) {
                                 " does not follow tick " + std::to_string(last));
   }
 }
+/// The fault verdicts as both reports print them: the units of each kind, " jet_1 jet_3".
+struct VerdictLists {
+  std::string open, closed, wheels;
+
+  bool empty() const { return open.empty() && closed.empty() && wheels.empty(); }
+  /// " stuck open: jet_1 stuck closed: jet_2 failed: rw_3", the kinds present.
+  std::string text() const {
+    std::string what;
+    if (!open.empty()) what += " stuck open:" + open;
+    if (!closed.empty()) what += " stuck closed:" + closed;
+    if (!wheels.empty()) what += " failed:" + wheels;
+    return what;
+  }
+};
+
+VerdictLists verdictLists(const std::array<bool, 4>& jet_stuck_open,
+                          const std::array<bool, 4>& jet_stuck_closed,
+                          const std::array<bool, 4>& wheel_failed) {
+  VerdictLists v;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (jet_stuck_open[i]) v.open += " jet_" + std::to_string(i + 1);
+    if (jet_stuck_closed[i]) v.closed += " jet_" + std::to_string(i + 1);
+    if (wheel_failed[i]) v.wheels += " rw_" + std::to_string(i + 1);
+  }
+  return v;
+}
+
 }  // namespace
 
 EstimatorStage::EstimatorStage(const OnboardConfig& onboard)
@@ -72,13 +100,8 @@ const FaultStatus& FaultStage::update(long k, const AttitudeEstimate& estimate,
 
 StatusReport FaultStage::report() const {
   const FaultStatus& s = monitor_.status();
-  std::string verdicts;
-  for (std::size_t i = 0; i < 4; ++i) {
-    if (s.jet_stuck_open[i]) verdicts += " jet_" + std::to_string(i + 1) + " stuck open;";
-    if (s.jet_stuck_closed[i]) verdicts += " jet_" + std::to_string(i + 1) + " stuck closed;";
-    if (s.wheel_failed[i]) verdicts += " rw_" + std::to_string(i + 1) + " failed;";
-  }
-  if (s.jet_fault_not_isolated) verdicts += " jet fault not isolated;";
+  std::string verdicts = verdictLists(s.jet_stuck_open, s.jet_stuck_closed, s.wheel_failed).text();
+  if (s.jet_fault_not_isolated) verdicts += " jet fault not isolated";
   const bool pending = s.jet_fault_pending;
   StatusReport r(
       pending || !verdicts.empty() ? StatusReport::Level::kWarn : StatusReport::Level::kOk,
@@ -213,20 +236,13 @@ AllocatorStageOutput AllocatorStage::update(long k, const TorqueCommand& command
 }
 
 StatusReport AllocatorStage::healthReport() const {
-  std::string open, closed, wheels;
-  for (std::size_t i = 0; i < 4; ++i) {
-    if (allocator_.jetsStuckOn()[i]) open += " jet_" + std::to_string(i + 1);
-    if (allocator_.jetsStuckOff()[i]) closed += " jet_" + std::to_string(i + 1);
-    if (allocator_.wheelsFailed()[i]) wheels += " rw_" + std::to_string(i + 1);
-  }
+  const VerdictLists v =
+      verdictLists(allocator_.jetsStuckOn(), allocator_.jetsStuckOff(), allocator_.wheelsFailed());
   StatusReport r;
-  if (open.empty() && closed.empty() && wheels.empty() && !allocator_.latchValveClosed()) {
+  if (v.empty() && !allocator_.latchValveClosed()) {
     r = StatusReport(StatusReport::Level::kOk, "all actuators healthy");
   } else {
-    std::string what;
-    if (!open.empty()) what += " stuck open:" + open;
-    if (!closed.empty()) what += " stuck closed:" + closed;
-    if (!wheels.empty()) what += " failed:" + wheels;
+    std::string what = v.text();
     if (allocator_.latchValveClosed()) what += " (latch valve closed)";
     r = StatusReport(
         allocator_.wheelsUsable() ? StatusReport::Level::kWarn : StatusReport::Level::kError,
@@ -235,10 +251,10 @@ StatusReport AllocatorStage::healthReport() const {
   const auto list = [](const std::string& s) {
     return s.empty() ? std::string("none") : s.substr(1);
   };
-  r.add("jets stuck open", list(open))
-      .add("jets stuck closed", list(closed))
+  r.add("jets stuck open", list(v.open))
+      .add("jets stuck closed", list(v.closed))
       .add("latch valve", allocator_.latchValveClosed() ? "closed" : "open")
-      .add("wheels failed", list(wheels))
+      .add("wheels failed", list(v.wheels))
       .add("wheels usable", allocator_.wheelsUsable());
   for (std::size_t i = 0; i < event_log_.size(); ++i) {
     r.add("event " + std::to_string(i + 1), event_log_[i]);

@@ -5,7 +5,8 @@
 namespace adcs {
 
 Lockstep::Lockstep(const std::vector<std::string>& required, long ticks,
-                   const MissionParams& mission, const std::string& recorder)
+                   const MissionParams& mission, double control_period_s,
+                   const std::string& recorder)
     : required_(required.begin(), required.end()),
       ticks_(ticks),
       command_timeout_s_(mission.command_timeout_s),
@@ -14,7 +15,7 @@ Lockstep::Lockstep(const std::vector<std::string>& required, long ticks,
       record_window_(mission.record_window_ticks),
       record_timeout_s_(mission.record_timeout_s) {
   if (mission.realtime_factor > 0.0) {
-    pacer_.emplace(mission.control_period_s, mission.realtime_factor, mission.pacing_jitter_limit_s,
+    pacer_.emplace(control_period_s, mission.realtime_factor, mission.pacing_jitter_limit_s,
                    mission.pacing_late_command_limit);
   }
 }

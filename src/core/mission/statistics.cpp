@@ -45,7 +45,7 @@ MissionStatistics::MissionStatistics(double orbit_period_s, double control_perio
 }
 
 MissionStatistics missionStatistics(const PlantConfig& plant) {
-  const double dt = plant.mission.control_period_s;
+  const double dt = plant.control_period_s;
   MissionStatistics stats(plant.orbitPeriod_s(), dt,
                           starTrackerTicksPerSample(plant.star_tracker, dt));
   const std::vector<Fault>& faults = plant.mission.faults.faults();
@@ -66,13 +66,24 @@ void MissionStatistics::setWheelLimit(double max_momentum_Nms) {
 
 void MissionStatistics::add(const TickRecord& r) {
   const Mode mode = r.command.mode;
-  const int m = static_cast<int>(mode);
   // A transition is a change of the commanded mode from the previous tick, so a record needs
   // no Transition (fsw/torque_command, which the graph's monitor reads, carries none).
   const std::optional<Mode> from =
       last_mode_ && *last_mode_ != mode ? last_mode_ : std::optional<Mode>();
   last_mode_ = mode;
   s_.duration_s = r.t_s + dt_;
+  addMomentum(r);
+  addModes(r, mode, from);
+  addAfterFault(r, mode);
+  addPointing(r, mode);
+  s_.peak_wheel_momentum_Nms =
+      std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
+  s_.propellant_total_kg =
+      r.truth.propellant_used_kg + r.actuators.propellant_rate_kg_s * dt_;  // after this tick
+  if (slew_start_s_ < 0.0) s_.propellant_detumble_kg = s_.propellant_total_kg;
+}
+
+void MissionStatistics::addMomentum(const TickRecord& r) {
   // Daily momentum and propellant.
   const std::size_t day = static_cast<std::size_t>(r.t_s / kSecondsPerDay);
   if (s_.days.size() <= day) {
@@ -94,8 +105,11 @@ void MissionStatistics::add(const TickRecord& r) {
   }
   if (r.t_s == 0.0) s_.H_N_start_Nms = H;
   s_.H_N_end_Nms = H;
+}
+
+void MissionStatistics::addModes(const TickRecord& r, Mode mode, std::optional<Mode> from) {
   if (from) last_transition_s_ = r.t_s;
-  ++s_.mode_ticks[static_cast<std::size_t>(m)];
+  ++s_.mode_ticks[static_cast<std::size_t>(mode)];
   const double w = r.truth.omega_BN_B.norm() * kRadToDeg;
   if (s_.detumble_time_to_1deg_s < 0.0 && w < 1.0) s_.detumble_time_to_1deg_s = r.t_s;
   if (from) {
@@ -114,22 +128,28 @@ void MissionStatistics::add(const TickRecord& r) {
   for (const FaultDeclaration& d : r.fault_events) {
     s_.fault_declarations.push_back({r.t_s, toString(d.kind), d.unit});
   }
+}
+
+void MissionStatistics::addAfterFault(const TickRecord& r, Mode mode) {
   const bool after_fault = s_.fault_start_s >= 0.0 && r.t_s >= s_.fault_start_s;
-  if (after_fault) {
-    if (propellant_at_fault_kg_ < 0.0) propellant_at_fault_kg_ = r.truth.propellant_used_kg;
-    if (s_.gyro_propagation_after_fault_s < 0.0 &&
-        r.estimate.attitude_source == AttitudeSource::GYRO_PROPAGATION) {
-      s_.gyro_propagation_after_fault_s = r.t_s;
-    }
-    // The mission's own re-pointings (Sun <-> Earth at the eclipse, a desaturation) are not
-    // the fault's: their first steady_after_s do not count; SAFE's re-pointing does.
-    const bool own_repointing =
-        mode != Mode::SAFE && r.t_s - last_nominal_switch_s_ <= s_.steady_after_s;
-    if (std::isfinite(r.true_error_angle_rad) && !own_repointing &&
-        r.true_error_angle_rad * kRadToDeg >= 1.0) {
-      last_bad_after_fault_s_ = r.t_s;
-    }
+  if (!after_fault) return;
+  if (propellant_at_fault_kg_ < 0.0) propellant_at_fault_kg_ = r.truth.propellant_used_kg;
+  if (s_.gyro_propagation_after_fault_s < 0.0 &&
+      r.estimate.attitude_source == AttitudeSource::GYRO_PROPAGATION) {
+    s_.gyro_propagation_after_fault_s = r.t_s;
   }
+  // The mission's own re-pointings (Sun <-> Earth at the eclipse, a desaturation) are not
+  // the fault's: their first steady_after_s do not count; SAFE's re-pointing does.
+  const bool own_repointing =
+      mode != Mode::SAFE && r.t_s - last_nominal_switch_s_ <= s_.steady_after_s;
+  if (std::isfinite(r.true_error_angle_rad) && !own_repointing &&
+      r.true_error_angle_rad * kRadToDeg >= 1.0) {
+    last_bad_after_fault_s_ = r.t_s;
+  }
+}
+
+void MissionStatistics::addPointing(const TickRecord& r, Mode mode) {
+  const std::size_t m = static_cast<std::size_t>(mode);
   if (mode == Mode::SLEW && propellant_at_slew_kg_ < 0.0) {
     propellant_at_slew_kg_ = r.truth.propellant_used_kg;
     slew_start_s_ = r.t_s;
@@ -137,10 +157,8 @@ void MissionStatistics::add(const TickRecord& r) {
   }
   if (std::isfinite(r.true_error_angle_rad)) {
     const double e = r.true_error_angle_rad * kRadToDeg;
-    error_by_mode_[static_cast<std::size_t>(m)].add(e);
-    if (r.t_s - last_transition_s_ > s_.steady_after_s) {
-      steady_error_by_mode_[static_cast<std::size_t>(m)].add(e);
-    }
+    error_by_mode_[m].add(e);
+    if (r.t_s - last_transition_s_ > s_.steady_after_s) steady_error_by_mode_[m].add(e);
     if (isPointingMode(mode) && mode != Mode::SLEW) pointing_error_.add(e);  // after the slew
   }
   if (slew_start_s_ >= 0.0) {
@@ -151,11 +169,6 @@ void MissionStatistics::add(const TickRecord& r) {
     if (std::isfinite(r.estimation_error_rad))
       estimation_error_.add(r.estimation_error_rad * kRadToDeg);
   }
-  s_.peak_wheel_momentum_Nms =
-      std::max(s_.peak_wheel_momentum_Nms, r.truth.h_rw_Nms.cwiseAbs().maxCoeff());
-  s_.propellant_total_kg =
-      r.truth.propellant_used_kg + r.actuators.propellant_rate_kg_s * dt_;  // after this tick
-  if (slew_start_s_ < 0.0) s_.propellant_detumble_kg = s_.propellant_total_kg;
 }
 
 MissionSummary MissionStatistics::summary() const {

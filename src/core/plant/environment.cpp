@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "cubesat_adcs/core/common/frames.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/random.h"
 
 namespace adcs {
@@ -19,16 +20,35 @@ std::uint64_t splitmix64(std::uint64_t x) {
 double unit(std::uint64_t x) { return static_cast<double>(x >> 11) * (1.0 / 9007199254740992.0); }
 }  // namespace
 
+const ParamTable<EnvironmentParams>& environmentParamTable() {
+  using P = EnvironmentParams;
+  static const ParamTable<P> table{
+      "EnvironmentParams",
+      {{"solar_flux_w_m2", "solar_flux_W_m2", &P::solar_flux_W_m2, units::si("W/m^2"),
+        Bounds::positive(), "F at 1 AU (eq. 29)"},
+       {"earth_rotation_period_s", "earth_rotation_rate_rad_s", &P::earth_rotation_rate_rad_s,
+        units::periodToRate(), Bounds::positive(), "sidereal day (the member is 2 pi / it)"},
+       {"igrf_degree", "igrf_degree", &P::igrf_degree, Bounds::integers(1, kIgrfMaxDegree),
+        "spherical-harmonic degree of the field"},
+       {"igrf_reference_radius_km", "igrf_reference_radius_m", &P::igrf_reference_radius_m,
+        units::km(), Bounds::positive(), "reference radius of the coefficients"},
+       {"gust_max_speed_km_h", "gust_max_speed_m_s", &P::gust_max_speed_m_s, units::kmPerH(),
+        Bounds::nonNegative(), "gust magnitude ~ U[0, max]"},
+       {"gust_period_s", "gust_period_s", &P::gust_period_s, units::si("s"), Bounds::positive(),
+        "a new gust every period"}}};
+  return table;
+}
+
+void validate(const EnvironmentParams& p) {
+  validate(p.sun);
+  validateFields(environmentParamTable(), p);
+}
+
 EnvironmentParams loadEnvironmentParams(const ParamReader& r, double earth_radius_m) {
   EnvironmentParams p;
   p.sun = loadSunParams(r, earth_radius_m);
-  p.solar_flux_W_m2 = r.positive("solar_flux_w_m2");
-  p.earth_rotation_rate_rad_s = kTwoPi / r.positive("earth_rotation_period_s");
+  loadFields(r, environmentParamTable(), p);
   p.igrf_file = r.filePath("igrf_file");
-  p.igrf_degree = r.integer("igrf_degree", 1, 13);
-  p.igrf_reference_radius_m = r.positive("igrf_reference_radius_km") * 1e3;
-  p.gust_max_speed_m_s = r.nonNegative("gust_max_speed_km_h") / 3.6;
-  p.gust_period_s = r.positive("gust_period_s");
   std::string list;
   for (const std::string& t : r.textList("torques")) list += (list.empty() ? "" : ",") + t;
   try {
@@ -66,11 +86,10 @@ Environment::Environment(const EnvironmentParams& p, const OrbitParams& orbit,
       igrf_(std::move(igrf)),
       earth_radius_m_(orbit.earth_radius_m),
       gust_seed_(stableHash("gust") ^ splitmix64(run_seed)) {
-  if (p.igrf_degree < 1 || p.igrf_degree > igrf_.maxDegree()) {
+  validate(p);
+  if (p.igrf_degree > igrf_.maxDegree()) {
     throw std::invalid_argument("environment: igrf_degree outside the coefficients file");
   }
-  if (!(p.gust_period_s > 0.0))
-    throw std::invalid_argument("environment: gust_period must be positive");
 }
 
 Vec3 Environment::gust_N(double t_s) const {

@@ -7,7 +7,7 @@ namespace adcs {
 
 TruthStage::TruthStage(const PlantConfig& plant)
     : plant_(plant),
-      dt_(plant.mission.control_period_s),
+      dt_(plant.control_period_s),
       ticks_(plant.ticks()),
       environment_(makeEnvironment(plant_)),
       truth_(std::make_unique<TruthDynamics>(plant_.spacecraft, plant_.jets, plant_.wheels,
@@ -69,7 +69,7 @@ Fault TruthStage::schedule(Fault f) {
 
 GyroStage::GyroStage(const PlantConfig& plant)
     : gyro_(plant.gyro, plant.mission.seed), samples_per_tick_(0) {
-  const double dt = plant.mission.control_period_s;
+  const double dt = plant.control_period_s;
   const double n = plant.gyro.sample_rate_hz * dt;
   samples_per_tick_ = static_cast<int>(std::lround(n));
   if (samples_per_tick_ < 1 || std::abs(n - samples_per_tick_) > 1e-9) {
@@ -91,8 +91,7 @@ GyroMeasurement GyroStage::measure(const TruthSample& truth) {
 
 StarTrackerStage::StarTrackerStage(const PlantConfig& plant)
     : tracker_(plant.star_tracker, plant.mission.seed),
-      ticks_per_sample_(
-          starTrackerTicksPerSample(plant.star_tracker, plant.mission.control_period_s)) {
+      ticks_per_sample_(starTrackerTicksPerSample(plant.star_tracker, plant.control_period_s)) {
   if (ticks_per_sample_ < 1) {
     throw std::invalid_argument(
         "sensors/star_tracker/rate_hz: must not exceed the control rate 1 / "

@@ -5,6 +5,7 @@
 #include <array>
 
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -50,6 +51,11 @@ inline Vec3 deliveredTorque_B(const Vec3& T_jets_B, const WheelSet& wheels, cons
                               const Vec3& omega_B, const Vec3& A_h_B) {
   return T_jets_B - wheels.A_rw * h_dot_rw_Nm - omega_B.cross(A_h_B);
 }
+
+/// The scalar keys of "actuators/jets/..." and "actuators/wheels/..." and their bounds;
+/// makeJetSet and makeWheelSet check their arguments against them.
+const ParamTable<JetSet>& jetSetTable();
+const ParamTable<WheelSet>& wheelSetTable();
 
 /// Build the jet set from its datasheet values. positions_G are from the geometric
 /// centre (as in the report's table 7), inclinations_rad are the table-7 angles

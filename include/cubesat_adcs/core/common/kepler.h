@@ -4,6 +4,7 @@
 #pragma once
 
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -18,6 +19,12 @@ struct OrbitParams {
   double arg_perigee_rad = 0.0;
   double true_anomaly0_rad = 0.0;  ///< true anomaly at t = 0
 };
+
+/// The keys of "orbit/..." (km and deg there, SI in the members) and their bounds.
+const ParamTable<OrbitParams>& orbitParamTable();
+/// Check every member against orbitParamTable(), and apocenter >= pericenter; throws
+/// std::invalid_argument "OrbitParams.<member> (key <key>): ...".
+void validate(const OrbitParams& p);
 
 /// Load "orbit/..." (config/orbit.yaml); km and deg there, SI here.
 OrbitParams loadOrbitParams(const ParamReader& orbit);

@@ -7,9 +7,11 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
 
@@ -38,15 +40,17 @@ struct Bounds {
   std::string describe() const;
   /// describe() and the offending value: "must be positive, got -1".
   std::string violation(double v) const;
-  /// The same bounds through an increasing conversion (a key's unit to SI).
+  /// The same bounds through a monotonic conversion (a key's unit to SI); an infinite end
+  /// maps to an open end (the conversion of 1/x maps (0, inf) to (0, inf)).
   Bounds mapped(double (*to_si)(double)) const;
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 };
 
-/// A key's unit and its conversion to the SI unit of the member (increasing, so bounds map to
-/// bounds; from_si is its inverse, for messages).
+/// A key's unit and its conversion to the SI unit of the member (monotonic, so bounds map to
+/// bounds: a decreasing one, a period to a rate, swaps them; from_si is its inverse, for
+/// messages).
 struct Unit {
   const char* name;
   double (*to_si)(double);
@@ -64,6 +68,10 @@ Unit degSqrtH();      ///< deg/sqrt(h) -> rad/sqrt(s) (angle random walk)
 Unit degPerHSqrtH();  ///< deg/h/sqrt(h) -> rad/s/sqrt(s) (rate random walk)
 Unit km();            ///< km -> m
 Unit km3PerS2();      ///< km^3/s^2 -> m^3/s^2
+Unit days();          ///< d -> s
+Unit kmPerH();        ///< km/h -> m/s
+Unit us();            ///< microseconds -> s
+Unit periodToRate();  ///< a period [s] -> its angular rate 2 pi / period [rad/s] (decreasing)
 }  // namespace units
 
 /// One numeric member of S: a double or an int.
@@ -87,11 +95,26 @@ struct Field {
   }
 };
 
+/// One Vec3 member of S whose three elements share the bounds (in the key's unit): a list of
+/// three numbers under the key.
+template <class S>
+struct Vec3Field {
+  const char* key;     ///< as Field::key; nullptr for a member another loader fills
+  const char* member;  ///< the C++ member's name
+  Vec3 S::*vec;
+  Unit unit;
+  Bounds bounds;  ///< of every element, in the key's unit
+  const char* doc;
+};
+
 /// The numeric parameters of struct S; `type` names S in validateFields' messages.
 template <class S>
 struct ParamTable {
+  ParamTable(const char* t, std::vector<Field<S>> f, std::vector<Vec3Field<S>> v = {})
+      : type(t), fields(std::move(f)), vectors(std::move(v)) {}
   const char* type;
   std::vector<Field<S>> fields;
+  std::vector<Vec3Field<S>> vectors;
 };
 
 /// Read every field with a key from r (each key relative to r), checked against its bounds in
@@ -106,6 +129,14 @@ void loadFields(const ParamReader& r, const ParamTable<S>& table, S& s) {
     } else {
       s.*(f.whole) = static_cast<int>(v);
     }
+  }
+  for (const Vec3Field<S>& f : table.vectors) {
+    if (f.key == nullptr) continue;
+    const Vec3 v = r.vec3(f.key);
+    for (int i = 0; i < 3; ++i) {
+      if (!f.bounds.contains(v(i))) r.fail(f.key, "every element " + f.bounds.violation(v(i)));
+    }
+    s.*(f.vec) = Vec3(f.unit.to_si(v(0)), f.unit.to_si(v(1)), f.unit.to_si(v(2)));
   }
 }
 
@@ -129,6 +160,17 @@ void validateFields(const ParamTable<S>& table, const S& s) {
       const double v = static_cast<double>(s.*(f.whole));
       if (!f.bounds.contains(v)) {
         throw std::invalid_argument(fieldViolation(table.type, f.member, f.key, f.bounds, v));
+      }
+    }
+  }
+  for (const Vec3Field<S>& f : table.vectors) {
+    const Bounds si = f.bounds.mapped(f.unit.to_si);
+    for (int i = 0; i < 3; ++i) {
+      const double v = (s.*(f.vec))(i);
+      if (!si.contains(v)) {
+        throw std::invalid_argument(
+            fieldViolation(table.type, f.member, f.key, f.bounds, f.unit.from_si(v)) +
+            " (element " + std::to_string(i) + ")");
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -32,14 +33,20 @@ struct Spacecraft {
   double dipole_noise_tau_s = 0.0;        ///< its correlation time
 };
 
+/// The numeric keys of "spacecraft/..." (mass, drag, dipole, bus size, CoM) and of each
+/// "spacecraft/surfaces/<name>/..."; finalizeSpacecraft checks every member against them.
+const ParamTable<Spacecraft>& spacecraftParamTable();
+const ParamTable<Surface>& surfaceParamTable();
+
 /// Principal moments of inertia, ascending [kg m^2]. Throws std::invalid_argument
 /// "<name> must be finite|symmetric|positive definite" when inertia_B is not a finite,
 /// symmetric (to 1e-12 relative) positive definite matrix.
 Vec3 principalMoments(const Mat3& inertia_B, const std::string& name);
 
 /// Validate and complete (inverse inertia, lever arms, unit normals). Throws
-/// std::invalid_argument naming the field: non-symmetric or non-positive-definite inertia,
-/// non-positive mass, zero-area or zero-normal surfaces, negative reflectivities.
+/// std::invalid_argument naming the field: a member outside spacecraftParamTable() or
+/// surfaceParamTable() ("Spacecraft.mass_kg: must be positive, got 0"), non-symmetric or
+/// non-positive-definite inertia, zero-normal surfaces, rho_s + rho_d above 1.
 Spacecraft finalizeSpacecraft(Spacecraft sc);
 
 /// Load "spacecraft/..." (config/spacecraft.yaml) and finalize; errors name the key.

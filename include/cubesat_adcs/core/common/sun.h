@@ -6,6 +6,7 @@
 
 #include "cubesat_adcs/core/common/epoch.h"
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -22,6 +23,17 @@ struct SunParams {
   double sun_radius_m = 0.0;      ///< for the conical model [m]
   double ephemeris_knot_s = 0.0;  ///< ERFA is evaluated every knot and interpolated [s]
 };
+
+/// The Sun's bounds, one table per model that uses them: every model (the Earth radius,
+/// filled from the orbit), the report model (report_sun_lambda0_deg, year_length_days), the
+/// ephemeris (sun_ephemeris_knot_s) and the conical shadow (sun_radius_km).
+const ParamTable<SunParams>& sunParamTable();
+const ParamTable<SunParams>& sunReportTable();
+const ParamTable<SunParams>& sunEphemerisTable();
+const ParamTable<SunParams>& sunConicalTable();
+/// Check the members the chosen models use against their tables; throws
+/// std::invalid_argument "SunParams.<member> (key <key>): ...".
+void validate(const SunParams& p);
 
 /// Load the Sun and shadow keys of "environment/..." (config/environment.yaml: sun_model,
 /// report_sun_lambda0_deg, year_length_days, sun_ephemeris_knot_s, eclipse_model,

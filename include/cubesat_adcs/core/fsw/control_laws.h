@@ -5,6 +5,7 @@
 
 #include "cubesat_adcs/core/common/actuator_config.h"
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 #include "cubesat_adcs/core/common/types.h"
 
 namespace adcs {
@@ -37,6 +38,18 @@ struct ControlParams {
   DetumbleParams detumble;
   PointingParams pointing;
 };
+
+/// The keys of "control/detumble/..." (the gains are a scale times per-axis weights, read
+/// by the loader; the table bounds their product), of the gain set of one actuator
+/// configuration (keys relative to "control": "pointing/jets/kp_nm", ...) and of
+/// "control/pointing/...".
+const ParamTable<DetumbleParams>& detumbleParamTable();
+const ParamTable<PointingGainSet>& pointingGainSetTable(ActuatorConfig config);
+const ParamTable<PointingParams>& pointingParamTable();
+/// Check every member against the tables; throws std::invalid_argument
+/// "DetumbleParams.<member> ...", "PointingGainSet.kp_Nm (key pointing/jets/kp_nm): ...".
+void validate(const DetumbleParams& p);
+void validate(const PointingParams& p);
 
 /// Load "control/detumble/..." and "control/pointing/..." (config/control.yaml); `control`
 /// is positioned at the file's top-level key. Throws ConfigError naming the key.

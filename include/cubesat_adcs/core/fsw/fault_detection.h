@@ -232,6 +232,9 @@ class FaultMonitor {
   long unisolated_ticks_ = 0;  ///< detected and still high, no jet isolated, this many ticks
   std::array<bool, 4> jets_commanded_{};
   bool valve_open_ = true;
+  /// The latch valve is closed for good: a jet isolated as stuck open, or a jet fault not
+  /// isolated (set where either is declared; only with a latch valve).
+  bool valve_closed_ = false;
   FaultStatus status_;
 };
 

@@ -10,6 +10,7 @@
 #include "cubesat_adcs/core/common/kepler.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
 #include "cubesat_adcs/core/common/sensor_params.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/common/spacecraft.h"
 #include "cubesat_adcs/core/common/sun.h"
 #include "cubesat_adcs/core/fsw/allocator.h"
@@ -20,16 +21,12 @@
 
 namespace adcs {
 
-struct OnboardConfig {
-  std::string epoch_utc;           ///< mission/epoch_utc: the on-board clock's epoch (UTC)
-  double control_period_s = 0.1;   ///< mission/control_period_s [s]
-  Spacecraft spacecraft;           ///< on-board mass properties (inertia, CoM) and surfaces
-  JetSet jets;                     ///< on-board jet geometry (torques about the believed CoM)
-  WheelSet wheels;                 ///< on-board wheel geometry and limits
-  OrbitParams orbit;               ///< on-board orbit elements (the guidance propagates them)
-  SunParams sun;                   ///< on-board Sun and shadow model
-  GyroParams gyro;                 ///< gyro datasheet (noise densities, rate)
-  StarTrackerParams star_tracker;  ///< star-tracker datasheet (accuracy, alignment)
+/// The shared keys (SharedConfig) as the flight software believes them: the on-board clock's
+/// epoch and tick, mass properties and surfaces, jet geometry (torques about the believed
+/// CoM), wheel geometry and limits, orbit elements (the guidance propagates them) and the
+/// sensor datasheets; and the flight software's own tuning.
+struct OnboardConfig : SharedConfig {
+  SunParams sun;  ///< on-board Sun and shadow model
   EstimatorParams estimator;
   ControlParams control;
   ModeParams modes;

@@ -39,14 +39,14 @@ struct RunStatus {
 
 class Lockstep {
  public:
-  /// `required`: the nodes that must announce themselves ready; `ticks`: the run's length.
-  /// A realtime_factor > 0 in `mission` makes the run paced (Pacer). Throws
-  /// std::invalid_argument naming the parameter when the pacing limits are out of range.
+  /// `required`: the nodes that must announce themselves ready; `ticks`: the run's length of
+  /// control_period_s [s] each. A realtime_factor > 0 in `mission` makes the run paced (Pacer).
+  /// Throws std::invalid_argument naming the parameter when the pacing limits are out of range.
   /// With `recorder` among the required nodes the run is recorded: the truth runs at most
   /// mission.record_window_ticks ahead of the last tick the bag holds, and the run is complete
   /// only once the bag holds the final tick.
   Lockstep(const std::vector<std::string>& required, long ticks, const MissionParams& mission,
-           const std::string& recorder = "");
+           double control_period_s, const std::string& recorder = "");
 
   // ---- start-up
   void ready(const std::string& node) { ready_.insert(node); }

@@ -113,6 +113,12 @@ class MissionStatistics {
   void setWheelLimit(double max_momentum_Nms);
 
  private:
+  // The parts of add, in the order it calls them (each reads what the ones before set).
+  void addMomentum(const TickRecord& r);  ///< daily momentum and propellant, |H_N|
+  void addModes(const TickRecord& r, Mode mode, std::optional<Mode> from);  ///< modes, faults
+  void addAfterFault(const TickRecord& r, Mode mode);  ///< recovery after the first fault
+  void addPointing(const TickRecord& r, Mode mode);    ///< errors, star-tracker availability
+
   double orbit_period_s_, dt_;
   MissionSummary s_;
   std::array<StreamingStats, kModeCount> error_by_mode_;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cubesat_adcs/core/common/param_source.h"
+#include "cubesat_adcs/core/common/param_table.h"
 
 namespace adcs {
 
@@ -13,10 +14,14 @@ struct AtmosphereRow {
   double scale_height_m;  ///< H(k) [m]
 };
 
+/// The bounds of a row; the keys are the columns of "environment/atmosphere/..." (lists, one
+/// element per row), which loadAtmosphere checks element by element against them.
+const ParamTable<AtmosphereRow>& atmosphereRowTable();
+
 class ExponentialAtmosphere {
  public:
-  /// Rows must be sorted by strictly increasing altitude with positive values; else throws
-  /// std::invalid_argument.
+  /// Rows must be sorted by strictly increasing altitude and within atmosphereRowTable();
+  /// else throws std::invalid_argument.
   explicit ExponentialAtmosphere(std::vector<AtmosphereRow> rows);
   /// rho(h) = rho(k) exp(-(h - h(k)) / H(k)) with the row of the largest h(k) <= h; below
   /// the first row the first row, above the last row the last row [kg/m^3].

@@ -28,6 +28,12 @@ struct EnvironmentParams {
   TorqueSet torques;                ///< which torques act on the truth
 };
 
+/// The numeric keys of "environment/..." besides the Sun's (sunParamTable) and their bounds.
+const ParamTable<EnvironmentParams>& environmentParamTable();
+/// Check p.sun (validate(SunParams)) and every member against environmentParamTable();
+/// throws std::invalid_argument "EnvironmentParams.<member> (key <key>): ...".
+void validate(const EnvironmentParams& p);
+
 /// Load "environment/..." (config/environment.yaml). The Earth radius comes from the orbit.
 EnvironmentParams loadEnvironmentParams(const ParamReader& environment, double earth_radius_m);
 

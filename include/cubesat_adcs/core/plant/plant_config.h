@@ -10,6 +10,7 @@
 
 #include "cubesat_adcs/core/common/actuators.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/common/spacecraft.h"
 #include "cubesat_adcs/core/plant/environment.h"
 #include "cubesat_adcs/core/plant/faults.h"
@@ -20,11 +21,11 @@ namespace adcs {
 
 /// The largest record window: half the graph's message queues (bridge/names.h kTickQueue,
 /// 10,000 messages per connection), so a recorder at the window's end still loses nothing.
-inline constexpr long kMaxRecordWindowTicks = 5000;
+inline constexpr int kMaxRecordWindowTicks = 5000;
 
+/// The plant's own keys of "mission/..."; mission/epoch_utc and mission/control_period_s are
+/// SharedConfig's.
 struct MissionParams {
-  std::string epoch_utc;          ///< mission/epoch_utc (loadSharedConfig)
-  double control_period_s = 0.1;  ///< mission/control_period_s [s] (loadSharedConfig)
   int physics_substeps = 1;
   std::uint64_t seed = 1;
   /// Simulated time [s]; 0 means default_detumble_s + default_orbits orbit periods.
@@ -43,34 +44,37 @@ struct MissionParams {
   /// a p99 start delay above it marks the run degraded [s]
   double pacing_jitter_limit_s = 0.0;
   /// ... as do more than this many commands arriving after their paced tick
-  long pacing_late_command_limit = 0;
+  int pacing_late_command_limit = 0;
   /// realtime_factor > 0: the truth sleeps until this long before a tick is due and spins on
   /// the clock for the rest (a wake-up from sleep can be milliseconds late on a VM) [s]
   double pacing_spin_s = 0.0;
   /// Recorded runs (the mission recorder among the required nodes): the truth runs at most
   /// this many ticks ahead of the last tick the bag holds, so no message queue of the graph
   /// can overflow towards the recorder (Lockstep; at most kMaxRecordWindowTicks) [ticks]
-  long record_window_ticks = 2000;
+  int record_window_ticks = 2000;
   /// ... and aborts the run when the recorder has written nothing for this long while the
   /// truth waits for it [wall s]
   double record_timeout_s = 30.0;
   FaultSchedule faults;  ///< injected faults (optional key mission/faults)
 };
 
+/// The plant's own numeric keys of "mission/..." and their bounds (mission/seed, an unsigned
+/// 64-bit member, has its own line in loadMissionParams: [0, 2^31 - 1], a ROS integer).
+const ParamTable<MissionParams>& missionParamTable();
+/// Check every member against missionParamTable() and initial_A_BN a rotation; throws
+/// std::invalid_argument "MissionParams.<member> (key <key>): ...".
+void validate(const MissionParams& p);
+
 /// Load the plant's own keys of "mission/..." (config/mission.yaml); epoch_utc and
 /// control_period_s, which the flight software reads too, are loadSharedConfig's.
 MissionParams loadMissionParams(const ParamReader& mission);
 
-struct PlantConfig {
+/// The shared keys (SharedConfig: clock, spacecraft, actuators, orbit, sensors) as the plant
+/// sees them, and the plant's own.
+struct PlantConfig : SharedConfig {
   MissionParams mission;
-  OrbitParams orbit;
   EnvironmentParams environment;
   std::shared_ptr<const ExponentialAtmosphere> atmosphere;
-  Spacecraft spacecraft;
-  JetSet jets;
-  WheelSet wheels;
-  GyroParams gyro;
-  StarTrackerParams star_tracker;
 
   /// The run length: mission.duration_s, or the default length when it is 0 [s].
   double duration_s() const;
