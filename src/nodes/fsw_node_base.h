@@ -34,8 +34,7 @@ class FswNodeBase : public NodeBase {
 
  private:
   FswNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, FswSide side)
-      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.onboard.epoch_utc,
-                 side.onboard.control_period_s, side.onboard.jets, side.onboard.wheels),
+      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.onboard),
         onboard_(std::move(side.onboard)) {}
 
   OnboardConfig onboard_;

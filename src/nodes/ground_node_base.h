@@ -34,8 +34,7 @@ class GroundNodeBase : public NodeBase {
 
  private:
   GroundNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, GroundSide side)
-      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.epoch_utc,
-                 side.plant.control_period_s, side.plant.jets, side.plant.wheels),
+      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant),
         plant_(std::move(side.plant)),
         onboard_(std::move(side.onboard)) {}
 

@@ -33,15 +33,15 @@ void reportStartupFailure(const std::string& node, const std::string& reason) {
 }
 
 NodeBase::NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, MapParamSource params,
-                   const std::string& epoch_utc, double control_period_s, const JetSet& jets,
-                   const WheelSet& wheels)
+                   const SharedConfig& shared)
     // Statuses are named "<node>: <task>" even when several nodes share a process.
     : nh_(nh),
       pnh_(pnh),
       name_(std::move(name)),
       params_(std::move(params)),
-      clock_(MissionClock::fromIso8601(epoch_utc).epochUnixSeconds(), control_period_s),
-      units_(unitCounts(jets, wheels)),
+      clock_(MissionClock::fromIso8601(shared.epoch_utc).epochUnixSeconds(),
+             shared.control_period_s),
+      units_(unitCounts(shared.jets, shared.wheels)),
       diagnostics_queue_(nh_.advertise<diagnostic_msgs::DiagnosticArray>(names::topic::kDiagnostics,
                                                                          names::kTickQueue)),
       diagnostics_(nh, pnh, "/" + name_) {

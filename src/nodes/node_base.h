@@ -31,6 +31,7 @@
 #include "cubesat_adcs/bridge/ros_param_source.h"
 #include "cubesat_adcs/bridge/tick_clock.h"
 #include "cubesat_adcs/core/common/map_param_source.h"
+#include "cubesat_adcs/core/common/shared_config.h"
 #include "cubesat_adcs/core/common/status_report.h"
 #include "cubesat_adcs/graph/input_health.h"
 #include "cubesat_adcs/graph/tick_gate.h"
@@ -85,11 +86,10 @@ class NodeBase {
 
  protected:
   /// `params`: the node's configuration, loaded and checked by its side's node base; the
-  /// tick clock starts at `epoch_utc` with ticks of control_period_s; `jets`, `wheels` its
-  /// units. Throws ConfigError naming the key of an invalid private parameter.
+  /// tick clock starts at `shared`'s epoch with ticks of its control period, and its jets and
+  /// wheels are the units. Throws ConfigError naming the key of an invalid private parameter.
   NodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, MapParamSource params,
-           const std::string& epoch_utc, double control_period_s, const JetSet& jets,
-           const WheelSet& wheels);
+           const SharedConfig& shared);
 
   /// The private parameter ~key (`fallback` when absent), passed through `check`, which
   /// returns the value to use or throws std::invalid_argument saying what is wrong: that

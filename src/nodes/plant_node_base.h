@@ -61,8 +61,7 @@ class PlantNodeBase : public NodeBase {
 
  private:
   PlantNodeBase(ros::NodeHandle nh, ros::NodeHandle pnh, std::string name, PlantSide side)
-      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant.epoch_utc,
-                 side.plant.control_period_s, side.plant.jets, side.plant.wheels),
+      : NodeBase(nh, pnh, std::move(name), std::move(side.params), side.plant),
         plant_(std::move(side.plant)) {}
 
   PlantConfig plant_;
