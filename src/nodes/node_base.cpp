@@ -21,13 +21,13 @@ std::map<std::string, NodeFactory>& nodeFactories() {
 void reportStartupFailure(const std::string& node, const std::string& reason) {
   ROS_FATAL("%s: cannot start: %s", node.c_str(), reason.c_str());
   if (ros::isInitialized() && ros::master::check()) {
-    ros::param::set(std::string("/adcs/failures/") + node, reason);
+    ros::param::set(std::string(names::param::kFailures) + "/" + node, reason);
     // Under the process's name too when it hosts several nodes (adcs_graph), as adcs_launch
     // looks the reason up by the process that died.
     const std::string& name = ros::this_node::getName();
     const std::string process = name.substr(name.rfind('/') + 1);
     if (!process.empty() && process != node) {
-      ros::param::set("/adcs/failures/" + process, node + ": " + reason);
+      ros::param::set(std::string(names::param::kFailures) + "/" + process, node + ": " + reason);
     }
   }
 }

@@ -15,6 +15,7 @@ import tempfile
 import time
 import unittest
 
+import adcs_names as names
 from adcs_analysis.launching import ROOT
 
 HIL_NET = os.path.join(ROOT, "scripts", "hil_net")
@@ -107,7 +108,7 @@ class HilNet(unittest.TestCase):
         r = self.case("fsw_host_lost")
         self.assertEqual(r["exit_code"], 3, r)
         self.assertLess(r["seconds_to_exit"], 10.0)
-        self.assertIn("/allocator", r["message"])
+        self.assertIn("/" + names.node.ALLOCATOR, r["message"])
         self.assertIn("on the host 10.213.0.2", r["message"])
 
     def test_a_campaign_across_three_hosts_gives_the_local_pool_rows(self):

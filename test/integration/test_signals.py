@@ -17,6 +17,7 @@ import unittest
 
 import rosbag
 
+import adcs_names as names
 from adcs_analysis.launching import ROOT, ros_env
 
 STOP_LIMIT_S = 10.0
@@ -79,7 +80,7 @@ def wait_for_ticks(uri_glob, env, timeout_s):
     while state.split()[:1] != ["1"]:
         if time.monotonic() > deadline:
             raise AssertionError("sim/mission_status is not RUNNING: %s" % state)
-        state = subprocess.run(["rostopic", "echo", "-n", "1", "/sim/mission_status/state"],
+        state = subprocess.run(["rostopic", "echo", "-n", "1", names.absolute(names.topic.MISSION_STATUS) + "/state"],
                                env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, timeout=timeout_s).stdout.decode()
 

@@ -16,6 +16,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import types
 import unittest
 
 import numpy as np
@@ -35,6 +36,9 @@ from adcs_analysis import bagfile  # noqa: E402
 from adcs_analysis import bagio  # noqa: E402
 from adcs_analysis import cli  # noqa: E402
 from adcs_analysis import config  # noqa: E402
+
+# The registry's topics at the root namespace, as a bag spells them.
+TOPIC = types.SimpleNamespace(**{k.upper(): names.absolute(v) for k, v in names.topic.items()})
 
 EPOCH = 1727009040  # docs/model.md "Epoch, time, Earth rotation, Sun": UNIX time of t0
 DT = 0.1  # config/mission.yaml control_period_s
@@ -139,17 +143,17 @@ def write_run_record(bag, c, end_tick, mission_state=2, recorder_state=2, reason
         wheel_max_momentum=0.02, jet_thrust=0.0122,
         plant_config_yaml='spacecraft/inertia_kgm2: [0.1, 0, 0, 0, 0.1, 0, 0, 0, 0.1]')
     meta.header.stamp = stamp(0)
-    bag.write('/adcs/metadata', meta, stamp(0))
+    bag.write(TOPIC.METADATA, meta, stamp(0))
     status = c['cubesat_adcs/MissionStatus'](state=mission_state, ticks_done=end_tick,
                                              ticks_total=1000, reason=reason or 'done')
     status.header.stamp = stamp(end_tick)
-    bag.write('/sim/mission_status', status, stamp(end_tick))
+    bag.write(TOPIC.MISSION_STATUS, status, stamp(end_tick))
     rec = c['cubesat_adcs/RecorderStatus'](
         state=recorder_state, recorded_through=end_tick, final_tick=1000, bag='x.bag',
-        reason=reason if recorder_state == 1 else '', topics=['/actuators/command'],
+        reason=reason if recorder_state == 1 else '', topics=[TOPIC.ACTUATOR_COMMAND],
         written=[0], refused=[refused], ticks_missing=[0])
     rec.header.stamp = stamp(end_tick)
-    bag.write('/adcs/recorder_status', rec, stamp(end_tick))
+    bag.write(TOPIC.RECORDER_STATUS, rec, stamp(end_tick))
 
 
 def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=None,
@@ -174,7 +178,7 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                 mode=mode, mode_name=names.MODES[mode], reason='synthetic',
                 previous_mode=Mission.MODES[k_mode - 1][1] if k_mode else mode)
             m.header.stamp = stamp(k)
-            bag.write('/fsw/mode', m, stamp(max(k, 5)))
+            bag.write(TOPIC.MODE, m, stamp(max(k, 5)))
         for k in mission.ticks():
             t = k * DT
             mode = mission.mode(t)
@@ -188,27 +192,27 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                                              r_N=Point(x=7.0e6, y=0.0, z=0.0),
                                              sun_dir_N=vec(Vector3, [1.0, 0.0, 0.0]))
             s.header.stamp = stamp(k)
-            bag.write('/sim/state', s, stamp(k))
+            bag.write(TOPIC.TRUTH_STATE, s, stamp(k))
             if with_disturbances:
                 d = c['cubesat_adcs/Disturbances'](gravity_gradient=vec(Vector3, [1e-9, 0, 0]),
                                                    drag=vec(Vector3, [0, 1e-7, 0]),
                                                    magnetic=vec(Vector3, [0, 0, 1e-7]),
                                                    srp=vec(Vector3, [1e-8, 1e-8, 0]))
                 d.header.stamp = stamp(k)
-                bag.write('/sim/disturbances', d, stamp(k))
+                bag.write(TOPIC.DISTURBANCES, d, stamp(k))
             blinded = 70.0 <= t < 75.0 - 1e-9
             star = [vec(Vector3, [0.0, 0.0, 1.0] if not blinded else [0.0, 0.0, 0.0])] * 3
             st = c['cubesat_adcs/StarTrackerMeasurement'](valid=not blinded, sun_in_fov=blinded,
                                                           v_N=star, s_B=star)
             st.header.stamp = stamp(k)
-            bag.write('/sensors/star_tracker', st, stamp(k))
+            bag.write(TOPIC.STAR_TRACKER, st, stamp(k))
             A_est = rot_y(math.radians(Mission.EST_ERR_DEG)) @ A
             est = c['cubesat_adcs/AttitudeEstimate'](attitude_valid=t >= 10.0,
                                                      source=2 if blinded else 1,
                                                      A_BN=list(A_est.ravel()),
                                                      orientation=Quaternion(w=1.0))
             est.header.stamp = stamp(k)
-            bag.write('/fsw/attitude', est, stamp(k))
+            bag.write(TOPIC.ATTITUDE, est, stamp(k))
             alpha = Mission.ALPHA_DEG.get(mode)
             A_TN = rot_x(math.radians(alpha)) @ A if alpha is not None else np.eye(3)
             target = 0 if mode < 2 else (1 if mode == 3 else 2)
@@ -217,11 +221,11 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                                                  A_TN=list(A_TN.ravel()),
                                                  error_angle=math.radians(alpha or 0.0))
             tc.header.stamp = stamp(k)
-            bag.write('/fsw/torque_command', tc, stamp(k))
+            bag.write(TOPIC.TORQUE_COMMAND, tc, stamp(k))
             ac = c['cubesat_adcs/ActuationRecord'](jet_on=[k % 2 == 0, k % 3 == 0, False,
                                                            mode == 0], h_dot_rw=[0.0] * 4)
             ac.header.stamp = stamp(k)
-            bag.write('/sim/applied_command', ac, stamp(k))
+            bag.write(TOPIC.APPLIED_COMMAND, ac, stamp(k))
             if with_diagnostics and k % 10 == 0:
                 KV = c['diagnostic_msgs/KeyValue']
                 status = c['diagnostic_msgs/DiagnosticStatus'](
@@ -233,7 +237,7 @@ def write_bag(path, wheels, with_disturbances=True, with_diagnostics=True, keep=
                 other = c['diagnostic_msgs/DiagnosticStatus'](name='gyro: inputs')
                 arr = c['diagnostic_msgs/DiagnosticArray'](status=[other, status])
                 arr.header.stamp = stamp(k)
-                bag.write('/diagnostics', arr, stamp(k))
+                bag.write(TOPIC.DIAGNOSTICS, arr, stamp(k))
 
 
 class AnalyzeBagTest(unittest.TestCase):
@@ -294,11 +298,11 @@ class AnalyzeBagTest(unittest.TestCase):
     def test_missing_topics_named(self):
         jets = self.by_config['jets']
         self.assertEqual(sorted(jets['missing_topics']), [
-            '/adcs/recorder_status', '/diagnostics', '/sim/disturbances', '/sim/mission_status'])
+            TOPIC.RECORDER_STATUS, TOPIC.DIAGNOSTICS, TOPIC.DISTURBANCES, TOPIC.MISSION_STATUS])
         self.assertIn('jets_fig3_disturbance_accelerations', jets['figures_not_drawn'])
-        self.assertIn('/sim/disturbances', jets['figures_not_drawn'][
+        self.assertIn(TOPIC.DISTURBANCES, jets['figures_not_drawn'][
             'jets_fig3_disturbance_accelerations'])
-        self.assertTrue(any('/sim/disturbances' in line and 'figs 2/3' in line
+        self.assertTrue(any(TOPIC.DISTURBANCES in line and 'figs 2/3' in line
                             for line in self.log))
         self.assertIn('no lockstep statistics: the bag has no /diagnostics topic', self.summary)
         self.assertIsNone(jets['lockstep'])
@@ -327,8 +331,9 @@ class AnalyzeBagTest(unittest.TestCase):
         for b in self.metrics['bags']:
             # Every tick of a mode carries the same angle: mean = p95 = max (summary values
             # have 9 significant digits).
-            for name, alpha in (('SLEW', 10.0), ('SUN_POINTING', 0.5), ('EARTH_POINTING', 1.0),
-                                ('DESATURATION', 2.0)):
+            for mode, alpha in ((names.mode.SLEW, 10.0), (names.mode.SUN_POINTING, 0.5),
+                                (names.mode.EARTH_POINTING, 1.0), (names.mode.DESATURATION, 2.0)):
+                name = names.MODES[mode]
                 for q in ('mean', 'p95', 'max'):
                     self.assertAlmostEqual(b['%s_error_%s_deg' % (name, q)], alpha, places=6,
                                            msg=name)
@@ -425,7 +430,7 @@ class AnalyzeBagTest(unittest.TestCase):
         tmp = tempfile.mkdtemp(prefix='adcs_analyze_one_')
         try:
             bag = os.path.join(tmp, 'one.bag')
-            write_bag(bag, wheels=True, keep={'/sim/state', '/fsw/mode'}, missing=set())
+            write_bag(bag, wheels=True, keep={TOPIC.TRUTH_STATE, TOPIC.MODE}, missing=set())
             log = []
             self.assertEqual(cli.main([bag], log=log.append), cli.EXIT_OK, '\n'.join(log))
             out = os.path.join(tmp, 'analysis')
@@ -441,8 +446,8 @@ class AnalyzeBagTest(unittest.TestCase):
                 'one_fig4_omega_detumbling.png', 'one_fig5_omega_detumbling_zoom.png',
                 'one_fig6_dcm_detumbling.png', 'one_mode_timeline.png', 'one_propellant.png',
                 'one_wheel_momenta.png'])
-            self.assertIn('/fsw/torque_command', b['figures_not_drawn']['one_error_angle'])
-            self.assertIn('/sim/applied_command',
+            self.assertIn(TOPIC.TORQUE_COMMAND, b['figures_not_drawn']['one_error_angle'])
+            self.assertIn(TOPIC.APPLIED_COMMAND,
                           b['figures_not_drawn']['one_fig7_jet_commands_detumbling'])
             # the modes come from /fsw/mode alone: first SLEW at 50 s, 0.5 g before it; no
             # error angle without the commands' targets
@@ -450,7 +455,7 @@ class AnalyzeBagTest(unittest.TestCase):
             self.assertAlmostEqual(b['propellant_detumble_g'], 0.5, places=9)
             self.assertAlmostEqual(b['SLEW_time_s'], 10.0, places=6)
             self.assertEqual(b['SLEW_error_max_deg'], 0.0)
-            for topic in ('/sim/disturbances', '/fsw/attitude', '/diagnostics'):
+            for topic in (TOPIC.DISTURBANCES, TOPIC.ATTITUDE, TOPIC.DIAGNOSTICS):
                 self.assertIn(topic, summary)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
@@ -518,7 +523,7 @@ class CompletenessTest(unittest.TestCase):
         status, log, m, summary = self.analyse('refused', missing=set(),
                                                record={'end_tick': 1000, 'refused': 941})
         self.assertEqual(status, cli.EXIT_OK)  # refused messages do not make a bag incomplete
-        self.assertEqual(m['recording']['refused'], {'/actuators/command': 941})
+        self.assertEqual(m['recording']['refused'], {TOPIC.ACTUATOR_COMMAND: 941})
         self.assertIn('941 message(s) from publishers other than the topic\'s own were refused',
                       summary)
 
@@ -528,7 +533,7 @@ class CompletenessTest(unittest.TestCase):
         # the same bag without its final adcs/recorder_status (a recorder that was killed)
         with rosbag.Bag(path) as src, rosbag.Bag(path + '.cut', 'w') as dst:
             for topic, msg, t in src.read_messages(raw=True):
-                if topic != '/adcs/recorder_status':
+                if topic != TOPIC.RECORDER_STATUS:
                     dst.write(topic, msg, t, raw=True)
         log = []
         self.assertEqual(cli.main([path + '.cut', '--out', os.path.join(self.tmp, 'unended'),
@@ -583,7 +588,7 @@ class IndexedReaderTest(unittest.TestCase):
         path = os.path.join(self.tmp, 'two.bag')
         with rosbag.Bag(path, 'w', chunk_threshold=2000) as bag:
             for i, k in enumerate([0, 1, 2, 3, 5, 4, 6, 7, 9, 8]):
-                for topic, tick in (('/sim/state', k), ('/sim/statX', 100 + k)):
+                for topic, tick in ((TOPIC.TRUTH_STATE, k), ('/sim/statX', 100 + k)):
                     s = c['cubesat_adcs/TruthState'](tick=tick, h_rw=[0.0] * 4)
                     s.header.stamp = stamp(k if i % 3 else k + 1)
                     bag.write(topic, s, stamp(i // 2))
@@ -609,7 +614,7 @@ class IndexedReaderTest(unittest.TestCase):
                 est = Estimate(attitude_valid=k > 5, source=1, A_BN=[float(k)] * 9,
                                time_since_fix=0.1 * k)
                 est.header.stamp = stamp(k)
-                bag.write('/fsw/attitude', est, stamp(k))
+                bag.write(TOPIC.ATTITUDE, est, stamp(k))
         self.assert_same_reading(path)
         attitude = bagio.read_bag(path, DT, EPOCH).tables['attitude']
         self.assertFalse(np.any(attitude.attitude_covariance))

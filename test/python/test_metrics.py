@@ -135,10 +135,14 @@ class StatsTest(unittest.TestCase):
         self.assertEqual(figures._mean_p95(mx.stats([0.0])), 'mean 0 deg, p95 0 deg')
 
     def test_mode_names(self):
-        # msg/ModeStatus.msg: MODE_SLEW = 2, MODE_SAFE = 6.
-        self.assertEqual(mx.mode_name(2), 'SLEW')
-        self.assertEqual(mx.mode_name(6), 'SAFE')
-        self.assertEqual(mx.mode_name(9), 'UNKNOWN')
+        # Each ModeStatus.msg constant MODE_<name> = n (the generated message, not the
+        # registry the analysis reads) is mode n's name.
+        from cubesat_adcs.msg import ModeStatus
+        constants = [a for a in dir(ModeStatus) if a.startswith('MODE_')]
+        self.assertEqual(len(constants), len(names.MODES))
+        for attr in constants:
+            self.assertEqual(mx.mode_name(getattr(ModeStatus, attr)), attr[len('MODE_'):])
+        self.assertEqual(mx.mode_name(len(constants) + 2), 'UNKNOWN')
 
 
 class TimelineTest(unittest.TestCase):

@@ -937,16 +937,9 @@ def all_problems(graph, n, roots=()):
 SCANNED_DIRS = ('src', 'include', 'test', 'scripts')
 NOT_SCANNED = ('src/adcs_names/', 'test/python/test_names.py', 'src/core/',
                'include/cubesat_adcs/core/', 'src/tools/')
-# Files that still spell registry names as literals, each with the reason it may for now; the
-# test fails once a file no longer needs its entry, so the table only shrinks.
-LITERAL_EXCEPTIONS = {
-    'src/nodes/node_base.cpp': 'not converted yet: "/adcs/failures/" (issue 24, params.failures)',
-    'test/integration/test_hil_net.py': 'not converted yet: the caller id "/allocator" (issue 24)',
-    'test/integration/test_signals.py': 'not converted yet: "/sim/mission_status/state" (issue '
-                                        '24)',
-    'test/python/test_analyze_bag.py': 'not converted yet (issue 24)',
-    'test/python/test_metrics.py': 'not converted yet (issue 24)',
-}
+# Files that may spell registry names as literals, each with its reason (none since issue 24);
+# the test fails once a file no longer needs its entry, so the table only shrinks.
+LITERAL_EXCEPTIONS = {}
 
 
 def scanned_files():
