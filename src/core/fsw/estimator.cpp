@@ -95,9 +95,8 @@ void AttitudeEstimator::propagateObserver(double dt_s, const Vec3& omega_gyro_B,
   estimate_.d_est_B = d;
 }
 
-AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& omega_gyro_B,
-                                           const StarTrackerMeasurement* st, const Vec3& T_p_B) {
-  // Validate everything before touching the state.
+bool AttitudeEstimator::checkInputs(double t_s, double dt_s, const Vec3& omega_gyro_B,
+                                    const StarTrackerMeasurement* st, const Vec3& T_p_B) const {
   requireFinite(t_s, "t_s");
   requireFinite(dt_s, "dt_s");
   if (dt_s < 0.0) fail("dt_s must not be negative");
@@ -111,21 +110,31 @@ AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& 
       requireFinite(st->s_B[i], "st.s_B[" + std::to_string(i) + "]");
     }
   }
+  return star_valid;
+}
 
-  Mat3 A_fix = Mat3::Identity();
-  bool have_fix = false;
-  // Wahba solves every sample; the MEKF needs it only for its first fix.
-  if (star_valid && (params_.type == EstimatorType::kWahba || !mekf_.initialized())) {
-    try {
-      A_fix = solveWahba(
-          std::vector<Vec3>(st->s_B.begin(), st->s_B.end()),
-          std::vector<Vec3>(st->v_N.begin(), st->v_N.end()),
-          std::vector<double>(params_.wahba_weights.begin(), params_.wahba_weights.end()));
-      have_fix = true;
-    } catch (const std::invalid_argument&) {
-      ++rejected_fixes_;
-    }
+bool AttitudeEstimator::wahbaFix(const StarTrackerMeasurement& st, Mat3* A_fix) {
+  try {
+    *A_fix =
+        solveWahba(std::vector<Vec3>(st.s_B.begin(), st.s_B.end()),
+                   std::vector<Vec3>(st.v_N.begin(), st.v_N.end()),
+                   std::vector<double>(params_.wahba_weights.begin(), params_.wahba_weights.end()));
+    return true;
+  } catch (const std::invalid_argument&) {
+    ++rejected_fixes_;
+    return false;
   }
+}
+
+AttitudeEstimate AttitudeEstimator::update(double t_s, double dt_s, const Vec3& omega_gyro_B,
+                                           const StarTrackerMeasurement* st, const Vec3& T_p_B) {
+  // Validate everything before touching the state.
+  const bool star_valid = checkInputs(t_s, dt_s, omega_gyro_B, st, T_p_B);
+  Mat3 A_fix = Mat3::Identity();
+  // Wahba solves every sample; the MEKF needs it only for its first fix.
+  const bool have_fix = star_valid &&
+                        (params_.type == EstimatorType::kWahba || !mekf_.initialized()) &&
+                        wahbaFix(*st, &A_fix);
 
   const Vec3 omega_gyro_prev_B = estimate_.omega_gyro_B;
   // Trapezoidal rate over the tick: mean of the previous and the current sample.

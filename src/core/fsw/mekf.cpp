@@ -197,62 +197,41 @@ void Mekf::propagate(const Vec3& omega_gyro_B_rad_s, double dt_s) {
   time_since_update_s_ += dt_s;
 }
 
-bool Mekf::update(const StarSet& s_B, const StarSet& v_N) {
-  requireInitialized("update");
-  for (int i = 0; i < kStarsPerSample; ++i) {
-    checkUnit(s_B[i], "s_B", i);
-    checkUnit(v_N[i], "v_N", i);
-  }
-
+Mekf::StarInformation Mekf::starInformation(const StarSet& s_B, const StarSet& v_N) const {
   // Per star, b = A v is the predicted direction and the residual is r = E^T s in a basis E of
   // the plane normal to b (2 dof; E^T b = 0); s = (I - [dtheta x]) b = b + [b x] dtheta gives
   // H = E^T [b x]. Everything the batch update needs is basis-free: H^T H = I - b b^T,
   // H^T r = s x b and r^T r = |b x s|^2. With R = sigma^2 I they add up to the information F
   // and the score g of the sample about dtheta, and the 6-dof NIS r^T S^-1 r.
-  Mat3 F = Mat3::Zero();
-  Vec3 g = Vec3::Zero();
-  double rr = 0.0;
+  StarInformation info;
   for (int i = 0; i < kStarsPerSample; ++i) {
     const Vec3 b = (A_BN_ * v_N[i]).normalized();
     const Vec3 s = s_B[i].normalized();
-    F += Mat3::Identity() - b * b.transpose();
-    g += s.cross(b);
-    rr += b.cross(s).squaredNorm();
+    info.F += Mat3::Identity() - b * b.transpose();
+    info.g += s.cross(b);
+    info.rr += b.cross(s).squaredNorm();
   }
   const double inv_var = 1.0 / (params_.star_sigma_rad * params_.star_sigma_rad);
-  F *= inv_var;
-  g *= inv_var;
-  rr *= inv_var;
+  info.F *= inv_var;
+  info.g *= inv_var;
+  info.rr *= inv_var;
+  return info;
+}
 
+double Mekf::gatedNis(const StarInformation& info, Mat3* M) const {
   // Woodbury with S = H P_aa H^T + R: H^T S^-1 = M H^T R^-1, M = (I + F P_aa)^-1, so
   // NIS = r^T R^-1 r - g^T P_aa M g and the correction is dx = P[:, att] M g.
-  Mat3 M;
-  auto gate = [&]() {
-    M = (Mat3::Identity() + F * P_.topLeftCorner<3, 3>()).inverse();
-    return std::max(rr - g.dot(P_.topLeftCorner<3, 3>() * (M * g)), 0.0);  // >= 0 but rounding
-  };
+  *M = (Mat3::Identity() + info.F * P_.topLeftCorner<3, 3>()).inverse();
+  return std::max(info.rr - info.g.dot(P_.topLeftCorner<3, 3>() * (*M * info.g)),
+                  0.0);  // >= 0 but rounding
+}
 
-  double nis = gate();
-  bool changed = false;
-  if (nis > gate_bound_ && consecutive_rejections_ + 1 >= params_.change_consecutive_rejections) {
-    // Several consecutive gated samples: a change of the gyro bias, not an outlier. This sample's
-    // own attitude fix F^-1 g (regularised for degenerate geometry) scales the inflation.
-    absorbChange((F + 1e-12 * F.trace() * Mat3::Identity()).inverse() * g);
-    changed = true;
-    nis = gate();
-  }
-  last_nis_ = nis;
-  if (nis > gate_bound_) {
-    ++rejected_;
-    ++consecutive_rejections_;
-    return false;
-  }
-
+void Mekf::correct(const StarInformation& info, const Mat3& M) {
   // Joseph form P <- (I - K H) P (I - K H)^T + K R K^T with K H = U M F J and
   // K R K^T = U M F M^T U^T, U = P[:, att] (6x3), J = [I 0] (the bias columns of H are zero).
   const Eigen::Matrix<double, 6, 3> U = P_.leftCols<3>();
-  const Mat3 G = M * F;
-  const Vec6 dx = U * (M * g);
+  const Mat3 G = M * info.F;
+  const Vec6 dx = U * (M * info.g);
   Mat6 T = Mat6::Identity();
   T.leftCols<3>() -= U * G;
   const Mat6 P = T * P_ * T.transpose() + U * (G * M.transpose()) * U.transpose();
@@ -266,6 +245,32 @@ bool Mekf::update(const StarSet& s_B, const StarSet& v_N) {
     A_BN_ = orthonormalize(A_BN_);
   }
   bias_B_ += dx.tail<3>();
+}
+
+bool Mekf::update(const StarSet& s_B, const StarSet& v_N) {
+  requireInitialized("update");
+  for (int i = 0; i < kStarsPerSample; ++i) {
+    checkUnit(s_B[i], "s_B", i);
+    checkUnit(v_N[i], "v_N", i);
+  }
+  const StarInformation info = starInformation(s_B, v_N);
+  Mat3 M;
+  double nis = gatedNis(info, &M);
+  bool changed = false;
+  if (nis > gate_bound_ && consecutive_rejections_ + 1 >= params_.change_consecutive_rejections) {
+    // Several consecutive gated samples: a change of the gyro bias, not an outlier. This sample's
+    // own attitude fix F^-1 g (regularised for degenerate geometry) scales the inflation.
+    absorbChange((info.F + 1e-12 * info.F.trace() * Mat3::Identity()).inverse() * info.g);
+    changed = true;
+    nis = gatedNis(info, &M);
+  }
+  last_nis_ = nis;
+  if (nis > gate_bound_) {
+    ++rejected_;
+    ++consecutive_rejections_;
+    return false;
+  }
+  correct(info, M);
   ++accepted_;
   consecutive_rejections_ = 0;
   time_since_update_s_ = 0.0;

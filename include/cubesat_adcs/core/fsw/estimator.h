@@ -113,6 +113,11 @@ class AttitudeEstimator {
  private:
   /// RK4 of the ESO over dt with omega_gyro and T_p held.
   void propagateObserver(double dt_s, const Vec3& omega_gyro_B, const Vec3& T_p_B);
+  /// Throws std::invalid_argument naming the first invalid input; true if st is a valid sample.
+  bool checkInputs(double t_s, double dt_s, const Vec3& omega_gyro_B,
+                   const StarTrackerMeasurement* st, const Vec3& T_p_B) const;
+  /// The sample's Wahba attitude into *A_fix; false (counted in rejected_fixes_) if degenerate.
+  bool wahbaFix(const StarTrackerMeasurement& st, Mat3* A_fix);
 
   EstimatorParams params_;
   Mat3 inertia_B_;

@@ -126,6 +126,17 @@ class Mekf {
   const MekfParams& params() const { return params_; }
 
  private:
+  /// One star sample's information F and score g about the attitude error, and r^T R^-1 r.
+  struct StarInformation {
+    Mat3 F = Mat3::Zero();
+    Vec3 g = Vec3::Zero();
+    double rr = 0.0;
+  };
+  StarInformation starInformation(const StarSet& s_B, const StarSet& v_N) const;
+  /// The sample's NIS under the current covariance; *M = (I + F P_aa)^-1 for the correction.
+  double gatedNis(const StarInformation& info, Mat3* M) const;
+  /// The Joseph-form covariance update and the multiplicative reset of attitude and bias.
+  void correct(const StarInformation& info, const Mat3& M);
   void requireInitialized(const char* what) const;
   /// Inflate P for a detected bias change and clear the detector; dtheta_rad is the attitude error
   /// shown by the triggering sample (zero if none).
