@@ -62,6 +62,7 @@ class MissionMonitorNode : public GroundNodeBase {
       std::fflush(stdout);
     }
     ++health_.accepted;
+    diagnostics_.update();  // its input status, at the diagnostics' own rate
     if (k + 1 >= ticks_) finish();
   }
 

@@ -36,7 +36,7 @@ int runField(const cli::Args& args, const ParamReader& env) {
   const IgrfModel model = IgrfModel::fromFile(env.filePath("igrf_file"),
                                               env.positive("igrf_reference_radius_km") * 1e3);
   const int degree =
-      args.integer("degree", env.integer("igrf_degree", 1, 13), 1, model.maxDegree());
+      args.integer("degree", env.integer("igrf_degree", 1, kIgrfMaxDegree), 1, model.maxDegree());
   std::string line;
   int line_no = 0;
   int bad = 0;

@@ -38,32 +38,45 @@ void writeRow(std::FILE* f, const TruthState& s, const Vec3& H) {
                A(0, 2), A(1, 0), A(1, 1), A(1, 2), A(2, 0), A(2, 1), A(2, 2), H.x(), H.y(), H.z());
 }
 
-int run(const cli::Args& args) {
+/// The configuration with the command line's overrides: inertia, initial rate and attitude,
+/// torques.
+struct Scenario {
+  PlantConfig plant;
+  Vec3 w0;
+  Mat3 A0;
+  TorqueSet torques;
+};
+
+Scenario scenario(const cli::Args& args) {
   const MapParamSource config = cli::loadConfiguration(args, ADCS_CONFIG_DIR);
-  PlantConfig plant = loadPlantConfig(config);
+  Scenario sc{loadPlantConfig(config), {}, {}, {}};
+  PlantConfig& plant = sc.plant;
   if (args.has("inertia")) {
     const auto I = args.numbers("inertia", 3);
-    Spacecraft sc = plant.spacecraft;
-    sc.inertia_B = Vec3(I[0], I[1], I[2]).asDiagonal();
+    Spacecraft spacecraft = plant.spacecraft;
+    spacecraft.inertia_B = Vec3(I[0], I[1], I[2]).asDiagonal();
     try {
-      plant.spacecraft = finalizeSpacecraft(sc);
+      plant.spacecraft = finalizeSpacecraft(spacecraft);
     } catch (const std::invalid_argument& e) {
       throw cli::UsageError(std::string("--inertia: ") + e.what());
     }
   }
-  Vec3 w0 = plant.mission.initial_omega_BN_B;
+  Vec3& w0 = sc.w0;
+  w0 = plant.mission.initial_omega_BN_B;
   if (args.has("w0")) {
     const auto w = args.numbers("w0", 3);
     w0 = Vec3(w[0], w[1], w[2]) * kDegToRad;
   }
-  Mat3 A0 = plant.mission.initial_A_BN;
+  Mat3& A0 = sc.A0;
+  A0 = plant.mission.initial_A_BN;
   if (args.has("A0")) {
     const auto a = args.numbers("A0", 9);
     A0 << a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8];
     if (!isRotation(A0, 1e-6))
       throw cli::UsageError("--A0: not a rotation matrix (orthonormal, det +1)");
   }
-  TorqueSet torques = plant.environment.torques;
+  TorqueSet& torques = sc.torques;
+  torques = plant.environment.torques;
   if (args.has("torques")) {
     try {
       torques = TorqueSet::parse(args.text("torques", ""));
@@ -71,6 +84,15 @@ int run(const cli::Args& args) {
       throw cli::UsageError(std::string("--torques: ") + e.what());
     }
   }
+  return sc;
+}
+
+int run(const cli::Args& args) {
+  const Scenario sc = scenario(args);
+  const PlantConfig& plant = sc.plant;
+  const Vec3& w0 = sc.w0;
+  const Mat3& A0 = sc.A0;
+  const TorqueSet& torques = sc.torques;
   const double dt = args.positiveNumber("dt", plant.control_period_s);
   const std::unique_ptr<Environment> env = makeEnvironment(plant);
   const double duration = args.positiveNumber("duration", env->orbit().period_s());

@@ -1,6 +1,6 @@
 """The flight software's input messages as their publishers would send them, for the
 node-level tests of the estimator, the mode manager and the allocator."""
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, FaultStatus,
+from cubesat_adcs.msg import (ActuationRecord, ActuatorCommand, AttitudeEstimate, FaultStatus,
                               StarTrackerMeasurement, TorqueCommand, WheelMeasurement)
 from sensor_msgs.msg import Imu
 
@@ -34,15 +34,18 @@ def star_sample(clock, k, A_BN, v_N):
     return m
 
 
-def wheels(clock, k, h_rw=(0.0, 0.0, 0.0, 0.0)):
+def wheels(clock, k, h_rw=None):
     m = _header(WheelMeasurement(), clock, k, names.frame.BODY)
-    m.h_rw = list(h_rw)
+    m.h_rw = list(h_rw) if h_rw is not None else [0.0] * nh.unit_counts()[1]
     return m
 
 
-def command(clock, k):
-    """The allocator's record of a tick without any actuation."""
-    m = _header(ActuatorCommand(), clock, k, names.frame.BODY)
+def command(clock, k, cls=ActuationRecord):
+    """A tick without any actuation: the allocator's record (fsw/allocation, ActuationRecord)
+    or, with cls=ActuatorCommand, the hardware command (actuators/command)."""
+    m = _header(cls(), clock, k, names.frame.BODY)
+    jets, wheels_ = nh.unit_counts()
+    m.jet_on, m.h_dot_rw = [False] * jets, [0.0] * wheels_
     m.latch_valve_open = True
     return m
 
@@ -62,7 +65,11 @@ def estimate(clock, k, omega_B):
 
 def faults(clock, k):
     """No fault detected, nothing pending."""
-    return _header(FaultStatus(), clock, k, names.frame.BODY)
+    m = _header(FaultStatus(), clock, k, names.frame.BODY)
+    jets, wheels_ = nh.unit_counts()
+    m.jet_stuck_open, m.jet_stuck_closed, m.wheel_failed = [False] * jets, [False] * jets, [
+        False] * wheels_
+    return m
 
 
 def torque_command(clock, k, torque_B, mode, actuators=TorqueCommand.ACTUATORS_WHEELS_AND_JETS):

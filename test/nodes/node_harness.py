@@ -28,6 +28,14 @@ STRAY_NODE = "stray"  # the caller id of the stray publisher (no graph node)
 FAR_AHEAD_TICKS = 100000  # beyond the TickGate's kMaxLead: "in the future"
 
 
+def unit_counts():
+    """(jets, wheels) of the configuration on the parameter server (actuators/jets/jet_<i>,
+    actuators/wheels/rw_<i>): the lengths of every per-unit array."""
+    actuators = rospy.get_param("/actuators")
+    count = lambda group, prefix: sum(1 for key in actuators[group] if key.startswith(prefix))
+    return count("jets", names.frame.JET_PREFIX), count("wheels", names.frame.WHEEL_PREFIX)
+
+
 def absolute(topic):
     """The registry's (relative) topic at the root, where the node under test runs."""
     return names.absolute(topic)
@@ -142,13 +150,15 @@ class NodeHarness:
             s = self.status.get(self.status_name(task))
             return None if s is None else {kv.key: kv.value for kv in s.values}
 
-    def wait_counts(self, rejected, untrusted, task="inputs"):
-        """Wait for the node's input diagnostics to count exactly these rejections."""
+    def wait_counts(self, rejected, untrusted, task="inputs", accepted=None):
+        """Wait for the node's input diagnostics to count exactly these rejections (and, if
+        given, this many accepted messages)."""
         def counted():
             s = self.status.get(self.status_name(task))
             v = {} if s is None else {kv.key: kv.value for kv in s.values}
             return (v.get("rejected messages") == str(rejected) and
-                    v.get("untrusted messages") == str(untrusted))
+                    v.get("untrusted messages") == str(untrusted) and
+                    (accepted is None or v.get("accepted messages") == str(accepted)))
         try:
             self.wait_until(counted, "%s to count %d rejected and %d untrusted messages"
                             % (self.status_name(task), rejected, untrusted))

@@ -18,7 +18,7 @@ def truth_state(clock, k, A_BN, omega_B, sun_N, blackout=False):
     m.tick = k
     m.A_BN = list(A_BN)
     nh.set_xyz(m.omega_BN_B, omega_B)
-    m.h_rw = [0.0] * 4
+    m.h_rw = [0.0] * nh.unit_counts()[1]
     m.propellant_used = 0.0
     nh.set_xyz(m.r_N, R_N_M)
     nh.set_xyz(m.v_N, V_N_M_S)

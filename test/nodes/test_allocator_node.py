@@ -12,8 +12,8 @@ import unittest
 
 import rospy
 import rostest
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, FaultStatus, TorqueCommand,
-                              WheelMeasurement)
+from cubesat_adcs.msg import (ActuationRecord, ActuatorCommand, AttitudeEstimate, FaultStatus,
+                              TorqueCommand, WheelMeasurement)
 
 import adcs_names as names
 import fsw_inputs as fi
@@ -32,8 +32,8 @@ class AllocatorNodeTest(unittest.TestCase):
         for topic, cls_ in ((T.TORQUE_COMMAND, TorqueCommand), (T.ATTITUDE, AttitudeEstimate),
                             (T.WHEELS, WheelMeasurement), (T.FAULTS, FaultStatus)):
             h.input(topic, cls_)
-        for topic in (T.ACTUATOR_COMMAND, T.ALLOCATION):
-            h.output(topic, ActuatorCommand)
+        h.output(T.ACTUATOR_COMMAND, ActuatorCommand)
+        h.output(T.ALLOCATION, ActuationRecord)
         h.connect()
         wheels = rospy.get_param("/actuators/wheels")
         cls.axes_B = [nh.unit(wheels["%s%d" % (names.frame.WHEEL_PREFIX, i)]["axis"])
@@ -53,14 +53,16 @@ class AllocatorNodeTest(unittest.TestCase):
         self.h.send(T.FAULTS, fi.faults(c, k))
 
     def check_tick(self, k):
-        m = self.h.one(T.ACTUATOR_COMMAND, k)
-        self.assertEqual(m, self.h.one(T.ALLOCATION, k))
-        self.assertEqual(list(m.jet_on), [False] * 4, k)
-        self.assertEqual(nh.xyz(m.jet_torque_B), [0.0] * 3, k)
-        self.assertEqual(m.propellant_rate, 0.0)
+        m, record = self.h.one(T.ACTUATOR_COMMAND, k), self.h.one(T.ALLOCATION, k)
+        # The record carries the hardware command's fields unchanged.
+        self.assertEqual((m.header, m.jet_on, m.h_dot_rw, m.latch_valve_open),
+                         (record.header, record.jet_on, record.h_dot_rw, record.latch_valve_open))
+        self.assertEqual(list(m.jet_on), [False] * nh.unit_counts()[0], k)
+        self.assertEqual(nh.xyz(record.jet_torque_B), [0.0] * 3, k)
+        self.assertEqual(record.propellant_rate, 0.0)
         wheel_torque_B = [-sum(a[i] * h for a, h in zip(self.axes_B, m.h_dot_rw))
                           for i in range(3)]
-        for got, delivered, want in zip(wheel_torque_B, nh.xyz(m.delivered_torque_B),
+        for got, delivered, want in zip(wheel_torque_B, nh.xyz(record.delivered_torque_B),
                                         self.torque(k)):
             self.assertAlmostEqual(got, want, delta=1e-12, msg="tick %d" % k)
             self.assertAlmostEqual(delivered, want, delta=1e-12, msg="tick %d" % k)

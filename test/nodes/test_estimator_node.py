@@ -11,7 +11,7 @@ import unittest
 
 import rospy
 import rostest
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, EstimatorHealth, FaultStatus,
+from cubesat_adcs.msg import (ActuationRecord, AttitudeEstimate, EstimatorHealth, FaultStatus,
                               StarTrackerMeasurement, WheelMeasurement)
 from sensor_msgs.msg import Imu
 from tf2_msgs.msg import TFMessage
@@ -32,7 +32,7 @@ class EstimatorNodeTest(unittest.TestCase):
         cls.h = h = nh.NodeHarness(names.node.ESTIMATOR)
         h.drive_clock()
         for topic, cls_ in ((T.GYRO, Imu), (T.STAR_TRACKER, StarTrackerMeasurement),
-                            (T.WHEELS, WheelMeasurement), (T.ALLOCATION, ActuatorCommand)):
+                            (T.WHEELS, WheelMeasurement), (T.ALLOCATION, ActuationRecord)):
             h.input(topic, cls_)
         for topic, cls_ in ((T.ATTITUDE, AttitudeEstimate), (T.FAULTS, FaultStatus),
                             (T.ESTIMATOR_HEALTH, EstimatorHealth), (T.TF, TFMessage)):

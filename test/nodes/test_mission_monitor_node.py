@@ -15,7 +15,7 @@ import unittest
 
 import rospy
 import rostest
-from cubesat_adcs.msg import (ActuatorCommand, AttitudeEstimate, StarTrackerMeasurement,
+from cubesat_adcs.msg import (ActuationRecord, AttitudeEstimate, StarTrackerMeasurement,
                               TorqueCommand, TruthState)
 
 import adcs_names as names
@@ -38,7 +38,7 @@ class MissionMonitorNodeTest(unittest.TestCase):
         h.drive_clock()
         for topic, cls_ in ((T.TRUTH_STATE, TruthState), (T.TORQUE_COMMAND, TorqueCommand),
                             (T.ATTITUDE, AttitudeEstimate), (T.STAR_TRACKER, StarTrackerMeasurement),
-                            (T.ACTUATOR_COMMAND, ActuatorCommand)):
+                            (T.ALLOCATION, ActuationRecord)):
             h.input(topic, cls_)
         h.connect()
         cls.ticks = int(round(rospy.get_param("/mission/duration_s") / h.clock.dt_s))
@@ -68,7 +68,7 @@ class MissionMonitorNodeTest(unittest.TestCase):
                     fi.torque_command(c, k, [0.0] * 3, names.mode.DETUMBLE_COARSE))
         self.h.send(T.ATTITUDE, fi.estimate(c, k, [0.0] * 3))
         self.h.send(T.STAR_TRACKER, fi.star_sample(c, k, fi.IDENTITY, STARS_N))
-        self.h.send(T.ACTUATOR_COMMAND, self.command(k))
+        self.h.send(T.ALLOCATION, self.command(k))
 
     def bad(self, k):
         c = self.h.clock
@@ -76,7 +76,7 @@ class MissionMonitorNodeTest(unittest.TestCase):
         nan.A_BN[4] = math.nan
         negative = self.command(k)
         negative.propellant_rate = -1.0
-        return [(T.TRUTH_STATE, nan), (T.ACTUATOR_COMMAND, negative),
+        return [(T.TRUTH_STATE, nan), (T.ALLOCATION, negative),
                 (T.ATTITUDE, fi.off_grid(fi.estimate(c, k, [0.0] * 3), c, k)),
                 (T.TORQUE_COMMAND, fi.restamp(
                     fi.torque_command(c, k, [0.0] * 3, names.mode.DETUMBLE_COARSE), c, k - 1))]
@@ -103,8 +103,9 @@ class MissionMonitorNodeTest(unittest.TestCase):
         def the_rest():
             for k in range(BAD_AT_TICK, self.ticks):
                 self.send_tick(k)
-            # The inputs stop: the stale-input watchdog publishes the diagnostics.
-            return h.wait_counts(bad, 1)
+            # Published at the diagnostics' rate while the ticks come, and by the stale-input
+            # watchdog once they stop: wait for the status that has seen every tick.
+            return h.wait_counts(bad, 1, accepted=self.ticks)
         status = h.stray(T.TORQUE_COMMAND, stray, the_rest)
         text = self.summary()
         rospy.loginfo("mission_monitor summary:\n%s", text)

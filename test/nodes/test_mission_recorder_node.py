@@ -19,7 +19,7 @@ import rosbag
 import rosgraph
 import rospy
 import rostest
-from cubesat_adcs.msg import ActuatorCommand, AttitudeEstimate, RecorderStatus, TruthState
+from cubesat_adcs.msg import ActuationRecord, AttitudeEstimate, RecorderStatus, TruthState
 
 import adcs_names as names
 import fsw_inputs as fi
@@ -36,7 +36,7 @@ class MissionRecorderNodeTest(unittest.TestCase):
         rospy.init_node("mission_recorder_node_test")
         cls.h = h = nh.NodeHarness(names.node.MISSION_RECORDER)
         h.drive_clock()
-        for topic, cls_ in ((T.TRUTH_STATE, TruthState), (T.APPLIED_COMMAND, ActuatorCommand),
+        for topic, cls_ in ((T.TRUTH_STATE, TruthState), (T.APPLIED_COMMAND, ActuationRecord),
                             (T.ATTITUDE, AttitudeEstimate)):
             h.input(topic, cls_)
         cls.status = []

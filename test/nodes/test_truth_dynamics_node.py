@@ -14,8 +14,8 @@ import unittest
 
 import rospy
 import rostest
-from cubesat_adcs.msg import ActuatorCommand, Disturbances, MissionStatus, TruthState
-from cubesat_adcs.msg import WheelMeasurement
+from cubesat_adcs.msg import (ActuationRecord, ActuatorCommand, Disturbances, MissionStatus,
+                              TruthState, WheelMeasurement)
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
@@ -41,7 +41,7 @@ class TruthDynamicsNodeTest(unittest.TestCase):
         rospy.init_node("truth_dynamics_node_test")
         cls.h = h = nh.NodeHarness(names.node.TRUTH_DYNAMICS)
         h.input(T.ACTUATOR_COMMAND, ActuatorCommand)
-        for topic, cls_ in TICK_OUTPUTS + ((T.APPLIED_COMMAND, ActuatorCommand),):
+        for topic, cls_ in TICK_OUTPUTS + ((T.APPLIED_COMMAND, ActuationRecord),):
             h.output(topic, cls_)
         cls.status = []
         h.subs.append(rospy.Subscriber(nh.absolute(T.MISSION_STATUS), MissionStatus,
@@ -51,7 +51,7 @@ class TruthDynamicsNodeTest(unittest.TestCase):
         cls.ticks = int(round(rospy.get_param("/mission/duration_s") / h.clock.dt_s))
 
     def command(self, k):
-        m = fi.command(self.h.clock, k)
+        m = fi.command(self.h.clock, k, ActuatorCommand)
         m.h_dot_rw = wheel_torques(k)
         return m
 
@@ -65,9 +65,9 @@ class TruthDynamicsNodeTest(unittest.TestCase):
         c = self.h.clock
         nan = self.command(k)
         nan.h_dot_rw[2] = math.nan
-        negative = self.command(k)
-        negative.propellant_rate = -1.0
-        return [nan, negative, fi.restamp(self.command(k), c, k - 1),
+        short = self.command(k)
+        short.h_dot_rw = short.h_dot_rw[:-1]  # one wheel fewer than the configuration's
+        return [nan, short, fi.restamp(self.command(k), c, k - 1),
                 fi.off_grid(self.command(k), c, k),
                 fi.restamp(self.command(k), c, k + nh.FAR_AHEAD_TICKS)]
 
@@ -128,7 +128,7 @@ class TruthDynamicsNodeTest(unittest.TestCase):
         self.assertEqual(sorted(h.outputs[T.APPLIED_COMMAND]), list(range(self.ticks)))
         for topic in h.output_types:
             self.assertEqual(h.off_grid[topic], [], topic)
-        h_rw = [0.0] * 4
+        h_rw = [0.0] * nh.unit_counts()[1]
         for k in range(self.ticks + 1):
             state = h.one(T.TRUTH_STATE, k)
             self.assertEqual(state.tick, k)
@@ -140,7 +140,7 @@ class TruthDynamicsNodeTest(unittest.TestCase):
                 break
             applied = h.one(T.APPLIED_COMMAND, k)
             self.assertEqual(list(applied.h_dot_rw), wheel_torques(k), k)
-            self.assertEqual(list(applied.jet_on), [False] * 4, k)
+            self.assertEqual(list(applied.jet_on), [False] * nh.unit_counts()[0], k)
             h_rw = [a + b * dt for a, b in zip(h_rw, wheel_torques(k))]
         frames = {t.child_frame_id for t in h.one(T.TF, 0).transforms}
         self.assertLessEqual({names.frame.BODY, names.frame.ECEF, names.frame.LVLH,
