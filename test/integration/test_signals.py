@@ -80,9 +80,18 @@ def wait_for_ticks(uri_glob, env, timeout_s):
     while state.split()[:1] != ["1"]:
         if time.monotonic() > deadline:
             raise AssertionError("sim/mission_status is not RUNNING: %s" % state)
-        state = subprocess.run(["rostopic", "echo", "-n", "1", names.absolute(names.topic.MISSION_STATUS) + "/state"],
+        state_field = names.absolute(names.topic.MISSION_STATUS) + "/state"
+        state = subprocess.run(["rostopic", "echo", "-n", "1", state_field],
                                env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, timeout=timeout_s).stdout.decode()
+
+
+def terminal_signals():
+    """SIGINT and SIGQUIT as in a terminal's foreground job. A shell without job control starts
+    a background job (`make test &`, nohup) with both ignored, and the ignoring is inherited:
+    make would then never see the Ctrl-C this test sends (exit 2 instead of -SIGINT)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGQUIT, signal.SIG_DFL)
 
 
 class StopCase(unittest.TestCase):
@@ -106,7 +115,8 @@ class StopCase(unittest.TestCase):
         self.out = os.path.join(self.dir, "out.txt")
         with open(self.out, "w") as out:
             return subprocess.Popen(argv, env=self.env, stdin=subprocess.DEVNULL, stdout=out,
-                                    stderr=subprocess.STDOUT, start_new_session=True)
+                                    stderr=subprocess.STDOUT, start_new_session=True,
+                                    preexec_fn=terminal_signals)
 
     def output(self):
         with open(self.out, errors="replace") as f:
