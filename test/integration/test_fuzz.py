@@ -191,6 +191,13 @@ class Fuzz(unittest.TestCase):
     def test_malformed_messages_are_rejected_counted_and_change_nothing(self):
         while not all(t in self.templates for t in TOPICS) or self.now_tick < 50:
             time.sleep(0.05)
+        # rospy sends nothing to a subscriber whose connection to this publisher is not up yet
+        # (the master tells each node of a new publisher asynchronously): wait for every reader.
+        deadline = time.monotonic() + 60.0
+        while not all(self.pubs[t].get_num_connections() >= len(nodes)
+                      for t, (_, nodes) in TOPICS.items()):
+            self.assertLess(time.monotonic(), deadline, "the fuzzer's publishers never connected")
+            time.sleep(0.05)
         rng = random.Random(SEED)
         fuzz = Fuzzer(rng)
         sent = {n: 0 for _, nodes in TOPICS.values() for n in nodes}
