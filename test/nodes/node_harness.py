@@ -8,6 +8,7 @@ A second process, the stray (this file run as a script), publishes one well-form
 from another caller id: the node must ignore and count it."""
 import calendar
 import datetime
+import functools
 import io
 import math
 import subprocess
@@ -28,9 +29,11 @@ STRAY_NODE = "stray"  # the caller id of the stray publisher (no graph node)
 FAR_AHEAD_TICKS = 100000  # beyond the TickGate's kMaxLead: "in the future"
 
 
+@functools.lru_cache(maxsize=None)
 def unit_counts():
     """(jets, wheels) of the configuration on the parameter server (actuators/jets/jet_<i>,
-    actuators/wheels/rw_<i>): the lengths of every per-unit array."""
+    actuators/wheels/rw_<i>): the lengths of every per-unit array. Read once: the
+    configuration is loaded before the test starts and every message builder asks."""
     actuators = rospy.get_param("/actuators")
     count = lambda group, prefix: sum(1 for key in actuators[group] if key.startswith(prefix))
     return count("jets", names.frame.JET_PREFIX), count("wheels", names.frame.WHEEL_PREFIX)
